@@ -1,0 +1,30 @@
+//! The FMUs this project ships: where each binary comes from and its modelDescription.
+
+use vtol_fmi::fmi2::model_description::model_description;
+use vtol_fmi::fmi2::FmuModel;
+
+/// One FMU to build and package.
+pub struct FmuSpec {
+    /// modelIdentifier, also the archive and binary name.
+    pub identifier: &'static str,
+    /// The Cargo package of its cdylib.
+    pub package: &'static str,
+    /// The cdylib's library name (`lib<name>.so` in the target directory).
+    pub lib_name: &'static str,
+    /// Generates its modelDescription.xml from the model's declaration.
+    pub xml: fn() -> String,
+}
+
+fn xml_of<M: FmuModel>() -> String {
+    model_description::<M>()
+}
+
+/// Every FMU, in build order.
+pub fn all() -> Vec<FmuSpec> {
+    vec![FmuSpec {
+        identifier: "AeroPendulum",
+        package: "aero-pendulum-fmu",
+        lib_name: "aero_pendulum",
+        xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
+    }]
+}

@@ -1,0 +1,115 @@
+//! C types of the FMI 2.0 API (fmi2TypesPlatform.h, fmi2FunctionTypes.h).
+//!
+//! Enumerations that the master passes in (fmi2Type, fmi2StatusKind) are received as plain
+//! `c_int` and converted with a range check, because an out-of-range value in a Rust enum
+//! is undefined behaviour.
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+/// Opaque instance handle (fmi2Component).
+pub type Fmi2Component = *mut c_void;
+/// Opaque master pointer handed back to the callbacks (fmi2ComponentEnvironment).
+pub type Fmi2ComponentEnvironment = *mut c_void;
+/// Opaque FMU state handle (fmi2FMUstate).
+pub type Fmi2FmuState = *mut c_void;
+/// Value reference (fmi2ValueReference).
+pub type Fmi2ValueReference = c_uint;
+/// fmi2Real.
+pub type Fmi2Real = f64;
+/// fmi2Integer.
+pub type Fmi2Integer = c_int;
+/// fmi2Boolean (0 = false, anything else = true).
+pub type Fmi2Boolean = c_int;
+/// fmi2String: a NUL-terminated C string.
+pub type Fmi2String = *const c_char;
+/// fmi2Byte, used for serialized FMU state.
+pub type Fmi2Byte = c_char;
+
+/// fmi2True.
+pub const FMI2_TRUE: Fmi2Boolean = 1;
+/// fmi2False.
+pub const FMI2_FALSE: Fmi2Boolean = 0;
+
+/// Return status of every FMI function (fmi2Status, FMI 2.0 section 2.1.3).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Fmi2Status {
+    /// fmi2OK.
+    Ok = 0,
+    /// fmi2Warning.
+    Warning = 1,
+    /// fmi2Discard.
+    Discard = 2,
+    /// fmi2Error.
+    Error = 3,
+    /// fmi2Fatal.
+    Fatal = 4,
+    /// fmi2Pending (asynchronous doStep only; never returned here).
+    Pending = 5,
+}
+
+impl Fmi2Status {
+    /// The name the standard gives this status, for log messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fmi2Status::Ok => "fmi2OK",
+            Fmi2Status::Warning => "fmi2Warning",
+            Fmi2Status::Discard => "fmi2Discard",
+            Fmi2Status::Error => "fmi2Error",
+            Fmi2Status::Fatal => "fmi2Fatal",
+            Fmi2Status::Pending => "fmi2Pending",
+        }
+    }
+}
+
+/// fmi2ModelExchange as passed to fmi2Instantiate.
+pub const FMI2_MODEL_EXCHANGE: c_int = 0;
+/// fmi2CoSimulation as passed to fmi2Instantiate.
+pub const FMI2_CO_SIMULATION: c_int = 1;
+
+/// fmi2StatusKind values (FMI 2.0 section 4.2.3).
+pub mod status_kind {
+    use std::ffi::c_int;
+    /// fmi2DoStepStatus.
+    pub const DO_STEP_STATUS: c_int = 0;
+    /// fmi2PendingStatus.
+    pub const PENDING_STATUS: c_int = 1;
+    /// fmi2LastSuccessfulTime.
+    pub const LAST_SUCCESSFUL_TIME: c_int = 2;
+    /// fmi2Terminated.
+    pub const TERMINATED: c_int = 3;
+}
+
+/// fmi2CallbackLogger: variadic, printf-style.
+pub type Fmi2CallbackLogger = Option<
+    unsafe extern "C" fn(
+        Fmi2ComponentEnvironment,
+        Fmi2String,
+        c_int,
+        Fmi2String,
+        Fmi2String,
+        ...
+    ),
+>;
+/// fmi2CallbackAllocateMemory.
+pub type Fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
+/// fmi2CallbackFreeMemory.
+pub type Fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
+/// fmi2StepFinished.
+pub type Fmi2StepFinished = Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, c_int)>;
+
+/// fmi2CallbackFunctions (FMI 2.0 section 2.1.5).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct Fmi2CallbackFunctions {
+    /// Message sink; must not be null.
+    pub logger: Fmi2CallbackLogger,
+    /// Not used: this FMU allocates with Rust's allocator (canNotUseMemoryManagementFunctions).
+    pub allocate_memory: Fmi2CallbackAllocateMemory,
+    /// Not used, see `allocate_memory`.
+    pub free_memory: Fmi2CallbackFreeMemory,
+    /// Only for asynchronous doStep, which this FMU does not offer.
+    pub step_finished: Fmi2StepFinished,
+    /// Passed back as the first argument of `logger`.
+    pub component_environment: Fmi2ComponentEnvironment,
+}

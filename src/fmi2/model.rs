@@ -1,0 +1,144 @@
+//! What a model provides to the export layer. Physics and control code stay behind this
+//! trait and never see a C type.
+
+use std::path::PathBuf;
+
+use super::variables::{EnumType, UnitDef, Variable};
+
+/// Static facts about a model, written into modelDescription.xml.
+pub struct ModelInfo {
+    /// modelIdentifier: the C identifier of the binary and of the model.
+    pub identifier: &'static str,
+    /// One-paragraph description.
+    pub description: &'static str,
+    /// Date the interface was last revised; written as generationDateAndTime so that the
+    /// generated XML is reproducible (it is committed and checked for drift).
+    pub interface_date: &'static str,
+    /// DefaultExperiment: start, stop, step size (the sample time).
+    pub default_experiment: (f64, f64, f64),
+    /// Units used by the variables.
+    pub units: &'static [UnitDef],
+    /// Enumeration types used by the variables.
+    pub enumerations: &'static [EnumType],
+    /// canGetAndSetFMUstate and canSerializeFMUstate.
+    pub can_get_and_set_state: bool,
+}
+
+/// Where the instance runs: what fmi2Instantiate was told.
+#[derive(Debug, Clone, Default)]
+pub struct ModelEnv {
+    /// The FMU's `resources/` folder, when the master gave a usable file URI.
+    pub resource_dir: Option<PathBuf>,
+}
+
+/// How bad a model failure is; maps to fmi2Discard, fmi2Error and fmi2Fatal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    /// The step could not be completed, the instance is still consistent.
+    Discard,
+    /// The instance cannot go on; reset or free it.
+    Error,
+    /// Nothing can go on (for example hardware in an unknown state).
+    Fatal,
+}
+
+/// A model failure with a message for the log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError {
+    /// How bad.
+    pub severity: Severity,
+    /// What happened, naming the parameter or signal involved.
+    pub message: String,
+}
+
+impl ModelError {
+    /// An error that ends this instance's simulation.
+    pub fn error(message: impl Into<String>) -> Self {
+        ModelError { severity: Severity::Error, message: message.into() }
+    }
+
+    /// A step that could not be completed.
+    pub fn discard(message: impl Into<String>) -> Self {
+        ModelError { severity: Severity::Discard, message: message.into() }
+    }
+
+    /// A failure after which nothing can go on.
+    pub fn fatal(message: impl Into<String>) -> Self {
+        ModelError { severity: Severity::Fatal, message: message.into() }
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Messages a model wants logged (warnings and events); empty costs nothing.
+#[derive(Debug, Default)]
+pub struct ModelLog {
+    /// (is_warning, message) pairs in order.
+    pub messages: Vec<(bool, String)>,
+}
+
+impl ModelLog {
+    /// Records a warning (logged under logStatusWarning).
+    pub fn warning(&mut self, msg: impl Into<String>) {
+        self.messages.push((true, msg.into()));
+    }
+
+    /// Records an event (logged under logEvents).
+    pub fn event(&mut self, msg: impl Into<String>) {
+        self.messages.push((false, msg.into()));
+    }
+}
+
+/// A co-simulation model behind the FMI 2.0 export layer.
+pub trait FmuModel: Sized + Send + 'static {
+    /// Static facts for modelDescription.xml.
+    fn info() -> &'static ModelInfo;
+
+    /// The variables; a variable's value reference is its position in this list.
+    fn variables() -> &'static [Variable<Self>];
+
+    /// A model with every start value (also what fmi2Reset returns to).
+    fn new(env: &ModelEnv) -> Self;
+
+    /// fmi2ExitInitializationMode: check parameters, set up the initial state.
+    fn initialize(&mut self, start_time: f64, log: &mut ModelLog) -> Result<(), ModelError>;
+
+    /// Advances from `t` to `t + h` with the inputs held. Messages go to `log`.
+    fn do_step(&mut self, t: f64, h: f64, log: &mut ModelLog) -> Result<(), ModelError>;
+
+    /// fmi2Terminate: release what the model holds (ports, motors).
+    fn terminate(&mut self, _log: &mut ModelLog) {}
+
+    /// The model's state as plain bytes, for fmi2GetFMUstate and fmi2SerializeFMUstate.
+    /// Only called when `info().can_get_and_set_state`.
+    fn save_state(&self) -> Result<Vec<u8>, String> {
+        Err("this model cannot save its state".into())
+    }
+
+    /// Restores a state written by `save_state`.
+    fn restore_state(&mut self, _bytes: &[u8]) -> Result<(), String> {
+        Err("this model cannot restore a state".into())
+    }
+}
+
+/// Implements `save_state`/`restore_state` with postcard for a serde model (plain values
+/// only: every f64 is written as its 8 IEEE bytes, so a round trip is bit-identical).
+#[macro_export]
+macro_rules! serde_fmu_state {
+    () => {
+        fn save_state(&self) -> Result<Vec<u8>, String> {
+            $crate::postcard::to_stdvec(self).map_err(|e| e.to_string())
+        }
+
+        fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+            *self = $crate::postcard::from_bytes(bytes).map_err(|e| e.to_string())?;
+            Ok(())
+        }
+    };
+}

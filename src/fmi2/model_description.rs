@@ -1,0 +1,242 @@
+//! modelDescription.xml (FMI 2.0 section 2.2), generated from the model's one declaration.
+//!
+//! Written with quick-xml rather than a schema crate: the schema crates drop
+//! `dependencies=""`, `unit`, `min` and `max` on serialisation (FMI-EXPORT.md, pitfalls).
+
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+
+use super::logging::LOG_CATEGORIES;
+use super::model::FmuModel;
+use super::variables::{Access, Causality, Variable};
+
+/// Name and version of this generator, written as generationTool.
+pub const GENERATION_TOOL: &str = concat!("vtol-fmi ", env!("CARGO_PKG_VERSION"));
+
+/// The model's GUID, derived from its interface (a UUID v5 of the description written
+/// without the GUID), so it changes exactly when the interface does.
+pub fn guid<M: FmuModel>() -> String {
+    let canonical = write::<M>("");
+    let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, canonical.as_bytes());
+    format!("{{{}}}", id.hyphenated())
+}
+
+/// The complete modelDescription.xml of `M`.
+pub fn model_description<M: FmuModel>() -> String {
+    write::<M>(&guid::<M>())
+}
+
+/// Formats a double so that it reads back to the same bits.
+fn num(v: f64) -> String {
+    format!("{v}")
+}
+
+fn write<M: FmuModel>(guid: &str) -> String {
+    let info = M::info();
+    let vars = M::variables();
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
+    let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let (start, stop, step) = info.default_experiment;
+    let can_state = if info.can_get_and_set_state { "true" } else { "false" };
+    let _ = w
+        .create_element("fmiModelDescription")
+        .with_attributes([
+            ("fmiVersion", "2.0"),
+            ("modelName", info.identifier),
+            ("guid", guid),
+            ("description", info.description),
+            ("version", env!("CARGO_PKG_VERSION")),
+            ("generationTool", GENERATION_TOOL),
+            ("generationDateAndTime", info.interface_date),
+            ("variableNamingConvention", "flat"),
+            ("numberOfEventIndicators", "0"),
+        ])
+        .write_inner_content(|w| {
+            w.create_element("CoSimulation")
+                .with_attributes([
+                    ("modelIdentifier", info.identifier),
+                    ("needsExecutionTool", "false"),
+                    ("canHandleVariableCommunicationStepSize", "true"),
+                    ("canInterpolateInputs", "false"),
+                    ("maxOutputDerivativeOrder", "0"),
+                    ("canRunAsynchronuously", "false"),
+                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                    ("canNotUseMemoryManagementFunctions", "true"),
+                    ("canGetAndSetFMUstate", can_state),
+                    ("canSerializeFMUstate", can_state),
+                    ("providesDirectionalDerivative", "false"),
+                ])
+                .write_empty()?;
+            // Only the units some variable uses, so that validators see no dangling ones.
+            let used: Vec<_> =
+                info.units.iter().filter(|u| vars.iter().any(|v| v.unit == Some(u.name))).collect();
+            if !used.is_empty() {
+                w.create_element("UnitDefinitions").write_inner_content(|w| {
+                    for unit in &used {
+                        w.create_element("Unit")
+                            .with_attribute(("name", unit.name))
+                            .write_inner_content(|w| {
+                                let exps: Vec<(&str, String)> =
+                                    unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
+                                w.create_element("BaseUnit")
+                                    .with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str())))
+                                    .write_empty()?;
+                                for (name, factor) in unit.display {
+                                    w.create_element("DisplayUnit")
+                                        .with_attributes([
+                                            ("name", *name),
+                                            ("factor", num(*factor).as_str()),
+                                        ])
+                                        .write_empty()?;
+                                }
+                                Ok(())
+                            })?;
+                    }
+                    Ok(())
+                })?;
+            }
+            if !info.enumerations.is_empty() {
+                w.create_element("TypeDefinitions").write_inner_content(|w| {
+                    for e in info.enumerations {
+                        w.create_element("SimpleType")
+                            .with_attribute(("name", e.name))
+                            .write_inner_content(|w| {
+                                w.create_element("Enumeration").write_inner_content(|w| {
+                                    for (i, item) in e.items.iter().enumerate() {
+                                        w.create_element("Item")
+                                            .with_attributes([
+                                                ("name", item.name),
+                                                ("value", (i + 1).to_string().as_str()),
+                                                ("description", item.description),
+                                            ])
+                                            .write_empty()?;
+                                    }
+                                    Ok(())
+                                })?;
+                                Ok(())
+                            })?;
+                    }
+                    Ok(())
+                })?;
+            }
+            w.create_element("LogCategories").write_inner_content(|w| {
+                for c in &LOG_CATEGORIES {
+                    w.create_element("Category")
+                        .with_attributes([("name", c.name), ("description", c.description)])
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+            w.create_element("DefaultExperiment")
+                .with_attributes([
+                    ("startTime", num(start).as_str()),
+                    ("stopTime", num(stop).as_str()),
+                    ("stepSize", num(step).as_str()),
+                ])
+                .write_empty()?;
+            w.create_element("ModelVariables").write_inner_content(|w| {
+                let template = M::new(&Default::default());
+                for (vr, v) in vars.iter().enumerate() {
+                    write_variable(w, vr, v, &template)?;
+                }
+                Ok(())
+            })?;
+            w.create_element("ModelStructure").write_inner_content(|w| {
+                let outputs: Vec<(usize, &Variable<M>)> = vars
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.causality == Causality::Output)
+                    .collect();
+                if !outputs.is_empty() {
+                    w.create_element("Outputs").write_inner_content(|w| {
+                        for (i, v) in &outputs {
+                            let deps: Vec<String> = v
+                                .depends_on
+                                .iter()
+                                .map(|name| {
+                                    vars.iter()
+                                        .position(|x| x.name == *name)
+                                        .map(|p| (p + 1).to_string())
+                                        .unwrap_or_else(|| format!("?{name}"))
+                                })
+                                .collect();
+                            w.create_element("Unknown")
+                                .with_attributes([
+                                    ("index", (i + 1).to_string().as_str()),
+                                    ("dependencies", deps.join(" ").as_str()),
+                                ])
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+                    // Initial values of the outputs may depend on any parameter or input, which
+                    // is what an absent dependencies attribute says.
+                    w.create_element("InitialUnknowns").write_inner_content(|w| {
+                        for (i, _) in &outputs {
+                            w.create_element("Unknown")
+                                .with_attribute(("index", (i + 1).to_string().as_str()))
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+                }
+                Ok(())
+            })?;
+            Ok(())
+        });
+    let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
+    xml.push('\n');
+    xml
+}
+
+fn write_variable<M>(
+    w: &mut Writer<Vec<u8>>,
+    vr: usize,
+    v: &Variable<M>,
+    template: &M,
+) -> std::io::Result<()> {
+    let vr_text = vr.to_string();
+    let mut attrs: Vec<(&str, &str)> = vec![("name", v.name), ("valueReference", &vr_text)];
+    if !v.description.is_empty() {
+        attrs.push(("description", v.description));
+    }
+    attrs.push(("causality", v.causality.as_str()));
+    attrs.push(("variability", v.variability.as_str()));
+    let has_start = matches!(v.causality, Causality::Parameter | Causality::Input);
+    if v.causality == Causality::Parameter {
+        attrs.push(("initial", "exact"));
+    }
+    w.create_element("ScalarVariable").with_attributes(attrs).write_inner_content(|w| {
+        let mut inner: Vec<(&str, String)> = Vec::new();
+        let start = match &v.access {
+            Access::Real { get, .. } => num(get(template)),
+            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(template).to_string(),
+            Access::Boolean { get, .. } => get(template).to_string(),
+            Access::Str { get, .. } => get(template),
+        };
+        if let Access::Enumeration { type_name, .. } = &v.access {
+            inner.push(("declaredType", type_name.to_string()));
+        }
+        if let Some(u) = v.unit {
+            inner.push(("unit", u.to_string()));
+        }
+        if let Some(d) = v.display_unit {
+            inner.push(("displayUnit", d.to_string()));
+        }
+        if let Some(m) = v.min {
+            inner.push(("min", num(m)));
+        }
+        if let Some(m) = v.max {
+            inner.push(("max", num(m)));
+        }
+        if has_start {
+            inner.push(("start", start));
+        }
+        w.create_element(v.type_tag())
+            .with_attributes(inner.iter().map(|(k, val)| (*k, val.as_str())))
+            .write_empty()?;
+        Ok(())
+    })?;
+    Ok(())
+}

@@ -1,0 +1,296 @@
+//! The one declaration of a model's variables. Value references (the position in the list),
+//! the get/set dispatch and modelDescription.xml are all derived from it.
+
+/// FMI 2.0 causality (section 2.2.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// A value the user sets before initialisation.
+    Parameter,
+    /// A value the master sets every step.
+    Input,
+    /// A value the master reads every step.
+    Output,
+    /// An internal value exposed for diagnostics.
+    Local,
+}
+
+impl Causality {
+    /// The XML attribute value.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+/// FMI 2.0 variability (section 2.2.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Set before initialisation, then constant.
+    Fixed,
+    /// May also change between steps.
+    Tunable,
+    /// Changes only at communication points (integers, booleans, sampled values).
+    Discrete,
+    /// May change at any time.
+    Continuous,
+}
+
+impl Variability {
+    /// The XML attribute value.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// Typed accessors into the model struct.
+pub enum Access<M> {
+    /// fmi2Real.
+    Real {
+        /// Reads the value.
+        get: fn(&M) -> f64,
+        /// Writes the value (None for outputs and locals).
+        set: Option<fn(&mut M, f64)>,
+    },
+    /// fmi2Integer.
+    Integer {
+        /// Reads the value.
+        get: fn(&M) -> i32,
+        /// Writes the value.
+        set: Option<fn(&mut M, i32)>,
+    },
+    /// fmi2Boolean.
+    Boolean {
+        /// Reads the value.
+        get: fn(&M) -> bool,
+        /// Writes the value.
+        set: Option<fn(&mut M, bool)>,
+    },
+    /// An Enumeration (accessed as fmi2Integer); items are numbered from 1.
+    Enumeration {
+        /// The declared type in TypeDefinitions.
+        type_name: &'static str,
+        /// Reads the item number.
+        get: fn(&M) -> i32,
+        /// Writes the item number (already checked to be a declared item).
+        set: Option<fn(&mut M, i32)>,
+    },
+    /// fmi2String.
+    Str {
+        /// Reads the value.
+        get: fn(&M) -> String,
+        /// Writes the value.
+        set: Option<fn(&mut M, &str)>,
+    },
+}
+
+/// One ScalarVariable.
+pub struct Variable<M> {
+    /// Name, unique in the model.
+    pub name: &'static str,
+    /// One-line meaning, shown by tools.
+    pub description: &'static str,
+    /// Who sets or reads it.
+    pub causality: Causality,
+    /// When it may change.
+    pub variability: Variability,
+    /// Typed accessors.
+    pub access: Access<M>,
+    /// Unit name (Real only), defined in the model's unit list.
+    pub unit: Option<&'static str>,
+    /// Display unit (Real only).
+    pub display_unit: Option<&'static str>,
+    /// Lower bound, inclusive; set values below it are rejected.
+    pub min: Option<f64>,
+    /// Upper bound, inclusive.
+    pub max: Option<f64>,
+    /// For outputs: the inputs it depends on directly within a step (direct feedthrough).
+    pub depends_on: &'static [&'static str],
+}
+
+impl<M> Variable<M> {
+    fn new(name: &'static str, access: Access<M>) -> Self {
+        Variable {
+            name,
+            description: "",
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            access,
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            depends_on: &[],
+        }
+    }
+
+    /// A Real variable.
+    pub fn real(name: &'static str, get: fn(&M) -> f64, set: Option<fn(&mut M, f64)>) -> Self {
+        Self::new(name, Access::Real { get, set })
+    }
+
+    /// An Integer variable.
+    pub fn integer(name: &'static str, get: fn(&M) -> i32, set: Option<fn(&mut M, i32)>) -> Self {
+        Self::new(name, Access::Integer { get, set }).variability(Variability::Discrete)
+    }
+
+    /// A Boolean variable.
+    pub fn boolean(name: &'static str, get: fn(&M) -> bool, set: Option<fn(&mut M, bool)>) -> Self {
+        Self::new(name, Access::Boolean { get, set }).variability(Variability::Discrete)
+    }
+
+    /// An Enumeration variable of a declared type.
+    pub fn enumeration(
+        name: &'static str,
+        type_name: &'static str,
+        get: fn(&M) -> i32,
+        set: Option<fn(&mut M, i32)>,
+    ) -> Self {
+        Self::new(name, Access::Enumeration { type_name, get, set })
+            .variability(Variability::Discrete)
+    }
+
+    /// A String variable.
+    pub fn string(name: &'static str, get: fn(&M) -> String, set: Option<fn(&mut M, &str)>) -> Self {
+        Self::new(name, Access::Str { get, set }).variability(Variability::Discrete)
+    }
+
+    /// A fixed parameter.
+    pub fn parameter(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self
+    }
+
+    /// An input.
+    pub fn input(mut self) -> Self {
+        self.causality = Causality::Input;
+        self
+    }
+
+    /// An output with the inputs it depends on directly.
+    pub fn output(mut self, depends_on: &'static [&'static str]) -> Self {
+        self.causality = Causality::Output;
+        self.depends_on = depends_on;
+        self
+    }
+
+    /// Overrides the variability.
+    pub fn variability(mut self, v: Variability) -> Self {
+        self.variability = v;
+        self
+    }
+
+    /// Sets the description.
+    pub fn describe(mut self, d: &'static str) -> Self {
+        self.description = d;
+        self
+    }
+
+    /// Sets the unit.
+    pub fn unit(mut self, u: &'static str) -> Self {
+        self.unit = Some(u);
+        self
+    }
+
+    /// Sets the unit and its display unit.
+    pub fn unit_display(mut self, u: &'static str, display: &'static str) -> Self {
+        self.unit = Some(u);
+        self.display_unit = Some(display);
+        self
+    }
+
+    /// Sets an inclusive lower bound.
+    pub fn min(mut self, v: f64) -> Self {
+        self.min = Some(v);
+        self
+    }
+
+    /// Sets an inclusive upper bound.
+    pub fn max(mut self, v: f64) -> Self {
+        self.max = Some(v);
+        self
+    }
+
+    /// The XML element name of the type.
+    pub fn type_tag(&self) -> &'static str {
+        match self.access {
+            Access::Real { .. } => "Real",
+            Access::Integer { .. } => "Integer",
+            Access::Boolean { .. } => "Boolean",
+            Access::Enumeration { .. } => "Enumeration",
+            Access::Str { .. } => "String",
+        }
+    }
+
+    /// Whether fmi2SetXxx may write it in a state of the given kind (FMI 2.0 section 4.2.4:
+    /// fixed parameters before initialisation ends, tunable parameters and inputs also
+    /// between steps; outputs and locals never).
+    pub fn settable_in(&self, state: crate::fmi2::LifeState) -> bool {
+        use crate::fmi2::LifeState as S;
+        let has_setter = match &self.access {
+            Access::Real { set, .. } => set.is_some(),
+            Access::Integer { set, .. } => set.is_some(),
+            Access::Boolean { set, .. } => set.is_some(),
+            Access::Enumeration { set, .. } => set.is_some(),
+            Access::Str { set, .. } => set.is_some(),
+        };
+        if !has_setter {
+            return false;
+        }
+        match (self.causality, self.variability) {
+            (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => {
+                matches!(state, S::Instantiated | S::InitializationMode | S::StepComplete)
+            }
+            (Causality::Parameter, _) => matches!(state, S::Instantiated | S::InitializationMode),
+            _ => false,
+        }
+    }
+}
+
+/// A Real variable read from and written to a field path of the model struct:
+/// `real_var!(Plant, "u", inputs.u)`.
+#[macro_export]
+macro_rules! real_var {
+    ($t:ty, $name:expr, $($p:ident).+) => {
+        $crate::fmi2::Variable::real(
+            $name,
+            |m: &$t| m.$($p).+,
+            Some(|m: &mut $t, v: f64| m.$($p).+ = v),
+        )
+    };
+}
+
+/// One item of an Enumeration type.
+pub struct EnumItem {
+    /// Item name.
+    pub name: &'static str,
+    /// Item meaning.
+    pub description: &'static str,
+}
+
+/// An Enumeration type in TypeDefinitions; item values are 1, 2, ...
+pub struct EnumType {
+    /// Type name.
+    pub name: &'static str,
+    /// Items in value order.
+    pub items: &'static [EnumItem],
+}
+
+/// A unit in UnitDefinitions.
+pub struct UnitDef {
+    /// Unit name as used by variables.
+    pub name: &'static str,
+    /// SI base-unit exponents, for example `[("rad", 1), ("s", -1)]`.
+    pub base: &'static [(&'static str, i32)],
+    /// Display units with their factor (display = factor * value).
+    pub display: &'static [(&'static str, f64)],
+}

@@ -1,0 +1,9 @@
+//! vtol-fmi: the FMI 2.0 co-simulation export layer and the models of the VTOL
+//! aero-pendulum article (plant; LQI / LQ-RVI controller).
+
+pub mod fmi2;
+pub mod plant;
+pub mod units;
+
+#[doc(hidden)]
+pub use postcard;

@@ -1,0 +1,140 @@
+//! Parameters of the aero-pendulum (SPEC.md section 2), Table 1 by default.
+
+use serde::{Deserialize, Serialize};
+
+/// Gravitational acceleration used for the added mass and the payload, m/s^2.
+pub const GRAVITY: f64 = 9.81;
+
+/// How gravity acts on the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum GravityModel {
+    /// K theta: the linear model of Eq. 10.
+    #[default]
+    Linear = 1,
+    /// K sin(theta): the physical restoring torque, theta from the hanging vertical.
+    Sin = 2,
+}
+
+/// How the state is advanced over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Integrator {
+    /// Exact zero-order hold when every nonlinear option is off, RK4 otherwise.
+    #[default]
+    Auto = 1,
+    /// Exact zero-order hold (only for the linear model).
+    Zoh = 2,
+    /// Classical RK4 with substeps no longer than `rk4_max_substep`.
+    Rk4 = 3,
+}
+
+/// Every parameter of the plant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    /// Motor torque constant, N m/A.
+    pub kt: f64,
+    /// Arm inertia, kg m^2.
+    pub j: f64,
+    /// Viscous friction, N m s/rad.
+    pub b: f64,
+    /// Restoring stiffness, N m/rad.
+    pub k: f64,
+    /// Armature resistance, ohm.
+    pub rm: f64,
+    /// Armature inductance, H.
+    pub lm: f64,
+    /// Initial angle, rad.
+    pub theta_0: f64,
+    /// Initial rate, rad/s.
+    pub omega_0: f64,
+    /// Initial current, A.
+    pub i_0: f64,
+    /// Added point mass (scenario B), kg.
+    pub m_p: f64,
+    /// Lever arm of the added mass, m.
+    pub l_p: f64,
+    /// Gravity model.
+    pub gravity: GravityModel,
+    /// Coulomb friction torque, N m.
+    pub tau_c: f64,
+    /// Stiction (breakaway) torque, N m.
+    pub tau_s: f64,
+    /// Motor dead zone, V.
+    pub v_db: f64,
+    /// Integration method.
+    pub integrator: Integrator,
+    /// Longest RK4 substep, s.
+    pub rk4_max_substep: f64,
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        PlantParams {
+            kt: 0.029,
+            j: 0.058,
+            b: 0.041,
+            k: 0.320,
+            rm: 3.0,
+            lm: 0.06,
+            theta_0: 0.0,
+            omega_0: 0.0,
+            i_0: 0.0,
+            m_p: 0.0,
+            l_p: 0.10,
+            gravity: GravityModel::Linear,
+            tau_c: 0.0,
+            tau_s: 0.0,
+            v_db: 0.0,
+            integrator: Integrator::Auto,
+            rk4_max_substep: 0.0002,
+        }
+    }
+}
+
+impl PlantParams {
+    /// Whether every nonlinear option is off (then the exact ZOH applies).
+    pub fn is_linear(&self) -> bool {
+        self.gravity == GravityModel::Linear && self.tau_c == 0.0 && self.tau_s == 0.0 && self.v_db == 0.0
+    }
+
+    /// Whether the state is advanced by the exact zero-order hold.
+    pub fn uses_zoh(&self) -> bool {
+        match self.integrator {
+            Integrator::Auto => self.is_linear(),
+            Integrator::Zoh => true,
+            Integrator::Rk4 => false,
+        }
+    }
+
+    /// Checks what the declared bounds cannot: strict positivity and consistent options.
+    /// The error names the parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [("J", self.j), ("Lm", self.lm), ("Rm", self.rm), ("rk4_max_substep", self.rk4_max_substep)];
+        for (name, v) in positive {
+            if !(v > 0.0) {
+                return Err(format!("parameter {name} = {v} must be > 0"));
+            }
+        }
+        if self.integrator == Integrator::Zoh && !self.is_linear() {
+            return Err("parameter integrator = zoh needs the linear model: gravity = linear and \
+                 tau_c = tau_s = v_db = 0"
+                .into());
+        }
+        Ok(())
+    }
+
+    /// The coefficients of the equations of motion, with the added mass folded in.
+    pub fn coefficients(&self) -> super::dynamics::Coefficients {
+        super::dynamics::Coefficients {
+            kt: self.kt,
+            j: self.j + self.m_p * self.l_p * self.l_p,
+            b: self.b,
+            k: self.k + self.m_p * GRAVITY * self.l_p,
+            rm: self.rm,
+            lm: self.lm,
+            sin_gravity: self.gravity == GravityModel::Sin,
+            tau_c: self.tau_c,
+            tau_s: self.tau_s,
+            v_db: self.v_db,
+        }
+    }
+}
