@@ -186,8 +186,8 @@ impl Call {
         let fmu_state =
             INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
         match self {
-            Call::SetDebugLogging | Call::FreeInstance => any,
-            Call::Reset => any & !FATAL,
+            Call::FreeInstance => any,
+            Call::SetDebugLogging | Call::Reset => any & !FATAL,
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
             Call::ExitInitializationMode => INIT,
             Call::Terminate => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED,
@@ -210,7 +210,7 @@ impl Call {
             | Call::GetRealStatus
             | Call::GetIntegerStatus
             | Call::GetBooleanStatus
-            | Call::GetStringStatus => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED,
+            | Call::GetStringStatus => STEP_COMPLETE | STEP_FAILED | TERMINATED,
         }
     }
 
