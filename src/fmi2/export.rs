@@ -190,7 +190,10 @@ macro_rules! export_fmu {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: Fmi2Component,
+                state: Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { api::set_fmu_state::<M>(c, state) }
             }
 
@@ -276,7 +279,11 @@ macro_rules! export_fmu {
                 _value: *mut f64,
             ) -> Fmi2Status {
                 unsafe {
-                    api::unsupported::<M>(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder=\"0\"")
+                    api::unsupported::<M>(
+                        c,
+                        Call::GetRealOutputDerivatives,
+                        "maxOutputDerivativeOrder=\"0\"",
+                    )
                 }
             }
 

@@ -24,7 +24,10 @@ pub struct StateBlob {
 
 impl StateBlob {
     pub(crate) fn new(bytes: Vec<u8>) -> Self {
-        StateBlob { magic: BLOB_MAGIC, bytes }
+        StateBlob {
+            magic: BLOB_MAGIC,
+            bytes,
+        }
     }
 
     pub(crate) fn is_valid(&self) -> bool {
@@ -74,13 +77,22 @@ fn decode(bytes: &[u8], guid: &str) -> Result<Snapshot, String> {
     let snap: Snapshot =
         postcard::from_bytes(body).map_err(|e| format!("corrupt FMU state: {e}"))?;
     if snap.format != STATE_FORMAT {
-        return Err(format!("FMU state format {} is not {STATE_FORMAT}", snap.format));
+        return Err(format!(
+            "FMU state format {} is not {STATE_FORMAT}",
+            snap.format
+        ));
     }
     if snap.guid != guid {
-        return Err(format!("FMU state belongs to GUID {}, this FMU is {guid}", snap.guid));
+        return Err(format!(
+            "FMU state belongs to GUID {}, this FMU is {guid}",
+            snap.guid
+        ));
     }
     if LifeState::from_code(snap.life_state).is_none() {
-        return Err(format!("corrupt FMU state: lifecycle code {}", snap.life_state));
+        return Err(format!(
+            "corrupt FMU state: lifecycle code {}",
+            snap.life_state
+        ));
     }
     Ok(snap)
 }

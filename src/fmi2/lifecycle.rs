@@ -203,7 +203,9 @@ impl Call {
             | Call::DeSerializeFmuState => fmu_state,
             Call::GetDirectionalDerivative => getters,
             Call::SetRealInputDerivatives => INSTANTIATED | INIT | STEP_COMPLETE,
-            Call::GetRealOutputDerivatives => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR,
+            Call::GetRealOutputDerivatives => {
+                STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR
+            }
             Call::DoStep => STEP_COMPLETE,
             Call::CancelStep => 0,
             Call::GetStatus

@@ -15,11 +15,26 @@ pub struct LogCategory {
 
 /// The categories every FMU of this project declares, in bit order.
 pub const LOG_CATEGORIES: [LogCategory; 5] = [
-    LogCategory { name: "logEvents", description: "Model events: parameter checks, mode changes, faults" },
-    LogCategory { name: "logStatusWarning", description: "Calls that returned fmi2Warning" },
-    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard" },
-    LogCategory { name: "logStatusError", description: "Calls that returned fmi2Error (always logged)" },
-    LogCategory { name: "logStatusFatal", description: "Calls that returned fmi2Fatal (always logged)" },
+    LogCategory {
+        name: "logEvents",
+        description: "Model events: parameter checks, mode changes, faults",
+    },
+    LogCategory {
+        name: "logStatusWarning",
+        description: "Calls that returned fmi2Warning",
+    },
+    LogCategory {
+        name: "logStatusDiscard",
+        description: "Calls that returned fmi2Discard",
+    },
+    LogCategory {
+        name: "logStatusError",
+        description: "Calls that returned fmi2Error (always logged)",
+    },
+    LogCategory {
+        name: "logStatusFatal",
+        description: "Calls that returned fmi2Fatal (always logged)",
+    },
 ];
 
 const EVENTS: u32 = 1 << 0;
@@ -100,7 +115,9 @@ impl Logger {
     }
 
     fn emit(&self, status: Fmi2Status, category: &str, msg: &str) {
-        let Some(logger) = self.callbacks.logger else { return };
+        let Some(logger) = self.callbacks.logger else {
+            return;
+        };
         let category = to_cstring(category);
         let msg = to_cstring(msg);
         // SAFETY: the logger was non-null at instantiation and is the master's printf-like

@@ -154,12 +154,23 @@ impl<M> Variable<M> {
         get: fn(&M) -> i32,
         set: Option<fn(&mut M, i32)>,
     ) -> Self {
-        Self::new(name, Access::Enumeration { type_name, get, set })
-            .variability(Variability::Discrete)
+        Self::new(
+            name,
+            Access::Enumeration {
+                type_name,
+                get,
+                set,
+            },
+        )
+        .variability(Variability::Discrete)
     }
 
     /// A String variable.
-    pub fn string(name: &'static str, get: fn(&M) -> String, set: Option<fn(&mut M, &str)>) -> Self {
+    pub fn string(
+        name: &'static str,
+        get: fn(&M) -> String,
+        set: Option<fn(&mut M, &str)>,
+    ) -> Self {
         Self::new(name, Access::Str { get, set }).variability(Variability::Discrete)
     }
 
@@ -248,7 +259,10 @@ impl<M> Variable<M> {
         }
         match (self.causality, self.variability) {
             (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => {
-                matches!(state, S::Instantiated | S::InitializationMode | S::StepComplete)
+                matches!(
+                    state,
+                    S::Instantiated | S::InitializationMode | S::StepComplete
+                )
             }
             (Causality::Parameter, _) => matches!(state, S::Instantiated | S::InitializationMode),
             _ => false,

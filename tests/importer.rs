@@ -1,0 +1,177 @@
+//! The packaged AeroPendulum.fmu loaded by a Rust importer (fmi-rs, the library behind
+//! fmusim): golden trajectories, FMU state, reset, threads, and the fmi-rs validator.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::{check_plant_case, dist_fmu, Golden, PlantCase, PLANT_CASES};
+use fmi_rs::fmi2::builder::FMU2Builder;
+use fmi_rs::fmi2::types::{fmi2FMUstate, fmi2Status};
+use fmi_rs::fmi2::{CS, FMU2};
+
+/// An instance with its unzipped archive (kept alive: it holds resources/).
+struct Loaded {
+    fmu: Arc<FMU2<CS>>,
+    builder: FMU2Builder,
+}
+
+impl Loaded {
+    fn new(name: &str) -> Loaded {
+        let builder = FMU2Builder::new(&dist_fmu("AeroPendulum")).expect("unzip and parse");
+        let fmu = builder.instantiate_cs(name).expect("instantiate");
+        Loaded { fmu, builder }
+    }
+
+    fn vr(&self, name: &str) -> u32 {
+        self.builder
+            .model_description
+            .variable_by_name(name)
+            .expect("variable")
+            .valueReference
+    }
+
+    fn ok(&self, s: fmi2Status, what: &str) {
+        assert_eq!(s, fmi2Status::Ok, "{what}");
+    }
+
+    fn start(&self, reals: &[(&str, f64)], ints: &[(&str, i32)]) {
+        self.ok(self.fmu.setupExperiment(None, 0.0, None), "setup");
+        self.ok(self.fmu.enterInitializationMode(), "enter");
+        for (n, v) in reals {
+            self.ok(self.fmu.setReal(&[self.vr(n)], &[*v]), n);
+        }
+        for (n, v) in ints {
+            self.ok(self.fmu.setInteger(&[self.vr(n)], &[*v]), n);
+        }
+        self.ok(self.fmu.exitInitializationMode(), "exit");
+    }
+
+    fn outputs(&self, names: &[&str; 3]) -> [f64; 3] {
+        let vrs: Vec<u32> = names.iter().map(|n| self.vr(n)).collect();
+        let mut v = [0.0; 3];
+        self.ok(self.fmu.getReal(&vrs, &mut v), "getReal");
+        v
+    }
+}
+
+fn run_case(l: &Loaded, case: &PlantCase, g: &Golden) -> Vec<[f64; 3]> {
+    l.start(case.reals, case.ints);
+    let t = g.param("T");
+    let u = l.vr("u");
+    let mut sim = Vec::new();
+    for (k, vk) in g.column("V").iter().enumerate() {
+        sim.push(l.outputs(&case.state_columns));
+        l.ok(l.fmu.setReal(&[u], &[*vk]), "set u");
+        l.ok(l.fmu.doStep(k as f64 * t, t, 1), "doStep");
+    }
+    sim
+}
+
+#[test]
+fn packaged_plant_matches_every_golden_file() {
+    for case in &PLANT_CASES {
+        let g = Golden::load(case.file);
+        let l = Loaded::new("golden");
+        let sim = run_case(&l, case, &g);
+        check_plant_case(case, &g, &sim);
+    }
+}
+
+/// Steps `n` times from `k0` with a voltage sequence and returns theta, thetadot, I.
+fn drive(l: &Loaded, k0: usize, n: usize) -> Vec<[u64; 3]> {
+    let (u, t) = (l.vr("u"), 0.002);
+    (k0..k0 + n)
+        .map(|k| {
+            let v = 8.0 * (k as f64 * 0.01).sin() + 2.0;
+            l.ok(l.fmu.setReal(&[u], &[v]), "u");
+            l.ok(l.fmu.doStep(k as f64 * t, t, 0), "step");
+            l.outputs(&["theta", "thetadot", "I"]).map(f64::to_bits)
+        })
+        .collect()
+}
+
+#[test]
+fn fmu_state_get_set_and_serialize_are_bit_identical() {
+    let reals = [("Kt", 0.20706), ("tau_c", 0.01)];
+    let l = Loaded::new("state");
+    l.start(&reals, &[("gravity", 2)]);
+    drive(&l, 0, 300);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    l.ok(l.fmu.getFMUstate(&mut state), "getFMUstate");
+    let first = drive(&l, 300, 500);
+    l.ok(l.fmu.setFMUstate(state), "setFMUstate");
+    let again = drive(&l, 300, 500);
+    assert_eq!(first, again, "continuing after set gives the same bits");
+
+    let mut size = 0usize;
+    l.ok(l.fmu.serializedFMUstateSize(state, &mut size), "size");
+    let mut bytes = vec![0u8; size];
+    l.ok(l.fmu.serializeFMUstate(state, &mut bytes), "serialize");
+    l.ok(l.fmu.freeFMUstate(&mut state), "free");
+    assert!(state.is_null());
+
+    // Into a fresh instance of a fresh load of the archive.
+    let other = Loaded::new("restored");
+    other.start(&[], &[]);
+    let mut restored: fmi2FMUstate = std::ptr::null_mut();
+    other.ok(
+        other.fmu.deSerializeFMUstate(&bytes, &mut restored),
+        "deserialize",
+    );
+    other.ok(other.fmu.setFMUstate(restored), "set restored");
+    let third = drive(&other, 300, 500);
+    assert_eq!(
+        first, third,
+        "a deserialized state continues bit-identically"
+    );
+    other.ok(other.fmu.freeFMUstate(&mut restored), "free");
+}
+
+#[test]
+fn reset_then_rerun_is_identical() {
+    let l = Loaded::new("reset");
+    l.start(&[("Kt", 0.20706), ("theta_0", 0.3)], &[]);
+    let first = drive(&l, 0, 1000);
+    l.ok(l.fmu.reset(), "reset");
+    l.start(&[("Kt", 0.20706), ("theta_0", 0.3)], &[]);
+    let second = drive(&l, 0, 1000);
+    assert_eq!(first, second);
+    // And reset restores the start values, not the ones set before it.
+    l.ok(l.fmu.reset(), "reset");
+    l.start(&[], &[]);
+    assert_eq!(l.outputs(&["theta", "thetadot", "I"]), [0.0, 0.0, 0.0]);
+}
+
+#[test]
+fn instances_in_threads_stay_independent() {
+    let run = |kt: f64, theta0: f64| {
+        let l = Loaded::new("thread");
+        l.start(&[("Kt", kt), ("theta_0", theta0)], &[]);
+        drive(&l, 0, 2000)
+    };
+    let sequential = [run(0.029, 0.0), run(0.20706, 0.5)];
+    let a = std::thread::spawn(move || run(0.029, 0.0));
+    let b = std::thread::spawn(move || run(0.20706, 0.5));
+    let parallel = [a.join().unwrap(), b.join().unwrap()];
+    assert_eq!(sequential, parallel);
+    assert_ne!(sequential[0], sequential[1]);
+}
+
+#[test]
+fn wrong_guid_is_refused_by_the_binary() {
+    let builder = FMU2Builder::new(&dist_fmu("AeroPendulum")).expect("unzip");
+    let logger = Arc::new(fmi_rs::fmi2::log::DefaultLogger::default());
+    let result = FMU2::<CS>::new(
+        builder.unzipdir.path(),
+        "AeroPendulum",
+        "wrong",
+        "{00000000-0000-0000-0000-000000000000}",
+        false,
+        true,
+        false,
+        logger,
+        false,
+    );
+    assert!(result.is_err(), "a wrong GUID must not instantiate");
+}

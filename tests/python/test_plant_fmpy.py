@@ -1,0 +1,159 @@
+"""The packaged AeroPendulum.fmu driven by fmpy, against the golden trajectories.
+
+Tolerances (../shared/golden/README.md): 1e-12 relative to the column's largest magnitude
+for the ZOH files, 1e-12 absolute for the RK4 files.
+"""
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.util import fmu_info  # noqa: F401  (imported to prove the fmpy install is whole)
+
+from conftest import Golden, fmu_path
+
+CASES = [
+    ("plant_zoh_table1.csv", {}, ["theta", "thetadot", "thetaddot"], True),
+    ("plant_zoh_cal.csv", {"Kt": 0.20706}, ["theta", "thetadot", "thetaddot"], True),
+    ("plant_rk4_cal.csv", {"Kt": 0.20706, "rk4_max_substep": 0.0002, "integrator": 3},
+     ["theta", "thetadot", "thetaddot"], False),
+    ("plant_physical_sin_cal.csv", {"Kt": 0.20706, "rk4_max_substep": 0.0001, "gravity": 2},
+     ["theta", "thetadot", "I"], False),
+]
+GOLDEN_COLS = {"I": ["theta", "omega", "current"]}
+
+
+def recording_callbacks(messages):
+    """fmi2CallbackFunctions whose logger appends (status, category, message) to `messages`.
+
+    fmpy's native logger proxy keeps the Python logger of the *last* callbacks it was given
+    in a process-wide variable; after a simulate_fmu(logger=...) call that logger is freed,
+    and every FMU2Slave left on fmpy's default callbacks then crashes on its first message.
+    Giving each slave its own callbacks (and re-registering the proxy) avoids that.
+    """
+    from ctypes import byref
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+    from fmpy import calloc, free
+
+    def log(env, name, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(log)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(cb))
+    return cb
+
+
+class Slave:
+    """An FMU2Slave with value references looked up by name."""
+
+    def __init__(self, name="AeroPendulum", instance="fmpy"):
+        path = fmu_path(name)
+        self.md = read_model_description(path)
+        self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.types = {v.name: v.type for v in self.md.modelVariables}
+        from fmpy import extract
+        self.dir = extract(path)
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance)
+        self.messages = []
+        self.callbacks = recording_callbacks(self.messages)
+        self.fmu.instantiate(callbacks=self.callbacks)
+
+    def start(self, params):
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        for k, v in params.items():
+            if self.types[k] in ("Integer", "Enumeration"):
+                self.fmu.setInteger([self.vrs[k]], [int(v)])
+            else:
+                self.fmu.setReal([self.vrs[k]], [float(v)])
+        self.fmu.exitInitializationMode()
+
+    def get(self, names):
+        return self.fmu.getReal([self.vrs[n] for n in names])
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("file,params,cols,relative", CASES, ids=[c[0] for c in CASES])
+def test_plant_matches_golden_in_fmpy(file, params, cols, relative):
+    g = Golden(file)
+    T = g.param("T")
+    s = Slave()
+    s.start(params)
+    u = s.vrs["u"]
+    sim = []
+    for k, v in enumerate(g["V"]):
+        sim.append(s.get(cols))
+        s.fmu.setReal([u], [v])
+        s.fmu.doStep(currentCommunicationPoint=k * T, communicationStepSize=T)
+    s.close()
+    sim = np.array(sim)
+    for j, col in enumerate(GOLDEN_COLS.get(cols[2], ["theta", "thetadot", "thetaddot"])):
+        want = g[col]
+        scale = max(np.abs(want).max(), 1e-300) if relative else 1.0
+        err = np.abs(sim[:, j] - want).max() / scale
+        assert err <= 1e-12, f"{file} {col}: error {err:.3e}"
+
+
+def test_zoh_is_exact_for_fmpy_default_step_sizes():
+    """fmpy picks the step itself (0.06 here, the last one with float jitter); the exact
+    ZOH gives the same theta at those instants as 500 Hz stepping."""
+    inp = np.array([(0.0, 6.0), (60.0, 6.0)], dtype=[("time", float), ("u", float)])
+    coarse = simulate_fmu(fmu_path("AeroPendulum"), start_values={"Kt": 0.20706}, input=inp,
+                          output=["theta"], stop_time=60.0)
+    fine = simulate_fmu(fmu_path("AeroPendulum"), start_values={"Kt": 0.20706}, input=inp,
+                        output=["theta"], stop_time=60.0, step_size=0.002, output_interval=0.002)
+    assert len(coarse) < len(fine) / 10
+    ft = fine["time"]
+    for t, theta in zip(coarse["time"], coarse["theta"]):
+        k = int(round(t / 0.002))
+        assert abs(ft[k] - t) < 1e-9
+        assert abs(fine["theta"][k] - theta) <= 1e-12 * max(1.0, abs(theta)), t
+
+
+def test_simulate_fmu_runs_the_nonlinear_plant_with_logging():
+    msgs = []
+    res = simulate_fmu(fmu_path("AeroPendulum"),
+                       start_values={"Kt": 0.20706, "gravity": 2, "tau_c": 0.01, "tau_s": 0.02, "v_db": 0.3},
+                       output=["theta", "I"], stop_time=2.0, step_size=0.002,
+                       debug_logging=True, logger=lambda *a: msgs.append(a))
+    assert np.all(np.isfinite(res["theta"]))
+    assert any(b"RK4" in (m[4] if isinstance(m[4], bytes) else str(m[4]).encode()) for m in msgs), msgs
+
+
+def test_bad_parameters_fail_initialisation_with_the_name():
+    msgs = []
+    with pytest.raises(Exception):
+        simulate_fmu(fmu_path("AeroPendulum"), start_values={"J": 0.0}, stop_time=0.1,
+                     logger=lambda *a: msgs.append(a))
+    text = " ".join(str(m[4]) for m in msgs)
+    assert "J = 0" in text, text
+
+
+def test_set_output_or_nan_is_refused_and_loses_nothing():
+    s = Slave(instance="misuse")
+    s.start({"Kt": 0.20706})
+    from fmpy.fmi1 import FMICallException
+    with pytest.raises(FMICallException):
+        s.fmu.setReal([s.vrs["theta"]], [1.0])
+    assert "'theta'" in s.messages[-1][2] and "output" in s.messages[-1][2], s.messages
+    s.fmu.setReal([s.vrs["u"]], [4.0])
+    with pytest.raises(FMICallException):
+        s.fmu.setReal([s.vrs["u"]], [float("nan")])
+    s.fmu.doStep(0.0, 0.5)
+    i_after = s.get(["I"])[0]
+    assert 0 < i_after < 4.0 / 3.0 + 1e-9, "u kept its value 4 V, the NaN was refused"
+    with pytest.raises(FMICallException):
+        s.fmu.doStep(0.25, 0.1)  # not the end of the previous step
+    with pytest.raises(FMICallException):
+        s.fmu.doStep(0.5, 0.0)
+    s.fmu.doStep(0.5, 0.1)
+    s.close()

@@ -1,0 +1,78 @@
+"""Every packaged FMU passes fmpy's and fmutool's validators and the FMI 2.0 XSD, and
+exports exactly the 34 FMI 2.0 common and co-simulation functions."""
+
+import pathlib
+import subprocess
+import sys
+import zipfile
+
+import fmpy
+import pytest
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, fmu_path
+
+FMUS = ["AeroPendulum"]
+VENV_BIN = pathlib.Path(sys.executable).parent
+
+FMI2_CS_FUNCTIONS = sorted("""
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate
+fmi2Reset fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger
+fmi2SetBoolean fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate
+fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate
+fmi2GetDirectionalDerivative fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
+fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
+fmi2GetBooleanStatus fmi2GetStringStatus
+""".split())
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmpy_validate_cli_finds_no_problem(name):
+    r = subprocess.run([str(VENV_BIN / "fmpy"), "validate", fmu_path(name)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "No problems found" in r.stdout
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmpy_validate_fmu_api(name):
+    assert validate_fmu(fmu_path(name)) == []
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmutool_check_is_clean(name):
+    r = subprocess.run([str(VENV_BIN / "fmutool"), "-input", fmu_path(name), "-check"],
+                       capture_output=True, text=True)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert "compliant with FMI-2.0" in out and "No semantic error" in out, out
+    assert "ERROR" not in out and "WARNING" not in out, out
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_xsd_schema_with_xmllint(name, tmp_path):
+    with zipfile.ZipFile(fmu_path(name)) as z:
+        z.extract("modelDescription.xml", tmp_path)
+    xsd = pathlib.Path(fmpy.__file__).parent / "schema" / "fmi2" / "fmi2ModelDescription.xsd"
+    r = subprocess.run(["xmllint", "--noout", "--schema", str(xsd), str(tmp_path / "modelDescription.xml")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_exports_exactly_the_34_functions(name, tmp_path):
+    with zipfile.ZipFile(fmu_path(name)) as z:
+        names = z.namelist()
+        assert names[0] == "modelDescription.xml"
+        assert f"binaries/linux64/{name}.so" in names
+        z.extract(f"binaries/linux64/{name}.so", tmp_path)
+    r = subprocess.run(["nm", "-D", "--defined-only", str(tmp_path / "binaries/linux64" / f"{name}.so")],
+                       capture_output=True, text=True, check=True)
+    symbols = sorted(line.split()[-1] for line in r.stdout.splitlines() if line.strip())
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    assert symbols == FMI2_CS_FUNCTIONS
+
+
+def test_committed_descriptions_exist_for_every_fmu():
+    for name in FMUS:
+        assert (ROOT / "modelDescription" / f"{name}.xml").exists()
