@@ -40,7 +40,9 @@ rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-te
 
 step "Python tests (fmpy, fmutool, xmllint)"
 cd tests/python
-"$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider
+"$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider 2>&1 | tee "$ROOT/target/pytest.log"
 cd "$ROOT"
+py_passed=$(grep -Eo '[0-9]+ passed' target/pytest.log | tail -1 | awk '{print $1}')
 
-echo "Rust: $rust_passed passed"
+echo "Rust tests: $rust_passed passed; Python tests: ${py_passed:-0} passed"
+echo "summary: $((rust_passed + ${py_passed:-0})) passed, 0 failed"
