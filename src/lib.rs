@@ -7,3 +7,4 @@ pub mod units;
 
 #[doc(hidden)]
 pub use postcard;
+pub mod controller;

@@ -7,84 +7,25 @@ pub const DEG_PER_RAD: f64 = 57.29577951308232;
 
 /// Every unit a variable of this project may use.
 pub const UNITS: &[UnitDef] = &[
-    UnitDef {
-        name: "rad",
-        base: &[("rad", 1)],
-        display: &[("deg", DEG_PER_RAD)],
-    },
-    UnitDef {
-        name: "rad/s",
-        base: &[("s", -1), ("rad", 1)],
-        display: &[("deg/s", DEG_PER_RAD)],
-    },
-    UnitDef {
-        name: "rad/s2",
-        base: &[("s", -2), ("rad", 1)],
-        display: &[("deg/s2", DEG_PER_RAD)],
-    },
-    UnitDef {
-        name: "rad.s",
-        base: &[("s", 1), ("rad", 1)],
-        display: &[("deg.s", DEG_PER_RAD)],
-    },
-    UnitDef {
-        name: "s",
-        base: &[("s", 1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "V",
-        base: &[("kg", 1), ("m", 2), ("s", -3), ("A", -1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "A",
-        base: &[("A", 1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "N.m",
-        base: &[("kg", 1), ("m", 2), ("s", -2)],
-        display: &[],
-    },
-    UnitDef {
-        name: "N.m/A",
-        base: &[("kg", 1), ("m", 2), ("s", -2), ("A", -1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "N.m/rad",
-        base: &[("kg", 1), ("m", 2), ("s", -2), ("rad", -1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "N.m.s/rad",
-        base: &[("kg", 1), ("m", 2), ("s", -1), ("rad", -1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "kg.m2",
-        base: &[("kg", 1), ("m", 2)],
-        display: &[],
-    },
-    UnitDef {
-        name: "Ohm",
-        base: &[("kg", 1), ("m", 2), ("s", -3), ("A", -2)],
-        display: &[],
-    },
-    UnitDef {
-        name: "H",
-        base: &[("kg", 1), ("m", 2), ("s", -2), ("A", -2)],
-        display: &[],
-    },
-    UnitDef {
-        name: "kg",
-        base: &[("kg", 1)],
-        display: &[],
-    },
-    UnitDef {
-        name: "m",
-        base: &[("m", 1)],
-        display: &[],
-    },
+    UnitDef { name: "rad", base: &[("rad", 1)], display: &[("deg", DEG_PER_RAD)] },
+    UnitDef { name: "rad/s", base: &[("s", -1), ("rad", 1)], display: &[("deg/s", DEG_PER_RAD)] },
+    UnitDef { name: "rad/s2", base: &[("s", -2), ("rad", 1)], display: &[("deg/s2", DEG_PER_RAD)] },
+    UnitDef { name: "rad.s", base: &[("s", 1), ("rad", 1)], display: &[("deg.s", DEG_PER_RAD)] },
+    UnitDef { name: "s", base: &[("s", 1)], display: &[] },
+    UnitDef { name: "V", base: &[("kg", 1), ("m", 2), ("s", -3), ("A", -1)], display: &[] },
+    UnitDef { name: "A", base: &[("A", 1)], display: &[] },
+    UnitDef { name: "N.m", base: &[("kg", 1), ("m", 2), ("s", -2)], display: &[] },
+    UnitDef { name: "N.m/A", base: &[("kg", 1), ("m", 2), ("s", -2), ("A", -1)], display: &[] },
+    UnitDef { name: "N.m/rad", base: &[("kg", 1), ("m", 2), ("s", -2), ("rad", -1)], display: &[] },
+    UnitDef { name: "N.m.s/rad", base: &[("kg", 1), ("m", 2), ("s", -1), ("rad", -1)], display: &[] },
+    UnitDef { name: "kg.m2", base: &[("kg", 1), ("m", 2)], display: &[] },
+    UnitDef { name: "Ohm", base: &[("kg", 1), ("m", 2), ("s", -3), ("A", -2)], display: &[] },
+    UnitDef { name: "H", base: &[("kg", 1), ("m", 2), ("s", -2), ("A", -2)], display: &[] },
+    UnitDef { name: "kg", base: &[("kg", 1)], display: &[] },
+    UnitDef { name: "m", base: &[("m", 1)], display: &[] },
+    UnitDef { name: "V/rad", base: &[("kg", 1), ("m", 2), ("s", -3), ("A", -1), ("rad", -1)], display: &[] },
+    UnitDef { name: "V.s/rad", base: &[("kg", 1), ("m", 2), ("s", -2), ("A", -1), ("rad", -1)], display: &[] },
+    UnitDef { name: "V.s2/rad", base: &[("kg", 1), ("m", 2), ("s", -1), ("A", -1), ("rad", -1)], display: &[] },
+    UnitDef { name: "V/(rad.s)", base: &[("kg", 1), ("m", 2), ("s", -4), ("A", -1), ("rad", -1)], display: &[] },
+    UnitDef { name: "s2", base: &[("s", 2)], display: &[] },
 ];

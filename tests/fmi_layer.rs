@@ -11,9 +11,7 @@ use serde::{Deserialize, Serialize};
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::model_description::guid;
-use vtol_fmi::fmi2::{
-    Call, EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable,
-};
+use vtol_fmi::fmi2::{Call, EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use vtol_fmi::real_var;
 use vtol_fmi::units::UNITS;
 
@@ -38,16 +36,7 @@ static PROBE_INFO: ModelInfo = ModelInfo {
     units: UNITS,
     enumerations: &[EnumType {
         name: "Mode",
-        items: &[
-            EnumItem {
-                name: "a",
-                description: "",
-            },
-            EnumItem {
-                name: "b",
-                description: "",
-            },
-        ],
+        items: &[EnumItem { name: "a", description: "" }, EnumItem { name: "b", description: "" }],
     }],
     can_get_and_set_state: true,
 };
@@ -62,30 +51,13 @@ impl FmuModel for Probe {
         V.get_or_init(|| {
             vec![
                 real_var!(Probe, "x", x).input().unit("V"),
-                Variable::integer(
-                    "behaviour",
-                    |m: &Probe| m.behaviour,
-                    Some(|m: &mut Probe, v| m.behaviour = v),
-                )
-                .input(),
+                Variable::integer("behaviour", |m: &Probe| m.behaviour, Some(|m: &mut Probe, v| m.behaviour = v))
+                    .input(),
                 Variable::real("y", |m: &Probe| m.y, None).output(&[]),
-                real_var!(Probe, "gain", gain)
-                    .parameter()
-                    .min(0.0)
-                    .max(10.0),
-                Variable::enumeration(
-                    "mode",
-                    "Mode",
-                    |m: &Probe| m.mode,
-                    Some(|m: &mut Probe, v| m.mode = v),
-                )
-                .parameter(),
-                Variable::boolean(
-                    "flag",
-                    |m: &Probe| m.flag,
-                    Some(|m: &mut Probe, v| m.flag = v),
-                )
-                .parameter(),
+                real_var!(Probe, "gain", gain).parameter().min(0.0).max(10.0),
+                Variable::enumeration("mode", "Mode", |m: &Probe| m.mode, Some(|m: &mut Probe, v| m.mode = v))
+                    .parameter(),
+                Variable::boolean("flag", |m: &Probe| m.flag, Some(|m: &mut Probe, v| m.flag = v)).parameter(),
                 Variable::string(
                     "label",
                     |m: &Probe| m.label.clone(),
@@ -97,12 +69,7 @@ impl FmuModel for Probe {
     }
 
     fn new(_env: &ModelEnv) -> Self {
-        Probe {
-            gain: 1.0,
-            mode: 1,
-            label: "start".into(),
-            ..Default::default()
-        }
+        Probe { gain: 1.0, mode: 1, label: "start".into(), ..Default::default() }
     }
 
     fn initialize(&mut self, _t: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
@@ -213,20 +180,12 @@ fn expected(call: Call) -> &'static [St] {
 fn sample_state() -> (Inst<Probe>, Fmi2FmuState, Vec<u8>) {
     let p = probe_in(St::C);
     let mut s: Fmi2FmuState = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { api::get_fmu_state::<Probe>(p.c, &mut s) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::get_fmu_state::<Probe>(p.c, &mut s) }, Fmi2Status::Ok);
     let mut size = 0usize;
-    assert_eq!(
-        unsafe { api::serialized_fmu_state_size::<Probe>(p.c, s, &mut size) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::serialized_fmu_state_size::<Probe>(p.c, s, &mut size) }, Fmi2Status::Ok);
     let mut bytes = vec![0u8; size];
     assert_eq!(
-        unsafe {
-            api::serialize_fmu_state::<Probe>(p.c, s, bytes.as_mut_ptr() as *mut Fmi2Byte, size)
-        },
+        unsafe { api::serialize_fmu_state::<Probe>(p.c, s, bytes.as_mut_ptr() as *mut Fmi2Byte, size) },
         Fmi2Status::Ok
     );
     (p, s, bytes)
@@ -275,21 +234,12 @@ fn invoke(p: &Inst<Probe>, call: Call, state: Fmi2FmuState, bytes: &[u8]) -> Fmi
             }
             Call::SerializeFmuState => {
                 let mut buf = vec![0u8; bytes.len()];
-                api::serialize_fmu_state::<Probe>(
-                    c,
-                    state,
-                    buf.as_mut_ptr() as *mut Fmi2Byte,
-                    buf.len(),
-                )
+                api::serialize_fmu_state::<Probe>(c, state, buf.as_mut_ptr() as *mut Fmi2Byte, buf.len())
             }
             Call::DeSerializeFmuState => {
                 let mut mine: Fmi2FmuState = std::ptr::null_mut();
-                let st = api::de_serialize_fmu_state::<Probe>(
-                    c,
-                    bytes.as_ptr() as *const Fmi2Byte,
-                    bytes.len(),
-                    &mut mine,
-                );
+                let st =
+                    api::de_serialize_fmu_state::<Probe>(c, bytes.as_ptr() as *const Fmi2Byte, bytes.len(), &mut mine);
                 if !mine.is_null() {
                     api::free_fmu_state::<Probe>(c, &mut mine);
                 }
@@ -300,21 +250,11 @@ fn invoke(p: &Inst<Probe>, call: Call, state: Fmi2FmuState, bytes: &[u8]) -> Fmi
             Call::GetRealOutputDerivatives => api::unsupported::<Probe>(c, call, "test"),
             Call::DoStep => api::do_step::<Probe>(c, 0.0, 0.1, 0),
             Call::CancelStep => api::unsupported::<Probe>(c, call, "test"),
-            Call::GetStatus => {
-                api::status_unsupported::<Probe>(c, call, status_kind::DO_STEP_STATUS)
-            }
-            Call::GetRealStatus => {
-                api::get_real_status::<Probe>(c, status_kind::LAST_SUCCESSFUL_TIME, r.as_mut_ptr())
-            }
-            Call::GetIntegerStatus => {
-                api::status_unsupported::<Probe>(c, call, status_kind::DO_STEP_STATUS)
-            }
-            Call::GetBooleanStatus => {
-                api::get_boolean_status::<Probe>(c, status_kind::TERMINATED, i.as_mut_ptr())
-            }
-            Call::GetStringStatus => {
-                api::status_unsupported::<Probe>(c, call, status_kind::PENDING_STATUS)
-            }
+            Call::GetStatus => api::status_unsupported::<Probe>(c, call, status_kind::DO_STEP_STATUS),
+            Call::GetRealStatus => api::get_real_status::<Probe>(c, status_kind::LAST_SUCCESSFUL_TIME, r.as_mut_ptr()),
+            Call::GetIntegerStatus => api::status_unsupported::<Probe>(c, call, status_kind::DO_STEP_STATUS),
+            Call::GetBooleanStatus => api::get_boolean_status::<Probe>(c, status_kind::TERMINATED, i.as_mut_ptr()),
+            Call::GetStringStatus => api::status_unsupported::<Probe>(c, call, status_kind::PENDING_STATUS),
         }
     }
 }
@@ -333,23 +273,10 @@ fn every_function_in_every_state() {
             let log = p.log_text();
             let illegal = format!("{}: Illegal call sequence.", call.name());
             if expected(call).contains(&st) {
-                assert!(
-                    !log.contains("Illegal call sequence"),
-                    "{} in {st:?} refused: {log}",
-                    call.name()
-                );
+                assert!(!log.contains("Illegal call sequence"), "{} in {st:?} refused: {log}", call.name());
             } else {
-                assert_eq!(
-                    status,
-                    Fmi2Status::Error,
-                    "{} in {st:?} must be refused",
-                    call.name()
-                );
-                assert!(
-                    log.contains(&illegal),
-                    "{} in {st:?}: log {log:?}",
-                    call.name()
-                );
+                assert_eq!(status, Fmi2Status::Error, "{} in {st:?} must be refused", call.name());
+                assert!(log.contains(&illegal), "{} in {st:?}: log {log:?}", call.name());
             }
             checked += 1;
         }
@@ -369,34 +296,16 @@ fn free_instance_in_every_state_and_null() {
 
 #[test]
 fn instantiate_refuses_with_a_logged_reason() {
-    let err = Inst::<Probe>::try_new(
-        "p",
-        "{00000000-0000-0000-0000-000000000000}",
-        FMI2_CO_SIMULATION,
-    )
-    .err()
-    .expect("wrong GUID refused");
-    assert!(
-        err.iter()
-            .any(|(s, _, m)| *s == Fmi2Status::Error as i32 && m.contains("GUID mismatch")),
-        "{err:?}"
-    );
-
-    let err = Inst::<Probe>::try_new("p", &guid::<Probe>(), FMI2_MODEL_EXCHANGE)
+    let err = Inst::<Probe>::try_new("p", "{00000000-0000-0000-0000-000000000000}", FMI2_CO_SIMULATION)
         .err()
-        .expect("ME refused");
-    assert!(
-        err.iter().any(|(_, _, m)| m.contains("Co-Simulation")),
-        "{err:?}"
-    );
+        .expect("wrong GUID refused");
+    assert!(err.iter().any(|(s, _, m)| *s == Fmi2Status::Error as i32 && m.contains("GUID mismatch")), "{err:?}");
 
-    let err = Inst::<Probe>::try_new("", &guid::<Probe>(), FMI2_CO_SIMULATION)
-        .err()
-        .expect("empty name refused");
-    assert!(
-        err.iter().any(|(_, _, m)| m.contains("instanceName")),
-        "{err:?}"
-    );
+    let err = Inst::<Probe>::try_new("p", &guid::<Probe>(), FMI2_MODEL_EXCHANGE).err().expect("ME refused");
+    assert!(err.iter().any(|(_, _, m)| m.contains("Co-Simulation")), "{err:?}");
+
+    let err = Inst::<Probe>::try_new("", &guid::<Probe>(), FMI2_CO_SIMULATION).err().expect("empty name refused");
+    assert!(err.iter().any(|(_, _, m)| m.contains("instanceName")), "{err:?}");
 
     // Null callbacks and a null logger: nothing to log to, NULL all the same.
     let g = CString::new(guid::<Probe>()).unwrap();
@@ -420,37 +329,17 @@ fn instantiate_refuses_with_a_logged_reason() {
         component_environment: std::ptr::null_mut(),
     };
     let c = unsafe {
-        api::instantiate::<Probe>(
-            c"p".as_ptr(),
-            FMI2_CO_SIMULATION,
-            g.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        )
+        api::instantiate::<Probe>(c"p".as_ptr(), FMI2_CO_SIMULATION, g.as_ptr(), std::ptr::null(), &cb, 0, 0)
     };
     assert!(c.is_null());
     // A null GUID.
     let sink = common::inproc::Sink::default();
     let cb = common::inproc::callbacks(&sink);
     let c = unsafe {
-        api::instantiate::<Probe>(
-            c"p".as_ptr(),
-            FMI2_CO_SIMULATION,
-            std::ptr::null(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        )
+        api::instantiate::<Probe>(c"p".as_ptr(), FMI2_CO_SIMULATION, std::ptr::null(), std::ptr::null(), &cb, 0, 0)
     };
     assert!(c.is_null());
-    assert!(sink
-        .lock()
-        .unwrap()
-        .iter()
-        .any(|(_, _, m)| m.contains("fmuGUID is null")));
+    assert!(sink.lock().unwrap().iter().any(|(_, _, m)| m.contains("fmuGUID is null")));
 }
 
 #[test]
@@ -458,91 +347,44 @@ fn value_access_errors_name_the_problem_and_change_nothing() {
     let p = probe_in(St::C);
     // Unknown value reference.
     assert_eq!(p.get_real(&[999]).0, Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("unknown value reference 999"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("unknown value reference 999"), "{}", p.last_message());
     // nvr = 0 with null arrays is a no-op.
-    assert_eq!(
-        unsafe { api::get_real::<Probe>(p.c, std::ptr::null(), 0, std::ptr::null_mut()) },
-        Fmi2Status::Ok
-    );
-    assert_eq!(
-        unsafe { api::set_real::<Probe>(p.c, std::ptr::null(), 0, std::ptr::null()) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::get_real::<Probe>(p.c, std::ptr::null(), 0, std::ptr::null_mut()) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { api::set_real::<Probe>(p.c, std::ptr::null(), 0, std::ptr::null()) }, Fmi2Status::Ok);
     // Null arrays with nvr > 0.
-    assert_eq!(
-        unsafe { api::get_real::<Probe>(p.c, std::ptr::null(), 1, std::ptr::null_mut()) },
-        Fmi2Status::Error
-    );
+    assert_eq!(unsafe { api::get_real::<Probe>(p.c, std::ptr::null(), 1, std::ptr::null_mut()) }, Fmi2Status::Error);
     // NaN and infinite inputs are refused; the old value stays.
     assert_eq!(p.set_real(&[X], &[3.0]), Fmi2Status::Ok);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert_eq!(p.set_real(&[X], &[bad]), Fmi2Status::Error);
-        assert!(
-            p.last_message().contains("not finite"),
-            "{}",
-            p.last_message()
-        );
+        assert!(p.last_message().contains("not finite"), "{}", p.last_message());
     }
     // A rejected multi-value call writes none of its values.
     assert_eq!(p.set_real(&[X, Y], &[5.0, 1.0]), Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("'y'") && p.last_message().contains("output"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("'y'") && p.last_message().contains("output"), "{}", p.last_message());
     assert_eq!(p.step(0.0, 0.5), Fmi2Status::Ok);
-    assert_eq!(
-        p.get_real(&[Y]),
-        (Fmi2Status::Ok, vec![1.5]),
-        "x stayed 3.0"
-    );
+    assert_eq!(p.get_real(&[Y]), (Fmi2Status::Ok, vec![1.5]), "x stayed 3.0");
     // Wrong type.
     assert_eq!(p.get_real(&[MODE]).0, Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("Enumeration"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("Enumeration"), "{}", p.last_message());
     // A fixed parameter after initialisation.
     assert_eq!(p.set_real(&[GAIN], &[2.0]), Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("'gain'") && p.last_message().contains("fixed"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("'gain'") && p.last_message().contains("fixed"), "{}", p.last_message());
 }
 
 #[test]
 fn bounds_and_enumerations_are_checked() {
     let p = probe_in(St::I);
     assert_eq!(p.set_real(&[GAIN], &[11.0]), Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("outside [0, 10]"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("outside [0, 10]"), "{}", p.last_message());
     assert_eq!(p.set_integer(&[MODE], &[3]), Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("1=a, 2=b"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("1=a, 2=b"), "{}", p.last_message());
     assert_eq!(p.set_integer(&[MODE], &[2]), Fmi2Status::Ok);
     p.init();
     assert_eq!(p.get_integer(&[MODE]), (Fmi2Status::Ok, vec![2]));
     let mut s: [Fmi2String; 1] = [std::ptr::null()];
-    assert_eq!(
-        unsafe { api::get_string::<Probe>(p.c, &LABEL, 1, s.as_mut_ptr()) },
-        Fmi2Status::Ok
-    );
-    assert_eq!(
-        unsafe { std::ffi::CStr::from_ptr(s[0]) }.to_str().unwrap(),
-        "start"
-    );
+    assert_eq!(unsafe { api::get_string::<Probe>(p.c, &LABEL, 1, s.as_mut_ptr()) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { std::ffi::CStr::from_ptr(s[0]) }.to_str().unwrap(), "start");
 }
 
 #[test]
@@ -553,29 +395,16 @@ fn do_step_checks_h_and_the_communication_point() {
     assert_eq!(p.exit_init(), Fmi2Status::Ok);
     for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         assert_eq!(p.step(0.0, h), Fmi2Status::Error, "h = {h}");
-        assert!(
-            p.last_message().contains("communicationStepSize"),
-            "{}",
-            p.last_message()
-        );
+        assert!(p.last_message().contains("communicationStepSize"), "{}", p.last_message());
     }
     assert_eq!(p.step(0.5, 0.1), Fmi2Status::Error);
-    assert!(
-        p.last_message()
-            .contains("not the end of the previous step"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("not the end of the previous step"), "{}", p.last_message());
     // The instance is still usable: errors in arguments lose nothing.
     assert_eq!(p.step(0.0, 0.5), Fmi2Status::Ok);
     // Float jitter in the communication point is accepted.
     assert_eq!(p.step(0.5 + 1e-15, 0.25), Fmi2Status::Ok);
     assert_eq!(p.step(0.75, 0.5), Fmi2Status::Error);
-    assert!(
-        p.last_message().contains("stopTime"),
-        "{}",
-        p.last_message()
-    );
+    assert!(p.last_message().contains("stopTime"), "{}", p.last_message());
     assert_eq!(p.step(0.75, 0.25), Fmi2Status::Ok);
     let mut t = 0.0;
     assert_eq!(
@@ -591,10 +420,7 @@ fn a_panic_in_the_model_is_contained() {
     assert_eq!(p.set_integer(&[BEHAVIOUR], &[3]), Fmi2Status::Ok);
     assert_eq!(p.step(0.0, 0.1), Fmi2Status::Error);
     let log = p.log_text();
-    assert!(
-        log.contains("contained panic") && log.contains("100% and %s %n"),
-        "{log}"
-    );
+    assert!(log.contains("contained panic") && log.contains("100% and %s %n"), "{log}");
     // Now in Error: stepping is illegal, getting values and reset are allowed.
     assert_eq!(p.step(0.0, 0.1), Fmi2Status::Error);
     assert!(p.last_message().contains("Illegal call sequence"));
@@ -609,16 +435,8 @@ fn debug_logging_categories() {
     let p = probe_in(St::C);
     let bad = CString::new("noSuch%s%n").unwrap();
     let cats = [bad.as_ptr()];
-    assert_eq!(
-        unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) },
-        Fmi2Status::Error
-    );
-    assert!(
-        p.last_message()
-            .contains("unknown log category 'noSuch%s%n'"),
-        "{}",
-        p.last_message()
-    );
+    assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) }, Fmi2Status::Error);
+    assert!(p.last_message().contains("unknown log category 'noSuch%s%n'"), "{}", p.last_message());
     // Warnings are silent until their category is on.
     assert_eq!(p.set_integer(&[BEHAVIOUR], &[9]), Fmi2Status::Ok);
     p.clear_log();
@@ -626,25 +444,15 @@ fn debug_logging_categories() {
     assert!(p.log_text().is_empty());
     let warn = CString::new("logStatusWarning").unwrap();
     let cats = [warn.as_ptr()];
-    assert_eq!(
-        unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) }, Fmi2Status::Ok);
     assert_eq!(p.step(0.1, 0.1), Fmi2Status::Warning);
     let got = p.sink.lock().unwrap().last().cloned().unwrap();
     assert_eq!(
         (got.0, got.1.as_str(), got.2.as_str()),
-        (
-            Fmi2Status::Warning as i32,
-            "logStatusWarning",
-            "probe warns"
-        )
+        (Fmi2Status::Warning as i32, "logStatusWarning", "probe warns")
     );
     // nCategories = 0 switches everything off.
-    assert_eq!(
-        unsafe { api::set_debug_logging::<Probe>(p.c, 0, 0, std::ptr::null()) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 0, 0, std::ptr::null()) }, Fmi2Status::Ok);
     p.clear_log();
     assert_eq!(p.step(0.2, 0.1), Fmi2Status::Warning);
     assert!(p.log_text().is_empty());
@@ -657,10 +465,7 @@ fn fmu_state_round_trips_and_refuses_foreign_bytes() {
     assert_eq!(p.step(0.0, 0.1), Fmi2Status::Ok);
     let (_, saved_state, bytes) = {
         let mut s: Fmi2FmuState = std::ptr::null_mut();
-        assert_eq!(
-            unsafe { api::get_fmu_state::<Probe>(p.c, &mut s) },
-            Fmi2Status::Ok
-        );
+        assert_eq!(unsafe { api::get_fmu_state::<Probe>(p.c, &mut s) }, Fmi2Status::Ok);
         let mut n = 0;
         unsafe { api::serialized_fmu_state_size::<Probe>(p.c, s, &mut n) };
         let mut b = vec![0u8; n];
@@ -669,24 +474,14 @@ fn fmu_state_round_trips_and_refuses_foreign_bytes() {
     };
     assert_eq!(p.step(0.1, 0.1), Fmi2Status::Ok);
     let after_two = p.get_real(&[Y]).1[0];
-    assert_eq!(
-        unsafe { api::set_fmu_state::<Probe>(p.c, saved_state) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::set_fmu_state::<Probe>(p.c, saved_state) }, Fmi2Status::Ok);
     assert_eq!(p.step(0.1, 0.1), Fmi2Status::Ok);
     assert_eq!(p.get_real(&[Y]).1[0].to_bits(), after_two.to_bits());
 
     // Too small a buffer, corrupt bytes, a wrong GUID: errors, nothing changes.
     let mut small = vec![0u8; 3];
     assert_eq!(
-        unsafe {
-            api::serialize_fmu_state::<Probe>(
-                p.c,
-                saved_state,
-                small.as_mut_ptr() as *mut Fmi2Byte,
-                3,
-            )
-        },
+        unsafe { api::serialize_fmu_state::<Probe>(p.c, saved_state, small.as_mut_ptr() as *mut Fmi2Byte, 3,) },
         Fmi2Status::Error
     );
     let mut out: Fmi2FmuState = std::ptr::null_mut();
@@ -694,12 +489,7 @@ fn fmu_state_round_trips_and_refuses_foreign_bytes() {
     corrupt.truncate(bytes.len() - 3);
     assert_eq!(
         unsafe {
-            api::de_serialize_fmu_state::<Probe>(
-                p.c,
-                corrupt.as_ptr() as *const Fmi2Byte,
-                corrupt.len(),
-                &mut out,
-            )
+            api::de_serialize_fmu_state::<Probe>(p.c, corrupt.as_ptr() as *const Fmi2Byte, corrupt.len(), &mut out)
         },
         Fmi2Status::Error
     );
@@ -721,10 +511,7 @@ fn fmu_state_round_trips_and_refuses_foreign_bytes() {
     );
     assert!(p.last_message().contains("GUID"), "{}", p.last_message());
     let mut s = saved_state;
-    assert_eq!(
-        unsafe { api::free_fmu_state::<Probe>(p.c, &mut s) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::free_fmu_state::<Probe>(p.c, &mut s) }, Fmi2Status::Ok);
     assert!(s.is_null());
 }
 
@@ -736,10 +523,7 @@ fn reset_restores_every_start_value() {
     assert_eq!(p.set_real(&[X], &[1.0]), Fmi2Status::Ok);
     assert_eq!(p.step(0.0, 0.1), Fmi2Status::Ok);
     assert_eq!(p.reset(), Fmi2Status::Ok);
-    assert_eq!(
-        unsafe { api::enter_initialization_mode::<Probe>(p.c) },
-        Fmi2Status::Ok
-    );
+    assert_eq!(unsafe { api::enter_initialization_mode::<Probe>(p.c) }, Fmi2Status::Ok);
     let (_, v) = p.get_real(&[GAIN, X, Y]);
     assert_eq!(v, vec![1.0, 0.0, 0.0]);
     let _ = vr::<Probe>("gain");

@@ -24,11 +24,7 @@ impl Loaded {
     }
 
     fn vr(&self, name: &str) -> u32 {
-        self.builder
-            .model_description
-            .variable_by_name(name)
-            .expect("variable")
-            .valueReference
+        self.builder.model_description.variable_by_name(name).expect("variable").valueReference
     }
 
     fn ok(&self, s: fmi2Status, what: &str) {
@@ -115,16 +111,10 @@ fn fmu_state_get_set_and_serialize_are_bit_identical() {
     let other = Loaded::new("restored");
     other.start(&[], &[]);
     let mut restored: fmi2FMUstate = std::ptr::null_mut();
-    other.ok(
-        other.fmu.deSerializeFMUstate(&bytes, &mut restored),
-        "deserialize",
-    );
+    other.ok(other.fmu.deSerializeFMUstate(&bytes, &mut restored), "deserialize");
     other.ok(other.fmu.setFMUstate(restored), "set restored");
     let third = drive(&other, 300, 500);
-    assert_eq!(
-        first, third,
-        "a deserialized state continues bit-identically"
-    );
+    assert_eq!(first, third, "a deserialized state continues bit-identically");
     other.ok(other.fmu.freeFMUstate(&mut restored), "free");
 }
 

@@ -12,9 +12,7 @@ use vtol_fmi::fmi2::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 
 fn committed(id: &str) -> String {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("modelDescription")
-        .join(format!("{id}.xml"));
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("modelDescription").join(format!("{id}.xml"));
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
@@ -28,17 +26,9 @@ fn check<M: FmuModel>() {
     assert!(generated.contains(&format!("guid=\"{}\"", guid::<M>())));
 
     let builder = FMU2Builder::new(&dist_fmu(id)).expect("unzip and parse");
-    let packed =
-        std::fs::read_to_string(builder.unzipdir.path().join("modelDescription.xml")).unwrap();
-    assert_eq!(
-        packed, generated,
-        "dist/{id}.fmu packs a different modelDescription.xml"
-    );
-    assert!(builder
-        .unzipdir
-        .path()
-        .join(format!("binaries/linux64/{id}.so"))
-        .exists());
+    let packed = std::fs::read_to_string(builder.unzipdir.path().join("modelDescription.xml")).unwrap();
+    assert_eq!(packed, generated, "dist/{id}.fmu packs a different modelDescription.xml");
+    assert!(builder.unzipdir.path().join(format!("binaries/linux64/{id}.so")).exists());
 
     let problems = builder.model_description.validate();
     let text: Vec<&str> = problems.iter().map(|p| p.message.as_str()).collect();
@@ -55,10 +45,7 @@ fn every_output_declares_its_dependencies_and_every_input_a_start() {
     let xml = model_description::<AeroPendulum>();
     // theta, thetadot, I depend on no input within a step; thetaddot on tau_d (index 3).
     assert_eq!(xml.matches("dependencies=\"\"").count(), 3, "{xml}");
-    assert!(
-        xml.contains("<Unknown index=\"6\" dependencies=\"3\"/>"),
-        "{xml}"
-    );
+    assert!(xml.contains("<Unknown index=\"6\" dependencies=\"3\"/>"), "{xml}");
     let inputs = xml.matches("causality=\"input\"").count();
     assert_eq!(inputs, 3);
 }

@@ -37,11 +37,7 @@ fn plant_matches_every_golden_file() {
         let v = g.column("V");
         let mut sim = Vec::with_capacity(v.len());
         for &vk in &v {
-            let third = if case.state_columns[2] == "I" {
-                plant.current()
-            } else {
-                plant.thetaddot()
-            };
+            let third = if case.state_columns[2] == "I" { plant.current() } else { plant.thetaddot() };
             sim.push([plant.theta(), plant.thetadot(), third]);
             plant.inputs.u = vk;
             plant.step(t).expect("finite");
@@ -51,11 +47,7 @@ fn plant_matches_every_golden_file() {
             let want: Vec<f64> = fin.split_whitespace().map(|s| s.parse().unwrap()).collect();
             let got = [plant.theta(), plant.thetadot(), plant.thetaddot()];
             for (a, b) in got.iter().zip(&want) {
-                assert!(
-                    (a - b).abs() <= 1e-12 * b.abs().max(1.0),
-                    "{}: final state {got:?} vs {want:?}",
-                    case.file
-                );
+                assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{}: final state {got:?} vs {want:?}", case.file);
             }
         }
     }
@@ -66,14 +58,7 @@ fn golden_parameters_are_the_defaults() {
     // The files state the model they were made with; the FMU defaults must be Table 1.
     let g = Golden::load("plant_zoh_table1.csv");
     let p = PlantParams::default();
-    for (name, v) in [
-        ("Kt", p.kt),
-        ("J", p.j),
-        ("B", p.b),
-        ("K", p.k),
-        ("Rm", p.rm),
-        ("Lm", p.lm),
-    ] {
+    for (name, v) in [("Kt", p.kt), ("J", p.j), ("B", p.b), ("K", p.k), ("Rm", p.rm), ("Lm", p.lm)] {
         assert_eq!(g.param(name), v, "{name}");
     }
 }
@@ -94,12 +79,7 @@ fn zoh_is_exact_for_any_step_size() {
         b.step(0.002).unwrap();
     }
     for (x, y) in a.state().iter().zip(b.state()) {
-        assert!(
-            (x - y).abs() <= 1e-13 * y.abs().max(1.0),
-            "{:?} vs {:?}",
-            a.state(),
-            b.state()
-        );
+        assert!((x - y).abs() <= 1e-13 * y.abs().max(1.0), "{:?} vs {:?}", a.state(), b.state());
     }
 }
 
@@ -135,11 +115,7 @@ fn stiction_holds_the_arm_and_dead_zone_blocks_small_voltages() {
     for _ in 0..100 {
         plant.step(0.002).unwrap();
     }
-    assert_eq!(
-        plant.current(),
-        0.0,
-        "voltage inside the dead zone gives no current"
-    );
+    assert_eq!(plant.current(), 0.0, "voltage inside the dead zone gives no current");
 }
 
 #[test]
@@ -155,11 +131,7 @@ fn coulomb_friction_stops_a_free_swing() {
     }
     // With dry friction the arm comes to rest at a finite angle inside the stiction band.
     assert_eq!(plant.thetadot(), 0.0);
-    assert!(
-        plant.theta().abs() * 0.320 <= 0.06 + 1e-12,
-        "rest angle {}",
-        plant.theta()
-    );
+    assert!(plant.theta().abs() * 0.320 <= 0.06 + 1e-12, "rest angle {}", plant.theta());
 }
 
 #[test]

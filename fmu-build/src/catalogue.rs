@@ -21,10 +21,18 @@ fn xml_of<M: FmuModel>() -> String {
 
 /// Every FMU, in build order.
 pub fn all() -> Vec<FmuSpec> {
-    vec![FmuSpec {
-        identifier: "AeroPendulum",
-        package: "aero-pendulum-fmu",
-        lib_name: "aero_pendulum",
-        xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
-    }]
+    vec![
+        FmuSpec {
+            identifier: "AeroPendulum",
+            package: "aero-pendulum-fmu",
+            lib_name: "aero_pendulum",
+            xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
+        },
+        FmuSpec {
+            identifier: "LqRviController",
+            package: "lq-rvi-controller-fmu",
+            lib_name: "lq_rvi_controller",
+            xml: xml_of::<vtol_fmi::controller::LqRviController>,
+        },
+    ]
 }

@@ -43,22 +43,13 @@ fn default_root() -> PathBuf {
 
 fn run(cli: Cli) -> Result<(), String> {
     let root = cli.root.unwrap_or_else(default_root);
-    let root = root
-        .canonicalize()
-        .map_err(|e| format!("workspace root {}: {e}", root.display()))?;
+    let root = root.canonicalize().map_err(|e| format!("workspace root {}: {e}", root.display()))?;
     let specs = catalogue::all();
     match cli.command {
         Cmd::Build { out } => {
-            let dist = if out.is_absolute() {
-                out
-            } else {
-                root.join(out)
-            };
+            let dist = if out.is_absolute() { out } else { root.join(out) };
             let layout = Layout { root, dist };
-            let xmls = specs
-                .iter()
-                .map(|s| package::check_drift(&layout, s))
-                .collect::<Result<Vec<_>, _>>()?;
+            let xmls = specs.iter().map(|s| package::check_drift(&layout, s)).collect::<Result<Vec<_>, _>>()?;
             package::cargo_build(&layout, &specs)?;
             for (spec, xml) in specs.iter().zip(&xmls) {
                 let path = package::pack(&layout, spec, xml)?;
@@ -67,10 +58,7 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Cmd::Xml { write } => {
-            let layout = Layout {
-                dist: root.join("dist"),
-                root,
-            };
+            let layout = Layout { dist: root.join("dist"), root };
             if write {
                 package::write_committed_xml(&layout, &specs)
             } else {

@@ -26,9 +26,7 @@ impl Layout {
     }
 
     fn target_dir(&self) -> PathBuf {
-        std::env::var_os("CARGO_TARGET_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| self.root.join("target"))
+        std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| self.root.join("target"))
     }
 }
 
@@ -36,8 +34,7 @@ impl Layout {
 pub fn cargo_build(layout: &Layout, specs: &[FmuSpec]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(&layout.root)
-        .args(["build", "--release", "--locked"]);
+    cmd.current_dir(&layout.root).args(["build", "--release", "--locked"]);
     for s in specs {
         cmd.args(["-p", s.package]);
     }
@@ -54,8 +51,7 @@ pub fn cargo_build(layout: &Layout, specs: &[FmuSpec]) -> Result<(), String> {
 pub fn check_drift(layout: &Layout, spec: &FmuSpec) -> Result<String, String> {
     let generated = (spec.xml)();
     let path = layout.committed_xml(spec.identifier);
-    let committed =
-        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let committed = fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     if committed != generated {
         return Err(format!(
             "{} differs from the XML generated from the code; if the interface change is \
@@ -73,8 +69,7 @@ pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec]) -> Result<(), Str
         if let Some(dir) = path.parent() {
             fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         }
-        fs::write(&path, (spec.xml)())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        fs::write(&path, (spec.xml)()).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -82,13 +77,9 @@ pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec]) -> Result<(), Str
 
 /// Packs one FMU archive and returns its path.
 pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str) -> Result<PathBuf, String> {
-    let so = layout
-        .target_dir()
-        .join("release")
-        .join(format!("lib{}.so", spec.lib_name));
+    let so = layout.target_dir().join("release").join(format!("lib{}.so", spec.lib_name));
     let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
-    fs::create_dir_all(&layout.dist)
-        .map_err(|e| format!("cannot create {}: {e}", layout.dist.display()))?;
+    fs::create_dir_all(&layout.dist).map_err(|e| format!("cannot create {}: {e}", layout.dist.display()))?;
     let out = layout.dist.join(format!("{}.fmu", spec.identifier));
     let entries: Vec<(String, &[u8])> = vec![
         ("modelDescription.xml".into(), xml.as_bytes()),
@@ -108,8 +99,7 @@ pub fn write_zip(out: &Path, entries: &[(String, &[u8])]) -> Result<(), String> 
         .last_modified_time(DateTime::default())
         .unix_permissions(0o644);
     for (name, data) in entries {
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| err(&e))?;
+        zip.start_file(name.as_str(), options).map_err(|e| err(&e))?;
         zip.write_all(data).map_err(|e| err(&e))?;
     }
     zip.finish().map_err(|e| err(&e))?;

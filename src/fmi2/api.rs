@@ -56,14 +56,8 @@ unsafe fn with_instance<M: FmuModel>(
         } else {
             ""
         };
-        inst.logger.log(
-            Fmi2Status::Error,
-            &format!(
-                "{}: Illegal call sequence.{why} (state {:?})",
-                call.name(),
-                inst.state
-            ),
-        );
+        inst.logger
+            .log(Fmi2Status::Error, &format!("{}: Illegal call sequence.{why} (state {:?})", call.name(), inst.state));
         return Fmi2Status::Error;
     }
     match catch_unwind(AssertUnwindSafe(|| body(inst))) {
@@ -71,8 +65,7 @@ unsafe fn with_instance<M: FmuModel>(
         Ok(Err(reason)) => {
             // SAFETY: same pointer as above; the closure's borrow has ended.
             let inst = unsafe { &mut *ptr };
-            inst.logger
-                .log(Fmi2Status::Error, &format!("{}: {reason}", call.name()));
+            inst.logger.log(Fmi2Status::Error, &format!("{}: {reason}", call.name()));
             Fmi2Status::Error
         }
         Err(payload) => {
@@ -125,43 +118,28 @@ fn lookup<M: FmuModel>(vr: Fmi2ValueReference) -> Result<&'static Variable<M>, S
 }
 
 fn wrong_type<M>(v: &Variable<M>, vr: Fmi2ValueReference, wanted: &str) -> String {
-    format!(
-        "value reference {vr} is '{}', a {} variable, not {wanted}",
-        v.name,
-        v.type_tag()
-    )
+    format!("value reference {vr} is '{}', a {} variable, not {wanted}", v.name, v.type_tag())
 }
 
-fn check_settable<M>(
-    v: &Variable<M>,
-    vr: Fmi2ValueReference,
-    state: LifeState,
-) -> Result<(), String> {
+fn check_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: LifeState) -> Result<(), String> {
     if v.settable_in(state) {
         return Ok(());
     }
     let why = match v.causality {
-        Causality::Output | Causality::Local => {
+        Causality::Output | Causality::Local | Causality::CalculatedParameter => {
             format!("is an {}, which the FMU computes", v.causality.as_str())
         }
-        Causality::Parameter => format!(
-            "is a {} parameter, settable only before fmi2ExitInitializationMode",
-            v.variability.as_str()
-        ),
+        Causality::Parameter => {
+            format!("is a {} parameter, settable only before fmi2ExitInitializationMode", v.variability.as_str())
+        }
         Causality::Input => "is an input".to_string(),
     };
-    Err(format!(
-        "variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}",
-        v.name
-    ))
+    Err(format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name))
 }
 
 fn check_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Result<(), String> {
     if !x.is_finite() {
-        return Err(format!(
-            "value {x} for '{}' (vr {vr}) rejected: not finite",
-            v.name
-        ));
+        return Err(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
     }
     if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
         return Err(format!(
@@ -208,11 +186,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             return std::ptr::null_mut();
         }
         let name = unsafe { c_str(instance_name) }.unwrap_or("");
-        let logger = Logger::new(
-            callbacks,
-            if name.is_empty() { "?" } else { name },
-            logging_on != 0,
-        );
+        let logger = Logger::new(callbacks, if name.is_empty() { "?" } else { name }, logging_on != 0);
         let refuse = |why: String| {
             logger.log(Fmi2Status::Error, &format!("fmi2Instantiate: {why}"));
             std::ptr::null_mut()
@@ -238,9 +212,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             None => return refuse("fmuGUID is null".into()),
         }
         let location = unsafe { c_str(resource_location) };
-        let env = ModelEnv {
-            resource_dir: location.and_then(resource_path),
-        };
+        let env = ModelEnv { resource_dir: location.and_then(resource_path) };
         if env.resource_dir.is_none() && location.is_some_and(|l| !l.is_empty()) {
             logger.log(
                 Fmi2Status::Warning,
@@ -320,9 +292,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
             }
             let stop = if stop_time_defined != 0 {
                 if stop_time.is_nan() || stop_time < start_time {
-                    return Err(format!(
-                        "stopTime {stop_time} is before startTime {start_time}"
-                    ));
+                    return Err(format!("stopTime {stop_time} is before startTime {start_time}"));
                 }
                 Some(stop_time)
             } else {
@@ -469,8 +439,7 @@ pub unsafe fn get_string<M: FmuModel>(
                 let Access::Str { get, .. } = &v.access else {
                     return Err(wrong_type(v, r, "String"));
                 };
-                inst.strings
-                    .push(super::logging::to_cstring(&get(&inst.model)));
+                inst.strings.push(super::logging::to_cstring(&get(&inst.model)));
             }
             for (slot, s) in out.iter_mut().zip(&inst.strings) {
                 *slot = s.as_ptr();
@@ -509,11 +478,7 @@ pub unsafe fn set_real<M: FmuModel>(
                 check_range(v, r, x)?;
             }
             for (&r, &x) in vrs.iter().zip(vals) {
-                if let Ok(Variable {
-                    access: Access::Real { set: Some(set), .. },
-                    ..
-                }) = lookup::<M>(r)
-                {
+                if let Ok(Variable { access: Access::Real { set: Some(set), .. }, .. }) = lookup::<M>(r) {
                     set(&mut inst.model, x);
                 }
             }
@@ -553,11 +518,7 @@ pub unsafe fn set_integer<M: FmuModel>(
                         if !(1..=n).contains(&x) {
                             let names: Vec<String> = ty
                                 .map(|t| {
-                                    t.items
-                                        .iter()
-                                        .enumerate()
-                                        .map(|(i, it)| format!("{}={}", i + 1, it.name))
-                                        .collect()
+                                    t.items.iter().enumerate().map(|(i, it)| format!("{}={}", i + 1, it.name)).collect()
                                 })
                                 .unwrap_or_default();
                             return Err(format!(
@@ -643,9 +604,7 @@ pub unsafe fn set_string<M: FmuModel>(
                     return Err(wrong_type(v, r, "String"));
                 };
                 check_settable(v, r, inst.state)?;
-                let s = c_str(p).ok_or_else(|| {
-                    format!("value for '{}' (vr {r}) is null or not UTF-8", v.name)
-                })?;
+                let s = c_str(p).ok_or_else(|| format!("value for '{}' (vr {r}) is null or not UTF-8", v.name))?;
                 if let Some(set) = set {
                     setters.push((*set, s));
                 }
@@ -723,10 +682,7 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState) 
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn free_fmu_state<M: FmuModel>(
-    c: Fmi2Component,
-    state: *mut Fmi2FmuState,
-) -> Fmi2Status {
+pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::FreeFmuState, |_| {
             if state.is_null() || (*state).is_null() {
@@ -780,10 +736,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
                 return Err("serializedState buffer is null".into());
             }
             if size < b.bytes.len() {
-                return Err(format!(
-                    "buffer of {size} bytes is smaller than the state ({})",
-                    b.bytes.len()
-                ));
+                return Err(format!("buffer of {size} bytes is smaller than the state ({})", b.bytes.len()));
             }
             std::ptr::copy_nonoverlapping(b.bytes.as_ptr(), bytes as *mut u8, b.bytes.len());
             Ok(Fmi2Status::Ok)
@@ -823,11 +776,7 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn unsupported<M: FmuModel>(
-    c: Fmi2Component,
-    call: Call,
-    why: &'static str,
-) -> Fmi2Status {
+pub unsafe fn unsupported<M: FmuModel>(c: Fmi2Component, call: Call, why: &'static str) -> Fmi2Status {
     unsafe { with_instance::<M>(c, call, |_| Err(format!("not supported: {why}"))) }
 }
 
@@ -836,18 +785,11 @@ pub unsafe fn unsupported<M: FmuModel>(
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn do_step<M: FmuModel>(
-    c: Fmi2Component,
-    t: f64,
-    h: f64,
-    _no_set_prior: Fmi2Boolean,
-) -> Fmi2Status {
+pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::DoStep, |inst| {
             if !h.is_finite() || h <= 0.0 {
-                return Err(format!(
-                    "communicationStepSize must be finite and > 0, got {h}"
-                ));
+                return Err(format!("communicationStepSize must be finite and > 0, got {h}"));
             }
             let tol = time_tolerance(inst.time);
             if !t.is_finite() || (t - inst.time).abs() > tol {
@@ -890,11 +832,7 @@ pub fn time_tolerance(t: f64) -> f64 {
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn status_unsupported<M: FmuModel>(
-    c: Fmi2Component,
-    call: Call,
-    kind: c_int,
-) -> Fmi2Status {
+pub unsafe fn status_unsupported<M: FmuModel>(c: Fmi2Component, call: Call, kind: c_int) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, call, |_| {
             Err(format!(
@@ -909,20 +847,14 @@ pub unsafe fn status_unsupported<M: FmuModel>(
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn get_real_status<M: FmuModel>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut f64,
-) -> Fmi2Status {
+pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::GetRealStatus, |inst| {
             if value.is_null() {
                 return Err("value pointer is null".into());
             }
             if kind != status_kind::LAST_SUCCESSFUL_TIME {
-                return Err(format!(
-                    "status kind {kind} is not a Real status (use fmi2LastSuccessfulTime)"
-                ));
+                return Err(format!("status kind {kind} is not a Real status (use fmi2LastSuccessfulTime)"));
             }
             *value = inst.last_successful_time;
             Ok(Fmi2Status::Ok)
@@ -934,26 +866,16 @@ pub unsafe fn get_real_status<M: FmuModel>(
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn get_boolean_status<M: FmuModel>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
+pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::GetBooleanStatus, |inst| {
             if value.is_null() {
                 return Err("value pointer is null".into());
             }
             if kind != status_kind::TERMINATED {
-                return Err(format!(
-                    "status kind {kind} is not a Boolean status (use fmi2Terminated)"
-                ));
+                return Err(format!("status kind {kind} is not a Boolean status (use fmi2Terminated)"));
             }
-            *value = if inst.terminate_requested {
-                FMI2_TRUE
-            } else {
-                FMI2_FALSE
-            };
+            *value = if inst.terminate_requested { FMI2_TRUE } else { FMI2_FALSE };
             Ok(Fmi2Status::Ok)
         })
     }

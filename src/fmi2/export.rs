@@ -182,26 +182,17 @@ macro_rules! export_fmu {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: Fmi2Component,
-                state: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
                 unsafe { api::get_fmu_state::<M>(c, state) }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: Fmi2Component,
-                state: Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
                 unsafe { api::set_fmu_state::<M>(c, state) }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: Fmi2Component,
-                state: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
                 unsafe { api::free_fmu_state::<M>(c, state) }
             }
 
@@ -245,11 +236,7 @@ macro_rules! export_fmu {
                 _dv_unknown: *mut f64,
             ) -> Fmi2Status {
                 unsafe {
-                    api::unsupported::<M>(
-                        c,
-                        Call::GetDirectionalDerivative,
-                        "providesDirectionalDerivative=\"false\"",
-                    )
+                    api::unsupported::<M>(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative=\"false\"")
                 }
             }
 
@@ -278,13 +265,7 @@ macro_rules! export_fmu {
                 _order: *const Fmi2Integer,
                 _value: *mut f64,
             ) -> Fmi2Status {
-                unsafe {
-                    api::unsupported::<M>(
-                        c,
-                        Call::GetRealOutputDerivatives,
-                        "maxOutputDerivativeOrder=\"0\"",
-                    )
-                }
+                unsafe { api::unsupported::<M>(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder=\"0\"") }
             }
 
             #[no_mangle]
@@ -303,20 +284,12 @@ macro_rules! export_fmu {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                _value: *mut c_int,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, _value: *mut c_int) -> Fmi2Status {
                 unsafe { api::status_unsupported::<M>(c, Call::GetStatus, kind) }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                value: *mut f64,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
                 unsafe { api::get_real_status::<M>(c, kind, value) }
             }
 

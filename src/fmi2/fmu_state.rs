@@ -24,10 +24,7 @@ pub struct StateBlob {
 
 impl StateBlob {
     pub(crate) fn new(bytes: Vec<u8>) -> Self {
-        StateBlob {
-            magic: BLOB_MAGIC,
-            bytes,
-        }
+        StateBlob { magic: BLOB_MAGIC, bytes }
     }
 
     pub(crate) fn is_valid(&self) -> bool {
@@ -71,28 +68,16 @@ pub(crate) fn save<M: FmuModel>(inst: &Instance<M>, guid: &str) -> Result<Vec<u8
 }
 
 fn decode(bytes: &[u8], guid: &str) -> Result<Snapshot, String> {
-    let body = bytes
-        .strip_prefix(STATE_MAGIC.as_slice())
-        .ok_or("not an FMU state of this exporter (bad header)")?;
-    let snap: Snapshot =
-        postcard::from_bytes(body).map_err(|e| format!("corrupt FMU state: {e}"))?;
+    let body = bytes.strip_prefix(STATE_MAGIC.as_slice()).ok_or("not an FMU state of this exporter (bad header)")?;
+    let snap: Snapshot = postcard::from_bytes(body).map_err(|e| format!("corrupt FMU state: {e}"))?;
     if snap.format != STATE_FORMAT {
-        return Err(format!(
-            "FMU state format {} is not {STATE_FORMAT}",
-            snap.format
-        ));
+        return Err(format!("FMU state format {} is not {STATE_FORMAT}", snap.format));
     }
     if snap.guid != guid {
-        return Err(format!(
-            "FMU state belongs to GUID {}, this FMU is {guid}",
-            snap.guid
-        ));
+        return Err(format!("FMU state belongs to GUID {}, this FMU is {guid}", snap.guid));
     }
     if LifeState::from_code(snap.life_state).is_none() {
-        return Err(format!(
-            "corrupt FMU state: lifecycle code {}",
-            snap.life_state
-        ));
+        return Err(format!("corrupt FMU state: lifecycle code {}", snap.life_state));
     }
     Ok(snap)
 }
@@ -103,11 +88,7 @@ pub(crate) fn check(bytes: &[u8], guid: &str) -> Result<(), String> {
 }
 
 /// Restores the instance from `bytes`; on error nothing changes.
-pub(crate) fn restore<M: FmuModel>(
-    inst: &mut Instance<M>,
-    bytes: &[u8],
-    guid: &str,
-) -> Result<(), String> {
+pub(crate) fn restore<M: FmuModel>(inst: &mut Instance<M>, bytes: &[u8], guid: &str) -> Result<(), String> {
     let snap = decode(bytes, guid)?;
     inst.model.restore_state(&snap.model)?;
     inst.state = LifeState::from_code(snap.life_state).unwrap_or(inst.state);

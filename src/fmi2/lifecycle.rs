@@ -174,17 +174,9 @@ impl Call {
     /// below figure 10). Setters are further restricted per variable, see
     /// `variables::Variable::settable_in`.
     pub fn allowed_states(self) -> u16 {
-        let any = INSTANTIATED
-            | INIT
-            | STEP_COMPLETE
-            | STEP_FAILED
-            | STEP_CANCELED
-            | TERMINATED
-            | ERROR
-            | FATAL;
+        let any = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR | FATAL;
         let getters = INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-        let fmu_state =
-            INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+        let fmu_state = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
         match self {
             Call::FreeInstance => any,
             Call::SetDebugLogging | Call::Reset => any & !FATAL,
@@ -203,9 +195,7 @@ impl Call {
             | Call::DeSerializeFmuState => fmu_state,
             Call::GetDirectionalDerivative => getters,
             Call::SetRealInputDerivatives => INSTANTIATED | INIT | STEP_COMPLETE,
-            Call::GetRealOutputDerivatives => {
-                STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR
-            }
+            Call::GetRealOutputDerivatives => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR,
             Call::DoStep => STEP_COMPLETE,
             Call::CancelStep => 0,
             Call::GetStatus

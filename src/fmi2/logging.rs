@@ -15,26 +15,11 @@ pub struct LogCategory {
 
 /// The categories every FMU of this project declares, in bit order.
 pub const LOG_CATEGORIES: [LogCategory; 5] = [
-    LogCategory {
-        name: "logEvents",
-        description: "Model events: parameter checks, mode changes, faults",
-    },
-    LogCategory {
-        name: "logStatusWarning",
-        description: "Calls that returned fmi2Warning",
-    },
-    LogCategory {
-        name: "logStatusDiscard",
-        description: "Calls that returned fmi2Discard",
-    },
-    LogCategory {
-        name: "logStatusError",
-        description: "Calls that returned fmi2Error (always logged)",
-    },
-    LogCategory {
-        name: "logStatusFatal",
-        description: "Calls that returned fmi2Fatal (always logged)",
-    },
+    LogCategory { name: "logEvents", description: "Model events: parameter checks, mode changes, faults" },
+    LogCategory { name: "logStatusWarning", description: "Calls that returned fmi2Warning" },
+    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard" },
+    LogCategory { name: "logStatusError", description: "Calls that returned fmi2Error (always logged)" },
+    LogCategory { name: "logStatusFatal", description: "Calls that returned fmi2Fatal (always logged)" },
 ];
 
 const EVENTS: u32 = 1 << 0;
@@ -58,11 +43,7 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// A logger that sends to `callbacks.logger`, all categories on if `logging_on`.
     pub fn new(callbacks: Fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
-        Logger {
-            callbacks,
-            instance_name: to_cstring(instance_name),
-            enabled: if logging_on { ALL } else { 0 },
-        }
+        Logger { callbacks, instance_name: to_cstring(instance_name), enabled: if logging_on { ALL } else { 0 } }
     }
 
     /// fmi2SetDebugLogging: `categories` empty means all. Unknown names are an error that
@@ -77,10 +58,7 @@ impl Logger {
                 Some(i) => mask |= 1 << i,
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.name).collect();
-                    return Err(format!(
-                        "unknown log category '{name}' (declared: {})",
-                        known.join(", ")
-                    ));
+                    return Err(format!("unknown log category '{name}' (declared: {})", known.join(", ")));
                 }
             }
         }

@@ -54,26 +54,17 @@ pub struct ModelError {
 impl ModelError {
     /// An error that ends this instance's simulation.
     pub fn error(message: impl Into<String>) -> Self {
-        ModelError {
-            severity: Severity::Error,
-            message: message.into(),
-        }
+        ModelError { severity: Severity::Error, message: message.into() }
     }
 
     /// A step that could not be completed.
     pub fn discard(message: impl Into<String>) -> Self {
-        ModelError {
-            severity: Severity::Discard,
-            message: message.into(),
-        }
+        ModelError { severity: Severity::Discard, message: message.into() }
     }
 
     /// A failure after which nothing can go on.
     pub fn fatal(message: impl Into<String>) -> Self {
-        ModelError {
-            severity: Severity::Fatal,
-            message: message.into(),
-        }
+        ModelError { severity: Severity::Fatal, message: message.into() }
     }
 }
 

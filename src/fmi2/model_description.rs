@@ -38,11 +38,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
     // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
     let (start, stop, step) = info.default_experiment;
-    let can_state = if info.can_get_and_set_state {
-        "true"
-    } else {
-        "false"
-    };
+    let can_state = if info.can_get_and_set_state { "true" } else { "false" };
     let _ = w
         .create_element("fmiModelDescription")
         .with_attributes([
@@ -73,64 +69,48 @@ fn write<M: FmuModel>(guid: &str) -> String {
                 ])
                 .write_empty()?;
             // Only the units some variable uses, so that validators see no dangling ones.
-            let used: Vec<_> = info
-                .units
-                .iter()
-                .filter(|u| vars.iter().any(|v| v.unit == Some(u.name)))
-                .collect();
+            let used: Vec<_> = info.units.iter().filter(|u| vars.iter().any(|v| v.unit == Some(u.name))).collect();
             if !used.is_empty() {
-                w.create_element("UnitDefinitions")
-                    .write_inner_content(|w| {
-                        for unit in &used {
-                            w.create_element("Unit")
-                                .with_attribute(("name", unit.name))
-                                .write_inner_content(|w| {
-                                    let exps: Vec<(&str, String)> = unit
-                                        .base
-                                        .iter()
-                                        .map(|(b, e)| (*b, e.to_string()))
-                                        .collect();
-                                    w.create_element("BaseUnit")
-                                        .with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str())))
-                                        .write_empty()?;
-                                    for (name, factor) in unit.display {
-                                        w.create_element("DisplayUnit")
-                                            .with_attributes([
-                                                ("name", *name),
-                                                ("factor", num(*factor).as_str()),
-                                            ])
-                                            .write_empty()?;
-                                    }
-                                    Ok(())
-                                })?;
-                        }
-                        Ok(())
-                    })?;
+                w.create_element("UnitDefinitions").write_inner_content(|w| {
+                    for unit in &used {
+                        w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
+                            let exps: Vec<(&str, String)> =
+                                unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
+                            w.create_element("BaseUnit")
+                                .with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str())))
+                                .write_empty()?;
+                            for (name, factor) in unit.display {
+                                w.create_element("DisplayUnit")
+                                    .with_attributes([("name", *name), ("factor", num(*factor).as_str())])
+                                    .write_empty()?;
+                            }
+                            Ok(())
+                        })?;
+                    }
+                    Ok(())
+                })?;
             }
             if !info.enumerations.is_empty() {
-                w.create_element("TypeDefinitions")
-                    .write_inner_content(|w| {
-                        for e in info.enumerations {
-                            w.create_element("SimpleType")
-                                .with_attribute(("name", e.name))
-                                .write_inner_content(|w| {
-                                    w.create_element("Enumeration").write_inner_content(|w| {
-                                        for (i, item) in e.items.iter().enumerate() {
-                                            w.create_element("Item")
-                                                .with_attributes([
-                                                    ("name", item.name),
-                                                    ("value", (i + 1).to_string().as_str()),
-                                                    ("description", item.description),
-                                                ])
-                                                .write_empty()?;
-                                        }
-                                        Ok(())
-                                    })?;
-                                    Ok(())
-                                })?;
-                        }
-                        Ok(())
-                    })?;
+                w.create_element("TypeDefinitions").write_inner_content(|w| {
+                    for e in info.enumerations {
+                        w.create_element("SimpleType").with_attribute(("name", e.name)).write_inner_content(|w| {
+                            w.create_element("Enumeration").write_inner_content(|w| {
+                                for (i, item) in e.items.iter().enumerate() {
+                                    w.create_element("Item")
+                                        .with_attributes([
+                                            ("name", item.name),
+                                            ("value", (i + 1).to_string().as_str()),
+                                            ("description", item.description),
+                                        ])
+                                        .write_empty()?;
+                                }
+                                Ok(())
+                            })?;
+                            Ok(())
+                        })?;
+                    }
+                    Ok(())
+                })?;
             }
             w.create_element("LogCategories").write_inner_content(|w| {
                 for c in &LOG_CATEGORIES {
@@ -147,57 +127,14 @@ fn write<M: FmuModel>(guid: &str) -> String {
                     ("stepSize", num(step).as_str()),
                 ])
                 .write_empty()?;
-            w.create_element("ModelVariables")
-                .write_inner_content(|w| {
-                    let template = M::new(&Default::default());
-                    for (vr, v) in vars.iter().enumerate() {
-                        write_variable(w, vr, v, &template)?;
-                    }
-                    Ok(())
-                })?;
-            w.create_element("ModelStructure")
-                .write_inner_content(|w| {
-                    let outputs: Vec<(usize, &Variable<M>)> = vars
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, v)| v.causality == Causality::Output)
-                        .collect();
-                    if !outputs.is_empty() {
-                        w.create_element("Outputs").write_inner_content(|w| {
-                            for (i, v) in &outputs {
-                                let deps: Vec<String> = v
-                                    .depends_on
-                                    .iter()
-                                    .map(|name| {
-                                        vars.iter()
-                                            .position(|x| x.name == *name)
-                                            .map(|p| (p + 1).to_string())
-                                            .unwrap_or_else(|| format!("?{name}"))
-                                    })
-                                    .collect();
-                                w.create_element("Unknown")
-                                    .with_attributes([
-                                        ("index", (i + 1).to_string().as_str()),
-                                        ("dependencies", deps.join(" ").as_str()),
-                                    ])
-                                    .write_empty()?;
-                            }
-                            Ok(())
-                        })?;
-                        // Initial values of the outputs may depend on any parameter or input, which
-                        // is what an absent dependencies attribute says.
-                        w.create_element("InitialUnknowns")
-                            .write_inner_content(|w| {
-                                for (i, _) in &outputs {
-                                    w.create_element("Unknown")
-                                        .with_attribute(("index", (i + 1).to_string().as_str()))
-                                        .write_empty()?;
-                                }
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
+            w.create_element("ModelVariables").write_inner_content(|w| {
+                let template = M::new(&Default::default());
+                for (vr, v) in vars.iter().enumerate() {
+                    write_variable(w, vr, v, &template)?;
+                }
+                Ok(())
+            })?;
+            w.create_element("ModelStructure").write_inner_content(|w| write_structure(w, vars))?;
             Ok(())
         });
     let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
@@ -205,12 +142,43 @@ fn write<M: FmuModel>(guid: &str) -> String {
     xml
 }
 
-fn write_variable<M>(
-    w: &mut Writer<Vec<u8>>,
-    vr: usize,
-    v: &Variable<M>,
-    template: &M,
-) -> std::io::Result<()> {
+/// ModelStructure (FMI 2.0 section 2.2.8): every output with the inputs it depends on
+/// directly, then the initial unknowns (outputs and calculated parameters, which may depend
+/// on any parameter or input, as an absent `dependencies` says).
+fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
+    let index_of = |name: &str| {
+        vars.iter().position(|x| x.name == name).map(|p| (p + 1).to_string()).unwrap_or_else(|| format!("?{name}"))
+    };
+    let outputs: Vec<usize> = (0..vars.len()).filter(|&i| vars[i].causality == Causality::Output).collect();
+    if !outputs.is_empty() {
+        w.create_element("Outputs").write_inner_content(|w| {
+            for &i in &outputs {
+                let deps: Vec<String> = vars[i].depends_on.iter().map(|n| index_of(n)).collect();
+                w.create_element("Unknown")
+                    .with_attributes([
+                        ("index", (i + 1).to_string().as_str()),
+                        ("dependencies", deps.join(" ").as_str()),
+                    ])
+                    .write_empty()?;
+            }
+            Ok(())
+        })?;
+    }
+    let initial: Vec<usize> = (0..vars.len())
+        .filter(|&i| matches!(vars[i].causality, Causality::Output | Causality::CalculatedParameter))
+        .collect();
+    if !initial.is_empty() {
+        w.create_element("InitialUnknowns").write_inner_content(|w| {
+            for &i in &initial {
+                w.create_element("Unknown").with_attribute(("index", (i + 1).to_string().as_str())).write_empty()?;
+            }
+            Ok(())
+        })?;
+    }
+    Ok(())
+}
+
+fn write_variable<M>(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable<M>, template: &M) -> std::io::Result<()> {
     let vr_text = vr.to_string();
     let mut attrs: Vec<(&str, &str)> = vec![("name", v.name), ("valueReference", &vr_text)];
     if !v.description.is_empty() {
@@ -222,40 +190,36 @@ fn write_variable<M>(
     if v.causality == Causality::Parameter {
         attrs.push(("initial", "exact"));
     }
-    w.create_element("ScalarVariable")
-        .with_attributes(attrs)
-        .write_inner_content(|w| {
-            let mut inner: Vec<(&str, String)> = Vec::new();
-            let start = match &v.access {
-                Access::Real { get, .. } => num(get(template)),
-                Access::Integer { get, .. } | Access::Enumeration { get, .. } => {
-                    get(template).to_string()
-                }
-                Access::Boolean { get, .. } => get(template).to_string(),
-                Access::Str { get, .. } => get(template),
-            };
-            if let Access::Enumeration { type_name, .. } = &v.access {
-                inner.push(("declaredType", type_name.to_string()));
-            }
-            if let Some(u) = v.unit {
-                inner.push(("unit", u.to_string()));
-            }
-            if let Some(d) = v.display_unit {
-                inner.push(("displayUnit", d.to_string()));
-            }
-            if let Some(m) = v.min {
-                inner.push(("min", num(m)));
-            }
-            if let Some(m) = v.max {
-                inner.push(("max", num(m)));
-            }
-            if has_start {
-                inner.push(("start", start));
-            }
-            w.create_element(v.type_tag())
-                .with_attributes(inner.iter().map(|(k, val)| (*k, val.as_str())))
-                .write_empty()?;
-            Ok(())
-        })?;
+    w.create_element("ScalarVariable").with_attributes(attrs).write_inner_content(|w| {
+        let mut inner: Vec<(&str, String)> = Vec::new();
+        let start = match &v.access {
+            Access::Real { get, .. } => num(get(template)),
+            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(template).to_string(),
+            Access::Boolean { get, .. } => get(template).to_string(),
+            Access::Str { get, .. } => get(template),
+        };
+        if let Access::Enumeration { type_name, .. } = &v.access {
+            inner.push(("declaredType", type_name.to_string()));
+        }
+        if let Some(u) = v.unit {
+            inner.push(("unit", u.to_string()));
+        }
+        if let Some(d) = v.display_unit {
+            inner.push(("displayUnit", d.to_string()));
+        }
+        if let Some(m) = v.min {
+            inner.push(("min", num(m)));
+        }
+        if let Some(m) = v.max {
+            inner.push(("max", num(m)));
+        }
+        if has_start {
+            inner.push(("start", start));
+        }
+        w.create_element(v.type_tag())
+            .with_attributes(inner.iter().map(|(k, val)| (*k, val.as_str())))
+            .write_empty()?;
+        Ok(())
+    })?;
     Ok(())
 }

@@ -21,9 +21,7 @@ pub fn resource_path(uri: &str) -> Option<PathBuf> {
     } else {
         return None;
     };
-    let decoded = percent_encoding::percent_decode_str(&path)
-        .decode_utf8()
-        .ok()?;
+    let decoded = percent_encoding::percent_decode_str(&path).decode_utf8().ok()?;
     Some(PathBuf::from(decoded.into_owned()))
 }
 

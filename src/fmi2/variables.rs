@@ -10,6 +10,8 @@ pub enum Causality {
     Input,
     /// A value the master reads every step.
     Output,
+    /// A value the FMU computes from parameters during initialisation (designed gains).
+    CalculatedParameter,
     /// An internal value exposed for diagnostics.
     Local,
 }
@@ -21,6 +23,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::CalculatedParameter => "calculatedParameter",
             Causality::Local => "local",
         }
     }
@@ -154,23 +157,11 @@ impl<M> Variable<M> {
         get: fn(&M) -> i32,
         set: Option<fn(&mut M, i32)>,
     ) -> Self {
-        Self::new(
-            name,
-            Access::Enumeration {
-                type_name,
-                get,
-                set,
-            },
-        )
-        .variability(Variability::Discrete)
+        Self::new(name, Access::Enumeration { type_name, get, set }).variability(Variability::Discrete)
     }
 
     /// A String variable.
-    pub fn string(
-        name: &'static str,
-        get: fn(&M) -> String,
-        set: Option<fn(&mut M, &str)>,
-    ) -> Self {
+    pub fn string(name: &'static str, get: fn(&M) -> String, set: Option<fn(&mut M, &str)>) -> Self {
         Self::new(name, Access::Str { get, set }).variability(Variability::Discrete)
     }
 
@@ -191,6 +182,13 @@ impl<M> Variable<M> {
     pub fn output(mut self, depends_on: &'static [&'static str]) -> Self {
         self.causality = Causality::Output;
         self.depends_on = depends_on;
+        self
+    }
+
+    /// A parameter the FMU calculates at initialisation.
+    pub fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
         self
     }
 
@@ -259,10 +257,7 @@ impl<M> Variable<M> {
         }
         match (self.causality, self.variability) {
             (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => {
-                matches!(
-                    state,
-                    S::Instantiated | S::InitializationMode | S::StepComplete
-                )
+                matches!(state, S::Instantiated | S::InitializationMode | S::StepComplete)
             }
             (Causality::Parameter, _) => matches!(state, S::Instantiated | S::InitializationMode),
             _ => false,
@@ -271,14 +266,14 @@ impl<M> Variable<M> {
 }
 
 /// A Real variable read from and written to a field path of the model struct:
-/// `real_var!(Plant, "u", inputs.u)`.
+/// `real_var!(Plant, "u", inputs.u)`, `real_var!(C, "q_th", params.weights.q[0])`.
 #[macro_export]
 macro_rules! real_var {
-    ($t:ty, $name:expr, $($p:ident).+) => {
+    ($t:ty, $name:expr, $($place:tt)+) => {
         $crate::fmi2::Variable::real(
             $name,
-            |m: &$t| m.$($p).+,
-            Some(|m: &mut $t, v: f64| m.$($p).+ = v),
+            |m: &$t| m.$($place)+,
+            Some(|m: &mut $t, v: f64| m.$($place)+ = v),
         )
     };
 }

@@ -64,11 +64,7 @@ impl Coefficients {
 
     /// dz/dt for voltage `v` and disturbance torque `tau_d`.
     pub fn derivative(&self, z: &[f64; 3], v: f64, tau_d: f64) -> [f64; 3] {
-        [
-            z[1],
-            self.acceleration(z, tau_d),
-            (self.effective_voltage(v) - self.rm * z[2]) / self.lm,
-        ]
+        [z[1], self.acceleration(z, tau_d), (self.effective_voltage(v) - self.rm * z[2]) / self.lm]
     }
 
     /// Whether a friction torque acts, so that a sign change of omega means a stop.
@@ -90,8 +86,7 @@ impl Coefficients {
             for i in 0..3 {
                 z[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
-            if self.has_friction() && omega_before != 0.0 && z[1].signum() != omega_before.signum()
-            {
+            if self.has_friction() && omega_before != 0.0 && z[1].signum() != omega_before.signum() {
                 z[1] = 0.0;
             }
         }

@@ -5,9 +5,7 @@ use std::sync::OnceLock;
 
 use super::params::{GravityModel, Integrator};
 use super::AeroPendulum;
-use crate::fmi2::{
-    EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable,
-};
+use crate::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::real_var;
 use crate::units::UNITS;
 
@@ -23,31 +21,16 @@ static INFO: ModelInfo = ModelInfo {
         EnumType {
             name: "GravityModel",
             items: &[
-                EnumItem {
-                    name: "linear",
-                    description: "K theta (Eq. 10)",
-                },
-                EnumItem {
-                    name: "sin",
-                    description: "K sin(theta), theta from the hanging vertical",
-                },
+                EnumItem { name: "linear", description: "K theta (Eq. 10)" },
+                EnumItem { name: "sin", description: "K sin(theta), theta from the hanging vertical" },
             ],
         },
         EnumType {
             name: "Integrator",
             items: &[
-                EnumItem {
-                    name: "auto",
-                    description: "exact ZOH when linear, RK4 otherwise",
-                },
-                EnumItem {
-                    name: "zoh",
-                    description: "exact zero-order hold (linear model only)",
-                },
-                EnumItem {
-                    name: "rk4",
-                    description: "classical RK4 with bounded substeps",
-                },
+                EnumItem { name: "auto", description: "exact ZOH when linear, RK4 otherwise" },
+                EnumItem { name: "zoh", description: "exact zero-order hold (linear model only)" },
+                EnumItem { name: "rk4", description: "classical RK4 with bounded substeps" },
             ],
         },
     ],
@@ -73,20 +56,12 @@ fn integrator_from(v: i32) -> Integrator {
 fn declare() -> Vec<Variable<AeroPendulum>> {
     type P = AeroPendulum;
     vec![
-        real_var!(P, "u", inputs.u)
-            .input()
-            .unit("V")
-            .describe("Motor voltage command from the controller"),
+        real_var!(P, "u", inputs.u).input().unit("V").describe("Motor voltage command from the controller"),
         real_var!(P, "u_dist", inputs.u_dist)
             .input()
             .unit("V")
-            .describe(
-                "Actuator disturbance added to u after the controller's saturation (scenario D)",
-            ),
-        real_var!(P, "tau_d", inputs.tau_d)
-            .input()
-            .unit("N.m")
-            .describe("Disturbance torque on the arm (scenario E)"),
+            .describe("Actuator disturbance added to u after the controller's saturation (scenario D)"),
+        real_var!(P, "tau_d", inputs.tau_d).input().unit("N.m").describe("Disturbance torque on the arm (scenario E)"),
         Variable::real("theta", |m: &P| m.theta(), None)
             .output(&[])
             .unit_display("rad", "deg")
@@ -99,61 +74,21 @@ fn declare() -> Vec<Variable<AeroPendulum>> {
             .output(&["tau_d"])
             .unit_display("rad/s2", "deg/s2")
             .describe("Arm pitch acceleration (depends directly on tau_d)"),
-        Variable::real("I", |m: &P| m.current(), None)
-            .output(&[])
-            .unit("A")
-            .describe("Motor current"),
+        Variable::real("I", |m: &P| m.current(), None).output(&[]).unit("A").describe("Motor current"),
         real_var!(P, "Kt", params.kt)
             .parameter()
             .unit("N.m/A")
             .describe("Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)"),
-        real_var!(P, "J", params.j)
-            .parameter()
-            .unit("kg.m2")
-            .min(0.0)
-            .describe("Arm inertia"),
-        real_var!(P, "B", params.b)
-            .parameter()
-            .unit("N.m.s/rad")
-            .min(0.0)
-            .describe("Viscous friction coefficient"),
-        real_var!(P, "K", params.k)
-            .parameter()
-            .unit("N.m/rad")
-            .min(0.0)
-            .describe("Restoring (gravity) stiffness"),
-        real_var!(P, "Rm", params.rm)
-            .parameter()
-            .unit("Ohm")
-            .min(0.0)
-            .describe("Armature resistance"),
-        real_var!(P, "Lm", params.lm)
-            .parameter()
-            .unit("H")
-            .min(0.0)
-            .describe("Armature inductance"),
-        real_var!(P, "theta_0", params.theta_0)
-            .parameter()
-            .unit_display("rad", "deg")
-            .describe("Initial arm angle"),
-        real_var!(P, "omega_0", params.omega_0)
-            .parameter()
-            .unit_display("rad/s", "deg/s")
-            .describe("Initial arm rate"),
-        real_var!(P, "I_0", params.i_0)
-            .parameter()
-            .unit("A")
-            .describe("Initial motor current"),
-        real_var!(P, "m_p", params.m_p)
-            .parameter()
-            .unit("kg")
-            .min(0.0)
-            .describe("Added point mass (scenario B)"),
-        real_var!(P, "l_p", params.l_p)
-            .parameter()
-            .unit("m")
-            .min(0.0)
-            .describe("Lever arm of the added mass"),
+        real_var!(P, "J", params.j).parameter().unit("kg.m2").min(0.0).describe("Arm inertia"),
+        real_var!(P, "B", params.b).parameter().unit("N.m.s/rad").min(0.0).describe("Viscous friction coefficient"),
+        real_var!(P, "K", params.k).parameter().unit("N.m/rad").min(0.0).describe("Restoring (gravity) stiffness"),
+        real_var!(P, "Rm", params.rm).parameter().unit("Ohm").min(0.0).describe("Armature resistance"),
+        real_var!(P, "Lm", params.lm).parameter().unit("H").min(0.0).describe("Armature inductance"),
+        real_var!(P, "theta_0", params.theta_0).parameter().unit_display("rad", "deg").describe("Initial arm angle"),
+        real_var!(P, "omega_0", params.omega_0).parameter().unit_display("rad/s", "deg/s").describe("Initial arm rate"),
+        real_var!(P, "I_0", params.i_0).parameter().unit("A").describe("Initial motor current"),
+        real_var!(P, "m_p", params.m_p).parameter().unit("kg").min(0.0).describe("Added point mass (scenario B)"),
+        real_var!(P, "l_p", params.l_p).parameter().unit("m").min(0.0).describe("Lever arm of the added mass"),
         Variable::enumeration(
             "gravity",
             "GravityModel",
@@ -209,11 +144,7 @@ impl FmuModel for AeroPendulum {
 
     fn initialize(&mut self, _start_time: f64, log: &mut ModelLog) -> Result<(), ModelError> {
         AeroPendulum::initialize(self).map_err(ModelError::error)?;
-        let how = if self.params.uses_zoh() {
-            "exact zero-order hold"
-        } else {
-            "RK4"
-        };
+        let how = if self.params.uses_zoh() { "exact zero-order hold" } else { "RK4" };
         log.event(format!("AeroPendulum initialised, integrating with {how}"));
         Ok(())
     }

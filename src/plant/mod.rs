@@ -39,10 +39,7 @@ pub struct AeroPendulum {
 impl AeroPendulum {
     /// A plant with the given parameters, not yet initialised.
     pub fn new(params: PlantParams) -> Self {
-        AeroPendulum {
-            params,
-            ..Default::default()
-        }
+        AeroPendulum { params, ..Default::default() }
     }
 
     /// Checks the parameters and sets the initial state from theta_0, omega_0, I_0.
@@ -89,8 +86,7 @@ impl AeroPendulum {
 
     /// Arm acceleration at the current state and inputs, rad/s^2 (depends on tau_d).
     pub fn thetaddot(&self) -> f64 {
-        self.coefficients()
-            .acceleration(&self.state(), self.inputs.tau_d)
+        self.coefficients().acceleration(&self.state(), self.inputs.tau_d)
     }
 
     /// Motor current, A.
@@ -113,21 +109,12 @@ impl AeroPendulum {
                 zoh.step(&mut self.z, v, tau_d);
             }
         } else {
-            c.rk4(
-                &mut self.z,
-                v,
-                tau_d,
-                h,
-                substeps(h, self.params.rk4_max_substep),
-            );
+            c.rk4(&mut self.z, v, tau_d, h, substeps(h, self.params.rk4_max_substep));
         }
         if self.z.iter().all(|x| x.is_finite()) {
             Ok(())
         } else {
-            Err(format!(
-                "the plant state diverged to {:?}; check the parameters",
-                self.z
-            ))
+            Err(format!("the plant state diverged to {:?}; check the parameters", self.z))
         }
     }
 }

@@ -93,10 +93,7 @@ impl Default for PlantParams {
 impl PlantParams {
     /// Whether every nonlinear option is off (then the exact ZOH applies).
     pub fn is_linear(&self) -> bool {
-        self.gravity == GravityModel::Linear
-            && self.tau_c == 0.0
-            && self.tau_s == 0.0
-            && self.v_db == 0.0
+        self.gravity == GravityModel::Linear && self.tau_c == 0.0 && self.tau_s == 0.0 && self.v_db == 0.0
     }
 
     /// Whether the state is advanced by the exact zero-order hold.
@@ -111,23 +108,16 @@ impl PlantParams {
     /// Checks what the declared bounds cannot: strict positivity and consistent options.
     /// The error names the parameter.
     pub fn validate(&self) -> Result<(), String> {
-        let positive = [
-            ("J", self.j),
-            ("Lm", self.lm),
-            ("Rm", self.rm),
-            ("rk4_max_substep", self.rk4_max_substep),
-        ];
+        let positive = [("J", self.j), ("Lm", self.lm), ("Rm", self.rm), ("rk4_max_substep", self.rk4_max_substep)];
         for (name, v) in positive {
             if v.is_nan() || v <= 0.0 {
                 return Err(format!("parameter {name} = {v} must be > 0"));
             }
         }
         if self.integrator == Integrator::Zoh && !self.is_linear() {
-            return Err(
-                "parameter integrator = zoh needs the linear model: gravity = linear and \
+            return Err("parameter integrator = zoh needs the linear model: gravity = linear and \
                  tau_c = tau_s = v_db = 0"
-                    .into(),
-            );
+                .into());
         }
         Ok(())
     }

@@ -28,10 +28,7 @@ impl Zoh {
         m[(2, 2)] = -c.rm / c.lm;
         m[(2, 3)] = 1.0 / c.lm;
         let e = (m * h).exp();
-        Zoh {
-            ad: e.fixed_view::<3, 3>(0, 0).into_owned(),
-            bd: e.fixed_view::<3, 2>(0, 3).into_owned(),
-        }
+        Zoh { ad: e.fixed_view::<3, 3>(0, 0).into_owned(), bd: e.fixed_view::<3, 2>(0, 3).into_owned() }
     }
 
     /// Advances `z` by one step with `v` and `tau_d` held.

@@ -12,14 +12,8 @@ use vtol_fmi::fmi2::FmuModel;
 /// Messages received by the logger: (status, category, message).
 pub type Sink = Mutex<Vec<(i32, String, String)>>;
 
-type SixArgLogger = unsafe extern "C" fn(
-    *mut c_void,
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const c_char,
-);
+type SixArgLogger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char);
 
 unsafe extern "C" fn record(
     env: *mut c_void,
@@ -30,16 +24,10 @@ unsafe extern "C" fn record(
     msg: *const c_char,
 ) {
     let sink = unsafe { &*(env as *const Sink) };
-    let fmt = unsafe { CStr::from_ptr(format) }
-        .to_string_lossy()
-        .into_owned();
+    let fmt = unsafe { CStr::from_ptr(format) }.to_string_lossy().into_owned();
     assert_eq!(fmt, "%s", "the message must never be the format string");
-    let cat = unsafe { CStr::from_ptr(category) }
-        .to_string_lossy()
-        .into_owned();
-    let m = unsafe { CStr::from_ptr(msg) }
-        .to_string_lossy()
-        .into_owned();
+    let cat = unsafe { CStr::from_ptr(category) }.to_string_lossy().into_owned();
+    let m = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
     sink.lock().unwrap().push((status, cat, m));
 }
 
@@ -53,14 +41,7 @@ pub fn callbacks(sink: &Sink) -> Fmi2CallbackFunctions {
     let logger = unsafe {
         std::mem::transmute::<
             SixArgLogger,
-            unsafe extern "C" fn(
-                Fmi2ComponentEnvironment,
-                Fmi2String,
-                c_int,
-                Fmi2String,
-                Fmi2String,
-                ...
-            ),
+            unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...),
         >(record)
     };
     Fmi2CallbackFunctions {
@@ -90,37 +71,16 @@ impl<M: FmuModel> Inst<M> {
         let cb = Box::new(callbacks(&sink));
         let name = CString::new(name).unwrap();
         let g = CString::new(g).unwrap();
-        let c = unsafe {
-            api::instantiate::<M>(
-                name.as_ptr(),
-                kind,
-                g.as_ptr(),
-                c"file:///tmp".as_ptr(),
-                &*cb,
-                0,
-                0,
-            )
-        };
+        let c = unsafe { api::instantiate::<M>(name.as_ptr(), kind, g.as_ptr(), c"file:///tmp".as_ptr(), &*cb, 0, 0) };
         if c.is_null() {
             let msgs = sink.lock().unwrap().clone();
             return Err(msgs);
         }
-        Ok(Inst {
-            c,
-            sink,
-            _callbacks: cb,
-            _m: std::marker::PhantomData,
-        })
+        Ok(Inst { c, sink, _callbacks: cb, _m: std::marker::PhantomData })
     }
 
     pub fn log_text(&self) -> String {
-        self.sink
-            .lock()
-            .unwrap()
-            .iter()
-            .map(|(_, _, m)| m.as_str())
-            .collect::<Vec<_>>()
-            .join("\n")
+        self.sink.lock().unwrap().iter().map(|(_, _, m)| m.as_str()).collect::<Vec<_>>().join("\n")
     }
 
     pub fn clear_log(&self) {
@@ -128,25 +88,11 @@ impl<M: FmuModel> Inst<M> {
     }
 
     pub fn last_message(&self) -> String {
-        self.sink
-            .lock()
-            .unwrap()
-            .last()
-            .map(|(_, _, m)| m.clone())
-            .unwrap_or_default()
+        self.sink.lock().unwrap().last().map(|(_, _, m)| m.clone()).unwrap_or_default()
     }
 
     pub fn setup(&self, stop: Option<f64>) -> Fmi2Status {
-        unsafe {
-            api::setup_experiment::<M>(
-                self.c,
-                0,
-                0.0,
-                0.0,
-                stop.is_some() as i32,
-                stop.unwrap_or(0.0),
-            )
-        }
+        unsafe { api::setup_experiment::<M>(self.c, 0, 0.0, 0.0, stop.is_some() as i32, stop.unwrap_or(0.0)) }
     }
 
     pub fn enter_init(&self) -> Fmi2Status {
@@ -205,8 +151,5 @@ impl<M: FmuModel> Drop for Inst<M> {
 
 /// The value reference of a variable by name.
 pub fn vr<M: FmuModel>(name: &str) -> u32 {
-    M::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}")) as u32
+    M::variables().iter().position(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")) as u32
 }

@@ -15,14 +15,8 @@ pub fn golden_dir() -> PathBuf {
 
 /// A packaged FMU in dist/ (built by `fmu-build build`, which tests/run.sh runs first).
 pub fn dist_fmu(name: &str) -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("dist")
-        .join(format!("{name}.fmu"));
-    assert!(
-        p.exists(),
-        "{} is missing: run `cargo run --release -p fmu-build -- build` first",
-        p.display()
-    );
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist").join(format!("{name}.fmu"));
+    assert!(p.exists(), "{} is missing: run `cargo run --release -p fmu-build -- build` first", p.display());
     p
 }
 
@@ -36,8 +30,7 @@ pub struct Golden {
 impl Golden {
     pub fn load(name: &str) -> Golden {
         let path = golden_dir().join(name);
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let mut params = HashMap::new();
         let mut columns = Vec::new();
         let mut rows = Vec::new();
@@ -49,25 +42,14 @@ impl Golden {
             } else if columns.is_empty() {
                 columns = line.split(',').map(|s| s.trim().to_string()).collect();
             } else if !line.trim().is_empty() {
-                rows.push(
-                    line.split(',')
-                        .map(|s| s.trim().parse::<f64>().expect("number"))
-                        .collect(),
-                );
+                rows.push(line.split(',').map(|s| s.trim().parse::<f64>().expect("number")).collect());
             }
         }
-        Golden {
-            params,
-            columns,
-            rows,
-        }
+        Golden { params, columns, rows }
     }
 
     pub fn col(&self, name: &str) -> usize {
-        self.columns
-            .iter()
-            .position(|c| c == name)
-            .unwrap_or_else(|| panic!("no column {name}"))
+        self.columns.iter().position(|c| c == name).unwrap_or_else(|| panic!("no column {name}"))
     }
 
     pub fn column(&self, name: &str) -> Vec<f64> {
@@ -80,20 +62,14 @@ impl Golden {
     }
 
     pub fn param_vec(&self, name: &str) -> Vec<f64> {
-        self.params[name]
-            .split_whitespace()
-            .map(|s| s.parse().expect("number"))
-            .collect()
+        self.params[name].split_whitespace().map(|s| s.parse().expect("number")).collect()
     }
 }
 
 /// Largest |a - b| / scale over two sequences.
 pub fn max_err(a: &[f64], b: &[f64], scale: f64) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs() / scale)
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x - y).abs() / scale).fold(0.0, f64::max)
 }
 
 /// Largest magnitude in a sequence (the scale of a relative tolerance), at least 1e-300.
@@ -159,11 +135,7 @@ pub fn check_plant_case(case: &PlantCase, g: &Golden, sim: &[[f64; 3]]) {
             err <= TOL,
             "{} column {name}: max {} error {err:e} > {TOL:e}",
             case.file,
-            if case.relative {
-                "relative"
-            } else {
-                "absolute"
-            }
+            if case.relative { "relative" } else { "absolute" }
         );
     }
 }

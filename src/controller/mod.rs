@@ -1,0 +1,209 @@
+//! The LQI and LQ-RVI trackers (SPEC.md sections 1, 3 and 6), free of any FMI type.
+
+pub mod estimators;
+mod fmu;
+pub mod law;
+pub mod params;
+pub mod riccati;
+pub mod sampling;
+
+use std::cell::Cell;
+
+use serde::{Deserialize, Serialize};
+
+use estimators::{quantize, DoubleDerivative};
+use law::{LawInputs, LawState, TickOutput};
+use params::{ControllerParams, GainSource, MeasuredDerivative, ReferenceDerivative};
+use riccati::design;
+use sampling::SampleClock;
+
+/// The controller's inputs at the current communication point.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ControllerInputs {
+    /// Reference angle, rad.
+    pub theta_ref: f64,
+    /// Measured angle, rad.
+    pub theta: f64,
+    /// Measured rate, rad/s (used when the measured-derivative source is `inputs`).
+    pub thetadot: f64,
+    /// Measured acceleration, rad/s^2 (idem).
+    pub thetaddot: f64,
+    /// Noise added to the error (scenario C), rad.
+    pub e_noise: f64,
+    /// Reference rate, rad/s (used when the reference-derivative source is `inputs`).
+    pub theta_ref_dot: f64,
+    /// Reference acceleration, rad/s^2 (idem).
+    pub theta_ref_ddot: f64,
+}
+
+/// One tick's result together with the estimator samples it would commit.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Pending {
+    out: TickOutput,
+    theta_m: f64,
+    meas_d: (f64, f64),
+    ref_d: (f64, f64),
+}
+
+/// The sampled LQI / LQ-RVI tracker.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct LqRviController {
+    /// Parameters.
+    pub params: ControllerParams,
+    /// Inputs, held between ticks.
+    pub inputs: ControllerInputs,
+    gains: [f64; 4],
+    riccati_residual: f64,
+    law_state: LawState,
+    measured: DoubleDerivative,
+    reference: DoubleDerivative,
+    clock: SampleClock,
+    time: f64,
+    held: TickOutput,
+    initialized: bool,
+    /// The tick at the current sample instant from the current inputs, not yet committed;
+    /// derived (cleared whenever an input changes), so not saved.
+    #[serde(skip)]
+    pending: Cell<Option<Pending>>,
+}
+
+impl LqRviController {
+    /// A controller with the given parameters, not yet initialised.
+    pub fn new(params: ControllerParams) -> Self {
+        LqRviController { params, ..Default::default() }
+    }
+
+    /// The gains the law uses (designed or explicit), or the reason there are none.
+    pub fn compute_gains(&self) -> Result<([f64; 4], f64), String> {
+        match self.params.gain_source {
+            GainSource::Explicit => Ok((self.params.explicit_k, 0.0)),
+            GainSource::Riccati => {
+                design(&self.params.design, &self.params.weights).map(|d| (d.k, d.relative_residual))
+            }
+        }
+    }
+
+    /// Checks the parameters, designs the gains and starts the sample clock at `start_time`.
+    pub fn initialize(&mut self, start_time: f64) -> Result<(), String> {
+        self.params.validate()?;
+        let (gains, residual) = self.compute_gains()?;
+        self.gains = gains;
+        self.riccati_residual = residual;
+        self.law_state = LawState::default();
+        self.measured = DoubleDerivative::default();
+        self.reference = DoubleDerivative::default();
+        self.clock = SampleClock::new(start_time, self.params.law.t);
+        self.time = start_time;
+        self.held = TickOutput::default();
+        self.initialized = true;
+        self.pending.set(None);
+        Ok(())
+    }
+
+    /// The gains in use ([NaN; 4] before initialisation if the design fails).
+    pub fn gains(&self) -> [f64; 4] {
+        if self.initialized {
+            self.gains
+        } else {
+            self.compute_gains().map(|g| g.0).unwrap_or([f64::NAN; 4])
+        }
+    }
+
+    /// Relative residual of the Riccati solution (0 for explicit gains).
+    pub fn riccati_residual(&self) -> f64 {
+        if self.initialized {
+            self.riccati_residual
+        } else {
+            self.compute_gains().map(|g| g.1).unwrap_or(f64::NAN)
+        }
+    }
+
+    /// Replaces the inputs (the cached pending tick is dropped).
+    pub fn set_inputs(&mut self, inputs: ControllerInputs) {
+        self.inputs = inputs;
+        self.pending.set(None);
+    }
+
+    /// Mutable access to the inputs; drops the cached pending tick.
+    pub fn inputs_mut(&mut self) -> &mut ControllerInputs {
+        self.pending.set(None);
+        &mut self.inputs
+    }
+
+    fn compute_pending(&self) -> Pending {
+        let p = &self.params;
+        let t = p.law.t;
+        let cpr = u32::try_from(p.encoder_cpr).unwrap_or(0);
+        let theta_m = quantize(self.inputs.theta, cpr);
+        let meas_d = match p.measured_derivative {
+            MeasuredDerivative::Inputs => (self.inputs.thetadot, self.inputs.thetaddot),
+            MeasuredDerivative::Backward => self.measured.peek(theta_m, 0.0, t),
+            MeasuredDerivative::Dirty => self.measured.peek(theta_m, p.tau, t),
+        };
+        let r = self.inputs.theta_ref;
+        let ref_d = match p.reference_derivative {
+            ReferenceDerivative::Backward => self.reference.peek(r, 0.0, t),
+            ReferenceDerivative::Dirty => self.reference.peek(r, p.tau_r, t),
+            ReferenceDerivative::Inputs => (self.inputs.theta_ref_dot, self.inputs.theta_ref_ddot),
+        };
+        let x = LawInputs {
+            r,
+            theta: theta_m,
+            thetadot: meas_d.0,
+            thetaddot: meas_d.1,
+            noise: self.inputs.e_noise,
+            r_dot: ref_d.0,
+            r_ddot: ref_d.1,
+        };
+        let out = law::tick(&p.law, &self.gains(), &self.law_state, &x);
+        Pending { out, theta_m, meas_d, ref_d }
+    }
+
+    fn pending(&self) -> Pending {
+        if let Some(p) = self.pending.get() {
+            return p;
+        }
+        let p = self.compute_pending();
+        self.pending.set(Some(p));
+        p
+    }
+
+    /// What the outputs show now: at a sample instant, the tick from the current inputs
+    /// (direct feedthrough, not yet committed); between instants, the last tick, held.
+    pub fn output(&self) -> TickOutput {
+        if !self.initialized {
+            // Parameters may still change: nothing is cached before initialisation.
+            self.compute_pending().out
+        } else if self.clock.is_due(self.time) {
+            self.pending().out
+        } else {
+            self.held
+        }
+    }
+
+    /// Commits the tick at the current instant and moves the clock on.
+    fn commit_tick(&mut self) {
+        let p = self.pending();
+        self.law_state = p.out.state;
+        self.measured.commit(p.theta_m, p.meas_d);
+        self.reference.commit(self.inputs.theta_ref, p.ref_d);
+        self.held = p.out;
+        self.clock.advance();
+        self.pending.set(None);
+    }
+
+    /// Advances from `t` to `t + h` with the inputs held: one tick per sample instant in
+    /// [t, t + h), so any step size is handled exactly.
+    pub fn step(&mut self, t: f64, h: f64) {
+        let end = t + h;
+        while self.clock.due_before(end) {
+            self.commit_tick();
+        }
+        self.time = end;
+    }
+
+    /// Number of ticks committed so far.
+    pub fn ticks(&self) -> u64 {
+        self.clock.ticks()
+    }
+}
