@@ -1,5 +1,5 @@
-//! The packaged AeroPendulum.fmu loaded by a Rust importer (fmi-rs, the library behind
-//! fmusim): golden trajectories, FMU state, reset, threads, and the fmi-rs validator.
+//! The packaged FMUs loaded by a Rust importer (fmi-rs, the library behind fmusim): golden
+//! trajectories, FMU state, reset, threads, a wrong GUID.
 
 mod common;
 
@@ -18,7 +18,11 @@ struct Loaded {
 
 impl Loaded {
     fn new(name: &str) -> Loaded {
-        let builder = FMU2Builder::new(&dist_fmu("AeroPendulum")).expect("unzip and parse");
+        Self::of("AeroPendulum", name)
+    }
+
+    fn of(fmu: &str, name: &str) -> Loaded {
+        let builder = FMU2Builder::new(&dist_fmu(fmu)).expect("unzip and parse");
         let fmu = builder.instantiate_cs(name).expect("instantiate");
         Loaded { fmu, builder }
     }
@@ -164,4 +168,70 @@ fn wrong_guid_is_refused_by_the_binary() {
         false,
     );
     assert!(result.is_err(), "a wrong GUID must not instantiate");
+}
+
+/// Drives the controller with a varying measurement; returns u, eps, m bits per step.
+fn drive_controller(l: &Loaded, k0: usize, n: usize) -> Vec<[u64; 3]> {
+    let vrs: Vec<u32> = ["theta_ref", "theta", "thetadot", "thetaddot"].iter().map(|v| l.vr(v)).collect();
+    let outs: Vec<u32> = ["u", "eps", "m"].iter().map(|v| l.vr(v)).collect();
+    (k0..k0 + n)
+        .map(|k| {
+            let t = k as f64 * 0.002;
+            let th = 1.0 - (-t).exp() * (3.0 * t).cos();
+            l.ok(
+                l.fmu.setReal(&vrs, &[std::f64::consts::FRAC_PI_3, th, 0.4 * (3.0 * t).sin(), 0.1 * t.cos()]),
+                "inputs",
+            );
+            let mut y = [0.0; 3];
+            l.ok(l.fmu.getReal(&outs, &mut y), "outputs");
+            l.ok(l.fmu.doStep(t, 0.002, 0), "step");
+            y.map(f64::to_bits)
+        })
+        .collect()
+}
+
+#[test]
+fn controller_state_round_trips_and_reset_reruns_identically() {
+    let l = Loaded::of("LqRviController", "ctrl");
+    l.start(&[], &[("derivative_source", 3)]);
+    drive_controller(&l, 0, 400);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    l.ok(l.fmu.getFMUstate(&mut state), "get");
+    let first = drive_controller(&l, 400, 600);
+    l.ok(l.fmu.setFMUstate(state), "set");
+    assert_eq!(first, drive_controller(&l, 400, 600));
+    let mut size = 0usize;
+    l.ok(l.fmu.serializedFMUstateSize(state, &mut size), "size");
+    let mut bytes = vec![0u8; size];
+    l.ok(l.fmu.serializeFMUstate(state, &mut bytes), "serialize");
+    l.ok(l.fmu.freeFMUstate(&mut state), "free");
+    let other = Loaded::of("LqRviController", "ctrl2");
+    other.start(&[], &[]);
+    let mut restored: fmi2FMUstate = std::ptr::null_mut();
+    other.ok(other.fmu.deSerializeFMUstate(&bytes, &mut restored), "deserialize");
+    other.ok(other.fmu.setFMUstate(restored), "set restored");
+    assert_eq!(first, drive_controller(&other, 400, 600), "continues bit-identically in a new instance");
+    other.ok(other.fmu.freeFMUstate(&mut restored), "free");
+
+    l.ok(l.fmu.reset(), "reset");
+    l.start(&[], &[("derivative_source", 3)]);
+    let a = drive_controller(&l, 0, 1000);
+    l.ok(l.fmu.reset(), "reset");
+    l.start(&[], &[("derivative_source", 3)]);
+    assert_eq!(a, drive_controller(&l, 0, 1000));
+}
+
+#[test]
+fn controller_gains_are_designed_at_initialisation() {
+    let l = Loaded::of("LqRviController", "gains");
+    l.start(&[], &[]);
+    let names = ["gain_th", "gain_thd", "gain_thdd", "gain_eps", "riccati_residual"];
+    let vrs: Vec<u32> = names.iter().map(|n| l.vr(n)).collect();
+    let mut v = [0.0; 5];
+    l.ok(l.fmu.getReal(&vrs, &mut v), "get gains");
+    let want = [2.54521808, 3.88411585, 0.22732573, -6.67148948];
+    for (g, w) in v.iter().zip(want) {
+        assert!((g - w).abs() <= 1e-7, "{v:?}");
+    }
+    assert!(v[4] <= 1e-10, "residual {}", v[4]);
 }

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use common::dist_fmu;
 use fmi_rs::fmi2::builder::FMU2Builder;
+use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::model_description::{guid, model_description};
 use vtol_fmi::fmi2::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
@@ -38,6 +39,22 @@ fn check<M: FmuModel>() {
 #[test]
 fn aero_pendulum_description_is_committed_packed_and_valid() {
     check::<AeroPendulum>();
+}
+
+#[test]
+fn controller_description_is_committed_packed_and_valid() {
+    check::<LqRviController>();
+}
+
+#[test]
+fn controller_declares_direct_feedthrough_and_calculated_gains() {
+    let xml = model_description::<LqRviController>();
+    // u (index 8) depends on all seven inputs: direct feedthrough, declared truthfully.
+    assert!(xml.contains("<Unknown index=\"8\" dependencies=\"1 2 3 4 5 6 7\"/>"), "{xml}");
+    // e depends on theta_ref, theta and e_noise only.
+    assert!(xml.contains("<Unknown index=\"10\" dependencies=\"1 2 5\"/>"), "{xml}");
+    assert_eq!(xml.matches("causality=\"calculatedParameter\"").count(), 5);
+    assert!(xml.contains("stepSize=\"0.002\""));
 }
 
 #[test]

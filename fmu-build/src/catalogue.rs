@@ -1,5 +1,6 @@
 //! The FMUs this project ships: where each binary comes from and its modelDescription.
 
+use vtol_fmi::fmi2::docs::variable_table;
 use vtol_fmi::fmi2::model_description::model_description;
 use vtol_fmi::fmi2::FmuModel;
 
@@ -13,6 +14,8 @@ pub struct FmuSpec {
     pub lib_name: &'static str,
     /// Generates its modelDescription.xml from the model's declaration.
     pub xml: fn() -> String,
+    /// Generates the README table of its variables from the same declaration.
+    pub doc: fn() -> String,
 }
 
 fn xml_of<M: FmuModel>() -> String {
@@ -27,12 +30,14 @@ pub fn all() -> Vec<FmuSpec> {
             package: "aero-pendulum-fmu",
             lib_name: "aero_pendulum",
             xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
+            doc: variable_table::<vtol_fmi::plant::AeroPendulum>,
         },
         FmuSpec {
             identifier: "LqRviController",
             package: "lq-rvi-controller-fmu",
             lib_name: "lq_rvi_controller",
             xml: xml_of::<vtol_fmi::controller::LqRviController>,
+            doc: variable_table::<vtol_fmi::controller::LqRviController>,
         },
     ]
 }

@@ -29,6 +29,8 @@ enum Cmd {
         #[arg(long, default_value = "dist")]
         out: PathBuf,
     },
+    /// Print the markdown tables of every FMU's variables (as in the README).
+    Doc,
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
     Xml {
         /// Overwrite modelDescription/<Name>.xml with the generated XML.
@@ -54,6 +56,12 @@ fn run(cli: Cli) -> Result<(), String> {
             for (spec, xml) in specs.iter().zip(&xmls) {
                 let path = package::pack(&layout, spec, xml)?;
                 println!("packaged {}", path.display());
+            }
+            Ok(())
+        }
+        Cmd::Doc => {
+            for s in &specs {
+                println!("<!-- variables:{} -->\n{}<!-- /variables -->\n", s.identifier, (s.doc)());
             }
             Ok(())
         }

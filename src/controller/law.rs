@@ -147,3 +147,113 @@ pub fn tick(p: &LawParams, k: &[f64; 4], prev: &LawState, x: &LawInputs) -> Tick
         state,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(kind: ControllerKind, form: RviForm) -> LawParams {
+        LawParams {
+            kind,
+            form,
+            ka: 8.18,
+            alpha_max: 36.8,
+            delta_max: 25.6,
+            thd_max: 1.0,
+            thdd_max: 10.0,
+            t: 0.002,
+            u_max: 12.0,
+        }
+    }
+
+    const K: [f64; 4] = [1.0, 0.5, 0.1, -2.0];
+
+    #[test]
+    fn sech_is_exact_at_zero_and_never_overflows() {
+        assert_eq!(sech(0.0), 1.0);
+        assert!((sech(1.0) - 1.0 / 1f64.cosh()).abs() < 1e-15);
+        assert_eq!(sech(-3.0), sech(3.0));
+        for x in [710.0, 1e6, 1e300, f64::MAX] {
+            let s = sech(x);
+            assert!(s.is_finite() && (0.0..1e-300).contains(&s), "sech({x}) = {s}");
+        }
+    }
+
+    #[test]
+    fn lqi_is_eq_26_and_23() {
+        let p = params(ControllerKind::Lqi, RviForm::Recursive);
+        let x =
+            LawInputs { r: 1.0, theta: 0.25, thetadot: 0.5, thetaddot: -1.0, noise: 0.05, r_dot: 3.0, r_ddot: -7.0 };
+        let out = tick(&p, &K, &LawState { eps: 0.1, z: 0.1 }, &x);
+        let e = 1.0 - 0.25 + 0.05;
+        assert_eq!(out.e, e);
+        assert_eq!(out.state.eps, 0.1 + e * 0.002);
+        assert_eq!(out.m, 1.0);
+        assert_eq!(out.brk, 0.0);
+        let (k_thdd, thetaddot) = (0.1, -1.0);
+        let u = -(1.0 * 0.25 + 0.5 * 0.5 + k_thdd * thetaddot) - -2.0 * out.state.eps;
+        assert_eq!(out.u_raw, u);
+        assert_eq!(out.u, u);
+    }
+
+    #[test]
+    fn saturation_clips_at_u_max() {
+        let p = params(ControllerKind::Lqi, RviForm::Recursive);
+        let x = LawInputs { r: 0.0, theta: -100.0, ..Default::default() };
+        let out = tick(&p, &K, &LawState::default(), &x);
+        assert_eq!((out.u_raw, out.u), (100.0 + 2.0 * (100.0 * 0.002), 12.0));
+    }
+
+    #[test]
+    fn no_braking_when_q_is_not_negative() {
+        let p = params(ControllerKind::LqRvi, RviForm::Recursive);
+        for (rd, rdd) in [(0.0, -5.0), (2.0, 0.0), (2.0, 3.0), (-2.0, -3.0)] {
+            let x = LawInputs { r: 1.0, r_dot: rd, r_ddot: rdd, ..Default::default() };
+            let out = tick(&p, &K, &LawState::default(), &x);
+            assert_eq!(out.brk, 0.0, "q = {}", rd * rdd);
+        }
+    }
+
+    #[test]
+    fn braking_branch_follows_eq_34_and_37() {
+        let p = params(ControllerKind::LqRvi, RviForm::Recursive);
+        // Decelerating reference: q = r_ddot r_dot < 0.
+        let x = LawInputs { r: 1.0, theta: 0.9, thetadot: 0.3, r_dot: 0.5, r_ddot: -2.0, ..Default::default() };
+        let out = tick(&p, &K, &LawState { eps: 0.01, z: 0.01 }, &x);
+        let delta = 25.6 * (0.01 + 1.0 / (2.0f64 / 10.0).cosh());
+        let alpha = 36.8 * (0.01 + 1.0 / (0.5f64 / 1.0).cosh());
+        let q: f64 = -2.0 * 0.5;
+        let brk = -2.0 * (delta * q).tanh().powi(2);
+        let edot: f64 = 0.5 - 0.3;
+        let m = 1.0 / (alpha * edot * edot).cosh();
+        assert!((out.delta - delta).abs() < 1e-12 && (out.alpha - alpha).abs() < 1e-12);
+        assert!((out.brk - brk).abs() < 1e-12 && out.brk < 0.0);
+        assert!((out.m - m).abs() < 1e-12);
+        let eps = (0.01 + ((1.0 - 0.9) + 8.18 * brk) * 0.002) * m;
+        assert!((out.state.eps - eps).abs() < 1e-15, "{} vs {eps}", out.state.eps);
+    }
+
+    #[test]
+    fn large_error_rate_drives_m_to_zero_and_resets_the_integral() {
+        let p = params(ControllerKind::LqRvi, RviForm::Recursive);
+        let x = LawInputs { r: 1.0, theta: 0.0, thetadot: -50.0, ..Default::default() };
+        let out = tick(&p, &K, &LawState { eps: 5.0, z: 5.0 }, &x);
+        assert!(out.m < 1e-300, "m = {}", out.m);
+        assert_eq!(out.state.eps, 0.0);
+        assert!(out.u.is_finite());
+    }
+
+    #[test]
+    fn output_modulation_keeps_an_unmodulated_integrator() {
+        let p = params(ControllerKind::LqRvi, RviForm::OutputModulation);
+        let x = LawInputs { r: 1.0, theta: 0.5, thetadot: -0.2, ..Default::default() };
+        let out = tick(&p, &K, &LawState { eps: 0.0, z: 2.0 }, &x);
+        let z = 2.0 + 0.5 * 0.002;
+        assert_eq!(out.state.z, z);
+        assert!(out.m < 1.0 && out.m > 0.0);
+        assert_eq!(out.state.eps, z * out.m);
+        // The recursive form would have multiplied the running integral instead.
+        let rec = tick(&params(ControllerKind::LqRvi, RviForm::Recursive), &K, &LawState { eps: 2.0, z: 2.0 }, &x);
+        assert_eq!(rec.state.eps, (2.0 + 0.5 * 0.002) * rec.m);
+    }
+}

@@ -120,7 +120,7 @@ pub fn design(model: &DesignModel, w: &Weights) -> Result<LqDesign, String> {
     let k = [k_row[0], k_row[1], k_row[2], k_row[3]];
     let acl = a - b * k_row;
     let max_re = acl.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-    if !(max_re < 0.0) {
+    if max_re.is_nan() || max_re >= 0.0 {
         return Err(format!(
             "the design model (Kt, J, B, K, Rm, Lm) with these weights has no stabilising LQ gain \
              (closed-loop eigenvalue with real part {max_re:e})"

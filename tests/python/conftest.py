@@ -5,6 +5,8 @@ import pathlib
 
 import numpy as np
 import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
@@ -45,3 +47,67 @@ class Golden:
 @pytest.fixture
 def golden():
     return Golden
+
+
+def recording_callbacks(messages):
+    """fmi2CallbackFunctions whose logger appends (status, category, message) to `messages`.
+
+    fmpy's native logger proxy keeps the Python logger of the *last* callbacks it was given
+    in a process-wide variable; after a simulate_fmu(logger=...) call that logger is freed,
+    and every FMU2Slave left on fmpy's default callbacks then crashes on its first message.
+    Giving each slave its own callbacks (and re-registering the proxy) avoids that.
+    """
+    from ctypes import byref
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+    from fmpy import calloc, free
+
+    def log(env, name, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(log)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(cb))
+    return cb
+
+
+class Slave:
+    """An FMU2Slave with value references looked up by name."""
+
+    def __init__(self, name="AeroPendulum", instance="fmpy"):
+        path = fmu_path(name)
+        self.md = read_model_description(path)
+        self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.types = {v.name: v.type for v in self.md.modelVariables}
+        self.dir = extract(path)
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance)
+        self.messages = []
+        self.callbacks = recording_callbacks(self.messages)
+        self.fmu.instantiate(callbacks=self.callbacks)
+
+    def set(self, params):
+        for k, v in params.items():
+            if self.types[k] in ("Integer", "Enumeration"):
+                self.fmu.setInteger([self.vrs[k]], [int(v)])
+            else:
+                self.fmu.setReal([self.vrs[k]], [float(v)])
+
+    def start(self, params, exit=True):
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        self.set(params)
+        if exit:
+            self.fmu.exitInitializationMode()
+
+    def get(self, names):
+        return self.fmu.getReal([self.vrs[n] for n in names])
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+

@@ -1,0 +1,167 @@
+//! The controller as plain Rust against ctrl_lqi.csv and estimators.csv (1e-12), and the
+//! sampling rules of SPEC.md section 6.
+
+mod common;
+
+use common::Golden;
+use vtol_fmi::controller::estimators::{quantize, DoubleDerivative, Prefilter};
+use vtol_fmi::controller::law::ControllerKind;
+use vtol_fmi::controller::params::{ControllerParams, GainSource, MeasuredDerivative};
+use vtol_fmi::controller::{ControllerInputs, LqRviController};
+
+const TOL: f64 = 1e-12;
+
+fn assert_close(what: &str, k: usize, got: f64, want: f64) {
+    assert!((got - want).abs() <= TOL, "{what} at row {k}: {got} vs {want} (diff {:e})", got - want);
+}
+
+fn lqi_with(k: [f64; 4], u_max: f64) -> LqRviController {
+    let mut p = ControllerParams { gain_source: GainSource::Explicit, explicit_k: k, ..Default::default() };
+    p.law.kind = ControllerKind::Lqi;
+    p.law.u_max = u_max;
+    let mut c = LqRviController::new(p);
+    c.initialize(0.0).expect("valid");
+    c
+}
+
+#[test]
+fn lqi_ticks_match_ctrl_lqi_csv() {
+    let g = Golden::load("ctrl_lqi.csv");
+    let k = g.param_vec("K");
+    let mut c = lqi_with([k[0], k[1], k[2], k[3]], g.param("umax"));
+    let t = g.param("T");
+    let cols = ["theta", "thetadot", "thetaddot", "theta_ref", "e", "eps", "u_raw", "u"].map(|n| g.col(n));
+    for (i, row) in g.rows.iter().enumerate() {
+        c.set_inputs(ControllerInputs {
+            theta: row[cols[0]],
+            thetadot: row[cols[1]],
+            thetaddot: row[cols[2]],
+            theta_ref: row[cols[3]],
+            ..Default::default()
+        });
+        let out = c.output();
+        assert_close("e", i, out.e, row[cols[4]]);
+        assert_close("eps", i, out.state.eps, row[cols[5]]);
+        assert_close("u_raw", i, out.u_raw, row[cols[6]]);
+        assert_close("u", i, out.u, row[cols[7]]);
+        c.step(i as f64 * t, t);
+    }
+    assert_eq!(c.ticks(), g.rows.len() as u64);
+}
+
+#[test]
+fn estimators_match_estimators_csv() {
+    let g = Golden::load("estimators.csv");
+    let t = g.param("T");
+    let cpr = g.param("cpr") as u32;
+    let (x, xq) = (g.column("x"), g.column("x_quant2400"));
+    let mut backward = DoubleDerivative::default();
+    let mut dirty = DoubleDerivative::default();
+    let mut pre = Prefilter::new(0.3, t);
+    let cols = ["xd_tau0.0", "xdd_tau0.0", "xd_tau0.02", "xdd_tau0.02", "r", "rf_tau0.3", "rfd_tau0.3", "rfdd_tau0.3"]
+        .map(|n| g.col(n));
+    for (k, row) in g.rows.iter().enumerate() {
+        let q = quantize(x[k], cpr);
+        assert_eq!(q, xq[k], "quantised x at row {k}");
+        let b = backward.peek(q, 0.0, t);
+        let d = dirty.peek(q, 0.02, t);
+        assert_close("xd tau 0", k, b.0, row[cols[0]]);
+        assert_close("xdd tau 0", k, b.1, row[cols[1]]);
+        assert_close("xd tau 0.02", k, d.0, row[cols[2]]);
+        assert_close("xdd tau 0.02", k, d.1, row[cols[3]]);
+        backward.commit(q, b);
+        dirty.commit(q, d);
+        let r = row[cols[4]];
+        let (rf, rfd, rfdd) = pre.output(r);
+        assert_close("rf", k, rf, row[cols[5]]);
+        assert_close("rfd", k, rfd, row[cols[6]]);
+        assert_close("rfdd", k, rfdd, row[cols[7]]);
+        pre.advance(r);
+    }
+}
+
+/// The controller's own estimators (quantisation, backward and dirty derivatives) seen
+/// through u: with explicit gains e_j and eps weight 0, u = -(estimate j).
+#[test]
+fn controller_estimators_match_estimators_csv_through_u() {
+    let g = Golden::load("estimators.csv");
+    let t = g.param("T");
+    for (source, tau, cols) in [
+        (MeasuredDerivative::Backward, 0.0, ["x_quant2400", "xd_tau0.0", "xdd_tau0.0"]),
+        (MeasuredDerivative::Dirty, 0.02, ["x_quant2400", "xd_tau0.02", "xdd_tau0.02"]),
+    ] {
+        for (j, col) in cols.iter().enumerate() {
+            let mut k = [0.0; 4];
+            k[j] = 1.0;
+            let mut c = lqi_with(k, 1e9);
+            c.params.measured_derivative = source;
+            c.params.tau = tau;
+            c.params.encoder_cpr = g.param("cpr") as i32;
+            c.initialize(0.0).unwrap();
+            let want = g.column(col);
+            for (i, x) in g.column("x").iter().enumerate() {
+                c.inputs_mut().theta = *x;
+                assert_close(col, i, -c.output().u, want[i]);
+                c.step(i as f64 * t, t);
+            }
+        }
+    }
+}
+
+fn running(kind: ControllerKind) -> LqRviController {
+    let mut p = ControllerParams::default();
+    p.law.kind = kind;
+    let mut c = LqRviController::new(p);
+    c.initialize(0.0).unwrap();
+    c.set_inputs(ControllerInputs { theta_ref: 1.0, theta: 0.2, thetadot: 0.1, ..Default::default() });
+    c
+}
+
+#[test]
+fn a_step_spanning_several_instants_runs_one_tick_per_instant() {
+    for kind in [ControllerKind::Lqi, ControllerKind::LqRvi] {
+        let mut a = running(kind);
+        let mut b = running(kind);
+        // fmpy's jittered 8-sample step against eight exact ones, inputs held.
+        a.step(0.0, 0.016000000000000014);
+        for i in 0..8 {
+            b.step(i as f64 * 0.002, 0.002);
+        }
+        assert_eq!(a.ticks(), 8);
+        assert_eq!(b.ticks(), 8);
+        assert_eq!(a.output(), b.output());
+    }
+}
+
+#[test]
+fn steps_shorter_than_t_hold_u_between_instants() {
+    let mut c = running(ControllerKind::Lqi);
+    let u0 = c.output().u;
+    c.step(0.0, 0.001);
+    assert_eq!(c.ticks(), 1, "the instant t = 0 ran");
+    // Between instants u is held even when the inputs change.
+    c.inputs_mut().theta = 0.9;
+    assert_eq!(c.output().u, u0);
+    c.step(0.001, 0.001);
+    assert_eq!(c.ticks(), 1, "no instant in [0.001, 0.002)");
+    // At t = 0.002 the new tick sees the new input (direct feedthrough).
+    assert_ne!(c.output().u, u0);
+    c.step(0.002, 0.0005);
+    assert_eq!(c.ticks(), 2);
+    // A step of 1.5 T from a sample instant covers two instants.
+    let mut d = running(ControllerKind::Lqi);
+    d.step(0.0, 0.003);
+    assert_eq!(d.ticks(), 2);
+}
+
+#[test]
+fn u_is_available_before_the_step_commits_it() {
+    let mut c = running(ControllerKind::LqRvi);
+    let before = c.output();
+    assert_eq!(c.ticks(), 0);
+    c.inputs_mut().theta = 0.3;
+    let changed = c.output();
+    assert_ne!(before.u, changed.u, "u follows the inputs set at t");
+    c.step(0.0, 0.002);
+    assert_eq!(c.ticks(), 1);
+}

@@ -1,0 +1,118 @@
+"""The packaged LqRviController.fmu driven by fmpy: ctrl_lqi.csv and estimators.csv at
+1e-12, the Riccati design, initialisation errors, and sampling inside co-simulation."""
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
+
+from conftest import Golden, Slave, fmu_path
+
+LQI, LQRVI = 1, 2
+EXPLICIT = 2
+BACKWARD, DIRTY = 2, 3
+
+
+def test_lqi_matches_ctrl_lqi_csv():
+    g = Golden("ctrl_lqi.csv")
+    k = [float(x) for x in g.params["K"].split()]
+    s = Slave("LqRviController", "lqi")
+    s.start({"controller": LQI, "gain_source": EXPLICIT, "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
+             "k_eps": k[3], "u_max": g.param("umax"), "T": g.param("T")})
+    T = g.param("T")
+    ins = ["theta", "thetadot", "thetaddot", "theta_ref"]
+    outs = ["e", "eps", "u_raw", "u"]
+    got = []
+    for i, row in enumerate(g.data):
+        s.fmu.setReal([s.vrs[n] for n in ins], [row[g.columns.index(n)] for n in ins])
+        got.append(s.get(outs))
+        s.fmu.doStep(i * T, T)
+    s.close()
+    got = np.array(got)
+    for j, col in enumerate(outs):
+        err = np.abs(got[:, j] - g[col]).max()
+        assert err <= 1e-12, f"{col}: {err:.3e}"
+
+
+@pytest.mark.parametrize("source,tau,suffix", [(BACKWARD, 0.0, "0.0"), (DIRTY, 0.02, "0.02")])
+def test_estimators_match_estimators_csv_through_u(source, tau, suffix):
+    """With explicit gains e_j and no integral weight, u = -(estimate j) exactly."""
+    g = Golden("estimators.csv")
+    T = g.param("T")
+    for gain, col in [("k_th", "x_quant2400"), ("k_thd", f"xd_tau{suffix}"), ("k_thdd", f"xdd_tau{suffix}")]:
+        s = Slave("LqRviController", "est")
+        gains = {"k_th": 0.0, "k_thd": 0.0, "k_thdd": 0.0, "k_eps": 0.0, gain: 1.0}
+        s.start({"controller": LQI, "gain_source": EXPLICIT, "u_max": 1e9, "derivative_source": source,
+                 "tau": tau, "encoder_cpr": int(g.param("cpr")), **gains})
+        u = []
+        for i, x in enumerate(g["x"]):
+            s.fmu.setReal([s.vrs["theta"]], [x])
+            u.append(-s.get(["u"])[0])
+            s.fmu.doStep(i * T, T)
+        s.close()
+        err = np.abs(np.array(u) - g[col]).max()
+        assert err <= 1e-12, f"{col}: {err:.3e}"
+
+
+def test_riccati_gains_and_residual():
+    s = Slave("LqRviController", "ric")
+    s.start({}, exit=False)
+    names = ["gain_th", "gain_thd", "gain_thdd", "gain_eps", "riccati_residual"]
+    before = s.get(names)  # calculated parameters are readable in initialisation mode
+    s.fmu.exitInitializationMode()
+    after = s.get(names)
+    want = [2.54521808, 3.88411585, 0.22732573, -6.67148948]
+    assert np.allclose(after[:4], want, rtol=0, atol=1e-7), after
+    assert after[4] <= 1e-10
+    assert before == after
+    s.close()
+
+
+@pytest.mark.parametrize("params,name", [
+    ({"q_th": -1.0}, "q_th"), ({"q_thdd": -0.5}, "q_thdd"), ({"R": 0.0}, "R = 0"), ({"R": -1.0}, "R = -1"),
+    ({"Kt": 0.0}, "Kt = 0"), ({"q_eps": 0.0}, "q_eps = 0"), ({"T": 0.0}, "T = 0"),
+])
+def test_impossible_designs_fail_initialisation_naming_the_parameter(params, name):
+    s = Slave("LqRviController", "bad")
+    s.start(params, exit=False)
+    with pytest.raises(FMICallException):
+        s.fmu.exitInitializationMode()
+    text = " | ".join(m[2] for m in s.messages)
+    assert "fmi2ExitInitializationMode" in text and name in text, text
+    s.fmu.freeInstance()
+
+
+def run_constant(h, n_steps, controller=LQRVI):
+    """Constant inputs (a 60 deg reference, the arm at 10 deg), stepped by h."""
+    s = Slave("LqRviController", "h")
+    s.start({"controller": controller})
+    s.fmu.setReal([s.vrs["theta_ref"], s.vrs["theta"]], [np.radians(60), np.radians(10)])
+    t = 0.0
+    for _ in range(n_steps):
+        s.fmu.doStep(t, h)
+        t += h
+    out = s.get(["u", "eps", "m"])
+    s.close()
+    return out
+
+
+def test_steps_spanning_several_samples_run_every_tick():
+    fine = run_constant(0.002, 8 * 50)
+    coarse = run_constant(0.016, 50)   # accumulated t carries fmpy-like float jitter
+    assert fine == coarse
+
+
+def test_steps_that_are_not_multiples_of_t_are_handled_exactly():
+    # 0.003 s steps: 0.012 s = 4 steps covers instants 0, 2, 4, 6, 8, 10 ms (six ticks), like
+    # six 2 ms steps; both then show the pending tick at t = 12 ms.
+    assert run_constant(0.003, 4) == run_constant(0.002, 6)
+
+
+def test_simulate_fmu_with_its_default_step_size():
+    """fmpy picks the output interval itself; the result must still be 500 Hz sampling."""
+    res = simulate_fmu(fmu_path("LqRviController"), start_values={"theta_ref": np.radians(60)},
+                       output=["u", "eps"], stop_time=4.0)
+    eps = res["eps"][-1]
+    # Arm held at 0: e = 60 deg; LQ-RVI's modulator sees edot = 0 after the step, so eps
+    # integrates e at 500 Hz (one tick is not yet committed at t = 4 s: 2000 ticks).
+    assert eps == pytest.approx(np.radians(60) * 0.002 * 2000 * 1.0, rel=1e-3)
