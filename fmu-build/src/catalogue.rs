@@ -39,5 +39,12 @@ pub fn all() -> Vec<FmuSpec> {
             xml: xml_of::<vtol_fmi::controller::LqRviController>,
             doc: variable_table::<vtol_fmi::controller::LqRviController>,
         },
+        FmuSpec {
+            identifier: "ScenarioSignals",
+            package: "scenario-signals-fmu",
+            lib_name: "scenario_signals",
+            xml: xml_of::<vtol_fmi::scenario::ScenarioSignals>,
+            doc: variable_table::<vtol_fmi::scenario::ScenarioSignals>,
+        },
     ]
 }

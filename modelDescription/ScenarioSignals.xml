@@ -1,0 +1,127 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="ScenarioSignals" guid="{80729d77-1a21-56bb-87b8-5caca8ab5198}" description="Reference and disturbance signals of the article&apos;s experiments A-F (SPEC.md section 4), chosen by the parameter `scenario`, with an optional second-order reference prefilter that also supplies the reference derivatives." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="ScenarioSignals" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Scenario">
+      <Enumeration>
+        <Item name="A" value="1" description="+60 deg step"/>
+        <Item name="B" value="2" description="A; set the plant&apos;s m_p = 0.15 kg (added mass)"/>
+        <Item name="C" value="3" description="A with held Gaussian noise on e (golden noise_C)"/>
+        <Item name="D" value="4" description="A with +1 V at 20 s and -1 V at 40 s for 0.1 s on u_dist"/>
+        <Item name="E" value="5" description="A with the payload torque -m_p g l_p sin(theta_ref) from 30 s"/>
+        <Item name="F" value="6" description="+60 deg, then +30 deg more at 30 s"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: parameter checks, mode changes, faults"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (always logged)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
+  <ModelVariables>
+    <ScalarVariable name="theta_ref" valueReference="0" description="Reference pitch angle" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_ref_dot" valueReference="1" description="Reference rate (0 without the prefilter)" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_ref_ddot" valueReference="2" description="Reference acceleration (0 without the prefilter)" causality="output" variability="continuous">
+      <Real unit="rad/s2" displayUnit="deg/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_dist" valueReference="3" description="Actuator disturbance for the plant&apos;s u_dist (scenario D)" causality="output" variability="continuous">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_d" valueReference="4" description="Disturbance torque for the plant&apos;s tau_d (scenario E)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="e_noise" valueReference="5" description="Noise for the controller&apos;s e_noise (scenario C)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="scenario" valueReference="6" description="Which experiment (SPEC.md section 4)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Scenario" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="step" valueReference="7" description="First reference step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
+    </ScalarVariable>
+    <ScalarVariable name="step2" valueReference="8" description="Second step of F" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.5235987755982988"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_step2" valueReference="9" description="Time of F&apos;s second step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="pulse" valueReference="10" description="Amplitude of D&apos;s pulses" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="pulse_width" valueReference="11" description="Width of D&apos;s pulses" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_pulse1" valueReference="12" description="Start of D&apos;s +pulse" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_pulse2" valueReference="13" description="Start of D&apos;s -pulse" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="40"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_p" valueReference="14" description="Payload mass of E" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="0.15"/>
+    </ScalarVariable>
+    <ScalarVariable name="l_p" valueReference="15" description="Payload lever arm of E" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_payload" valueReference="16" description="Start of E&apos;s payload torque" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="prefilter_tau" valueReference="17" description="Reference prefilter time constant (0 = raw steps)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="1" dependencies=""/>
+      <Unknown index="2" dependencies=""/>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="1"/>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

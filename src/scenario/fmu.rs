@@ -1,0 +1,105 @@
+//! The ScenarioSignals FMU's variables: the one declaration behind its value references,
+//! get/set dispatch and modelDescription.xml.
+
+use std::sync::OnceLock;
+
+use super::{ScenarioId, ScenarioSignals};
+use crate::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use crate::real_var;
+use crate::units::UNITS;
+
+static INFO: ModelInfo = ModelInfo {
+    identifier: "ScenarioSignals",
+    description: "Reference and disturbance signals of the article's experiments A-F (SPEC.md \
+                  section 4), chosen by the parameter `scenario`, with an optional second-order \
+                  reference prefilter that also supplies the reference derivatives.",
+    interface_date: "2026-12-12T00:00:00Z",
+    default_experiment: (0.0, 60.0, 0.002),
+    units: UNITS,
+    enumerations: &[EnumType {
+        name: "Scenario",
+        items: &[
+            EnumItem { name: "A", description: "+60 deg step" },
+            EnumItem { name: "B", description: "A; set the plant's m_p = 0.15 kg (added mass)" },
+            EnumItem { name: "C", description: "A with held Gaussian noise on e (golden noise_C)" },
+            EnumItem { name: "D", description: "A with +1 V at 20 s and -1 V at 40 s for 0.1 s on u_dist" },
+            EnumItem { name: "E", description: "A with the payload torque -m_p g l_p sin(theta_ref) from 30 s" },
+            EnumItem { name: "F", description: "+60 deg, then +30 deg more at 30 s" },
+        ],
+    }],
+    can_get_and_set_state: true,
+};
+
+type S = ScenarioSignals;
+
+macro_rules! signal {
+    ($name:literal, $field:ident) => {
+        Variable::real($name, |m: &S| m.values().$field, None).output(&[])
+    };
+}
+
+fn declare() -> Vec<Variable<S>> {
+    vec![
+        signal!("theta_ref", theta_ref).unit_display("rad", "deg").describe("Reference pitch angle"),
+        signal!("theta_ref_dot", theta_ref_dot)
+            .unit_display("rad/s", "deg/s")
+            .describe("Reference rate (0 without the prefilter)"),
+        signal!("theta_ref_ddot", theta_ref_ddot)
+            .unit_display("rad/s2", "deg/s2")
+            .describe("Reference acceleration (0 without the prefilter)"),
+        signal!("u_dist", u_dist).unit("V").describe("Actuator disturbance for the plant's u_dist (scenario D)"),
+        signal!("tau_d", tau_d).unit("N.m").describe("Disturbance torque for the plant's tau_d (scenario E)"),
+        signal!("e_noise", e_noise).unit_display("rad", "deg").describe("Noise for the controller's e_noise (scenario C)"),
+        Variable::enumeration(
+            "scenario",
+            "Scenario",
+            |m: &S| m.scenario.id as i32,
+            Some(|m: &mut S, v| m.scenario.id = ScenarioId::from_item(v).unwrap_or_default()),
+        )
+        .parameter()
+        .describe("Which experiment (SPEC.md section 4)"),
+        real_var!(S, "step", scenario.step).parameter().unit_display("rad", "deg").describe("First reference step"),
+        real_var!(S, "step2", scenario.step2).parameter().unit_display("rad", "deg").describe("Second step of F"),
+        real_var!(S, "t_step2", scenario.t_step2).parameter().unit("s").describe("Time of F's second step"),
+        real_var!(S, "pulse", scenario.pulse).parameter().unit("V").describe("Amplitude of D's pulses"),
+        real_var!(S, "pulse_width", scenario.pulse_width).parameter().unit("s").min(0.0).describe("Width of D's pulses"),
+        real_var!(S, "t_pulse1", scenario.t_pulses[0]).parameter().unit("s").describe("Start of D's +pulse"),
+        real_var!(S, "t_pulse2", scenario.t_pulses[1]).parameter().unit("s").describe("Start of D's -pulse"),
+        real_var!(S, "m_p", scenario.m_p).parameter().unit("kg").min(0.0).describe("Payload mass of E"),
+        real_var!(S, "l_p", scenario.l_p).parameter().unit("m").min(0.0).describe("Payload lever arm of E"),
+        real_var!(S, "t_payload", scenario.t_payload).parameter().unit("s").describe("Start of E's payload torque"),
+        real_var!(S, "prefilter_tau", prefilter_tau)
+            .parameter()
+            .unit("s")
+            .min(0.0)
+            .describe("Reference prefilter time constant (0 = raw steps)"),
+    ]
+}
+
+impl FmuModel for ScenarioSignals {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        static VARS: OnceLock<Vec<Variable<ScenarioSignals>>> = OnceLock::new();
+        VARS.get_or_init(declare)
+    }
+
+    fn new(_env: &ModelEnv) -> Self {
+        ScenarioSignals::default()
+    }
+
+    fn initialize(&mut self, start_time: f64, log: &mut ModelLog) -> Result<(), ModelError> {
+        ScenarioSignals::initialize(self, start_time).map_err(ModelError::error)?;
+        log.event(format!("ScenarioSignals: scenario {} ({})", self.scenario.id.letter(), self.scenario.id.what()));
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
+        self.step(t, h);
+        Ok(())
+    }
+
+    crate::serde_fmu_state!();
+}
