@@ -8,5 +8,5 @@ pub mod units;
 #[doc(hidden)]
 pub use postcard;
 pub mod controller;
-pub mod scenario;
 pub mod metrics;
+pub mod scenario;

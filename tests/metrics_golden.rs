@@ -41,8 +41,18 @@ fn settling_recovery_and_peak_follow_the_segments() {
     let dt = 0.01;
     let t: Vec<f64> = (0..300).map(|k| k as f64 * dt).collect();
     let r = vec![1.0; t.len()];
-    let theta: Vec<f64> =
-        t.iter().map(|&t| if t < 0.5 { 0.5 } else if (1.0..1.5).contains(&t) { 0.9 } else { 1.0 }).collect();
+    let theta: Vec<f64> = t
+        .iter()
+        .map(|&t| {
+            if t < 0.5 {
+                0.5
+            } else if (1.0..1.5).contains(&t) {
+                0.9
+            } else {
+                1.0
+            }
+        })
+        .collect();
     let u = vec![0.0; t.len()];
     let mut sc = Scenario::new(ScenarioId::E);
     sc.t_payload = 1.0;

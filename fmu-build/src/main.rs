@@ -1,7 +1,9 @@
 //! `fmu-build`: builds and packages the project's FMUs.
 
 mod catalogue;
+mod master;
 mod package;
+mod run;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -31,12 +33,59 @@ enum Cmd {
     },
     /// Print the markdown tables of every FMU's variables (as in the README).
     Doc,
+    /// Run the article's experiments through the packaged FMUs: tables, CSVs, plots, report.
+    Run(RunArgs),
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
     Xml {
         /// Overwrite modelDescription/<Name>.xml with the generated XML.
         #[arg(long)]
         write: bool,
     },
+}
+
+/// Options of `run`.
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Scenario: A..F or all.
+    #[arg(long, default_value = "all")]
+    scenario: String,
+    /// Controller.
+    #[arg(long, value_enum, default_value = "both")]
+    controller: ControllerChoice,
+    /// Plant strength and gains.
+    #[arg(long, value_enum, default_value = "calibrated")]
+    preset: run::presets::Preset,
+    /// Reading of Eq. 37.
+    #[arg(long, value_enum, default_value = "recursive")]
+    rvi_form: run::presets::RviForm,
+    /// Master algorithm.
+    #[arg(long, value_enum, default_value = "gauss-seidel")]
+    master: run::cosim::Master,
+    /// The plant: the AeroPendulum model, or the rig through RigAdapter.
+    #[arg(long, value_enum, default_value = "model")]
+    plant: PlantChoice,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Folder of the packaged FMUs.
+    #[arg(long, default_value = "dist")]
+    dist: PathBuf,
+    /// Length of each experiment, s.
+    #[arg(long, default_value_t = run::DURATION)]
+    duration: f64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ControllerChoice {
+    Lqi,
+    Lqrvi,
+    Both,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PlantChoice {
+    Model,
+    Rig,
 }
 
 fn default_root() -> PathBuf {
@@ -59,6 +108,7 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Cmd::Run(args) => run_command(&root, args),
         Cmd::Doc => {
             for s in &specs {
                 println!("<!-- variables:{} -->\n{}<!-- /variables -->\n", s.identifier, (s.doc)());
@@ -77,6 +127,41 @@ fn run(cli: Cli) -> Result<(), String> {
             }
         }
     }
+}
+
+fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
+    use run::presets::Controller;
+    use vtol_fmi::scenario::ScenarioId;
+    let scenarios = if args.scenario.eq_ignore_ascii_case("all") {
+        ScenarioId::ALL.to_vec()
+    } else {
+        args.scenario
+            .split(',')
+            .map(|s| ScenarioId::from_letter(s.trim()).ok_or_else(|| format!("unknown scenario '{s}' (A..F or all)")))
+            .collect::<Result<_, _>>()?
+    };
+    let controllers = match args.controller {
+        ControllerChoice::Lqi => vec![Controller::Lqi],
+        ControllerChoice::Lqrvi => vec![Controller::Lqrvi],
+        ControllerChoice::Both => vec![Controller::Lqi, Controller::Lqrvi],
+    };
+    let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
+    let dist = rel(args.dist);
+    if args.plant == PlantChoice::Rig {
+        return Err("--plant rig needs the RigAdapter FMU, which is not built yet (issue 5)".into());
+    }
+    let opts = run::RunOptions {
+        scenarios,
+        controllers,
+        preset: args.preset,
+        rvi_form: args.rvi_form,
+        master: args.master,
+        plant_fmu: dist.join("AeroPendulum.fmu"),
+        plant_extra: vec![],
+        dist,
+        duration: args.duration,
+    };
+    run::suite::run_suite(&opts, &rel(args.out))
 }
 
 fn main() -> ExitCode {

@@ -49,7 +49,9 @@ fn declare() -> Vec<Variable<S>> {
             .describe("Reference acceleration (0 without the prefilter)"),
         signal!("u_dist", u_dist).unit("V").describe("Actuator disturbance for the plant's u_dist (scenario D)"),
         signal!("tau_d", tau_d).unit("N.m").describe("Disturbance torque for the plant's tau_d (scenario E)"),
-        signal!("e_noise", e_noise).unit_display("rad", "deg").describe("Noise for the controller's e_noise (scenario C)"),
+        signal!("e_noise", e_noise)
+            .unit_display("rad", "deg")
+            .describe("Noise for the controller's e_noise (scenario C)"),
         Variable::enumeration(
             "scenario",
             "Scenario",
@@ -62,7 +64,11 @@ fn declare() -> Vec<Variable<S>> {
         real_var!(S, "step2", scenario.step2).parameter().unit_display("rad", "deg").describe("Second step of F"),
         real_var!(S, "t_step2", scenario.t_step2).parameter().unit("s").describe("Time of F's second step"),
         real_var!(S, "pulse", scenario.pulse).parameter().unit("V").describe("Amplitude of D's pulses"),
-        real_var!(S, "pulse_width", scenario.pulse_width).parameter().unit("s").min(0.0).describe("Width of D's pulses"),
+        real_var!(S, "pulse_width", scenario.pulse_width)
+            .parameter()
+            .unit("s")
+            .min(0.0)
+            .describe("Width of D's pulses"),
         real_var!(S, "t_pulse1", scenario.t_pulses[0]).parameter().unit("s").describe("Start of D's +pulse"),
         real_var!(S, "t_pulse2", scenario.t_pulses[1]).parameter().unit("s").describe("Start of D's -pulse"),
         real_var!(S, "m_p", scenario.m_p).parameter().unit("kg").min(0.0).describe("Payload mass of E"),

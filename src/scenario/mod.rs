@@ -279,7 +279,14 @@ impl ScenarioSignals {
             Some(f) => f.output(r),
             None => (r, 0.0, 0.0),
         };
-        SignalValues { theta_ref, theta_ref_dot, theta_ref_ddot, u_dist: s.u_dist(t), tau_d: s.tau_d(t), e_noise: s.noise(t) }
+        SignalValues {
+            theta_ref,
+            theta_ref_dot,
+            theta_ref_ddot,
+            u_dist: s.u_dist(t),
+            tau_d: s.tau_d(t),
+            e_noise: s.noise(t),
+        }
     }
 
     /// Advances to `t + h`; the prefilter holds the reference at `t` over the step.

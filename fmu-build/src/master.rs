@@ -1,0 +1,114 @@
+//! Loading packaged FMUs the way a master does (unzip, dlopen the binary, the C API), through
+//! the fmi-rs importer, with names resolved to value references once.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use fmi_rs::fmi2::builder::FMU2Builder;
+use fmi_rs::fmi2::types::fmi2Status;
+use fmi_rs::fmi2::{CS, FMU2};
+
+/// One packaged FMU, unzipped; instances are made from it.
+pub struct Archive {
+    builder: FMU2Builder,
+    vrs: HashMap<String, (u32, String)>,
+    identifier: String,
+}
+
+impl Archive {
+    /// Unzips and reads `path`.
+    pub fn open(path: &Path) -> Result<Archive, String> {
+        let builder = FMU2Builder::new(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let md = &builder.model_description;
+        let vrs = md
+            .modelVariables
+            .iter()
+            .map(|v| (v.name.clone(), (v.valueReference, v.variableType.name().to_string())))
+            .collect();
+        let identifier = md
+            .coSimulation
+            .as_ref()
+            .map(|c| c.modelIdentifier.clone())
+            .ok_or_else(|| format!("{} is not a co-simulation FMU", path.display()))?;
+        Ok(Archive { builder, vrs, identifier })
+    }
+
+    /// A new instance.
+    pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
+        let fmu = self.builder.instantiate_cs(name).map_err(|e| format!("{}: instantiate: {e}", self.identifier))?;
+        Ok(Instance { archive: self, fmu, name: name.to_string() })
+    }
+
+    /// The value reference of a variable, if the FMU has it.
+    pub fn vr(&self, name: &str) -> Option<u32> {
+        self.vrs.get(name).map(|(vr, _)| *vr)
+    }
+
+    /// Whether a variable is an Integer or Enumeration.
+    fn is_integer(&self, name: &str) -> bool {
+        self.vrs.get(name).is_some_and(|(_, t)| t == "Integer" || t == "Enumeration")
+    }
+}
+
+/// A running instance.
+pub struct Instance<'a> {
+    archive: &'a Archive,
+    fmu: Arc<FMU2<CS>>,
+    name: String,
+}
+
+fn check(status: fmi2Status, what: &str, who: &str) -> Result<(), String> {
+    match status {
+        fmi2Status::Ok | fmi2Status::Warning => Ok(()),
+        other => Err(format!("{who}: {what} returned {other:?} (see the FMU's log above)")),
+    }
+}
+
+impl Instance<'_> {
+    /// The value reference of `name`, or an error naming the FMU and the variable.
+    pub fn vr(&self, name: &str) -> Result<u32, String> {
+        self.archive.vr(name).ok_or_else(|| format!("{} has no variable '{name}'", self.archive.identifier))
+    }
+
+    /// Whether the FMU has a variable of that name.
+    pub fn has(&self, name: &str) -> bool {
+        self.archive.vr(name).is_some()
+    }
+
+    /// setupExperiment, start values by name, enter and exit initialisation mode.
+    pub fn initialize(&self, start: f64, stop: Option<f64>, params: &[(&str, f64)]) -> Result<(), String> {
+        check(self.fmu.setupExperiment(None, start, stop), "fmi2SetupExperiment", &self.name)?;
+        check(self.fmu.enterInitializationMode(), "fmi2EnterInitializationMode", &self.name)?;
+        for (name, value) in params {
+            let vr = self.vr(name)?;
+            let status = if self.archive.is_integer(name) {
+                self.fmu.setInteger(&[vr], &[*value as i32])
+            } else {
+                self.fmu.setReal(&[vr], &[*value])
+            };
+            check(status, &format!("setting {name} = {value}"), &self.name)?;
+        }
+        check(self.fmu.exitInitializationMode(), "fmi2ExitInitializationMode", &self.name)
+    }
+
+    /// fmi2SetReal.
+    pub fn set(&self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        check(self.fmu.setReal(vrs, values), "fmi2SetReal", &self.name)
+    }
+
+    /// fmi2GetReal into `out`.
+    pub fn get(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        check(self.fmu.getReal(vrs, out), "fmi2GetReal", &self.name)
+    }
+
+    /// fmi2DoStep.
+    pub fn step(&self, t: f64, h: f64) -> Result<(), String> {
+        check(self.fmu.doStep(t, h, 1), "fmi2DoStep", &self.name)
+    }
+
+    /// fmi2Terminate (errors are reported by the FMU's log; the instance is freed on drop).
+    pub fn terminate(&self) {
+        let _ = self.fmu.terminate();
+    }
+}

@@ -1,0 +1,108 @@
+//! `fmu-build run`: the article's experiments A-F through the packaged FMUs.
+
+pub mod article;
+pub mod cosim;
+pub mod output;
+pub mod plot;
+pub mod presets;
+pub mod report;
+pub mod suite;
+
+use std::path::PathBuf;
+
+use vtol_fmi::metrics::{compute, Metrics, Samples};
+use vtol_fmi::scenario::{Scenario, ScenarioId};
+
+use crate::master::Archive;
+use cosim::{Loop, Master, Trace};
+use presets::{Controller, Preset, RviForm};
+
+/// Communication step = controller sample time, s.
+pub const STEP: f64 = 0.002;
+/// Length of every experiment, s.
+pub const DURATION: f64 = 60.0;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Scenarios.
+    pub scenarios: Vec<ScenarioId>,
+    /// Controllers.
+    pub controllers: Vec<Controller>,
+    /// Plant strength and gains.
+    pub preset: Preset,
+    /// Reading of Eq. 37.
+    pub rvi_form: RviForm,
+    /// Master algorithm.
+    pub master: Master,
+    /// The plant FMU (AeroPendulum, or RigAdapter).
+    pub plant_fmu: PathBuf,
+    /// Start values for the plant beyond the preset (the rig's port, say).
+    pub plant_extra: Vec<(String, f64)>,
+    /// Folder of the packaged FMUs.
+    pub dist: PathBuf,
+    /// Length of each run, s.
+    pub duration: f64,
+}
+
+/// One scenario and controller.
+pub struct RunResult {
+    /// Which scenario.
+    pub scenario: ScenarioId,
+    /// Which controller.
+    pub controller: Controller,
+    /// Every signal.
+    pub trace: Trace,
+    /// Metrics over t_k, k = 0..n-1.
+    pub metrics: Metrics,
+}
+
+/// The FMUs a run loads, unzipped once.
+pub struct Archives {
+    signals: Archive,
+    controller: Archive,
+    plant: Archive,
+}
+
+impl Archives {
+    /// Opens the packaged FMUs.
+    pub fn open(opts: &RunOptions) -> Result<Archives, String> {
+        Ok(Archives {
+            signals: Archive::open(&opts.dist.join("ScenarioSignals.fmu"))?,
+            controller: Archive::open(&opts.dist.join("LqRviController.fmu"))?,
+            plant: Archive::open(&opts.plant_fmu)?,
+        })
+    }
+}
+
+/// Runs one scenario with one controller.
+pub fn run_one(
+    archives: &Archives,
+    opts: &RunOptions,
+    id: ScenarioId,
+    controller: Controller,
+    on_step: impl FnMut(usize),
+) -> Result<RunResult, String> {
+    let scenario = Scenario::new(id);
+    let name = format!("{}_{}", id.letter(), controller.name());
+    let signals = archives.signals.instantiate(&format!("signals_{name}"))?;
+    let ctrl = archives.controller.instantiate(&format!("controller_{name}"))?;
+    let plant = archives.plant.instantiate(&format!("plant_{name}"))?;
+    let n = (opts.duration / STEP).round() as usize;
+    let stop = Some(n as f64 * STEP);
+    signals.initialize(0.0, stop, &presets::signal_params(&scenario))?;
+    ctrl.initialize(0.0, stop, &presets::controller_params(opts.preset, controller, opts.rvi_form))?;
+    let mut plant_params = presets::plant_params(opts.preset, &scenario);
+    plant_params.retain(|(name, _)| plant.has(name));
+    let extra: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    plant_params.extend(extra);
+    plant.initialize(0.0, stop, &plant_params)?;
+    let trace = Loop::new(&signals, &ctrl, &plant)?.run(opts.master, STEP, n, on_step)?;
+    for inst in [&signals, &ctrl, &plant] {
+        inst.terminate();
+    }
+    let cols = ["t", "theta_ref", "theta", "u"].map(|c| trace.column(c));
+    let samples = Samples { t: &cols[0][..n], r: &cols[1][..n], theta: &cols[2][..n], u: &cols[3][..n] };
+    let metrics = compute(&samples, &scenario.events());
+    Ok(RunResult { scenario: id, controller, trace, metrics })
+}

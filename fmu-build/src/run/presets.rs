@@ -1,0 +1,124 @@
+//! The parameter sets of a run: preset (SPEC.md section 2), controller, scenario.
+
+use vtol_fmi::controller::params::K_PUBLISHED;
+use vtol_fmi::scenario::Scenario;
+
+/// The actuator-strength factor of the calibrated preset (SPEC.md section 2).
+pub const CALIBRATION: f64 = 7.14;
+/// The calibrated plant torque constant 7.14 * 0.029, as the golden files write it.
+pub const KT_CALIBRATED: f64 = 0.20706;
+
+/// Which plant strength and gains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Preset {
+    /// Kt_eff = 0.20706 in the plant, K_pub / 7.14 in the controller (default).
+    Calibrated,
+    /// Table 1 as printed with the sign-corrected published gains (60 deg is infeasible).
+    Table1,
+}
+
+/// Which law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Controller {
+    /// The LQI tracker.
+    Lqi,
+    /// The LQ-RVI tracker.
+    Lqrvi,
+}
+
+impl Controller {
+    /// Name used in files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Controller::Lqi => "lqi",
+            Controller::Lqrvi => "lqrvi",
+        }
+    }
+
+    /// The FMU's `controller` enumeration item.
+    fn item(self) -> f64 {
+        match self {
+            Controller::Lqi => 1.0,
+            Controller::Lqrvi => 2.0,
+        }
+    }
+}
+
+/// Which reading of Eq. 37.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RviForm {
+    /// As printed (default).
+    Recursive,
+    /// Unmodulated integrator, modulated output.
+    OutputModulation,
+}
+
+impl RviForm {
+    fn item(self) -> f64 {
+        match self {
+            RviForm::Recursive => 1.0,
+            RviForm::OutputModulation => 2.0,
+        }
+    }
+}
+
+impl Preset {
+    /// The plant torque constant.
+    pub fn kt(self) -> f64 {
+        match self {
+            Preset::Calibrated => KT_CALIBRATED,
+            Preset::Table1 => 0.029,
+        }
+    }
+
+    /// The controller gains: K_pub, divided by 7.14 when calibrated.
+    pub fn gains(self) -> [f64; 4] {
+        match self {
+            Preset::Calibrated => K_PUBLISHED.map(|k| k / CALIBRATION),
+            Preset::Table1 => K_PUBLISHED,
+        }
+    }
+
+    /// Name used in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Calibrated => "calibrated",
+            Preset::Table1 => "table1",
+        }
+    }
+}
+
+/// Start values of the plant (model or rig) for a scenario.
+pub fn plant_params(preset: Preset, scenario: &Scenario) -> Vec<(&'static str, f64)> {
+    vec![("Kt", preset.kt()), ("m_p", scenario.added_mass()), ("l_p", scenario.l_p)]
+}
+
+/// Start values of the controller.
+pub fn controller_params(preset: Preset, controller: Controller, form: RviForm) -> Vec<(&'static str, f64)> {
+    let k = preset.gains();
+    vec![
+        ("controller", controller.item()),
+        ("rvi_form", form.item()),
+        ("gain_source", 2.0),
+        ("k_th", k[0]),
+        ("k_thd", k[1]),
+        ("k_thdd", k[2]),
+        ("k_eps", k[3]),
+    ]
+}
+
+/// Start values of the signal source.
+pub fn signal_params(scenario: &Scenario) -> Vec<(&'static str, f64)> {
+    vec![("scenario", scenario.id as i32 as f64)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn calibrated_gains_are_spec_values() {
+        let want = [1.3403361344537816, 0.4565826330532213, 0.1512605042016807, -1.5742296918767509];
+        assert_eq!(Preset::Calibrated.gains(), want);
+    }
+}
