@@ -4,6 +4,7 @@ mod catalogue;
 mod master;
 mod package;
 mod run;
+mod ssp;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -106,6 +107,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 let path = package::pack(&layout, spec, xml)?;
                 println!("packaged {}", path.display());
             }
+            println!("packaged {}", ssp::pack_model_loop(&layout.dist)?.display());
             Ok(())
         }
         Cmd::Run(args) => run_command(&root, args),

@@ -49,13 +49,28 @@ def golden():
     return Golden
 
 
+# Every logger thunk ever registered stays alive: see recording_callbacks.
+_KEEP_ALIVE = []
+
+
+def restore_default_logger():
+    """Points fmpy's process-wide logger proxy back at fmpy's own default logger."""
+    from ctypes import byref
+    from fmpy.fmi2 import defaultCallbacks, fmi2CallbackLoggerTYPE, printLogMessage
+    from fmpy.logging import addLoggerProxy
+    defaultCallbacks.logger = fmi2CallbackLoggerTYPE(printLogMessage)
+    _KEEP_ALIVE.append(defaultCallbacks.logger)
+    addLoggerProxy(byref(defaultCallbacks))
+
+
 def recording_callbacks(messages):
     """fmi2CallbackFunctions whose logger appends (status, category, message) to `messages`.
 
-    fmpy's native logger proxy keeps the Python logger of the *last* callbacks it was given
-    in a process-wide variable; after a simulate_fmu(logger=...) call that logger is freed,
-    and every FMU2Slave left on fmpy's default callbacks then crashes on its first message.
-    Giving each slave its own callbacks (and re-registering the proxy) avoids that.
+    fmpy's native logger proxy (addLoggerProxy) keeps the Python logger of the *last*
+    callbacks it was given in one process-wide variable, and every FMU's messages go there.
+    When that logger is freed (after simulate_fmu(logger=...) returns, or a slave is
+    dropped), the next message from any FMU crashes the process. So every thunk is kept
+    alive, and closing a slave points the proxy back at fmpy's default logger.
     """
     from ctypes import byref
     from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
@@ -70,7 +85,9 @@ def recording_callbacks(messages):
     cb.logger = fmi2CallbackLoggerTYPE(log)
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    _KEEP_ALIVE.append(cb.logger)
     addLoggerProxy(byref(cb))
+    _KEEP_ALIVE.append(cb)
     return cb
 
 
@@ -109,5 +126,13 @@ class Slave:
     def close(self):
         self.fmu.terminate()
         self.fmu.freeInstance()
+        restore_default_logger()
 
 
+
+
+@pytest.fixture(autouse=True)
+def _default_logger_after_each_test():
+    """A test that passed its own logger to simulate_fmu leaves fmpy's proxy pointing at it."""
+    yield
+    restore_default_logger()

@@ -1,0 +1,185 @@
+"""Cross-tool agreement: our runner (fmu-build run) against a hand-written fmpy FMU2Slave
+Gauss-Seidel loop, fmpy's simulate_ssp (Jacobi) on AeroPendulumLoop.ssp, and a container
+FMU made by fmucontainer from the .ssp; plus the .ssd against the SSP 1.0 XSD."""
+
+import json
+import pathlib
+import shutil
+import subprocess
+import zipfile
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import read_ssd
+
+from conftest import DIST, ROOT, Slave
+
+RUNNER = ROOT / "target" / "release" / "fmu-build"
+SSP = DIST / "AeroPendulumLoop.ssp"
+T = 0.002
+SCENARIO_ITEM = {"A": 1, "D": 4}
+CONTROLLER_ITEM = {"lqi": 1, "lqrvi": 2}
+
+
+def run_runner(out, *args):
+    r = subprocess.run([str(RUNNER), "run", "--out", str(out), "--dist", str(DIST), *args],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return r.stdout
+
+
+@pytest.fixture(scope="module")
+def gauss_seidel(tmp_path_factory):
+    out = tmp_path_factory.mktemp("gs")
+    stdout = run_runner(out, "--scenario", "A,D", "--controller", "both")
+    return out, stdout
+
+
+@pytest.fixture(scope="module")
+def jacobi(tmp_path_factory):
+    out = tmp_path_factory.mktemp("jacobi")
+    run_runner(out, "--scenario", "A,D", "--controller", "both", "--master", "jacobi")
+    return out
+
+
+def load(out, scenario, controller):
+    return np.genfromtxt(out / scenario / f"{controller}.csv", delimiter=",", names=True)
+
+
+def bound_parameters():
+    """The preset bound in the .ssd (fmpy's simulate_ssp ignores bindings: pass them)."""
+    ssd = read_ssd(str(SSP))
+    return ssd.system.parameterBindings[0].parameterValues[0]
+
+
+def parameters_for(scenario, controller):
+    ps = bound_parameters()
+    for p in ps.parameters:
+        if p.name == "signals.scenario":
+            p.value = str(SCENARIO_ITEM[scenario])
+        if p.name == "controller.controller":
+            p.value = str(CONTROLLER_ITEM[controller])
+    return ps
+
+
+def hand_written_gauss_seidel(scenario, controller):
+    """signals -> plant outputs -> controller -> u -> plant, then step all: no delay."""
+    ps = parameters_for(scenario, controller)
+    start = {"signals": {}, "controller": {}, "plant": {}}
+    for p in ps.parameters:
+        comp, var = p.name.split(".", 1)
+        start[comp][var] = float(p.value)
+    sig = Slave("ScenarioSignals", "signals")
+    ctl = Slave("LqRviController", "controller")
+    plant = Slave("AeroPendulum", "plant")
+    for s, name in [(sig, "signals"), (ctl, "controller"), (plant, "plant")]:
+        s.start(start[name])
+    sv = [sig.vrs[n] for n in ["theta_ref", "u_dist", "tau_d", "e_noise"]]
+    pv = [plant.vrs[n] for n in ["theta", "thetadot", "thetaddot"]]
+    cv = [ctl.vrs[n] for n in ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"]]
+    theta, u = [], []
+    for k in range(30001):
+        t = k * T
+        r, ud, td, en = sig.fmu.getReal(sv)
+        plant.fmu.setReal([plant.vrs["u_dist"], plant.vrs["tau_d"]], [ud, td])
+        th, thd, thdd = plant.fmu.getReal(pv)
+        ctl.fmu.setReal(cv, [r, th, thd, thdd, en])
+        uk = ctl.fmu.getReal([ctl.vrs["u"]])[0]
+        plant.fmu.setReal([plant.vrs["u"]], [uk])
+        theta.append(th)
+        u.append(uk)
+        if k == 30000:
+            break
+        for s in (sig, ctl, plant):
+            s.fmu.doStep(t, T)
+    for s in (sig, ctl, plant):
+        s.close()
+    return np.array(theta), np.array(u)
+
+
+@pytest.mark.parametrize("scenario", ["A", "D"])
+@pytest.mark.parametrize("controller", ["lqi", "lqrvi"])
+def test_hand_written_fmpy_loop_matches_the_runner(gauss_seidel, scenario, controller):
+    out, _ = gauss_seidel
+    ours = load(out, scenario, controller)
+    theta, u = hand_written_gauss_seidel(scenario, controller)
+    assert len(theta) == len(ours)
+    assert np.abs(theta - ours["theta"]).max() <= 1e-12
+    assert np.abs(u - ours["u"]).max() <= 1e-12
+
+
+@pytest.mark.parametrize("scenario", ["A", "D"])
+@pytest.mark.parametrize("controller", ["lqi", "lqrvi"])
+def test_simulate_ssp_matches_the_runner_with_jacobi(jacobi, scenario, controller):
+    ours = load(jacobi, scenario, controller)
+    res = simulate_ssp(str(SSP), stop_time=60.0, step_size=T, parameter_set=parameters_for(scenario, controller))
+    # fmpy records, at the row of t_k, the connector values after the step to t_k+1.
+    n = len(res)
+    assert n == len(ours) - 1
+    for fmpy_col, ours_col in [("plant.theta", "theta"), ("controller.u", "u"), ("plant.thetadot", "thetadot")]:
+        err = np.abs(res[fmpy_col] - ours[ours_col][1:]).max()
+        assert err <= 1e-12, f"{fmpy_col}: {err:.3e}"
+
+
+def test_fmucontainer_from_the_ssp_runs_in_fmpy(jacobi, tmp_path):
+    """fmucontainer packs the .ssp's FMUs into one FMU. Its SSD reader ignores
+    ParameterBindings, so the bound preset is added as container start values through the
+    toolbox's own API. Its links start from the initial outputs rather than from 0, so its
+    loop runs one communication step ahead of simulate_ssp's; scenario A is time-invariant
+    after t = 0, so the trajectories then agree exactly under a one-sample shift."""
+    from fmu_manipulation_toolbox.assembly import Assembly
+    shutil.copy(SSP, tmp_path / SSP.name)
+    assembly = Assembly(SSP.name, default_step_size=T, fmu_directory=tmp_path)
+    folder = SSP.with_suffix(".dir").name
+    sources = {c.name: pathlib.Path(c.source).name for c in read_ssd(str(SSP)).system.elements}
+    for p in bound_parameters().parameters:
+        comp, var = p.name.split(".", 1)
+        assembly.root.add_start_value(f"{folder}/{sources[comp]}", var, p.value)
+    assembly.make_fmu()
+    container = tmp_path / "AeroPendulumLoop.fmu"
+    assert container.exists()
+    res = simulate_fmu(str(container), stop_time=60.0, step_size=T, output_interval=T,
+                       output=["aeropendulum.theta", "lqrvicontroller.u"])
+    ours = load(jacobi, "A", "lqrvi")
+    assert len(res) == len(ours)
+    assert np.abs(res["aeropendulum.theta"][:-1] - ours["theta"][1:]).max() <= 1e-12
+    assert np.abs(res["lqrvicontroller.u"][:-1] - ours["u"][1:]).max() <= 1e-12
+
+
+def test_ssd_validates_against_the_ssp_1_0_schema(tmp_path):
+    with zipfile.ZipFile(SSP) as z:
+        names = z.namelist()
+        assert names[0] == "SystemStructure.ssd"
+        assert sorted(names[1:]) == ["resources/AeroPendulum.fmu", "resources/LqRviController.fmu",
+                                     "resources/ScenarioSignals.fmu"]
+        z.extract("SystemStructure.ssd", tmp_path)
+    xsd = pathlib.Path(fmpy.__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
+    r = subprocess.run(["xmllint", "--noout", "--schema", str(xsd), str(tmp_path / "SystemStructure.ssd")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = (tmp_path / "SystemStructure.ssd").read_text()
+    assert 'unit="rad"' in text and "oms:FixedStepMaster" in text
+
+
+def test_runner_outputs_and_metrics_json(gauss_seidel):
+    out, stdout = gauss_seidel
+    assert "Scenario A" in stdout and "LQI paper" in stdout and "10.78" in stdout
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert set(metrics) == {"A", "D"}
+    assert set(metrics["A"]["lqi"]) == {"E_ss", "OS", "t_s", "U_ms"}
+    assert set(metrics["D"]["lqrvi"]) == {"E_ss", "M_p", "t_rec", "U_ms"}
+    # E_ss and U_ms recomputed from the CSV (samples k = 0..n-1) agree to 1e-12.
+    for sc in ["A", "D"]:
+        for c in ["lqi", "lqrvi"]:
+            d = load(out, sc, c)[:-1]
+            e_ss = np.degrees(np.sqrt(np.mean((d["theta_ref"] - d["theta"]) ** 2)))
+            u_ms = np.mean(d["u"] ** 2)
+            assert metrics[sc][c]["E_ss"] == pytest.approx(e_ss, rel=1e-12)
+            assert metrics[sc][c]["U_ms"] == pytest.approx(u_ms, rel=1e-12)
+    for sc in ["A", "D"]:
+        assert (out / sc / "plot.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    report = (out / "report.md").read_text()
+    assert "## Why rows differ from the article" in report and "| E_ss [deg] |" in report
