@@ -47,6 +47,11 @@ fn controller_description_is_committed_packed_and_valid() {
 }
 
 #[test]
+fn signals_description_is_committed_packed_and_valid() {
+    check::<vtol_fmi::scenario::ScenarioSignals>();
+}
+
+#[test]
 fn controller_declares_direct_feedthrough_and_calculated_gains() {
     let xml = model_description::<LqRviController>();
     // u (index 8) depends on all seven inputs: direct feedthrough, declared truthfully.

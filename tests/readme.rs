@@ -4,6 +4,7 @@ use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::docs::variable_table;
 use vtol_fmi::fmi2::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
+use vtol_fmi::scenario::ScenarioSignals;
 
 fn check<M: FmuModel>() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
@@ -16,4 +17,5 @@ fn check<M: FmuModel>() {
 fn readme_tables_match_the_code() {
     check::<AeroPendulum>();
     check::<LqRviController>();
+    check::<ScenarioSignals>();
 }

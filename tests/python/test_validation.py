@@ -12,7 +12,7 @@ from fmpy.validation import validate_fmu
 
 from conftest import ROOT, fmu_path
 
-FMUS = ["AeroPendulum", "LqRviController"]
+FMUS = ["AeroPendulum", "LqRviController", "ScenarioSignals"]
 VENV_BIN = pathlib.Path(sys.executable).parent
 
 FMI2_CS_FUNCTIONS = sorted("""

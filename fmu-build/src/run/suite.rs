@@ -18,6 +18,11 @@ pub const KNOWN_REASONS: &str = "## Why rows differ from the article\n\n\
   Table 1 with the published gains; the factor is fitted to one number (LQI U_ms in test A).\n\
 - The published gains do not follow from the published Q and R (the ARE forces |k_eps| = 6.67, \
   11.24 is printed), and their sign is reversed (SPEC.md section 1); we use them sign-corrected.\n\
+- The LQ-RVI modulator m = sech(alpha edot^2) has alpha close to alpha_max = 36.8 once the \
+  reference is constant, so it suppresses the integral whenever the arm moves (edot = -thetadot). \
+  The integral carries the holding voltage, so in simulation the arm sags and creeps to the \
+  reference; disturbances (D, E) make it drop further. This is what SPEC.md section 3 means by \
+  the printed law behaving badly in simulation.\n\
 - Eq. 37 is ambiguous. The recursive form as printed multiplies the running integral by m every \
   sample, so any sustained edot bleeds the integral away; `--rvi-form output-modulation` is the \
   other reading. thd_max and thdd_max are not given (defaults 1 rad/s and 10 rad/s^2).\n\
