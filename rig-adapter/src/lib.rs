@@ -1,0 +1,4 @@
+//! The hardware side of the project (RIG.md): protocol v1, the serial link, the RigAdapter
+//! model behind its FMU, and the rig emulator.
+
+pub mod protocol;
