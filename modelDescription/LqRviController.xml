@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{d873e22b-edc9-5ae9-a543-f84e19501278}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{f6aeebae-e966-5861-a6e1-9aa6de3b26d6}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -95,7 +95,7 @@
   <LogCategories>
     <Category name="logEvents" description="Model events: parameter checks, mode changes, faults"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard (always logged)"/>
     <Category name="logStatusError" description="Calls that returned fmi2Error (always logged)"/>
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (always logged)"/>
   </LogCategories>

@@ -1,4 +1,9 @@
 //! The hardware side of the project (RIG.md): protocol v1, the serial link, the RigAdapter
 //! model behind its FMU, and the rig emulator.
 
+pub mod emulator;
+mod fmu;
+pub mod link;
+pub mod model;
+pub mod params;
 pub mod protocol;

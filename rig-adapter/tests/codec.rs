@@ -10,7 +10,14 @@ fn golden(name: &str) -> Vec<u8> {
 }
 
 fn hello() -> Frame {
-    Frame::Hello(Hello { seq: 1, proto_major: 1, proto_minor: 0, watchdog_ms: 100, tlm_period_us: 2000, angle_limit_counts: 0 })
+    Frame::Hello(Hello {
+        seq: 1,
+        proto_major: 1,
+        proto_minor: 0,
+        watchdog_ms: 100,
+        tlm_period_us: 2000,
+        angle_limit_counts: 0,
+    })
 }
 
 fn cmd() -> Frame {

@@ -17,7 +17,7 @@ pub struct LogCategory {
 pub const LOG_CATEGORIES: [LogCategory; 5] = [
     LogCategory { name: "logEvents", description: "Model events: parameter checks, mode changes, faults" },
     LogCategory { name: "logStatusWarning", description: "Calls that returned fmi2Warning" },
-    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard" },
+    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard (always logged)" },
     LogCategory { name: "logStatusError", description: "Calls that returned fmi2Error (always logged)" },
     LogCategory { name: "logStatusFatal", description: "Calls that returned fmi2Fatal (always logged)" },
 ];
@@ -76,11 +76,12 @@ impl Logger {
         let (category, bit) = match status {
             Fmi2Status::Ok | Fmi2Status::Pending => ("logEvents", EVENTS),
             Fmi2Status::Warning => ("logStatusWarning", WARNING),
-            Fmi2Status::Discard => ("logStatusDiscard", DISCARD),
+            Fmi2Status::Discard => ("logStatusDiscard", DISCARD | ALL),
             Fmi2Status::Error => ("logStatusError", ERROR | ALL),
             Fmi2Status::Fatal => ("logStatusFatal", FATAL | ALL),
         };
-        let always = matches!(status, Fmi2Status::Error | Fmi2Status::Fatal);
+        // A discarded step always says why: the master must know it has to stop.
+        let always = matches!(status, Fmi2Status::Discard | Fmi2Status::Error | Fmi2Status::Fatal);
         if !always && self.enabled & bit == 0 {
             return;
         }

@@ -115,6 +115,9 @@ pub trait FmuModel: Sized + Send + 'static {
     /// fmi2Terminate: release what the model holds (ports, motors).
     fn terminate(&mut self, _log: &mut ModelLog) {}
 
+    /// After a contained panic: make hardware safe without taking locks (motors off).
+    fn emergency_stop(&mut self) {}
+
     /// The model's state as plain bytes, for fmi2GetFMUstate and fmi2SerializeFMUstate.
     /// Only called when `info().can_get_and_set_state`.
     fn save_state(&self) -> Result<Vec<u8>, String> {

@@ -1,1 +1,80 @@
-fn main() {}
+//! `rig-emulator`: opens a pseudo-terminal pair, prints the device path, and behaves like
+//! the rig's firmware around the AeroPendulum model, with optional seeded faults.
+
+use clap::Parser;
+use rig_adapter::emulator::{spawn, EmulatorConfig, FaultPlan};
+
+/// Emulates the aero-pendulum rig on a pseudo-terminal.
+#[derive(Parser)]
+#[command(version, about)]
+struct Args {
+    /// Encoder counts per revolution.
+    #[arg(long, default_value_t = 2400)]
+    cpr: u32,
+    /// Plant torque constant (0.20706: the calibrated preset).
+    #[arg(long, default_value_t = 0.20706)]
+    kt: f64,
+    /// Seed of the fault injection.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Drop every Nth telemetry frame.
+    #[arg(long, default_value_t = 0)]
+    drop_every: u32,
+    /// Corrupt every Nth telemetry frame.
+    #[arg(long, default_value_t = 0)]
+    corrupt_every: u32,
+    /// Stall telemetry at T s for D s: "T,D".
+    #[arg(long)]
+    stall: Option<String>,
+    /// Reboot at T s after the first HELLO.
+    #[arg(long)]
+    reset_at: Option<f64>,
+    /// Unplug at T s after the first HELLO.
+    #[arg(long)]
+    unplug_at: Option<f64>,
+    /// Ignore commands from T s (the watchdog fires).
+    #[arg(long)]
+    ignore_commands_from: Option<f64>,
+    /// Answer HELLO with this protocol major version.
+    #[arg(long)]
+    wrong_version: Option<u8>,
+    /// Stop after this many seconds (default: run until killed).
+    #[arg(long)]
+    duration: Option<f64>,
+}
+
+fn main() -> std::process::ExitCode {
+    let a = Args::parse();
+    let stall = a.stall.as_deref().and_then(|s| {
+        let (t, d) = s.split_once(',')?;
+        Some((t.trim().parse().ok()?, d.trim().parse().ok()?))
+    });
+    let mut cfg = EmulatorConfig { cpr: a.cpr, ..Default::default() };
+    cfg.plant.kt = a.kt;
+    cfg.faults = FaultPlan {
+        seed: a.seed,
+        drop_every: a.drop_every,
+        corrupt_every: a.corrupt_every,
+        stall,
+        reset_at: a.reset_at,
+        unplug_at: a.unplug_at,
+        ignore_commands_from: a.ignore_commands_from,
+        wrong_version: a.wrong_version,
+        ..Default::default()
+    };
+    match spawn(cfg) {
+        Ok(h) => {
+            println!("{}", h.path);
+            let start = std::time::Instant::now();
+            while a.duration.is_none_or(|d| start.elapsed().as_secs_f64() < d) {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            h.stop();
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("rig-emulator: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

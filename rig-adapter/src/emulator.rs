@@ -1,0 +1,387 @@
+//! The rig emulator: the firmware's state machine (HELLO, arming, watchdog, angle limit,
+//! telemetry) around the AeroPendulum model with encoder quantisation, on a pseudo-terminal,
+//! with seeded fault injection.
+
+use std::io::{ErrorKind, Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use serialport::{SerialPort, TTYPort};
+use vtol_fmi::plant::params::PlantParams;
+use vtol_fmi::plant::AeroPendulum;
+
+use crate::params::RigParams;
+use crate::protocol::{self, flags, status, Deframer, Frame, HelloAck, Tlm};
+
+/// Faults to inject (deterministic for a given seed).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FaultPlan {
+    /// Seed of the byte positions that `corrupt_every` flips.
+    pub seed: u64,
+    /// Drop every Nth telemetry frame (0 = never).
+    pub drop_every: u32,
+    /// Corrupt one byte of every Nth telemetry frame (0 = never).
+    pub corrupt_every: u32,
+    /// From this time (s after the first HELLO), corrupt every frame.
+    pub corrupt_all_from: Option<f64>,
+    /// Stop sending telemetry for `stall.1` s from `stall.0` s.
+    pub stall: Option<(f64, f64)>,
+    /// Reboot at this time: 1.5 s of silence, then the boot state with JUST_BOOTED.
+    pub reset_at: Option<f64>,
+    /// Close the pseudo-terminal at this time (the host sees the device vanish).
+    pub unplug_at: Option<f64>,
+    /// Ignore commands from this time (the watchdog then fires).
+    pub ignore_commands_from: Option<f64>,
+    /// Answer HELLO with this protocol major version.
+    pub wrong_version: Option<u8>,
+    /// Never answer HELLO (wrong device).
+    pub silent: bool,
+}
+
+/// The emulated rig's configuration.
+#[derive(Debug, Clone)]
+pub struct EmulatorConfig {
+    /// Encoder counts per revolution.
+    pub cpr: u32,
+    /// The voltage map the firmware's pulses stand for (the adapter's defaults).
+    pub map: RigParams,
+    /// The plant behind the motors.
+    pub plant: PlantParams,
+    /// Firmware angle limit, counts.
+    pub angle_limit_counts: u32,
+    /// Faults.
+    pub faults: FaultPlan,
+}
+
+impl Default for EmulatorConfig {
+    fn default() -> Self {
+        let plant = PlantParams { kt: 0.20706, ..PlantParams::default() };
+        EmulatorConfig {
+            cpr: 2400,
+            map: RigParams::default(),
+            plant,
+            angle_limit_counts: 640,
+            faults: FaultPlan::default(),
+        }
+    }
+}
+
+/// A running emulator with the device path a host opens.
+pub struct EmulatorHandle {
+    /// The pseudo-terminal's slave path.
+    pub path: String,
+    /// Every frame the emulator received, in order.
+    pub received: Arc<Mutex<Vec<Frame>>>,
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl EmulatorHandle {
+    /// The last `n` frames received.
+    pub fn last_frames(&self, n: usize) -> Vec<Frame> {
+        let r = self.received.lock().map(|r| r.clone()).unwrap_or_default();
+        r[r.len().saturating_sub(n)..].to_vec()
+    }
+
+    /// Stops the emulator and waits for it.
+    pub fn stop(mut self) {
+        self.stop.store(true, Ordering::SeqCst);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+impl Drop for EmulatorHandle {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::SeqCst);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// Starts an emulator on a new pseudo-terminal pair.
+pub fn spawn(config: EmulatorConfig) -> Result<EmulatorHandle, String> {
+    let (mut master, slave) = TTYPort::pair().map_err(|e| format!("cannot open a pseudo-terminal pair: {e}"))?;
+    let path = slave.name().ok_or("the pseudo-terminal has no name")?;
+    master.set_timeout(Duration::from_millis(1)).map_err(|e| e.to_string())?;
+    let received = Arc::new(Mutex::new(Vec::new()));
+    let stop = Arc::new(AtomicBool::new(false));
+    let thread = {
+        let (received, stop) = (received.clone(), stop.clone());
+        std::thread::Builder::new()
+            .name("rig-emulator".into())
+            .spawn(move || Firmware::new(config).run(master, slave, received, stop))
+            .map_err(|e| e.to_string())?
+    };
+    Ok(EmulatorHandle { path, received, stop, thread: Some(thread) })
+}
+
+struct Firmware {
+    cfg: EmulatorConfig,
+    plant: AeroPendulum,
+    boot: Instant,
+    hello_at: Option<Instant>,
+    armed: bool,
+    arming_since: Option<Instant>,
+    faults: u8,
+    just_booted: bool,
+    watchdog: Duration,
+    period: Duration,
+    last_cmd: Instant,
+    ack_seq: u16,
+    seq: u16,
+    pulses: (u16, u16),
+    rx_err: u8,
+    tlm_count: u32,
+    rng: u64,
+}
+
+impl Firmware {
+    fn new(cfg: EmulatorConfig) -> Self {
+        let mut plant = AeroPendulum::new(cfg.plant.clone());
+        let _ = plant.initialize();
+        let off = cfg.map.off_pulse().round() as u16;
+        let rng = cfg.faults.seed | 1;
+        Firmware {
+            cfg,
+            plant,
+            boot: Instant::now(),
+            hello_at: None,
+            armed: false,
+            arming_since: None,
+            faults: 0,
+            just_booted: true,
+            watchdog: Duration::from_millis(100),
+            period: Duration::from_micros(2000),
+            last_cmd: Instant::now(),
+            ack_seq: 0,
+            seq: 0,
+            pulses: (off, off),
+            rx_err: 0,
+            tlm_count: 0,
+            rng,
+        }
+    }
+
+    fn off(&self) -> u16 {
+        self.cfg.map.off_pulse().round() as u16
+    }
+
+    fn since_hello(&self) -> Option<f64> {
+        self.hello_at.map(|t| t.elapsed().as_secs_f64())
+    }
+
+    fn after(&self, t: Option<f64>) -> bool {
+        matches!((t, self.since_hello()), (Some(t), Some(now)) if now >= t)
+    }
+
+    fn disarm(&mut self) {
+        self.armed = false;
+        self.arming_since = None;
+        self.pulses = (self.off(), self.off());
+    }
+
+    fn handle(&mut self, frame: Frame, out: &mut Vec<Vec<u8>>) {
+        match frame {
+            Frame::Hello(h) => {
+                if self.cfg.faults.silent {
+                    return;
+                }
+                self.hello_at.get_or_insert_with(Instant::now);
+                self.disarm();
+                self.faults = 0;
+                self.watchdog = Duration::from_millis(u64::from(h.watchdog_ms.clamp(20, 500)));
+                self.period = Duration::from_micros(u64::from(h.tlm_period_us.max(1000) / 8 * 8));
+                let map = &self.cfg.map;
+                out.push(
+                    Frame::HelloAck(HelloAck {
+                        seq: h.seq,
+                        proto_major: self.cfg.faults.wrong_version.unwrap_or(protocol::PROTO_MAJOR),
+                        proto_minor: protocol::PROTO_MINOR,
+                        fw_version: 1,
+                        watchdog_ms: self.watchdog.as_millis() as u16,
+                        tlm_period_us: self.period.as_micros() as u16,
+                        pulse_min_us: map.pulse_min_us as u16,
+                        pulse_max_us: map.pulse_max_us as u16,
+                        pulse_off_us: self.off(),
+                        pwm_hz: 400,
+                        enc_cpr: self.cfg.cpr,
+                        esc_mode: u8::from(map.esc_mode == crate::params::EscMode::Bidirectional),
+                        board_uid: 0x5EED_0001,
+                        angle_limit_counts: self.cfg.angle_limit_counts,
+                    })
+                    .encode(),
+                );
+            }
+            Frame::Cmd(c) => {
+                if self.after(self.cfg.faults.ignore_commands_from) {
+                    return;
+                }
+                self.last_cmd = Instant::now();
+                self.ack_seq = c.seq;
+                if c.flags & flags::ESTOP != 0 {
+                    self.faults |= status::FAULT_ESTOP;
+                    self.disarm();
+                } else if c.flags & flags::ARM == 0 {
+                    self.disarm();
+                } else if self.faults == 0 {
+                    let off = self.off();
+                    if self.armed {
+                        let clamp =
+                            |p: u16| p.clamp(self.cfg.map.pulse_min_us as u16, self.cfg.map.pulse_max_us as u16);
+                        self.pulses = (clamp(c.pulse_a_us), clamp(c.pulse_b_us));
+                    } else if c.pulse_a_us == off && c.pulse_b_us == off {
+                        let since = *self.arming_since.get_or_insert_with(Instant::now);
+                        if since.elapsed() >= Duration::from_millis(200) {
+                            self.armed = true;
+                            self.arming_since = None;
+                        }
+                    } else {
+                        self.arming_since = None;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn next_rng(&mut self) -> u64 {
+        self.rng ^= self.rng << 13;
+        self.rng ^= self.rng >> 7;
+        self.rng ^= self.rng << 17;
+        self.rng
+    }
+
+    fn count(&self) -> i32 {
+        let c = self.plant.theta() / std::f64::consts::TAU * f64::from(self.cfg.cpr);
+        c.round_ties_even() as i32
+    }
+
+    fn telemetry(&mut self) -> Option<Vec<u8>> {
+        self.tlm_count += 1;
+        self.seq = self.seq.wrapping_add(1);
+        let mut st = self.faults;
+        if self.armed {
+            st |= status::ARMED;
+        }
+        if self.arming_since.is_some() {
+            st |= status::ARMING;
+        }
+        if self.just_booted {
+            st |= status::JUST_BOOTED;
+        }
+        let t = Tlm {
+            seq: self.seq,
+            t_us: self.boot.elapsed().as_micros() as u32,
+            enc_count: self.count(),
+            ack_seq: self.ack_seq,
+            status: st,
+            rx_err: self.rx_err,
+        };
+        let f = &self.cfg.faults;
+        if f.drop_every > 0 && self.tlm_count % f.drop_every == 0 {
+            return None;
+        }
+        let mut wire = Frame::Tlm(t).encode();
+        let corrupt = (f.corrupt_every > 0 && self.tlm_count % f.corrupt_every == 0) || self.after(f.corrupt_all_from);
+        if corrupt {
+            let i = (self.next_rng() as usize) % (wire.len() - 1);
+            wire[i] = if wire[i] == 0xFF { 0x01 } else { wire[i] ^ 0x5A }.max(1);
+        }
+        Some(wire)
+    }
+
+    fn run(mut self, mut master: TTYPort, slave: TTYPort, received: Arc<Mutex<Vec<Frame>>>, stop: Arc<AtomicBool>) {
+        // Keeping the slave open too means reads on the master never fail between hosts.
+        let mut slave = Some(slave);
+        let mut deframer = Deframer::default();
+        let mut buf = [0u8; 256];
+        let mut next_tlm = Instant::now();
+        let mut last_physics = Instant::now();
+        let mut silent_until: Option<Instant> = None;
+        let mut reset_done = false;
+        while !stop.load(Ordering::SeqCst) {
+            if self.after(self.cfg.faults.unplug_at) {
+                // The device vanishes: close both ends and stop.
+                slave.take();
+                return;
+            }
+            if !reset_done && self.after(self.cfg.faults.reset_at) {
+                reset_done = true;
+                silent_until = Some(Instant::now() + Duration::from_millis(1500));
+                self.disarm();
+                self.boot = Instant::now();
+                self.just_booted = true;
+            }
+            let silent = silent_until.is_some_and(|t| Instant::now() < t);
+            let mut out = Vec::new();
+            match master.read(&mut buf) {
+                Ok(n) if n > 0 => {
+                    let mut frames = Vec::new();
+                    deframer.push(&buf[..n], |r| frames.push(r));
+                    for r in frames {
+                        match r {
+                            Ok(f) => {
+                                // Recorded even while rebooting (what the host sent), handled only when up.
+                                if let Ok(mut log) = received.lock() {
+                                    log.push(f.clone());
+                                }
+                                if silent {
+                                    continue;
+                                }
+                                if matches!(f, Frame::Hello(_)) {
+                                    self.just_booted = false;
+                                }
+                                self.handle(f, &mut out);
+                            }
+                            Err(_) => self.rx_err = self.rx_err.wrapping_add(1),
+                        }
+                    }
+                }
+                Ok(_) => {}
+                Err(e) if e.kind() == ErrorKind::TimedOut => {}
+                Err(_) => std::thread::sleep(Duration::from_millis(1)),
+            }
+            let now = Instant::now();
+            if self.armed && now.duration_since(self.last_cmd) > self.watchdog {
+                self.faults |= status::FAULT_WDT;
+                self.disarm();
+            }
+            if self.count().unsigned_abs() > self.cfg.angle_limit_counts {
+                self.faults |= status::FAULT_ANGLE;
+                self.disarm();
+            }
+            let dt = now.duration_since(last_physics).as_secs_f64();
+            if dt >= 0.001 {
+                self.plant.inputs.u = if self.armed { self.cfg.map.voltage(self.pulses.0, self.pulses.1) } else { 0.0 };
+                let _ = self.plant.step(dt.min(0.05));
+                last_physics = now;
+            }
+            let stalled = self
+                .cfg
+                .faults
+                .stall
+                .is_some_and(|(at, len)| self.since_hello().is_some_and(|t| t >= at && t < at + len));
+            if now >= next_tlm {
+                next_tlm += self.period;
+                if next_tlm < now {
+                    next_tlm = now + self.period;
+                }
+                if !silent && !stalled {
+                    if let Some(w) = self.telemetry() {
+                        out.push(w);
+                    }
+                }
+            }
+            for w in out {
+                // A full buffer (no host reading) drops the frame, as Serial.availableForWrite would.
+                let _ = master.write(&w);
+            }
+        }
+        drop(slave);
+    }
+}

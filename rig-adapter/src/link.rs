@@ -1,0 +1,220 @@
+//! The serial link: the port, a reader thread that keeps the latest telemetry, and the
+//! writes of commands. Dropping the link sends STOP, joins the thread and closes the port.
+
+use std::io::{ErrorKind, Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use serialport::{ClearBuffer, SerialPort, TTYPort};
+
+use crate::protocol::{flags, Cmd, Deframer, Frame, HelloAck, Tlm};
+
+/// What the reader thread has seen.
+#[derive(Debug, Default, Clone)]
+pub struct LinkState {
+    /// The latest telemetry and when it arrived.
+    pub latest: Option<(Tlm, Instant)>,
+    /// The previous telemetry (for rates).
+    pub previous: Option<(Tlm, Instant)>,
+    /// HELLO_ACKs received, newest last (an unsolicited one means the rig reset).
+    pub acks: Vec<HelloAck>,
+    /// Frames that failed COBS, CRC or the length check.
+    pub bad_frames: u64,
+    /// Bad frames since the last good one.
+    pub consecutive_bad: u32,
+    /// Telemetry frames missing from the seq sequence.
+    pub lost_frames: u64,
+    /// The port failed (unplugged): the error text.
+    pub broken: Option<String>,
+    /// When each CMD seq was sent, for the round trip of its ack.
+    pub last_rtt: Option<Duration>,
+}
+
+/// An open link to the rig.
+pub struct Link {
+    writer: TTYPort,
+    state: Arc<Mutex<LinkState>>,
+    sent: Arc<Mutex<Vec<(u16, Instant)>>>,
+    stop: Arc<AtomicBool>,
+    reader: Option<JoinHandle<()>>,
+    seq: u16,
+    /// The off pulse, for STOP frames.
+    pub off_pulse: u16,
+}
+
+/// The error a failed open gives: path, OS error, available ports, hints.
+pub fn open_error(path: &str, e: &serialport::Error) -> String {
+    let ports: Vec<String> =
+        serialport::available_ports().map(|v| v.into_iter().map(|p| p.port_name).collect()).unwrap_or_default();
+    let errno = std::io::Error::last_os_error();
+    format!(
+        "cannot open the rig port '{path}': {e} (last OS error: {errno}). Available ports: [{}]. Hints: \
+         is the rig plugged in and the path right (a udev symlink keyed on the serial number is safest)? \
+         Is your user in the 'dialout' group? Is ModemManager or another program holding the port?",
+        ports.join(", ")
+    )
+}
+
+impl Link {
+    /// Opens `path` at `baud` with exclusive access.
+    pub fn open(path: &str, baud: u32) -> Result<Link, String> {
+        let mut port = serialport::new(path, baud)
+            .timeout(Duration::from_millis(5))
+            .open_native()
+            .map_err(|e| open_error(path, &e))?;
+        port.set_exclusive(true).map_err(|e| open_error(path, &e))?;
+        let reader_port = port.try_clone_native().map_err(|e| format!("cannot clone the port handle: {e}"))?;
+        let state = Arc::new(Mutex::new(LinkState::default()));
+        let sent = Arc::new(Mutex::new(Vec::new()));
+        let stop = Arc::new(AtomicBool::new(false));
+        let reader = {
+            let (state, sent, stop) = (state.clone(), sent.clone(), stop.clone());
+            std::thread::Builder::new()
+                .name("rig-reader".into())
+                .spawn(move || read_loop(reader_port, state, sent, stop))
+                .map_err(|e| format!("cannot start the reader thread: {e}"))?
+        };
+        Ok(Link { writer: port, state, sent, stop, reader: Some(reader), seq: 0, off_pulse: 1000 })
+    }
+
+    /// A copy of what the reader has seen.
+    pub fn state(&self) -> LinkState {
+        self.state.lock().map(|s| s.clone()).unwrap_or_default()
+    }
+
+    /// Forgets everything received so far and flushes the OS input buffer.
+    pub fn clear_input(&mut self) {
+        let _ = self.writer.clear(ClearBuffer::Input);
+        if let Ok(mut s) = self.state.lock() {
+            *s = LinkState { acks: std::mem::take(&mut s.acks), ..Default::default() };
+        }
+    }
+
+    /// The next sequence number.
+    pub fn next_seq(&mut self) -> u16 {
+        self.seq = self.seq.wrapping_add(1);
+        self.seq
+    }
+
+    /// Writes a frame; an error means the port is gone.
+    pub fn send(&mut self, frame: &Frame) -> Result<(), String> {
+        if let Frame::Cmd(c) = frame {
+            if let Ok(mut s) = self.sent.lock() {
+                s.push((c.seq, Instant::now()));
+                if s.len() > 64 {
+                    s.remove(0);
+                }
+            }
+        }
+        self.writer.write_all(&frame.encode()).map_err(|e| format!("write to the rig failed: {e}"))
+    }
+
+    /// Sends a command with the given flags and pulses.
+    pub fn command(&mut self, flags_: u8, pulse_a_us: u16, pulse_b_us: u16) -> Result<u16, String> {
+        let seq = self.next_seq();
+        self.send(&Frame::Cmd(Cmd { seq, flags: flags_, pulse_a_us, pulse_b_us }))?;
+        Ok(seq)
+    }
+
+    /// STOP: disarm with both pulses off, three times, then drain the output.
+    pub fn stop(&mut self) -> Result<(), String> {
+        let mut result = Ok(());
+        for _ in 0..3 {
+            if let Err(e) = self.command(0, self.off_pulse, self.off_pulse) {
+                result = Err(e);
+            }
+        }
+        let _ = self.writer.flush();
+        result
+    }
+
+    /// STOP, wait up to `wait` for telemetry that shows the motors disarmed.
+    pub fn stop_and_verify(&mut self, wait: Duration) -> Result<bool, String> {
+        self.stop()?;
+        let until = Instant::now() + wait;
+        while Instant::now() < until {
+            if let Some((t, at)) = self.state().latest {
+                if t.status & crate::protocol::status::ARMED == 0 && at.elapsed() < wait {
+                    return Ok(true);
+                }
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        Ok(false)
+    }
+
+    /// A duplicated raw handle that can write a pre-encoded STOP without any lock (panics).
+    pub fn emergency_writer(&self) -> Option<TTYPort> {
+        self.writer.try_clone_native().ok()
+    }
+
+    /// Whether CMD with ARM is acknowledged: `flags` must not set reserved bits.
+    pub fn arm_flags() -> u8 {
+        flags::ARM
+    }
+}
+
+impl Drop for Link {
+    fn drop(&mut self) {
+        let _ = self.stop();
+        self.stop.store(true, Ordering::SeqCst);
+        if let Some(h) = self.reader.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+fn read_loop(
+    mut port: TTYPort,
+    state: Arc<Mutex<LinkState>>,
+    sent: Arc<Mutex<Vec<(u16, Instant)>>>,
+    stop: Arc<AtomicBool>,
+) {
+    let mut deframer = Deframer::default();
+    let mut buf = [0u8; 512];
+    while !stop.load(Ordering::SeqCst) {
+        match port.read(&mut buf) {
+            Ok(0) => std::thread::sleep(Duration::from_millis(1)),
+            Ok(n) => {
+                let now = Instant::now();
+                let Ok(mut s) = state.lock() else { return };
+                deframer.push(&buf[..n], |r| match r {
+                    Ok(Frame::Tlm(t)) => {
+                        s.consecutive_bad = 0;
+                        if let Some((prev, _)) = s.latest {
+                            let gap = t.seq.wrapping_sub(prev.seq);
+                            if gap > 1 && gap < 0x8000 {
+                                s.lost_frames += u64::from(gap - 1);
+                            }
+                        }
+                        if let Ok(sent) = sent.lock() {
+                            if let Some((_, at)) = sent.iter().rev().find(|(q, _)| *q == t.ack_seq) {
+                                s.last_rtt = Some(now.duration_since(*at));
+                            }
+                        }
+                        s.previous = s.latest;
+                        s.latest = Some((t, now));
+                    }
+                    Ok(Frame::HelloAck(a)) => {
+                        s.consecutive_bad = 0;
+                        s.acks.push(a);
+                    }
+                    Ok(_) => s.consecutive_bad = 0,
+                    Err(_) => {
+                        s.bad_frames += 1;
+                        s.consecutive_bad += 1;
+                    }
+                });
+            }
+            Err(e) if e.kind() == ErrorKind::TimedOut || e.kind() == ErrorKind::Interrupted => {}
+            Err(e) => {
+                if let Ok(mut s) = state.lock() {
+                    s.broken = Some(e.to_string());
+                }
+                return;
+            }
+        }
+    }
+}

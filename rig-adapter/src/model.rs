@@ -1,0 +1,466 @@
+//! The RigAdapter model: the plant's interface, backed by the rig over the serial link
+//! (RIG.md, lifecycle and fault table). No FMI type here.
+
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+use serialport::TTYPort;
+
+use crate::link::Link;
+use crate::params::{EscMode, RigParams};
+use crate::protocol::{self, status, Frame, Hello, HelloAck, Tlm};
+
+/// The inputs, as the plant FMU's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RigInputs {
+    /// Motor voltage, V.
+    pub u: f64,
+    /// Actuator disturbance added to u before the clamp, V.
+    pub u_dist: f64,
+    /// Disturbance torque: the rig cannot apply one; a non-zero value is warned about once.
+    pub tau_d: f64,
+}
+
+/// The outputs and diagnostics at the current communication point.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RigOutputs {
+    /// Angle, rad.
+    pub theta: f64,
+    /// Rate, rad/s (filtered count differences).
+    pub thetadot: f64,
+    /// Acceleration, rad/s^2 (filtered).
+    pub thetaddot: f64,
+    /// Age of the sample the outputs come from, s.
+    pub sample_age: f64,
+    /// Last command round trip, s.
+    pub rtt: f64,
+    /// The rig's status byte.
+    pub rig_status: i32,
+    /// Bad frames received.
+    pub crc_errors: i32,
+    /// Steps that ended after their deadline.
+    pub late_steps: i32,
+    /// The voltage commanded in the last step, V.
+    pub u_applied: f64,
+}
+
+/// A fault with the severity the fault table gives.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RigFault {
+    /// fmi2Discard with fmi2Terminated = true (angle limit).
+    Terminate(String),
+    /// fmi2Error.
+    Error(String),
+}
+
+/// Messages for the log.
+#[derive(Debug, Default)]
+pub struct RigLog {
+    /// Warnings (fmi2Warning).
+    pub warnings: Vec<String>,
+    /// Events.
+    pub events: Vec<String>,
+}
+
+/// Rate estimator over timestamped counts.
+#[derive(Debug, Clone, Copy, Default)]
+struct Rates {
+    last: Option<(u16, u32, f64)>,
+    thetadot: f64,
+    thetaddot: f64,
+}
+
+/// The adapter.
+#[derive(Default)]
+pub struct RigAdapter {
+    /// Parameters.
+    pub params: RigParams,
+    /// Inputs.
+    pub inputs: RigInputs,
+    outputs: RigOutputs,
+    link: Option<Link>,
+    emergency: Option<TTYPort>,
+    ack: Option<HelloAck>,
+    cpr: u32,
+    zero_count: i32,
+    armed: bool,
+    wall_start: Option<Instant>,
+    t_start: f64,
+    rates: Rates,
+    warned_tau_d: bool,
+    last_t_us: Option<u32>,
+}
+
+fn stop_frame(off: u16) -> Vec<u8> {
+    Frame::Cmd(protocol::Cmd { seq: 0xFFFF, flags: 0, pulse_a_us: off, pulse_b_us: off }).encode()
+}
+
+impl RigAdapter {
+    /// The outputs.
+    pub fn outputs(&self) -> RigOutputs {
+        self.outputs
+    }
+
+    fn link(&mut self) -> Result<&mut Link, RigFault> {
+        self.link.as_mut().ok_or_else(|| RigFault::Error("the rig link is not open".into()))
+    }
+
+    /// STOP and fail with `msg`.
+    fn stop_with(&mut self, fault: RigFault) -> RigFault {
+        if let Some(l) = self.link.as_mut() {
+            let _ = l.stop();
+        }
+        self.armed = false;
+        fault
+    }
+
+    /// Opens the port, handshakes, checks the rig, captures the zero, arms (RIG.md lifecycle).
+    pub fn initialize(&mut self, start_time: f64, log: &mut RigLog) -> Result<(), RigFault> {
+        self.params.validate().map_err(RigFault::Error)?;
+        let p = self.params.clone();
+        let baud =
+            u32::try_from(p.baud).map_err(|_| RigFault::Error(format!("parameter baud = {} is invalid", p.baud)))?;
+        let mut link = Link::open(&p.port, baud).map_err(RigFault::Error)?;
+        link.off_pulse = p.off_pulse().round() as u16;
+        self.emergency = link.emergency_writer();
+        self.link = Some(link);
+        let ack = self.handshake(&p)?;
+        self.check_rig(&p, &ack)?;
+        log.events.push(format!(
+            "rig on {}: firmware {}, protocol {}.{}, {} counts/rev, watchdog {} ms, telemetry every {} us, board {:08x}",
+            p.port, ack.fw_version, ack.proto_major, ack.proto_minor, ack.enc_cpr, ack.watchdog_ms, ack.tlm_period_us, ack.board_uid
+        ));
+        self.cpr = ack.enc_cpr;
+        self.ack = Some(ack);
+        let link = self.link()?;
+        link.clear_input();
+        let rtts = self.measure_rtt()?;
+        if !rtts.is_empty() {
+            log.events.push(format!(
+                "round trip: p50 {:.3} ms, p95 {:.3} ms",
+                rtts[rtts.len() / 2].as_secs_f64() * 1e3,
+                rtts[rtts.len() * 95 / 100].as_secs_f64() * 1e3
+            ));
+        }
+        let zero = self.capture_zero()?;
+        self.zero_count = if p.zero_capture { zero.enc_count } else { 0 };
+        if p.auto_arm {
+            self.arm(&p)?;
+        }
+        self.update_outputs(false)?;
+        self.wall_start = Some(Instant::now());
+        self.t_start = start_time;
+        Ok(())
+    }
+
+    fn handshake(&mut self, p: &RigParams) -> Result<HelloAck, RigFault> {
+        let until = Instant::now() + Duration::from_secs_f64(p.hello_timeout);
+        let watchdog_ms = u16::try_from(p.rig_watchdog_ms.clamp(0, 65535)).unwrap_or(100);
+        let tlm_period_us = u16::try_from(p.telemetry_period_us.clamp(0, 65535)).unwrap_or(2000);
+        while Instant::now() < until {
+            let link = self.link()?;
+            let seq = link.next_seq();
+            link.send(&Frame::Hello(Hello {
+                seq,
+                proto_major: protocol::PROTO_MAJOR,
+                proto_minor: protocol::PROTO_MINOR,
+                watchdog_ms,
+                tlm_period_us,
+                angle_limit_counts: 0,
+            }))
+            .map_err(RigFault::Error)?;
+            let wait = Instant::now() + Duration::from_millis(100);
+            while Instant::now() < wait.min(until) {
+                let state = self.link()?.state();
+                if let Some(a) = state.acks.iter().rev().find(|a| a.seq == seq) {
+                    return Ok(*a);
+                }
+                if let Some(e) = state.broken {
+                    return Err(RigFault::Error(format!("the rig port failed during the handshake: {e}")));
+                }
+                std::thread::sleep(Duration::from_millis(2));
+            }
+        }
+        Err(RigFault::Error(format!(
+            "no valid HELLO_ACK from '{}' within hello_timeout = {} s: wrong device, baud ({}) or firmware?",
+            p.port, p.hello_timeout, p.baud
+        )))
+    }
+
+    fn check_rig(&self, p: &RigParams, ack: &HelloAck) -> Result<(), RigFault> {
+        if ack.proto_major != protocol::PROTO_MAJOR {
+            return Err(RigFault::Error(format!(
+                "the rig speaks protocol {}.{}, this adapter speaks {}.x: update the firmware or the adapter",
+                ack.proto_major,
+                ack.proto_minor,
+                protocol::PROTO_MAJOR
+            )));
+        }
+        if p.encoder_cpr != 0 && i64::from(ack.enc_cpr) != i64::from(p.encoder_cpr) {
+            return Err(RigFault::Error(format!(
+                "parameter encoder_cpr = {} but the rig reports {} counts/rev",
+                p.encoder_cpr, ack.enc_cpr
+            )));
+        }
+        let off = p.off_pulse().round() as u16;
+        if ack.pulse_off_us != off {
+            return Err(RigFault::Error(format!(
+                "the rig's off pulse is {} us but esc_mode {:?} needs {off} us (sending {} us to a 3D ESC is full reverse)",
+                ack.pulse_off_us, p.esc_mode, ack.pulse_off_us
+            )));
+        }
+        let rig_3d = ack.esc_mode == 1;
+        if rig_3d != (p.esc_mode == EscMode::Bidirectional) {
+            return Err(RigFault::Error(format!(
+                "the rig's ESCs are {} but parameter esc_mode is {:?}",
+                if rig_3d { "3D (bidirectional)" } else { "unidirectional" },
+                p.esc_mode
+            )));
+        }
+        if f64::from(ack.pulse_min_us) > p.pulse_min_us || f64::from(ack.pulse_max_us) < p.pulse_max_us {
+            return Err(RigFault::Error(format!(
+                "pulse_min_us..pulse_max_us = {}..{} is outside the rig's {}..{} us",
+                p.pulse_min_us, p.pulse_max_us, ack.pulse_min_us, ack.pulse_max_us
+            )));
+        }
+        Ok(())
+    }
+
+    fn off(&self) -> u16 {
+        self.params.off_pulse().round() as u16
+    }
+
+    fn measure_rtt(&mut self) -> Result<Vec<Duration>, RigFault> {
+        let off = self.off();
+        let mut rtts = Vec::new();
+        for _ in 0..20 {
+            self.link()?.command(0, off, off).map_err(RigFault::Error)?;
+            std::thread::sleep(Duration::from_millis(5));
+            if let Some(r) = self.link()?.state().last_rtt {
+                rtts.push(r);
+            }
+        }
+        rtts.sort();
+        Ok(rtts)
+    }
+
+    /// Waits for telemetry with counts steady for 200 ms (the pendulum at rest).
+    fn capture_zero(&mut self) -> Result<Tlm, RigFault> {
+        let off = self.off();
+        let until = Instant::now() + Duration::from_secs(2);
+        let mut steady: Option<(i32, Instant)> = None;
+        while Instant::now() < until {
+            self.link()?.command(0, off, off).map_err(RigFault::Error)?;
+            if let Some((t, _)) = self.link()?.state().latest {
+                match steady {
+                    Some((c, since)) if c == t.enc_count => {
+                        if since.elapsed() >= Duration::from_millis(200) {
+                            return Ok(t);
+                        }
+                    }
+                    _ => steady = Some((t.enc_count, Instant::now())),
+                }
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        Err(RigFault::Error(
+            "no steady encoder count within 2 s: is the pendulum at rest and telemetry flowing?".into(),
+        ))
+    }
+
+    fn arm(&mut self, p: &RigParams) -> Result<(), RigFault> {
+        let off = self.off();
+        let until = Instant::now() + Duration::from_secs(2);
+        loop {
+            self.link()?.command(protocol::flags::ARM, off, off).map_err(RigFault::Error)?;
+            if self.link()?.state().latest.is_some_and(|(t, _)| t.status & status::ARMED != 0) {
+                break;
+            }
+            if Instant::now() > until {
+                return Err(self.stop_with(RigFault::Error("the rig did not report ARMED within 2 s".into())));
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        // ESC arming time, with heartbeats.
+        let wait = Instant::now() + Duration::from_secs_f64(p.arm_delay.max(0.0));
+        while Instant::now() < wait {
+            self.link()?.command(protocol::flags::ARM, off, off).map_err(RigFault::Error)?;
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        self.armed = true;
+        Ok(())
+    }
+
+    /// Reads the latest sample into the outputs and checks the faults of the table.
+    fn update_outputs(&mut self, running: bool) -> Result<Option<String>, RigFault> {
+        let p = self.params.clone();
+        let state = self.link()?.state();
+        self.outputs.crc_errors = i32::try_from(state.bad_frames).unwrap_or(i32::MAX);
+        if let Some(rtt) = state.last_rtt {
+            self.outputs.rtt = rtt.as_secs_f64();
+        }
+        if let Some(e) = state.broken {
+            return Err(RigFault::Error(format!(
+                "the rig link broke ({e}): unplugged? STOP could not be sent; the rig's watchdog or \
+                 signal-loss failsafe turns the motors off"
+            )));
+        }
+        if state.consecutive_bad >= u32::try_from(p.max_consecutive_bad.max(1)).unwrap_or(10) {
+            return Err(self.stop_with(RigFault::Error(format!(
+                "{} consecutive bad frames (max_consecutive_bad = {}): line noise, wrong baud?",
+                state.consecutive_bad, p.max_consecutive_bad
+            ))));
+        }
+        if running && self.ack.is_some() && state.acks.len() > 1 {
+            return Err(self.stop_with(RigFault::Error(
+                "unsolicited HELLO_ACK: the rig reset, the zero reference is lost".into(),
+            )));
+        }
+        let Some((tlm, at)) = state.latest else {
+            return Err(self.stop_with(RigFault::Error("no telemetry from the rig".into())));
+        };
+        let age = at.elapsed().as_secs_f64();
+        self.outputs.sample_age = age;
+        self.outputs.rig_status = i32::from(tlm.status);
+        if age > p.comm_timeout {
+            return Err(self.stop_with(RigFault::Error(format!(
+                "telemetry timeout: the newest sample is {:.1} ms old (comm_timeout = {} s)",
+                age * 1e3,
+                p.comm_timeout
+            ))));
+        }
+        if running {
+            if tlm.status & status::JUST_BOOTED != 0 {
+                return Err(self
+                    .stop_with(RigFault::Error("the rig rebooted (JUST_BOOTED): the zero reference is lost".into())));
+            }
+            if let Some(last) = self.last_t_us {
+                if (tlm.t_us.wrapping_sub(last) as i32) < 0 {
+                    return Err(self.stop_with(RigFault::Error("the rig clock jumped back: the rig reset".into())));
+                }
+            }
+            if tlm.status & status::FAULT_WDT != 0 {
+                return Err(
+                    self.stop_with(RigFault::Error("the rig watchdog tripped (FAULT_WDT): motors are off".into()))
+                );
+            }
+            if tlm.status & status::FAULT_ANGLE != 0 {
+                return Err(self.stop_with(RigFault::Terminate("the rig's angle limit tripped (FAULT_ANGLE)".into())));
+            }
+            if self.armed && p.auto_arm && tlm.status & (status::ARMED | status::ARMING) == 0 {
+                return Err(self.stop_with(RigFault::Error("the rig disarmed unexpectedly: reset or fault".into())));
+            }
+        }
+        self.last_t_us = Some(tlm.t_us);
+        let cpr = f64::from(self.cpr.max(1));
+        let theta = p.theta_sign * f64::from(tlm.enc_count.wrapping_sub(self.zero_count)) * std::f64::consts::TAU / cpr
+            - p.theta_offset;
+        match self.rates.last {
+            Some((seq, t_us, th)) if seq != tlm.seq => {
+                let dt = f64::from(tlm.t_us.wrapping_sub(t_us)) * 1e-6;
+                if dt > 0.0 {
+                    let a = dt / (p.velocity_filter_tau + dt);
+                    let raw = (theta - th) / dt;
+                    let new_rate = self.rates.thetadot + a * (raw - self.rates.thetadot);
+                    let raw_acc = (new_rate - self.rates.thetadot) / dt;
+                    self.rates.thetaddot += a * (raw_acc - self.rates.thetaddot);
+                    self.rates.thetadot = new_rate;
+                }
+                self.rates.last = Some((tlm.seq, tlm.t_us, theta));
+            }
+            None => self.rates.last = Some((tlm.seq, tlm.t_us, theta)),
+            _ => {}
+        }
+        self.outputs.theta = theta;
+        self.outputs.thetadot = self.rates.thetadot;
+        self.outputs.thetaddot = self.rates.thetaddot;
+        if running && theta.abs() > p.theta_limit {
+            return Err(self.stop_with(RigFault::Terminate(format!(
+                "|theta| = {:.3} rad exceeds theta_limit = {} rad: motors stopped",
+                theta.abs(),
+                p.theta_limit
+            ))));
+        }
+        let period = f64::from(self.ack.map_or(2000, |a| a.tlm_period_us)) * 1e-6;
+        Ok((age > 3.0 * period)
+            .then(|| format!("stale telemetry: the sample is {:.1} ms old; outputs hold", age * 1e3)))
+    }
+
+    /// One step (RIG.md): clamp and send u, pace, read the latest sample, check faults.
+    pub fn step(&mut self, t: f64, h: f64, log: &mut RigLog) -> Result<(), RigFault> {
+        let p = self.params.clone();
+        let u = self.inputs.u + self.inputs.u_dist;
+        if !u.is_finite() {
+            return Err(self.stop_with(RigFault::Error(format!("u = {u} is not finite: motors stopped"))));
+        }
+        if self.inputs.tau_d != 0.0 && !self.warned_tau_d {
+            self.warned_tau_d = true;
+            log.warnings.push("tau_d is not zero, but the rig cannot apply a disturbance torque: ignored".into());
+        }
+        let clamped = u.clamp(-p.v_max, p.v_max);
+        if clamped != u {
+            log.warnings.push(format!("u = {u} V clamped to {clamped} V (V_max)"));
+        }
+        let (a, b) = p.pulses(clamped);
+        let flag = if self.armed { protocol::flags::ARM } else { 0 };
+        self.link()?
+            .command(flag, a, b)
+            .map_err(|e| RigFault::Error(format!("{e}: unplugged? STOP was not possible")))?;
+        self.outputs.u_applied = clamped;
+        if p.realtime {
+            if let Some(start) = self.wall_start {
+                let deadline = start + Duration::from_secs_f64(((t + h - self.t_start) / p.realtime_factor).max(0.0));
+                let now = Instant::now();
+                if deadline > now {
+                    std::thread::sleep(deadline - now);
+                } else {
+                    let late = (now - deadline).as_secs_f64();
+                    if late > 1e-3 {
+                        self.outputs.late_steps += 1;
+                    }
+                    if late > p.max_lateness {
+                        return Err(self.stop_with(RigFault::Error(format!(
+                            "the master is too slow: {:.1} ms behind real time (max_lateness = {} s); motors stopped",
+                            late * 1e3,
+                            p.max_lateness
+                        ))));
+                    }
+                }
+            }
+        }
+        if let Some(w) = self.update_outputs(true)? {
+            log.warnings.push(w);
+        }
+        Ok(())
+    }
+
+    /// STOP x3, drain, wait up to 100 ms for disarmed, close (Terminate, Free, Reset).
+    pub fn shutdown(&mut self, log: &mut RigLog) {
+        if let Some(mut link) = self.link.take() {
+            match link.stop_and_verify(Duration::from_millis(100)) {
+                Ok(true) => log.events.push("rig stopped and disarmed".into()),
+                Ok(false) => log.warnings.push("STOP sent, but no telemetry confirmed the motors disarmed".into()),
+                Err(e) => log.warnings.push(format!("STOP could not be sent: {e}")),
+            }
+        }
+        self.emergency = None;
+        self.armed = false;
+    }
+
+    /// After a panic: write a pre-encoded STOP through the duplicated handle, no locks.
+    pub fn emergency_stop(&mut self) {
+        let frame = stop_frame(self.off());
+        if let Some(w) = self.emergency.as_mut() {
+            for _ in 0..3 {
+                let _ = w.write_all(&frame);
+            }
+        }
+    }
+}
+
+impl Drop for RigAdapter {
+    fn drop(&mut self) {
+        let mut log = RigLog::default();
+        self.shutdown(&mut log);
+    }
+}

@@ -1,0 +1,281 @@
+//! The RigAdapter model through the FMI layer in-process, against the emulator on a real
+//! pseudo-terminal: the normal lifecycle and every row of RIG.md's fault table. Each case
+//! checks the status, that the emulator's last frames are STOP frames, and that no thread
+//! or file descriptor is left behind.
+
+#[path = "../../tests/common/inproc.rs"]
+mod inproc;
+
+use std::ffi::CString;
+use std::time::Duration;
+
+use inproc::{vr, Inst};
+use rig_adapter::emulator::{spawn, EmulatorConfig, EmulatorHandle, FaultPlan};
+use rig_adapter::model::RigAdapter;
+use rig_adapter::protocol::{Cmd, Frame};
+use vtol_fmi::fmi2::api;
+use vtol_fmi::fmi2::ffi::{status_kind, Fmi2Status};
+
+type Rig = Inst<RigAdapter>;
+
+fn fds() -> usize {
+    std::fs::read_dir("/proc/self/fd").map(|d| d.count()).unwrap_or(0)
+}
+
+fn threads() -> usize {
+    std::fs::read_dir("/proc/self/task").map(|d| d.count()).unwrap_or(0)
+}
+
+fn set_string(rig: &Rig, name: &str, value: &str) -> Fmi2Status {
+    let v = CString::new(value).unwrap();
+    let r = vr::<RigAdapter>(name);
+    unsafe { api::set_string::<RigAdapter>(rig.c, &r, 1, [v.as_ptr()].as_ptr()) }
+}
+
+fn set_reals(rig: &Rig, pairs: &[(&str, f64)]) {
+    for (n, v) in pairs {
+        assert_eq!(rig.set_real(&[vr::<RigAdapter>(n)], &[*v]), Fmi2Status::Ok, "{n}");
+    }
+}
+
+/// A rig instance configured for the emulator at `path` (short timeouts for tests).
+fn rig_for(path: &str) -> Rig {
+    let rig = Rig::new("rig");
+    assert_eq!(set_string(&rig, "port", path), Fmi2Status::Ok);
+    // Generous lateness: two cores run the emulator, the test and other tests at once.
+    // Generous timing (RIG.md: a 2-core machine running the emulator, the test and the
+    // reader at once shows pauses of tens of ms): comm_timeout and the rig watchdog at 0.3 s.
+    set_reals(&rig, &[("arm_delay", 0.05), ("hello_timeout", 1.0), ("comm_timeout", 0.3), ("max_lateness", 0.25)]);
+    assert_eq!(rig.set_integer(&[vr::<RigAdapter>("rig_watchdog_ms")], &[300]), Fmi2Status::Ok);
+    rig
+}
+
+fn start(rig: &Rig) -> Fmi2Status {
+    assert_eq!(rig.setup(None), Fmi2Status::Ok);
+    assert_eq!(rig.enter_init(), Fmi2Status::Ok);
+    rig.exit_init()
+}
+
+fn is_stop(f: &Frame) -> bool {
+    matches!(f, Frame::Cmd(Cmd { flags: 0, pulse_a_us: 1000, pulse_b_us: 1000, .. }))
+}
+
+fn assert_last_frames_stop(emu: &EmulatorHandle) {
+    let last = emu.last_frames(3);
+    assert!(last.len() == 3 && last.iter().all(is_stop), "last frames {last:?}");
+}
+
+/// Steps with u until `n` steps ran or a step fails; returns the last status.
+fn run(rig: &Rig, n: usize, u: f64) -> (Fmi2Status, usize) {
+    let u_vr = vr::<RigAdapter>("u");
+    for k in 0..n {
+        assert_eq!(rig.set_real(&[u_vr], &[u]), Fmi2Status::Ok);
+        let s = rig.step(k as f64 * 0.002, 0.002);
+        if s != Fmi2Status::Ok && s != Fmi2Status::Warning {
+            return (s, k);
+        }
+    }
+    (Fmi2Status::Ok, n)
+}
+
+/// Runs `body` with an emulator, then checks that nothing leaked.
+fn with_emulator(faults: FaultPlan, body: impl FnOnce(&EmulatorHandle)) {
+    let (fd0, th0) = (fds(), threads());
+    let emu = spawn(EmulatorConfig { faults, ..Default::default() }).expect("emulator");
+    body(&emu);
+    emu.stop();
+    std::thread::sleep(Duration::from_millis(20));
+    assert_eq!(fds(), fd0, "file descriptors leaked");
+    assert_eq!(threads(), th0, "threads leaked");
+}
+
+#[test]
+fn normal_run_moves_the_arm_and_terminate_stops_the_motors() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+        let (s, k) = run(&rig, 500, 4.0);
+        assert_eq!((s, k), (Fmi2Status::Ok, 500), "{}", rig.log_text());
+        let (_, th) = rig.get_real(&[vr::<RigAdapter>("theta")]);
+        assert!(th[0] > 0.05, "theta after 1 s at 4 V: {}", th[0]);
+        assert_eq!(rig.terminate(), Fmi2Status::Ok);
+        assert_last_frames_stop(emu);
+        drop(rig);
+    });
+}
+
+#[test]
+fn port_missing_fails_initialisation_with_hints() {
+    let rig = rig_for("/dev/does-not-exist-rig");
+    assert_eq!(start(&rig), Fmi2Status::Error);
+    let log = rig.log_text();
+    assert!(log.contains("/dev/does-not-exist-rig") && log.contains("dialout"), "{log}");
+}
+
+#[test]
+fn wrong_device_times_out_the_handshake() {
+    with_emulator(FaultPlan { silent: true, ..Default::default() }, |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Error);
+        assert!(rig.log_text().contains("no valid HELLO_ACK"), "{}", rig.log_text());
+        assert_last_frames_stop(emu);
+    });
+}
+
+#[test]
+fn protocol_mismatch_fails_initialisation() {
+    with_emulator(FaultPlan { wrong_version: Some(2), ..Default::default() }, |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Error);
+        assert!(rig.log_text().contains("protocol 2.0"), "{}", rig.log_text());
+        assert_last_frames_stop(emu);
+    });
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(rig.set_integer(&[vr::<RigAdapter>("encoder_cpr")], &[1024]), Fmi2Status::Ok);
+        assert_eq!(start(&rig), Fmi2Status::Error);
+        assert!(rig.log_text().contains("encoder_cpr = 1024"), "{}", rig.log_text());
+    });
+}
+
+#[test]
+fn single_bad_frames_and_dropped_frames_are_counted_not_fatal() {
+    with_emulator(FaultPlan { corrupt_every: 7, drop_every: 5, seed: 42, ..Default::default() }, |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+        let (s, k) = run(&rig, 300, 2.0);
+        assert_eq!((s, k), (Fmi2Status::Ok, 300), "{}", rig.log_text());
+        let mut errs = [0i32];
+        let r = vr::<RigAdapter>("crc_errors");
+        unsafe { api::get_integer::<RigAdapter>(rig.c, &r, 1, errs.as_mut_ptr()) };
+        assert!(errs[0] > 10, "crc_errors {}", errs[0]);
+        assert_eq!(rig.terminate(), Fmi2Status::Ok);
+        assert_last_frames_stop(emu);
+    });
+}
+
+fn fault_case(plan: FaultPlan, want: Fmi2Status, message: &str) {
+    with_emulator(plan, |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+        let (s, k) = run(&rig, 2500, 1.0);
+        assert_eq!(s, want, "step {k}: {}", rig.log_text());
+        assert!(rig.log_text().contains(message), "{}", rig.log_text());
+        drop(rig);
+        if !message.contains("unplugged") {
+            assert_last_frames_stop(emu);
+        }
+    });
+}
+
+#[test]
+fn many_consecutive_bad_frames_stop_the_motors() {
+    fault_case(
+        FaultPlan { corrupt_all_from: Some(0.8), ..Default::default() },
+        Fmi2Status::Error,
+        "consecutive bad frames",
+    );
+}
+
+#[test]
+fn telemetry_timeout_stops_the_motors() {
+    fault_case(FaultPlan { stall: Some((0.8, 2.0)), ..Default::default() }, Fmi2Status::Error, "telemetry timeout");
+}
+
+#[test]
+fn rig_reset_mid_run_is_an_error() {
+    fault_case(FaultPlan { reset_at: Some(0.8), ..Default::default() }, Fmi2Status::Error, "telemetry timeout");
+}
+
+#[test]
+fn unplug_is_an_error_that_says_stop_was_impossible() {
+    fault_case(FaultPlan { unplug_at: Some(0.8), ..Default::default() }, Fmi2Status::Error, "unplugged");
+}
+
+#[test]
+fn rig_watchdog_trip_is_an_error() {
+    fault_case(FaultPlan { ignore_commands_from: Some(0.8), ..Default::default() }, Fmi2Status::Error, "FAULT_WDT");
+}
+
+#[test]
+fn angle_limit_terminates_with_discard() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        set_reals(&rig, &[("theta_limit", 0.3)]);
+        assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+        let (s, k) = run(&rig, 3000, 12.0);
+        assert_eq!(s, Fmi2Status::Discard, "step {k}: {}", rig.log_text());
+        assert!(rig.log_text().contains("theta_limit"), "{}", rig.log_text());
+        let mut terminated = 0;
+        unsafe { api::get_boolean_status::<RigAdapter>(rig.c, status_kind::TERMINATED, &mut terminated) };
+        assert_eq!(terminated, 1);
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
+
+#[test]
+fn nan_input_stops_and_out_of_range_clamps_with_a_warning() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok);
+        // The layer refuses NaN at fmi2SetReal (the value is not stored): no motion, an error.
+        assert_eq!(rig.set_real(&[vr::<RigAdapter>("u")], &[f64::NAN]), Fmi2Status::Error);
+        assert_eq!(rig.set_real(&[vr::<RigAdapter>("u")], &[50.0]), Fmi2Status::Ok);
+        assert_eq!(rig.step(0.0, 0.002), Fmi2Status::Warning);
+        let (_, ua) = rig.get_real(&[vr::<RigAdapter>("u_applied")]);
+        assert_eq!(ua[0], 12.0);
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
+
+#[test]
+fn master_too_slow_stops_the_motors() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        set_reals(&rig, &[("max_lateness", 0.05)]);
+        assert_eq!(start(&rig), Fmi2Status::Ok);
+        assert_eq!(run(&rig, 10, 1.0).0, Fmi2Status::Ok);
+        std::thread::sleep(Duration::from_millis(150));
+        assert_eq!(rig.step(10.0 * 0.002, 0.002), Fmi2Status::Error);
+        assert!(rig.log_text().contains("too slow"), "{}", rig.log_text());
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
+
+#[test]
+fn time_rollback_is_refused_and_state_cannot_be_saved() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok);
+        assert_eq!(run(&rig, 5, 0.0).0, Fmi2Status::Ok);
+        assert_eq!(rig.step(0.0, 0.002), Fmi2Status::Error);
+        assert!(rig.last_message().contains("not the end of the previous step"));
+        let mut s = std::ptr::null_mut();
+        assert_eq!(unsafe { api::get_fmu_state::<RigAdapter>(rig.c, &mut s) }, Fmi2Status::Error);
+        assert!(rig.last_message().contains("canGetAndSetFMUstate"));
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
+
+#[test]
+fn reset_and_free_stop_the_motors_and_close_the_port() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok);
+        // u = 0 keeps the arm at rest, so the second initialisation can capture the zero.
+        assert_eq!(run(&rig, 50, 0.0).0, Fmi2Status::Ok);
+        assert_eq!(rig.reset(), Fmi2Status::Ok);
+        assert_last_frames_stop(emu);
+        // After the reset the port is free again: a new initialisation can open it.
+        assert_eq!(set_string(&rig, "port", &emu.path), Fmi2Status::Ok);
+        set_reals(&rig, &[("arm_delay", 0.05)]);
+        assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+        assert_eq!(run(&rig, 50, 3.0).0, Fmi2Status::Ok);
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
