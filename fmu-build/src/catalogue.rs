@@ -46,5 +46,12 @@ pub fn all() -> Vec<FmuSpec> {
             xml: xml_of::<vtol_fmi::scenario::ScenarioSignals>,
             doc: variable_table::<vtol_fmi::scenario::ScenarioSignals>,
         },
+        FmuSpec {
+            identifier: "RigAdapter",
+            package: "rig-adapter-fmu",
+            lib_name: "rig_adapter_fmu",
+            xml: xml_of::<rig_adapter::model::RigAdapter>,
+            doc: variable_table::<rig_adapter::model::RigAdapter>,
+        },
     ]
 }

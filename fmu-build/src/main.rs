@@ -65,6 +65,12 @@ struct RunArgs {
     /// The plant: the AeroPendulum model, or the rig through RigAdapter.
     #[arg(long, value_enum, default_value = "model")]
     plant: PlantChoice,
+    /// The rig's serial device (with --plant rig), e.g. the path rig-emulator prints.
+    #[arg(long)]
+    port: Option<String>,
+    /// Extra plant start values, NAME=VALUE, repeatable (e.g. arm_delay=0.05 for the emulator).
+    #[arg(long = "plant-set", value_parser = parse_assignment)]
+    plant_set: Vec<(String, f64)>,
     /// Output folder.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -108,6 +114,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 println!("packaged {}", path.display());
             }
             println!("packaged {}", ssp::pack_model_loop(&layout.dist)?.display());
+            println!("packaged {}", ssp::pack_rig_loop(&layout.dist)?.display());
             Ok(())
         }
         Cmd::Run(args) => run_command(&root, args),
@@ -131,6 +138,12 @@ fn run(cli: Cli) -> Result<(), String> {
     }
 }
 
+fn parse_assignment(s: &str) -> Result<(String, f64), String> {
+    let (k, v) = s.split_once('=').ok_or_else(|| format!("'{s}' is not NAME=VALUE"))?;
+    let v = v.trim().parse::<f64>().map_err(|e| format!("'{s}': {e}"))?;
+    Ok((k.trim().to_string(), v))
+}
+
 fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     use run::presets::Controller;
     use vtol_fmi::scenario::ScenarioId;
@@ -149,17 +162,22 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     };
     let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
     let dist = rel(args.dist);
-    if args.plant == PlantChoice::Rig {
-        return Err("--plant rig needs the RigAdapter FMU, which is not built yet (issue 5)".into());
-    }
+    let (plant_fmu, plant_strings) = match args.plant {
+        PlantChoice::Model => (dist.join("AeroPendulum.fmu"), vec![]),
+        PlantChoice::Rig => {
+            let port = args.port.ok_or("--plant rig needs --port PATH (the rig, or the path rig-emulator prints)")?;
+            (dist.join("RigAdapter.fmu"), vec![("port".to_string(), port)])
+        }
+    };
     let opts = run::RunOptions {
         scenarios,
         controllers,
         preset: args.preset,
         rvi_form: args.rvi_form,
         master: args.master,
-        plant_fmu: dist.join("AeroPendulum.fmu"),
-        plant_extra: vec![],
+        plant_fmu,
+        plant_extra: args.plant_set,
+        plant_strings,
         dist,
         duration: args.duration,
     };

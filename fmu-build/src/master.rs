@@ -78,8 +78,23 @@ impl Instance<'_> {
 
     /// setupExperiment, start values by name, enter and exit initialisation mode.
     pub fn initialize(&self, start: f64, stop: Option<f64>, params: &[(&str, f64)]) -> Result<(), String> {
+        self.initialize_with(start, stop, params, &[])
+    }
+
+    /// As `initialize`, with String start values too (the rig's port).
+    pub fn initialize_with(
+        &self,
+        start: f64,
+        stop: Option<f64>,
+        params: &[(&str, f64)],
+        strings: &[(&str, &str)],
+    ) -> Result<(), String> {
         check(self.fmu.setupExperiment(None, start, stop), "fmi2SetupExperiment", &self.name)?;
         check(self.fmu.enterInitializationMode(), "fmi2EnterInitializationMode", &self.name)?;
+        for (name, value) in strings {
+            let vr = self.vr(name)?;
+            check(self.fmu.setString(&[vr], &[value]), &format!("setting {name} = {value}"), &self.name)?;
+        }
         for (name, value) in params {
             let vr = self.vr(name)?;
             let status = if self.archive.is_integer(name) {

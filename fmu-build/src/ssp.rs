@@ -61,6 +61,9 @@ const MODEL_PLANT: Component = Component {
     ],
 };
 
+/// The plant as the rig: the same connectors, another FMU.
+const RIG_PLANT: Component = Component { name: "plant", fmu: "RigAdapter.fmu", connectors: MODEL_PLANT.connectors };
+
 /// startElement.startConnector -> endElement.endConnector.
 const CONNECTIONS: [(&str, &str, &str, &str); 8] = [
     ("signals", "theta_ref", "controller", "theta_ref"),
@@ -84,8 +87,11 @@ pub fn bound_parameters() -> Vec<(String, f64, bool)> {
     for (n, v) in presets::controller_params(Preset::Calibrated, Controller::Lqrvi, RviForm::Recursive) {
         out.push((format!("controller.{n}"), v, integer(n)));
     }
+    // The model's parameters only: the rig's own (port, filters) are the user's to bind.
     for (n, v) in presets::plant_params(Preset::Calibrated, &scenario) {
-        out.push((format!("plant.{n}"), v, false));
+        if matches!(n, "Kt" | "m_p" | "l_p") {
+            out.push((format!("plant.{n}"), v, false));
+        }
     }
     out
 }
@@ -262,6 +268,11 @@ fn write_oms_annotation(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
 /// Packs `<dist>/AeroPendulumLoop.ssp` from the packaged FMUs.
 pub fn pack_model_loop(dist: &Path) -> Result<PathBuf, String> {
     pack(dist, "AeroPendulumLoop", &MODEL_PLANT)
+}
+
+/// Packs `<dist>/AeroPendulumRigLoop.ssp`: AeroPendulumLoop with the rig as the plant.
+pub fn pack_rig_loop(dist: &Path) -> Result<PathBuf, String> {
+    pack(dist, "AeroPendulumRigLoop", &RIG_PLANT)
 }
 
 fn pack(dist: &Path, name: &str, plant: &Component) -> Result<PathBuf, String> {

@@ -283,11 +283,12 @@ impl Firmware {
             rx_err: self.rx_err,
         };
         let f = &self.cfg.faults;
-        if f.drop_every > 0 && self.tlm_count % f.drop_every == 0 {
+        if f.drop_every > 0 && self.tlm_count.is_multiple_of(f.drop_every) {
             return None;
         }
         let mut wire = Frame::Tlm(t).encode();
-        let corrupt = (f.corrupt_every > 0 && self.tlm_count % f.corrupt_every == 0) || self.after(f.corrupt_all_from);
+        let corrupt =
+            (f.corrupt_every > 0 && self.tlm_count.is_multiple_of(f.corrupt_every)) || self.after(f.corrupt_all_from);
         if corrupt {
             let i = (self.next_rng() as usize) % (wire.len() - 1);
             wire[i] = if wire[i] == 0xFF { 0x01 } else { wire[i] ^ 0x5A }.max(1);

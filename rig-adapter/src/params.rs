@@ -164,7 +164,7 @@ impl RigParams {
         if self.theta_sign != 1.0 && self.theta_sign != -1.0 {
             return Err(format!("parameter theta_sign = {} must be +1 or -1", self.theta_sign));
         }
-        if !(self.pulse_min_us < self.pulse_max_us) {
+        if self.pulse_min_us.is_nan() || self.pulse_min_us >= self.pulse_max_us {
             return Err("parameters pulse_min_us < pulse_max_us required".into());
         }
         Ok(())

@@ -119,7 +119,7 @@ fn random_bytes_never_panic() {
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
-        let byte = if x % 7 == 0 { 0 } else { (x >> 24) as u8 };
+        let byte = if x.is_multiple_of(7) { 0 } else { (x >> 24) as u8 };
         d.push(&[byte], |r| if r.is_ok() { ok += 1 } else { bad += 1 });
     }
     assert!(bad > 1000, "random data must be mostly rejected ({ok} ok, {bad} bad)");

@@ -12,7 +12,7 @@ from fmpy.validation import validate_fmu
 
 from conftest import ROOT, fmu_path
 
-FMUS = ["AeroPendulum", "LqRviController", "ScenarioSignals"]
+FMUS = ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"]
 VENV_BIN = pathlib.Path(sys.executable).parent
 
 FMI2_CS_FUNCTIONS = sorted("""

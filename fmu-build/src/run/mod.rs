@@ -37,8 +37,10 @@ pub struct RunOptions {
     pub master: Master,
     /// The plant FMU (AeroPendulum, or RigAdapter).
     pub plant_fmu: PathBuf,
-    /// Start values for the plant beyond the preset (the rig's port, say).
+    /// Start values for the plant beyond the preset.
     pub plant_extra: Vec<(String, f64)>,
+    /// String start values for the plant (the rig's port).
+    pub plant_strings: Vec<(String, String)>,
     /// Folder of the packaged FMUs.
     pub dist: PathBuf,
     /// Length of each run, s.
@@ -96,7 +98,8 @@ pub fn run_one(
     plant_params.retain(|(name, _)| plant.has(name));
     let extra: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();
     plant_params.extend(extra);
-    plant.initialize(0.0, stop, &plant_params)?;
+    let strings: Vec<(&str, &str)> = opts.plant_strings.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+    plant.initialize_with(0.0, stop, &plant_params, &strings)?;
     let trace = Loop::new(&signals, &ctrl, &plant)?.run(opts.master, STEP, n, on_step)?;
     for inst in [&signals, &ctrl, &plant] {
         inst.terminate();

@@ -88,9 +88,11 @@ impl Preset {
     }
 }
 
-/// Start values of the plant (model or rig) for a scenario.
+/// Start values of the plant (model or rig) for a scenario; each plant takes those it has.
+/// The rig's rate estimates get a 20 ms low-pass: the gain on thetaddot amplifies the noise
+/// of a twice-differenced encoder angle, and 5 ms (RIG.md's default) lets it shake the loop.
 pub fn plant_params(preset: Preset, scenario: &Scenario) -> Vec<(&'static str, f64)> {
-    vec![("Kt", preset.kt()), ("m_p", scenario.added_mass()), ("l_p", scenario.l_p)]
+    vec![("Kt", preset.kt()), ("m_p", scenario.added_mass()), ("l_p", scenario.l_p), ("velocity_filter_tau", 0.02)]
 }
 
 /// Start values of the controller.

@@ -1,0 +1,72 @@
+"""Swapping the model for the rig: RigAdapter has the plant's loop interface, the rig SSP
+differs from the model SSP only in the plant component, and `fmu-build run --plant rig`
+against the emulator on a pseudo-terminal stays near the model run."""
+
+import subprocess
+import time
+import zipfile
+
+import numpy as np
+from fmpy import read_model_description
+
+from conftest import DIST, ROOT, fmu_path
+
+LOOP_PORTS = ["u", "u_dist", "tau_d", "theta", "thetadot", "thetaddot"]
+
+
+def interface(name):
+    md = read_model_description(fmu_path(name))
+    return {v.name: (v.causality, v.unit, v.displayUnit) for v in md.modelVariables
+            if v.causality in ("input", "output")}
+
+
+def test_rig_adapter_has_the_plant_interface():
+    model, rig = interface("AeroPendulum"), interface("RigAdapter")
+    for port in LOOP_PORTS:
+        assert rig[port] == model[port], port
+    # Every input of either is an input of the other: a master swaps them without rewiring.
+    assert {k for k, v in rig.items() if v[0] == "input"} == {k for k, v in model.items() if v[0] == "input"}
+    md = read_model_description(fmu_path("RigAdapter"))
+    assert md.coSimulation.canGetAndSetFMUstate is False
+
+
+def test_rig_ssp_differs_only_in_the_plant_component():
+    def ssd(name):
+        with zipfile.ZipFile(DIST / name) as z:
+            return z.read("SystemStructure.ssd").decode(), sorted(z.namelist())
+    model, model_files = ssd("AeroPendulumLoop.ssp")
+    rig, rig_files = ssd("AeroPendulumRigLoop.ssp")
+    assert rig.replace("AeroPendulumRigLoop", "AeroPendulumLoop").replace("RigAdapter.fmu", "AeroPendulum.fmu") == model
+    assert sorted(f.replace("RigAdapter", "AeroPendulum") for f in rig_files) == model_files
+
+
+def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
+    emu = subprocess.Popen([str(ROOT / "target/release/rig-emulator"), "--duration", "30"],
+                           stdout=subprocess.PIPE, text=True)
+    try:
+        port = emu.stdout.readline().strip()
+        assert port.startswith("/dev/")
+        common = ["--scenario", "A", "--controller", "lqi", "--duration", "5", "--dist", str(DIST)]
+        t0 = time.monotonic()
+        rig = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--plant", "rig", "--port", port,
+                              # Generous timing: this VM's ptys pause for up to ~0.1 s.
+                              "--plant-set", "arm_delay=0.05", "--plant-set", "max_lateness=0.5",
+                              "--plant-set", "comm_timeout=0.5", "--plant-set", "rig_watchdog_ms=400",
+                              "--out", str(tmp_path / "rig"), *common], capture_output=True, text=True)
+        wall = time.monotonic() - t0
+        assert rig.returncode == 0, rig.stdout + rig.stderr
+        model = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--out", str(tmp_path / "model"),
+                                *common], capture_output=True, text=True)
+        assert model.returncode == 0, model.stderr
+    finally:
+        emu.kill()
+        emu.wait()
+    assert wall >= 5.0, f"the rig run is paced to real time ({wall:.2f} s for 5 s)"
+    a = np.genfromtxt(tmp_path / "rig/A/lqi.csv", delimiter=",", names=True)
+    b = np.genfromtxt(tmp_path / "model/A/lqi.csv", delimiter=",", names=True)
+    # Bound: encoder resolution plus latency. The quantum is 2 pi / 2400 = 0.0026 rad; the
+    # rig's rates are filtered count differences (20 ms low-pass, set by the runner) that lag
+    # the model's exact ones by about a filter constant, and the link adds a sample or two.
+    # 0.03 rad is about 11 counts; measured 0.013 rad at most, 0.002 rad at 5 s.
+    assert np.abs(a["theta"] - b["theta"]).max() <= 0.03
+    assert abs(a["theta"][-1] - b["theta"][-1]) <= 0.01
