@@ -18,12 +18,22 @@ use vtol_fmi::fmi2::ffi::{status_kind, Fmi2Status};
 
 type Rig = Inst<RigAdapter>;
 
+/// The cases count this process's threads and descriptors: they run one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn fds() -> usize {
     std::fs::read_dir("/proc/self/fd").map(|d| d.count()).unwrap_or(0)
 }
 
+/// Threads of the rig's link and of the emulator (by name: libtest's own threads come and go).
 fn threads() -> usize {
-    std::fs::read_dir("/proc/self/task").map(|d| d.count()).unwrap_or(0)
+    std::fs::read_dir("/proc/self/task")
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|t| std::fs::read_to_string(t.path().join("comm")).is_ok_and(|c| c.trim().starts_with("rig-")))
+                .count()
+        })
+        .unwrap_or(0)
 }
 
 fn set_string(rig: &Rig, name: &str, value: &str) -> Fmi2Status {
@@ -80,6 +90,7 @@ fn run(rig: &Rig, n: usize, u: f64) -> (Fmi2Status, usize) {
 
 /// Runs `body` with an emulator, then checks that nothing leaked.
 fn with_emulator(faults: FaultPlan, body: impl FnOnce(&EmulatorHandle)) {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let (fd0, th0) = (fds(), threads());
     let emu = spawn(EmulatorConfig { faults, ..Default::default() }).expect("emulator");
     body(&emu);
@@ -87,6 +98,7 @@ fn with_emulator(faults: FaultPlan, body: impl FnOnce(&EmulatorHandle)) {
     std::thread::sleep(Duration::from_millis(20));
     assert_eq!(fds(), fd0, "file descriptors leaked");
     assert_eq!(threads(), th0, "threads leaked");
+    assert_eq!(th0, 0);
 }
 
 #[test]
@@ -106,6 +118,7 @@ fn normal_run_moves_the_arm_and_terminate_stops_the_motors() {
 
 #[test]
 fn port_missing_fails_initialisation_with_hints() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let rig = rig_for("/dev/does-not-exist-rig");
     assert_eq!(start(&rig), Fmi2Status::Error);
     let log = rig.log_text();
@@ -219,12 +232,14 @@ fn nan_input_stops_and_out_of_range_clamps_with_a_warning() {
     with_emulator(FaultPlan::default(), |emu| {
         let rig = rig_for(&emu.path);
         assert_eq!(start(&rig), Fmi2Status::Ok);
-        // The layer refuses NaN at fmi2SetReal (the value is not stored): no motion, an error.
-        assert_eq!(rig.set_real(&[vr::<RigAdapter>("u")], &[f64::NAN]), Fmi2Status::Error);
         assert_eq!(rig.set_real(&[vr::<RigAdapter>("u")], &[50.0]), Fmi2Status::Ok);
         assert_eq!(rig.step(0.0, 0.002), Fmi2Status::Warning);
         let (_, ua) = rig.get_real(&[vr::<RigAdapter>("u_applied")]);
         assert_eq!(ua[0], 12.0);
+        // NaN is refused at fmi2SetReal (not stored) and stops the motors at once.
+        assert_eq!(rig.set_real(&[vr::<RigAdapter>("u")], &[f64::NAN]), Fmi2Status::Error);
+        std::thread::sleep(Duration::from_millis(20));
+        assert_last_frames_stop(emu);
         drop(rig);
         assert_last_frames_stop(emu);
     });
@@ -275,6 +290,31 @@ fn reset_and_free_stop_the_motors_and_close_the_port() {
         set_reals(&rig, &[("arm_delay", 0.05)]);
         assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
         assert_eq!(run(&rig, 50, 3.0).0, Fmi2Status::Ok);
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
+
+#[test]
+fn stale_telemetry_warns_and_holds_the_outputs() {
+    // A 60 ms pause: more than 3 telemetry periods, less than comm_timeout (0.3 s here).
+    with_emulator(FaultPlan { stall: Some((0.8, 0.06)), ..Default::default() }, |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+        let warn = CString::new("logStatusWarning").unwrap();
+        unsafe { api::set_debug_logging::<RigAdapter>(rig.c, 1, 1, [warn.as_ptr()].as_ptr()) };
+        let u_vr = vr::<RigAdapter>("u");
+        let mut warned = 0;
+        for k in 0..600 {
+            assert_eq!(rig.set_real(&[u_vr], &[0.5]), Fmi2Status::Ok);
+            match rig.step(k as f64 * 0.002, 0.002) {
+                Fmi2Status::Ok => {}
+                Fmi2Status::Warning => warned += 1,
+                other => panic!("step {k}: {other:?}: {}", rig.log_text()),
+            }
+        }
+        assert!(warned >= 5, "{warned} warnings: {}", rig.log_text());
+        assert!(rig.log_text().contains("stale telemetry"));
         drop(rig);
         assert_last_frames_stop(emu);
     });

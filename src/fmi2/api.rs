@@ -476,7 +476,14 @@ pub unsafe fn set_real<M: FmuModel>(
                     return Err(wrong_type(v, r, "Real"));
                 }
                 check_settable(v, r, inst.state)?;
-                check_range(v, r, x)?;
+                if let Err(e) = check_range(v, r, x) {
+                    if !x.is_finite() && v.causality == Causality::Input {
+                        // A non-finite input means the master's loop is broken: make hardware
+                        // safe now (RIG.md: NaN -> STOP + fmi2Error); a no-op for models.
+                        inst.model.emergency_stop();
+                    }
+                    return Err(e);
+                }
             }
             for (&r, &x) in vrs.iter().zip(vals) {
                 if let Ok(Variable { access: Access::Real { set: Some(set), .. }, .. }) = lookup::<M>(r) {
