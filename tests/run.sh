@@ -13,6 +13,8 @@ missing=()
 command -v xmllint >/dev/null || missing+=(libxml2-utils)
 command -v nm >/dev/null || missing+=(binutils)
 python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
+command -v avr-gcc >/dev/null || missing+=(gcc-avr binutils-avr)
+[ -f /usr/lib/avr/include/avr/io.h ] || missing+=(avr-libc)
 if ((${#missing[@]})); then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
@@ -38,7 +40,10 @@ if grep -qE '^test result: FAILED|^error' "$ROOT/target/cargo-test.log" || ! gre
 fi
 rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-test.log" | awk '{s+=$4} END {print s+0}')
 
-step "Python tests (fmpy, fmutool, xmllint)"
+step "firmware: the sketch for the ATmega328P with avr-gcc"
+bash rig-adapter/firmware/build_avr.sh "$(mktemp -d)"
+
+step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap)"
 cd tests/python
 "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider 2>&1 | tee "$ROOT/target/pytest.log"
 cd "$ROOT"

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Compiles the sketch for the ATmega328P with avr-gcc and avr-libc (Debian gcc-avr,
+# avr-libc), as the Arduino IDE would: the .ino as C++, the protocol as C, plus a main().
+set -euo pipefail
+cd "$(dirname "$0")"
+out=${1:-$(mktemp -d)}
+flags=(-mmcu=atmega328p -DF_CPU=16000000UL -Os -Wall -Wextra -Werror -Irig_firmware)
+avr-gcc "${flags[@]}" -std=c99 -c rig_firmware/rig_protocol.c -o "$out/rig_protocol.o"
+avr-g++ "${flags[@]}" -x c++ -c avr_main.c -o "$out/avr_main.o"
+avr-g++ "${flags[@]}" -x c++ -fno-exceptions -c rig_firmware/rig_firmware.ino -o "$out/rig_firmware.o"
+avr-gcc -mmcu=atmega328p -Os "$out"/*.o -o "$out/rig_firmware.elf"
+avr-size "$out/rig_firmware.elf"
+echo "firmware built: $out/rig_firmware.elf"
