@@ -1,0 +1,26 @@
+//! RigAdapter's committed modelDescription.xml and README table are what the code generates.
+
+use rig_adapter::model::RigAdapter;
+use vtol_fmi::fmi2::docs::variable_table;
+use vtol_fmi::fmi2::model_description::model_description;
+
+fn root_file(name: &str) -> String {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(name);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn committed_description_is_the_generated_one() {
+    assert!(
+        root_file("modelDescription/RigAdapter.xml") == model_description::<RigAdapter>(),
+        "modelDescription/RigAdapter.xml drifted: run `cargo run --release -p fmu-build -- xml --write`"
+    );
+    let xml = model_description::<RigAdapter>();
+    assert!(xml.contains("canGetAndSetFMUstate=\"false\"") && xml.contains("canSerializeFMUstate=\"false\""));
+}
+
+#[test]
+fn readme_table_is_the_generated_one() {
+    let block = format!("<!-- variables:RigAdapter -->\n{}<!-- /variables -->", variable_table::<RigAdapter>());
+    assert!(root_file("README.md").contains(&block), "README.md's RigAdapter table drifted");
+}
