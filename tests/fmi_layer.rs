@@ -6,6 +6,7 @@ mod common;
 use std::ffi::CString;
 use std::sync::OnceLock;
 
+use common::fsm::{expected, St, STATES};
 use common::inproc::{vr, Inst};
 use serde::{Deserialize, Serialize};
 use vtol_fmi::fmi2::api;
@@ -104,20 +105,6 @@ const MODE: u32 = 4;
 const FLAG: u32 = 5;
 const LABEL: u32 = 6;
 
-/// The reachable states, with a short code for the expectation table.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum St {
-    I,
-    N,
-    C,
-    F,
-    T,
-    E,
-    X,
-}
-
-const STATES: [St; 7] = [St::I, St::N, St::C, St::F, St::T, St::E, St::X];
-
 fn probe_in(state: St) -> Inst<Probe> {
     let p = Inst::<Probe>::new("probe");
     let fail_with = |b: i32, want: Fmi2Status| {
@@ -142,38 +129,6 @@ fn probe_in(state: St) -> Inst<Probe> {
     }
     p.clear_log();
     p
-}
-
-/// The states in which the standard allows each function (FMI 2.0.4 section 4.2.4, the
-/// table below figure 10), written out independently of the layer's masks. StepCanceled
-/// and StepInProgress cannot be reached (fmi2DoStep is synchronous).
-fn expected(call: Call) -> &'static [St] {
-    use St::*;
-    match call {
-        Call::FreeInstance => &[I, N, C, F, T, E, X],
-        Call::SetDebugLogging | Call::Reset => &[I, N, C, F, T, E],
-        Call::SetupExperiment | Call::EnterInitializationMode => &[I],
-        Call::ExitInitializationMode => &[N],
-        Call::Terminate => &[C, F],
-        Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => &[N, C, F, T, E],
-        Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => &[I, N, C],
-        Call::GetFmuState
-        | Call::SetFmuState
-        | Call::FreeFmuState
-        | Call::SerializedFmuStateSize
-        | Call::SerializeFmuState
-        | Call::DeSerializeFmuState => &[I, N, C, F, T, E],
-        Call::GetDirectionalDerivative => &[N, C, F, T, E],
-        Call::SetRealInputDerivatives => &[I, N, C],
-        Call::GetRealOutputDerivatives => &[C, F, T, E],
-        Call::DoStep => &[C],
-        Call::CancelStep => &[],
-        Call::GetStatus
-        | Call::GetRealStatus
-        | Call::GetIntegerStatus
-        | Call::GetBooleanStatus
-        | Call::GetStringStatus => &[C, F, T],
-    }
 }
 
 /// A saved state of a probe in StepComplete, for the calls that need one.

@@ -13,6 +13,7 @@ use super::lifecycle::{Call, LifeState};
 use super::logging::Logger;
 use super::model::{FmuModel, ModelEnv, Severity};
 use super::model_description::guid;
+use super::registry::{self, Kind};
 use super::uri::resource_path;
 use super::variables::{Access, Causality, Variable};
 
@@ -43,9 +44,12 @@ unsafe fn with_instance<M: FmuModel>(
     if c.is_null() {
         return Fmi2Status::Error;
     }
+    if !registry::is_live(c as usize, Kind::Instance) {
+        // Freed, foreign or garbage: never dereferenced.
+        return Fmi2Status::Error;
+    }
     let ptr = c as *mut Instance<M>;
-    // SAFETY: the caller guarantees `c` came from `instantiate::<M>`; the magic check
-    // catches handles of other FMUs and freed ones that have not yet been reused.
+    // SAFETY: a live handle made by `instantiate::<M>` of this binary (registry above).
     let inst = unsafe { &mut *ptr };
     if inst.magic != INSTANCE_MAGIC {
         return Fmi2Status::Error;
@@ -220,7 +224,9 @@ pub unsafe fn instantiate<M: FmuModel>(
                 &format!("fmi2Instantiate: resource location {location:?} is not a local file URI"),
             );
         }
-        Box::into_raw(Box::new(Instance::<M>::new(logger, env))) as Fmi2Component
+        let c = Box::into_raw(Box::new(Instance::<M>::new(logger, env))) as Fmi2Component;
+        registry::register(c as usize, Kind::Instance);
+        c
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -233,11 +239,11 @@ pub unsafe fn free_instance<M: FmuModel>(c: Fmi2Component) {
     if c.is_null() {
         return;
     }
-    let ptr = c as *mut Instance<M>;
-    // SAFETY: see with_instance.
-    if unsafe { (*ptr).magic } != INSTANCE_MAGIC {
+    // Only a live handle is freed, once: a repeated or foreign free is ignored.
+    if !registry::unregister(c as usize, Kind::Instance) {
         return;
     }
+    let ptr = c as *mut Instance<M>;
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: live handle; the magic is cleared before the memory is released.
         unsafe {
@@ -641,12 +647,22 @@ unsafe fn blob<'a>(state: Fmi2FmuState) -> Result<&'a mut StateBlob, String> {
     if state.is_null() {
         return Err("FMUstate is null".into());
     }
+    if !registry::is_live(state as usize, Kind::State) {
+        return Err("FMUstate is not a live state of this FMU (freed or foreign)".into());
+    }
     // SAFETY: the master passes back a pointer made by get_fmu_state/de_serialize.
     let b = unsafe { &mut *(state as *mut StateBlob) };
     if !b.is_valid() {
         return Err("FMUstate is not a live state of this FMU (freed or foreign)".into());
     }
     Ok(b)
+}
+
+/// A new state object, registered as live.
+fn new_blob(bytes: Vec<u8>) -> Fmi2FmuState {
+    let p = Box::into_raw(Box::new(StateBlob::new(bytes))) as Fmi2FmuState;
+    registry::register(p as usize, Kind::State);
+    p
 }
 
 /// fmi2GetFMUstate: a new state object, or the given one overwritten.
@@ -662,7 +678,7 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuSt
             }
             let bytes = fmu_state::save(inst, &guid::<M>())?;
             if (*state).is_null() {
-                *state = Box::into_raw(Box::new(StateBlob::new(bytes))) as Fmi2FmuState;
+                *state = new_blob(bytes);
             } else {
                 blob(*state)?.bytes = bytes;
             }
@@ -698,6 +714,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuS
             }
             let b = blob(*state)?;
             b.invalidate();
+            registry::unregister(*state as usize, Kind::State);
             drop(Box::from_raw(b as *mut StateBlob));
             *state = std::ptr::null_mut();
             Ok(Fmi2Status::Ok)
@@ -771,7 +788,7 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
             let data = slice::from_raw_parts(bytes as *const u8, size).to_vec();
             fmu_state::check(&data, &guid::<M>())?;
             if (*state).is_null() {
-                *state = Box::into_raw(Box::new(StateBlob::new(data))) as Fmi2FmuState;
+                *state = new_blob(data);
             } else {
                 blob(*state)?.bytes = data;
             }

@@ -10,6 +10,7 @@ pub mod lifecycle;
 pub mod logging;
 pub mod model;
 pub mod model_description;
+pub mod registry;
 pub mod uri;
 pub mod variables;
 

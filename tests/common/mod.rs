@@ -1,6 +1,8 @@
 //! Shared helpers of the integration tests: golden CSV files and packaged FMUs.
 #![allow(dead_code)]
 
+pub mod dl;
+pub mod fsm;
 pub mod inproc;
 
 use std::collections::HashMap;
