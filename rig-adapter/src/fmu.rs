@@ -1,8 +1,6 @@
 //! The RigAdapter FMU's variables: the plant FMU's interface plus diagnostics and the rig
 //! parameters of RIG.md. canGetAndSetFMUstate is false: hardware cannot roll back.
 
-use std::sync::OnceLock;
-
 use vtol_fmi::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use vtol_fmi::real_var;
 use vtol_fmi::units::UNITS;
@@ -57,122 +55,103 @@ fn esc_from(v: i32) -> EscMode {
     }
 }
 
-fn declare() -> Vec<Variable<R>> {
-    vec![
-        real_var!(R, "u", inputs.u).input().unit("V").describe("Motor voltage command from the controller"),
-        real_var!(R, "u_dist", inputs.u_dist)
-            .input()
-            .unit("V")
-            .describe("Actuator disturbance added to u before the clamp"),
-        real_var!(R, "tau_d", inputs.tau_d)
-            .input()
-            .unit("N.m")
-            .describe("Disturbance torque: the rig cannot apply one (a non-zero value is warned about)"),
-        out!("theta", theta).unit_display("rad", "deg").describe("Arm pitch angle from the encoder"),
-        out!("thetadot", thetadot)
-            .unit_display("rad/s", "deg/s")
-            .describe("Arm pitch rate (filtered count differences)"),
-        out!("thetaddot", thetaddot).unit_display("rad/s2", "deg/s2").describe("Arm pitch acceleration (filtered)"),
-        out!("sample_age", sample_age).unit("s").describe("Age of the telemetry sample behind the outputs"),
-        out!("rtt", rtt).unit("s").describe("Last command round trip"),
-        Variable::integer("rig_status", |m: &R| m.outputs().rig_status, None)
-            .output(&[])
-            .describe("The rig's status bits"),
-        Variable::integer("crc_errors", |m: &R| m.outputs().crc_errors, None)
-            .output(&[])
-            .describe("Bad frames received"),
-        Variable::integer("late_steps", |m: &R| m.outputs().late_steps, None)
-            .output(&[])
-            .describe("Steps that ended late"),
-        out!("u_applied", u_applied).unit("V").describe("Voltage commanded in the last step (after the clamp)"),
-        Variable::string(
-            "port",
-            |m: &R| m.params.port.clone(),
-            Some(|m: &mut R, v: &str| m.params.port = v.to_string()),
-        )
+/// The variables, in value-reference order: a static, so a binary holds no heap state.
+static VARS: &[Variable<RigAdapter>] = &[
+    real_var!(R, "u", inputs.u).input().unit("V").describe("Motor voltage command from the controller"),
+    real_var!(R, "u_dist", inputs.u_dist)
+        .input()
+        .unit("V")
+        .describe("Actuator disturbance added to u before the clamp"),
+    real_var!(R, "tau_d", inputs.tau_d)
+        .input()
+        .unit("N.m")
+        .describe("Disturbance torque: the rig cannot apply one (a non-zero value is warned about)"),
+    out!("theta", theta).unit_display("rad", "deg").describe("Arm pitch angle from the encoder"),
+    out!("thetadot", thetadot).unit_display("rad/s", "deg/s").describe("Arm pitch rate (filtered count differences)"),
+    out!("thetaddot", thetaddot).unit_display("rad/s2", "deg/s2").describe("Arm pitch acceleration (filtered)"),
+    out!("sample_age", sample_age).unit("s").describe("Age of the telemetry sample behind the outputs"),
+    out!("rtt", rtt).unit("s").describe("Last command round trip"),
+    Variable::integer("rig_status", |m: &R| m.outputs().rig_status, None).output(&[]).describe("The rig's status bits"),
+    Variable::integer("crc_errors", |m: &R| m.outputs().crc_errors, None).output(&[]).describe("Bad frames received"),
+    Variable::integer("late_steps", |m: &R| m.outputs().late_steps, None).output(&[]).describe("Steps that ended late"),
+    out!("u_applied", u_applied).unit("V").describe("Voltage commanded in the last step (after the clamp)"),
+    Variable::string("port", |m: &R| m.params.port.clone(), Some(|m: &mut R, v: &str| m.params.port = v.to_string()))
         .parameter()
         .describe("Serial device (a udev symlink keyed on the serial number is safest)"),
-        int_param!("baud", baud).min(1.0).describe("Baud rate"),
-        real_var!(R, "hello_timeout", params.hello_timeout)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Handshake timeout (covers the DTR reset)"),
-        real_var!(R, "comm_timeout", params.comm_timeout)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("No valid telemetry for this long is a fault"),
-        int_param!("rig_watchdog_ms", rig_watchdog_ms)
-            .min(0.0)
-            .describe("Requested rig watchdog, ms (the rig clamps to 20-500)"),
-        int_param!("telemetry_period_us", telemetry_period_us).min(0.0).describe("Requested telemetry period, us"),
-        int_param!("encoder_cpr", encoder_cpr).min(0.0).describe("Expected counts per revolution (0 = the rig's)"),
-        bool_param!("zero_capture", zero_capture).describe("Capture the zero at initialisation (pendulum at rest)"),
-        real_var!(R, "theta_offset", params.theta_offset)
-            .parameter()
-            .unit_display("rad", "deg")
-            .describe("Offset subtracted from the angle"),
-        real_var!(R, "theta_sign", params.theta_sign)
-            .parameter()
-            .min(-1.0)
-            .max(1.0)
-            .describe("+1 or -1: sign convention of the plant model"),
-        real_var!(R, "V_max", params.v_max).parameter().unit("V").min(0.0).describe("Input clamp"),
-        Variable::enumeration(
-            "esc_mode",
-            "EscMode",
-            |m: &R| m.params.esc_mode as i32,
-            Some(|m: &mut R, v| m.params.esc_mode = esc_from(v)),
-        )
+    int_param!("baud", baud).min(1.0).describe("Baud rate"),
+    real_var!(R, "hello_timeout", params.hello_timeout)
         .parameter()
-        .describe("Voltage-to-pulse mapping"),
-        real_var!(R, "pulse_min_us", params.pulse_min_us).parameter().min(0.0).describe("Lowest pulse, us"),
-        real_var!(R, "pulse_max_us", params.pulse_max_us).parameter().min(0.0).describe("Highest pulse, us"),
-        real_var!(R, "pulse_neutral_us", params.pulse_neutral_us)
-            .parameter()
-            .min(0.0)
-            .describe("Neutral pulse of 3D ESCs, us"),
-        real_var!(R, "pulse_idle_us", params.pulse_idle_us)
-            .parameter()
-            .min(0.0)
-            .describe("Idle (off) pulse of unidirectional ESCs, us"),
-        real_var!(R, "deadband_V", params.deadband_v)
-            .parameter()
-            .unit("V")
-            .min(0.0)
-            .describe("|u| below this gives the off pulse"),
-        real_var!(R, "theta_limit", params.theta_limit)
-            .parameter()
-            .unit_display("rad", "deg")
-            .min(0.0)
-            .describe("Host-side angle trip"),
-        bool_param!("realtime", realtime).describe("Pace each step to the wall clock (absolute deadlines)"),
-        real_var!(R, "realtime_factor", params.realtime_factor)
-            .parameter()
-            .min(0.0)
-            .describe("Simulated seconds per wall second"),
-        real_var!(R, "max_lateness", params.max_lateness)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Lateness beyond which the motors stop"),
-        real_var!(R, "velocity_filter_tau", params.velocity_filter_tau)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Low-pass of the rate estimates"),
-        bool_param!("auto_arm", auto_arm).describe("Arm the motors at initialisation"),
-        real_var!(R, "arm_delay", params.arm_delay)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("ESC arming time after ARMED"),
-        int_param!("max_consecutive_bad", max_consecutive_bad)
-            .min(1.0)
-            .describe("Consecutive bad frames before a fault"),
-    ]
-}
+        .unit("s")
+        .min(0.0)
+        .describe("Handshake timeout (covers the DTR reset)"),
+    real_var!(R, "comm_timeout", params.comm_timeout)
+        .parameter()
+        .unit("s")
+        .min(0.0)
+        .describe("No valid telemetry for this long is a fault"),
+    int_param!("rig_watchdog_ms", rig_watchdog_ms)
+        .min(0.0)
+        .describe("Requested rig watchdog, ms (the rig clamps to 20-500)"),
+    int_param!("telemetry_period_us", telemetry_period_us).min(0.0).describe("Requested telemetry period, us"),
+    int_param!("encoder_cpr", encoder_cpr).min(0.0).describe("Expected counts per revolution (0 = the rig's)"),
+    bool_param!("zero_capture", zero_capture).describe("Capture the zero at initialisation (pendulum at rest)"),
+    real_var!(R, "theta_offset", params.theta_offset)
+        .parameter()
+        .unit_display("rad", "deg")
+        .describe("Offset subtracted from the angle"),
+    real_var!(R, "theta_sign", params.theta_sign)
+        .parameter()
+        .min(-1.0)
+        .max(1.0)
+        .describe("+1 or -1: sign convention of the plant model"),
+    real_var!(R, "V_max", params.v_max).parameter().unit("V").min(0.0).describe("Input clamp"),
+    Variable::enumeration(
+        "esc_mode",
+        "EscMode",
+        |m: &R| m.params.esc_mode as i32,
+        Some(|m: &mut R, v| m.params.esc_mode = esc_from(v)),
+    )
+    .parameter()
+    .describe("Voltage-to-pulse mapping"),
+    real_var!(R, "pulse_min_us", params.pulse_min_us).parameter().min(0.0).describe("Lowest pulse, us"),
+    real_var!(R, "pulse_max_us", params.pulse_max_us).parameter().min(0.0).describe("Highest pulse, us"),
+    real_var!(R, "pulse_neutral_us", params.pulse_neutral_us)
+        .parameter()
+        .min(0.0)
+        .describe("Neutral pulse of 3D ESCs, us"),
+    real_var!(R, "pulse_idle_us", params.pulse_idle_us)
+        .parameter()
+        .min(0.0)
+        .describe("Idle (off) pulse of unidirectional ESCs, us"),
+    real_var!(R, "deadband_V", params.deadband_v)
+        .parameter()
+        .unit("V")
+        .min(0.0)
+        .describe("|u| below this gives the off pulse"),
+    real_var!(R, "theta_limit", params.theta_limit)
+        .parameter()
+        .unit_display("rad", "deg")
+        .min(0.0)
+        .describe("Host-side angle trip"),
+    bool_param!("realtime", realtime).describe("Pace each step to the wall clock (absolute deadlines)"),
+    real_var!(R, "realtime_factor", params.realtime_factor)
+        .parameter()
+        .min(0.0)
+        .describe("Simulated seconds per wall second"),
+    real_var!(R, "max_lateness", params.max_lateness)
+        .parameter()
+        .unit("s")
+        .min(0.0)
+        .describe("Lateness beyond which the motors stop"),
+    real_var!(R, "velocity_filter_tau", params.velocity_filter_tau)
+        .parameter()
+        .unit("s")
+        .min(0.0)
+        .describe("Low-pass of the rate estimates"),
+    bool_param!("auto_arm", auto_arm).describe("Arm the motors at initialisation"),
+    real_var!(R, "arm_delay", params.arm_delay).parameter().unit("s").min(0.0).describe("ESC arming time after ARMED"),
+    int_param!("max_consecutive_bad", max_consecutive_bad).min(1.0).describe("Consecutive bad frames before a fault"),
+];
 
 fn flush(rig: RigLog, log: &mut ModelLog) {
     for e in rig.events {
@@ -196,8 +175,7 @@ impl FmuModel for RigAdapter {
     }
 
     fn variables() -> &'static [Variable<Self>] {
-        static VARS: OnceLock<Vec<Variable<RigAdapter>>> = OnceLock::new();
-        VARS.get_or_init(declare)
+        VARS
     }
 
     fn new(_env: &ModelEnv) -> Self {

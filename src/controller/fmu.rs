@@ -1,8 +1,6 @@
 //! The LqRviController FMU's variables: the one declaration behind its value references,
 //! get/set dispatch and modelDescription.xml.
 
-use std::sync::OnceLock;
-
 use super::law::{ControllerKind, RviForm};
 use super::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use super::LqRviController;
@@ -125,167 +123,150 @@ fn reference_from(v: i32) -> ReferenceDerivative {
     }
 }
 
-fn declare() -> Vec<Variable<C>> {
-    vec![
-        input!("theta_ref", theta_ref).unit_display("rad", "deg").describe("Reference pitch angle"),
-        input!("theta", theta).unit_display("rad", "deg").describe("Measured pitch angle"),
-        input!("thetadot", thetadot)
-            .unit_display("rad/s", "deg/s")
-            .describe("Measured pitch rate (used when derivative_source = inputs)"),
-        input!("thetaddot", thetaddot)
-            .unit_display("rad/s2", "deg/s2")
-            .describe("Measured pitch acceleration (used when derivative_source = inputs)"),
-        input!("e_noise", e_noise)
-            .unit_display("rad", "deg")
-            .describe("Noise added to the tracking error (scenario C)"),
-        input!("theta_ref_dot", theta_ref_dot)
-            .unit_display("rad/s", "deg/s")
-            .describe("Reference rate (used when reference_derivative = inputs)"),
-        input!("theta_ref_ddot", theta_ref_ddot)
-            .unit_display("rad/s2", "deg/s2")
-            .describe("Reference acceleration (used when reference_derivative = inputs)"),
-        tick_output!("u", u; ALL_INPUTS)
-            .unit("V")
-            .describe("Motor voltage, saturated to +-u_max and held between samples"),
-        tick_output!("u_raw", u_raw; ALL_INPUTS).unit("V").describe("Motor voltage before saturation"),
-        tick_output!("e", e; &["theta_ref", "theta", "e_noise"])
-            .unit_display("rad", "deg")
-            .describe("Tracking error e = theta_ref - theta + e_noise"),
-        tick_output!("eps", state.eps; ALL_INPUTS)
-            .unit_display("rad.s", "deg.s")
-            .describe("Error integral that enters u"),
-        tick_output!("m", m; &["theta_ref", "theta", "thetadot", "theta_ref_dot"])
-            .describe("Integral modulator m = sech(alpha edot^2) (1 for LQI)"),
-        tick_output!("alpha", alpha; REF_RATE).describe("Modulator gain alpha (Eq. 29)"),
-        tick_output!("delta", delta; REF_ACC).describe("Braking variance delta (Eq. 35)"),
-        tick_output!("brk", brk; REF_ACC)
-            .unit_display("rad/s2", "deg/s2")
-            .describe("Braking acceleration (Eq. 34; 0 for LQI)"),
-        tick_output!("thref_dot", r_dot; REF_RATE).unit_display("rad/s", "deg/s").describe("Reference rate in use"),
-        tick_output!("thref_ddot", r_ddot; REF_ACC)
-            .unit_display("rad/s2", "deg/s2")
-            .describe("Reference acceleration in use"),
-        Variable::enumeration(
-            "controller",
-            "ControllerKind",
-            |m: &C| m.params.law.kind as i32,
-            Some(|m: &mut C, v| m.params.law.kind = kind_from(v)),
-        )
+/// The variables, in value-reference order: a static, so a binary holds no heap state.
+static VARS: &[Variable<LqRviController>] = &[
+    input!("theta_ref", theta_ref).unit_display("rad", "deg").describe("Reference pitch angle"),
+    input!("theta", theta).unit_display("rad", "deg").describe("Measured pitch angle"),
+    input!("thetadot", thetadot)
+        .unit_display("rad/s", "deg/s")
+        .describe("Measured pitch rate (used when derivative_source = inputs)"),
+    input!("thetaddot", thetaddot)
+        .unit_display("rad/s2", "deg/s2")
+        .describe("Measured pitch acceleration (used when derivative_source = inputs)"),
+    input!("e_noise", e_noise).unit_display("rad", "deg").describe("Noise added to the tracking error (scenario C)"),
+    input!("theta_ref_dot", theta_ref_dot)
+        .unit_display("rad/s", "deg/s")
+        .describe("Reference rate (used when reference_derivative = inputs)"),
+    input!("theta_ref_ddot", theta_ref_ddot)
+        .unit_display("rad/s2", "deg/s2")
+        .describe("Reference acceleration (used when reference_derivative = inputs)"),
+    tick_output!("u", u; ALL_INPUTS).unit("V").describe("Motor voltage, saturated to +-u_max and held between samples"),
+    tick_output!("u_raw", u_raw; ALL_INPUTS).unit("V").describe("Motor voltage before saturation"),
+    tick_output!("e", e; &["theta_ref", "theta", "e_noise"])
+        .unit_display("rad", "deg")
+        .describe("Tracking error e = theta_ref - theta + e_noise"),
+    tick_output!("eps", state.eps; ALL_INPUTS).unit_display("rad.s", "deg.s").describe("Error integral that enters u"),
+    tick_output!("m", m; &["theta_ref", "theta", "thetadot", "theta_ref_dot"])
+        .describe("Integral modulator m = sech(alpha edot^2) (1 for LQI)"),
+    tick_output!("alpha", alpha; REF_RATE).describe("Modulator gain alpha (Eq. 29)"),
+    tick_output!("delta", delta; REF_ACC).describe("Braking variance delta (Eq. 35)"),
+    tick_output!("brk", brk; REF_ACC)
+        .unit_display("rad/s2", "deg/s2")
+        .describe("Braking acceleration (Eq. 34; 0 for LQI)"),
+    tick_output!("thref_dot", r_dot; REF_RATE).unit_display("rad/s", "deg/s").describe("Reference rate in use"),
+    tick_output!("thref_ddot", r_ddot; REF_ACC)
+        .unit_display("rad/s2", "deg/s2")
+        .describe("Reference acceleration in use"),
+    Variable::enumeration(
+        "controller",
+        "ControllerKind",
+        |m: &C| m.params.law.kind as i32,
+        Some(|m: &mut C, v| m.params.law.kind = kind_from(v)),
+    )
+    .parameter()
+    .describe("Control law: lqi or lqrvi"),
+    Variable::enumeration(
+        "rvi_form",
+        "RviForm",
+        |m: &C| m.params.law.form as i32,
+        Some(|m: &mut C, v| m.params.law.form = form_from(v)),
+    )
+    .parameter()
+    .describe("Reading of Eq. 37: recursive (as printed) or output modulation"),
+    Variable::enumeration(
+        "gain_source",
+        "GainSource",
+        |m: &C| m.params.gain_source as i32,
+        Some(|m: &mut C, v| m.params.gain_source = gain_source_from(v)),
+    )
+    .parameter()
+    .describe("Where K comes from: riccati design or explicit gains"),
+    real_var!(C, "q_th", params.weights.q[0]).parameter().describe("Q weight of theta (Riccati design)"),
+    real_var!(C, "q_thd", params.weights.q[1]).parameter().describe("Q weight of thetadot"),
+    real_var!(C, "q_thdd", params.weights.q[2]).parameter().describe("Q weight of thetaddot"),
+    real_var!(C, "q_eps", params.weights.q[3]).parameter().describe("Q weight of the error integral"),
+    real_var!(C, "R", params.weights.r).parameter().describe("Input weight R (> 0)"),
+    real_var!(C, "Kt", params.design.kt).parameter().unit("N.m/A").describe("Design model torque constant"),
+    real_var!(C, "J", params.design.j).parameter().unit("kg.m2").describe("Design model inertia"),
+    real_var!(C, "B", params.design.b).parameter().unit("N.m.s/rad").describe("Design model viscous friction"),
+    real_var!(C, "K", params.design.k).parameter().unit("N.m/rad").describe("Design model stiffness"),
+    real_var!(C, "Rm", params.design.rm).parameter().unit("Ohm").describe("Design model resistance"),
+    real_var!(C, "Lm", params.design.lm).parameter().unit("H").describe("Design model inductance"),
+    real_var!(C, "k_th", params.explicit_k[0])
         .parameter()
-        .describe("Control law: lqi or lqrvi"),
-        Variable::enumeration(
-            "rvi_form",
-            "RviForm",
-            |m: &C| m.params.law.form as i32,
-            Some(|m: &mut C, v| m.params.law.form = form_from(v)),
-        )
+        .unit("V/rad")
+        .describe("Explicit gain on theta (gain_source = explicit)"),
+    real_var!(C, "k_thd", params.explicit_k[1]).parameter().unit("V.s/rad").describe("Explicit gain on thetadot"),
+    real_var!(C, "k_thdd", params.explicit_k[2]).parameter().unit("V.s2/rad").describe("Explicit gain on thetaddot"),
+    real_var!(C, "k_eps", params.explicit_k[3])
         .parameter()
-        .describe("Reading of Eq. 37: recursive (as printed) or output modulation"),
-        Variable::enumeration(
-            "gain_source",
-            "GainSource",
-            |m: &C| m.params.gain_source as i32,
-            Some(|m: &mut C, v| m.params.gain_source = gain_source_from(v)),
-        )
+        .unit("V/(rad.s)")
+        .describe("Explicit gain on the error integral"),
+    real_var!(C, "Ka", params.law.ka).parameter().unit("s2").describe("Braking-acceleration gain (Eq. 37)"),
+    real_var!(C, "alpha_max", params.law.alpha_max).parameter().min(0.0).describe("Modulator scale (Eq. 29)"),
+    real_var!(C, "delta_max", params.law.delta_max).parameter().min(0.0).describe("Braking variance scale (Eq. 35)"),
+    real_var!(C, "thd_max", params.law.thd_max)
         .parameter()
-        .describe("Where K comes from: riccati design or explicit gains"),
-        real_var!(C, "q_th", params.weights.q[0]).parameter().describe("Q weight of theta (Riccati design)"),
-        real_var!(C, "q_thd", params.weights.q[1]).parameter().describe("Q weight of thetadot"),
-        real_var!(C, "q_thdd", params.weights.q[2]).parameter().describe("Q weight of thetaddot"),
-        real_var!(C, "q_eps", params.weights.q[3]).parameter().describe("Q weight of the error integral"),
-        real_var!(C, "R", params.weights.r).parameter().describe("Input weight R (> 0)"),
-        real_var!(C, "Kt", params.design.kt).parameter().unit("N.m/A").describe("Design model torque constant"),
-        real_var!(C, "J", params.design.j).parameter().unit("kg.m2").describe("Design model inertia"),
-        real_var!(C, "B", params.design.b).parameter().unit("N.m.s/rad").describe("Design model viscous friction"),
-        real_var!(C, "K", params.design.k).parameter().unit("N.m/rad").describe("Design model stiffness"),
-        real_var!(C, "Rm", params.design.rm).parameter().unit("Ohm").describe("Design model resistance"),
-        real_var!(C, "Lm", params.design.lm).parameter().unit("H").describe("Design model inductance"),
-        real_var!(C, "k_th", params.explicit_k[0])
-            .parameter()
-            .unit("V/rad")
-            .describe("Explicit gain on theta (gain_source = explicit)"),
-        real_var!(C, "k_thd", params.explicit_k[1]).parameter().unit("V.s/rad").describe("Explicit gain on thetadot"),
-        real_var!(C, "k_thdd", params.explicit_k[2])
-            .parameter()
-            .unit("V.s2/rad")
-            .describe("Explicit gain on thetaddot"),
-        real_var!(C, "k_eps", params.explicit_k[3])
-            .parameter()
-            .unit("V/(rad.s)")
-            .describe("Explicit gain on the error integral"),
-        real_var!(C, "Ka", params.law.ka).parameter().unit("s2").describe("Braking-acceleration gain (Eq. 37)"),
-        real_var!(C, "alpha_max", params.law.alpha_max).parameter().min(0.0).describe("Modulator scale (Eq. 29)"),
-        real_var!(C, "delta_max", params.law.delta_max)
-            .parameter()
-            .min(0.0)
-            .describe("Braking variance scale (Eq. 35)"),
-        real_var!(C, "thd_max", params.law.thd_max)
-            .parameter()
-            .unit("rad/s")
-            .min(0.0)
-            .describe("Reference-rate scale of alpha (not in the article)"),
-        real_var!(C, "thdd_max", params.law.thdd_max)
-            .parameter()
-            .unit("rad/s2")
-            .min(0.0)
-            .describe("Reference-acceleration scale of delta (not in the article)"),
-        real_var!(C, "T", params.law.t).parameter().unit("s").min(0.0).describe("Sample period"),
-        real_var!(C, "u_max", params.law.u_max)
-            .parameter()
-            .unit("V")
-            .min(0.0)
-            .describe("Output saturation |u| <= u_max"),
-        Variable::enumeration(
-            "derivative_source",
-            "MeasuredDerivative",
-            |m: &C| m.params.measured_derivative as i32,
-            Some(|m: &mut C, v| m.params.measured_derivative = measured_from(v)),
-        )
+        .unit("rad/s")
+        .min(0.0)
+        .describe("Reference-rate scale of alpha (not in the article)"),
+    real_var!(C, "thdd_max", params.law.thdd_max)
         .parameter()
-        .describe("Where thetadot and thetaddot come from"),
-        real_var!(C, "tau", params.tau)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Time constant of the dirty measured derivative"),
-        Variable::enumeration(
-            "reference_derivative",
-            "ReferenceDerivative",
-            |m: &C| m.params.reference_derivative as i32,
-            Some(|m: &mut C, v| m.params.reference_derivative = reference_from(v)),
-        )
+        .unit("rad/s2")
+        .min(0.0)
+        .describe("Reference-acceleration scale of delta (not in the article)"),
+    real_var!(C, "T", params.law.t).parameter().unit("s").min(0.0).describe("Sample period"),
+    real_var!(C, "u_max", params.law.u_max).parameter().unit("V").min(0.0).describe("Output saturation |u| <= u_max"),
+    Variable::enumeration(
+        "derivative_source",
+        "MeasuredDerivative",
+        |m: &C| m.params.measured_derivative as i32,
+        Some(|m: &mut C, v| m.params.measured_derivative = measured_from(v)),
+    )
+    .parameter()
+    .describe("Where thetadot and thetaddot come from"),
+    real_var!(C, "tau", params.tau)
         .parameter()
-        .describe("Where the reference derivatives come from"),
-        real_var!(C, "tau_r", params.tau_r)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Time constant of the dirty reference derivative"),
-        Variable::integer("encoder_cpr", |m: &C| m.params.encoder_cpr, Some(|m: &mut C, v| m.params.encoder_cpr = v))
-            .parameter()
-            .min(0.0)
-            .describe("Encoder quantisation of theta in counts per revolution (0 = off)"),
-        Variable::real("gain_th", |m: &C| m.gains()[0], None)
-            .calculated_parameter()
-            .unit("V/rad")
-            .describe("Gain on theta in use"),
-        Variable::real("gain_thd", |m: &C| m.gains()[1], None)
-            .calculated_parameter()
-            .unit("V.s/rad")
-            .describe("Gain on thetadot in use"),
-        Variable::real("gain_thdd", |m: &C| m.gains()[2], None)
-            .calculated_parameter()
-            .unit("V.s2/rad")
-            .describe("Gain on thetaddot in use"),
-        Variable::real("gain_eps", |m: &C| m.gains()[3], None)
-            .calculated_parameter()
-            .unit("V/(rad.s)")
-            .describe("Gain on the error integral in use"),
-        Variable::real("riccati_residual", |m: &C| m.riccati_residual(), None)
-            .calculated_parameter()
-            .describe("Relative residual of the Riccati solution (0 for explicit gains)"),
-    ]
-}
+        .unit("s")
+        .min(0.0)
+        .describe("Time constant of the dirty measured derivative"),
+    Variable::enumeration(
+        "reference_derivative",
+        "ReferenceDerivative",
+        |m: &C| m.params.reference_derivative as i32,
+        Some(|m: &mut C, v| m.params.reference_derivative = reference_from(v)),
+    )
+    .parameter()
+    .describe("Where the reference derivatives come from"),
+    real_var!(C, "tau_r", params.tau_r)
+        .parameter()
+        .unit("s")
+        .min(0.0)
+        .describe("Time constant of the dirty reference derivative"),
+    Variable::integer("encoder_cpr", |m: &C| m.params.encoder_cpr, Some(|m: &mut C, v| m.params.encoder_cpr = v))
+        .parameter()
+        .min(0.0)
+        .describe("Encoder quantisation of theta in counts per revolution (0 = off)"),
+    Variable::real("gain_th", |m: &C| m.gains()[0], None)
+        .calculated_parameter()
+        .unit("V/rad")
+        .describe("Gain on theta in use"),
+    Variable::real("gain_thd", |m: &C| m.gains()[1], None)
+        .calculated_parameter()
+        .unit("V.s/rad")
+        .describe("Gain on thetadot in use"),
+    Variable::real("gain_thdd", |m: &C| m.gains()[2], None)
+        .calculated_parameter()
+        .unit("V.s2/rad")
+        .describe("Gain on thetaddot in use"),
+    Variable::real("gain_eps", |m: &C| m.gains()[3], None)
+        .calculated_parameter()
+        .unit("V/(rad.s)")
+        .describe("Gain on the error integral in use"),
+    Variable::real("riccati_residual", |m: &C| m.riccati_residual(), None)
+        .calculated_parameter()
+        .describe("Relative residual of the Riccati solution (0 for explicit gains)"),
+];
 
 impl FmuModel for LqRviController {
     fn info() -> &'static ModelInfo {
@@ -293,8 +274,7 @@ impl FmuModel for LqRviController {
     }
 
     fn variables() -> &'static [Variable<Self>] {
-        static VARS: OnceLock<Vec<Variable<LqRviController>>> = OnceLock::new();
-        VARS.get_or_init(declare)
+        VARS
     }
 
     fn new(_env: &ModelEnv) -> Self {

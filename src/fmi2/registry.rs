@@ -30,6 +30,11 @@ pub fn unregister(addr: usize, kind: Kind) -> bool {
     match live.as_mut() {
         Some(m) if m.get(&addr) == Some(&kind) => {
             m.remove(&addr);
+            if m.is_empty() {
+                // Release the map with the last handle, so that unloading the binary (masters
+                // dlclose it) strands no memory.
+                *live = None;
+            }
             true
         }
         _ => false,

@@ -120,7 +120,7 @@ pub struct Variable<M> {
 }
 
 impl<M> Variable<M> {
-    fn new(name: &'static str, access: Access<M>) -> Self {
+    const fn new(name: &'static str, access: Access<M>) -> Self {
         Variable {
             name,
             description: "",
@@ -136,22 +136,22 @@ impl<M> Variable<M> {
     }
 
     /// A Real variable.
-    pub fn real(name: &'static str, get: fn(&M) -> f64, set: Option<fn(&mut M, f64)>) -> Self {
+    pub const fn real(name: &'static str, get: fn(&M) -> f64, set: Option<fn(&mut M, f64)>) -> Self {
         Self::new(name, Access::Real { get, set })
     }
 
     /// An Integer variable.
-    pub fn integer(name: &'static str, get: fn(&M) -> i32, set: Option<fn(&mut M, i32)>) -> Self {
+    pub const fn integer(name: &'static str, get: fn(&M) -> i32, set: Option<fn(&mut M, i32)>) -> Self {
         Self::new(name, Access::Integer { get, set }).variability(Variability::Discrete)
     }
 
     /// A Boolean variable.
-    pub fn boolean(name: &'static str, get: fn(&M) -> bool, set: Option<fn(&mut M, bool)>) -> Self {
+    pub const fn boolean(name: &'static str, get: fn(&M) -> bool, set: Option<fn(&mut M, bool)>) -> Self {
         Self::new(name, Access::Boolean { get, set }).variability(Variability::Discrete)
     }
 
     /// An Enumeration variable of a declared type.
-    pub fn enumeration(
+    pub const fn enumeration(
         name: &'static str,
         type_name: &'static str,
         get: fn(&M) -> i32,
@@ -161,70 +161,70 @@ impl<M> Variable<M> {
     }
 
     /// A String variable.
-    pub fn string(name: &'static str, get: fn(&M) -> String, set: Option<fn(&mut M, &str)>) -> Self {
+    pub const fn string(name: &'static str, get: fn(&M) -> String, set: Option<fn(&mut M, &str)>) -> Self {
         Self::new(name, Access::Str { get, set }).variability(Variability::Discrete)
     }
 
     /// A fixed parameter.
-    pub fn parameter(mut self) -> Self {
+    pub const fn parameter(mut self) -> Self {
         self.causality = Causality::Parameter;
         self.variability = Variability::Fixed;
         self
     }
 
     /// An input.
-    pub fn input(mut self) -> Self {
+    pub const fn input(mut self) -> Self {
         self.causality = Causality::Input;
         self
     }
 
     /// An output with the inputs it depends on directly.
-    pub fn output(mut self, depends_on: &'static [&'static str]) -> Self {
+    pub const fn output(mut self, depends_on: &'static [&'static str]) -> Self {
         self.causality = Causality::Output;
         self.depends_on = depends_on;
         self
     }
 
     /// A parameter the FMU calculates at initialisation.
-    pub fn calculated_parameter(mut self) -> Self {
+    pub const fn calculated_parameter(mut self) -> Self {
         self.causality = Causality::CalculatedParameter;
         self.variability = Variability::Fixed;
         self
     }
 
     /// Overrides the variability.
-    pub fn variability(mut self, v: Variability) -> Self {
+    pub const fn variability(mut self, v: Variability) -> Self {
         self.variability = v;
         self
     }
 
     /// Sets the description.
-    pub fn describe(mut self, d: &'static str) -> Self {
+    pub const fn describe(mut self, d: &'static str) -> Self {
         self.description = d;
         self
     }
 
     /// Sets the unit.
-    pub fn unit(mut self, u: &'static str) -> Self {
+    pub const fn unit(mut self, u: &'static str) -> Self {
         self.unit = Some(u);
         self
     }
 
     /// Sets the unit and its display unit.
-    pub fn unit_display(mut self, u: &'static str, display: &'static str) -> Self {
+    pub const fn unit_display(mut self, u: &'static str, display: &'static str) -> Self {
         self.unit = Some(u);
         self.display_unit = Some(display);
         self
     }
 
     /// Sets an inclusive lower bound.
-    pub fn min(mut self, v: f64) -> Self {
+    pub const fn min(mut self, v: f64) -> Self {
         self.min = Some(v);
         self
     }
 
     /// Sets an inclusive upper bound.
-    pub fn max(mut self, v: f64) -> Self {
+    pub const fn max(mut self, v: f64) -> Self {
         self.max = Some(v);
         self
     }

@@ -1,8 +1,6 @@
 //! The ScenarioSignals FMU's variables: the one declaration behind its value references,
 //! get/set dispatch and modelDescription.xml.
 
-use std::sync::OnceLock;
-
 use super::{ScenarioId, ScenarioSignals};
 use crate::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::real_var;
@@ -38,49 +36,42 @@ macro_rules! signal {
     };
 }
 
-fn declare() -> Vec<Variable<S>> {
-    vec![
-        signal!("theta_ref", theta_ref).unit_display("rad", "deg").describe("Reference pitch angle"),
-        signal!("theta_ref_dot", theta_ref_dot)
-            .unit_display("rad/s", "deg/s")
-            .describe("Reference rate (0 without the prefilter)"),
-        signal!("theta_ref_ddot", theta_ref_ddot)
-            .unit_display("rad/s2", "deg/s2")
-            .describe("Reference acceleration (0 without the prefilter)"),
-        signal!("u_dist", u_dist).unit("V").describe("Actuator disturbance for the plant's u_dist (scenario D)"),
-        signal!("tau_d", tau_d).unit("N.m").describe("Disturbance torque for the plant's tau_d (scenario E)"),
-        signal!("e_noise", e_noise)
-            .unit_display("rad", "deg")
-            .describe("Noise for the controller's e_noise (scenario C)"),
-        Variable::enumeration(
-            "scenario",
-            "Scenario",
-            |m: &S| m.scenario.id as i32,
-            Some(|m: &mut S, v| m.scenario.id = ScenarioId::from_item(v).unwrap_or_default()),
-        )
+/// The variables, in value-reference order: a static, so a binary holds no heap state.
+static VARS: &[Variable<ScenarioSignals>] = &[
+    signal!("theta_ref", theta_ref).unit_display("rad", "deg").describe("Reference pitch angle"),
+    signal!("theta_ref_dot", theta_ref_dot)
+        .unit_display("rad/s", "deg/s")
+        .describe("Reference rate (0 without the prefilter)"),
+    signal!("theta_ref_ddot", theta_ref_ddot)
+        .unit_display("rad/s2", "deg/s2")
+        .describe("Reference acceleration (0 without the prefilter)"),
+    signal!("u_dist", u_dist).unit("V").describe("Actuator disturbance for the plant's u_dist (scenario D)"),
+    signal!("tau_d", tau_d).unit("N.m").describe("Disturbance torque for the plant's tau_d (scenario E)"),
+    signal!("e_noise", e_noise).unit_display("rad", "deg").describe("Noise for the controller's e_noise (scenario C)"),
+    Variable::enumeration(
+        "scenario",
+        "Scenario",
+        |m: &S| m.scenario.id as i32,
+        Some(|m: &mut S, v| m.scenario.id = ScenarioId::from_item(v).unwrap_or_default()),
+    )
+    .parameter()
+    .describe("Which experiment (SPEC.md section 4)"),
+    real_var!(S, "step", scenario.step).parameter().unit_display("rad", "deg").describe("First reference step"),
+    real_var!(S, "step2", scenario.step2).parameter().unit_display("rad", "deg").describe("Second step of F"),
+    real_var!(S, "t_step2", scenario.t_step2).parameter().unit("s").describe("Time of F's second step"),
+    real_var!(S, "pulse", scenario.pulse).parameter().unit("V").describe("Amplitude of D's pulses"),
+    real_var!(S, "pulse_width", scenario.pulse_width).parameter().unit("s").min(0.0).describe("Width of D's pulses"),
+    real_var!(S, "t_pulse1", scenario.t_pulses[0]).parameter().unit("s").describe("Start of D's +pulse"),
+    real_var!(S, "t_pulse2", scenario.t_pulses[1]).parameter().unit("s").describe("Start of D's -pulse"),
+    real_var!(S, "m_p", scenario.m_p).parameter().unit("kg").min(0.0).describe("Payload mass of E"),
+    real_var!(S, "l_p", scenario.l_p).parameter().unit("m").min(0.0).describe("Payload lever arm of E"),
+    real_var!(S, "t_payload", scenario.t_payload).parameter().unit("s").describe("Start of E's payload torque"),
+    real_var!(S, "prefilter_tau", prefilter_tau)
         .parameter()
-        .describe("Which experiment (SPEC.md section 4)"),
-        real_var!(S, "step", scenario.step).parameter().unit_display("rad", "deg").describe("First reference step"),
-        real_var!(S, "step2", scenario.step2).parameter().unit_display("rad", "deg").describe("Second step of F"),
-        real_var!(S, "t_step2", scenario.t_step2).parameter().unit("s").describe("Time of F's second step"),
-        real_var!(S, "pulse", scenario.pulse).parameter().unit("V").describe("Amplitude of D's pulses"),
-        real_var!(S, "pulse_width", scenario.pulse_width)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Width of D's pulses"),
-        real_var!(S, "t_pulse1", scenario.t_pulses[0]).parameter().unit("s").describe("Start of D's +pulse"),
-        real_var!(S, "t_pulse2", scenario.t_pulses[1]).parameter().unit("s").describe("Start of D's -pulse"),
-        real_var!(S, "m_p", scenario.m_p).parameter().unit("kg").min(0.0).describe("Payload mass of E"),
-        real_var!(S, "l_p", scenario.l_p).parameter().unit("m").min(0.0).describe("Payload lever arm of E"),
-        real_var!(S, "t_payload", scenario.t_payload).parameter().unit("s").describe("Start of E's payload torque"),
-        real_var!(S, "prefilter_tau", prefilter_tau)
-            .parameter()
-            .unit("s")
-            .min(0.0)
-            .describe("Reference prefilter time constant (0 = raw steps)"),
-    ]
-}
+        .unit("s")
+        .min(0.0)
+        .describe("Reference prefilter time constant (0 = raw steps)"),
+];
 
 impl FmuModel for ScenarioSignals {
     fn info() -> &'static ModelInfo {
@@ -88,8 +79,7 @@ impl FmuModel for ScenarioSignals {
     }
 
     fn variables() -> &'static [Variable<Self>] {
-        static VARS: OnceLock<Vec<Variable<ScenarioSignals>>> = OnceLock::new();
-        VARS.get_or_init(declare)
+        VARS
     }
 
     fn new(_env: &ModelEnv) -> Self {

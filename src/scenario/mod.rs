@@ -14,15 +14,23 @@ const NOISE_C_CSV: &str = include_str!("noise_C.csv");
 /// Hold time of one noise value, s.
 pub const NOISE_HOLD: f64 = 1.0;
 
-/// The noise sequence (rad), parsed once; immutable data shared by all instances.
+/// Number of values in the noise file.
+const NOISE_LEN: usize = 60;
+
+/// The noise sequence (rad), parsed once into a fixed array: immutable data shared by all
+/// instances, with no heap allocation that a dlclose could strand.
 pub fn noise_c() -> &'static [f64] {
-    static NOISE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    static NOISE: std::sync::OnceLock<[f64; NOISE_LEN]> = std::sync::OnceLock::new();
     NOISE.get_or_init(|| {
-        NOISE_C_CSV
+        let mut out = [0.0; NOISE_LEN];
+        let values = NOISE_C_CSV
             .lines()
             .filter(|l| !l.starts_with('#') && !l.starts_with("i,"))
-            .filter_map(|l| l.split(',').nth(2).and_then(|v| v.trim().parse().ok()))
-            .collect()
+            .filter_map(|l| l.split(',').nth(2).and_then(|v| v.trim().parse().ok()));
+        for (slot, v) in out.iter_mut().zip(values) {
+            *slot = v;
+        }
+        out
     })
 }
 
