@@ -13,6 +13,13 @@ use common::inproc::{callbacks, Sink};
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::Call;
 
+/// The cycle test counts this process's descriptors and memory: the cases run one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 const SIMULATION: [&str; 3] = ["AeroPendulum", "LqRviController", "ScenarioSignals"];
 const ALL: [&str; 4] = ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"];
 
@@ -114,6 +121,7 @@ fn invoke(i: &Inst, call: Call) -> Fmi2Status {
 
 #[test]
 fn every_function_in_every_reachable_state_of_every_fmu() {
+    let _serial = serial();
     let mut cases = 0;
     for name in ALL {
         let fmu = Fmu::open(name);
@@ -137,6 +145,7 @@ fn every_function_in_every_reachable_state_of_every_fmu() {
 
 #[test]
 fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
+    let _serial = serial();
     for name in ALL {
         let fmu = Fmu::open(name);
         let sink = Sink::default();
@@ -162,6 +171,7 @@ fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
 
 #[test]
 fn null_absurd_and_non_finite_arguments_are_refused_and_lose_nothing() {
+    let _serial = serial();
     for name in SIMULATION {
         let fmu = Fmu::open(name);
         let a = &fmu.api;
@@ -209,6 +219,7 @@ fn null_absurd_and_non_finite_arguments_are_refused_and_lose_nothing() {
 
 #[test]
 fn terminate_and_free_repeated_or_out_of_order() {
+    let _serial = serial();
     for name in ALL {
         let fmu = Fmu::open(name);
         let a = &fmu.api;
@@ -259,6 +270,7 @@ fn fds() -> usize {
 
 #[test]
 fn ten_thousand_cycles_leak_neither_memory_nor_descriptors() {
+    let _serial = serial();
     for name in ALL {
         let fmu = Fmu::open(name);
         let cycle = |k: usize| {
@@ -320,6 +332,7 @@ fn plant_run(fmu: &Fmu, kt: f64) -> Vec<u64> {
 
 #[test]
 fn eight_instances_on_four_threads_equal_sequential_runs() {
+    let _serial = serial();
     let fmu = Fmu::open("AeroPendulum");
     let kts: Vec<f64> = (0..8).map(|i| 0.02 + 0.03 * i as f64).collect();
     let sequential: Vec<Vec<u64>> = kts.iter().map(|&kt| plant_run(&fmu, kt)).collect();

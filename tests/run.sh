@@ -43,6 +43,9 @@ rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-te
 step "firmware: the sketch for the ATmega328P with avr-gcc"
 bash rig-adapter/firmware/build_avr.sh "$(mktemp -d)"
 
+step "hardening: valgrind over full runs, fuzzing (tests/hardening.sh prints the summary)"
+bash tests/hardening.sh
+
 step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap)"
 cd tests/python
 "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider 2>&1 | tee "$ROOT/target/pytest.log"

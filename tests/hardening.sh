@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The hardening suite with one summary table: the misuse / resource / thread tests against
+# every packaged FMU, valgrind memcheck over a full scenario run of each FMU, and cargo fuzz
+# on the protocol decoder and the FMI value-access surface (FUZZ_SECONDS each, default 60).
+# Needs the FMUs in dist/ (cargo run --release -p fmu-build -- build) and valgrind.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+tmp=$(mktemp -d)
+trap 'pkill -f "rig-emulator --duration" 2>/dev/null || true; rm -rf "$tmp"' EXIT
+rows=()
+row() { rows+=("$(printf '| %-44s | %-8s | %s |' "$1" "$2" "$3")"); }
+
+# 1. Misuse, 10,000 cycles, threads (Rust, dlopen of every packaged FMU).
+if cargo test --release --locked -q --test hardening -- --nocapture > "$tmp/hardening.log" 2>&1; then
+  row "misuse: every call x state, bad args (4 FMUs)" pass "$(grep -Eo '[0-9]+ passed' "$tmp/hardening.log" | tail -1)"
+else
+  cat "$tmp/hardening.log"; row "misuse / cycles / threads" FAIL "see log"; fail=1
+fi
+while read -r line; do
+  name=${line%%:*}
+  row "10000 cycles: $name" pass "${line#*: 10000 cycles, }"
+done < <(grep -E '^[A-Za-z]+: 10000 cycles' "$tmp/hardening.log" || true)
+
+# 2. valgrind memcheck over full runs: the three simulation FMUs (scenario C, both
+#    controllers, 60 s each), and the rig adapter against the emulator (5 s).
+vg=(valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=9 -q)
+run=(target/release/fmu-build run --dist "$ROOT/dist")
+if "${vg[@]}" "${run[@]}" --scenario C --controller both --out "$tmp/vg" > "$tmp/vg.log" 2>&1; then
+  row "valgrind: signals+controller+plant, C x2" pass "0 errors, 0 bytes definitely lost"
+else
+  cat "$tmp/vg.log"; row "valgrind: simulation FMUs" FAIL "see log"; fail=1
+fi
+target/release/rig-emulator --duration 60 > "$tmp/port" &
+for _ in $(seq 50); do [ -s "$tmp/port" ] && break; sleep 0.1; done
+port=$(head -1 "$tmp/port")
+if "${vg[@]}" "${run[@]}" --plant rig --port "$port" --scenario A --controller lqi --duration 5 \
+   --plant-set arm_delay=0.05 --plant-set max_lateness=1 --plant-set comm_timeout=1 \
+   --plant-set rig_watchdog_ms=500 --out "$tmp/vgrig" > "$tmp/vgrig.log" 2>&1; then
+  row "valgrind: RigAdapter vs emulator, A 5 s" pass "0 errors, 0 bytes definitely lost"
+else
+  cat "$tmp/vgrig.log"; row "valgrind: RigAdapter" FAIL "see log"; fail=1
+fi
+pkill -f "rig-emulator --duration" 2>/dev/null || true
+
+# 3. cargo fuzz (libFuzzer + ASan) on the stable toolchain: RUSTC_BOOTSTRAP lets it use the
+#    sanitizer flags. The committed corpus is under fuzz/corpus/.
+if ! command -v cargo-fuzz >/dev/null; then
+  cargo install cargo-fuzz --locked --version 0.13.2 -q
+fi
+for target in protocol_decode fmi_value_access; do
+  if (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run "$target" "corpus/$target" -- \
+        -max_total_time="$FUZZ_SECONDS" -print_final_stats=1) > "$tmp/fuzz-$target.log" 2>&1; then
+    execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$tmp/fuzz-$target.log" | grep -Eo '[0-9]+$' || echo "?")
+    row "cargo fuzz: $target (${FUZZ_SECONDS} s)" pass "$execs runs, no crash"
+  else
+    tail -40 "$tmp/fuzz-$target.log"; row "cargo fuzz: $target" FAIL "crash: see fuzz/artifacts"; fail=1
+  fi
+done
+
+printf '\n| %-44s | %-8s | %s |\n|---|---|---|\n' "check" "result" "figures"
+printf '%s\n' "${rows[@]}"
+exit "${fail:-0}"
