@@ -21,7 +21,7 @@ fi
 while read -r line; do
   name=${line%%:*}
   row "10000 cycles: $name" pass "${line#*: 10000 cycles, }"
-done < <(grep -E '^[A-Za-z]+: 10000 cycles' "$tmp/hardening.log" || true)
+done < <(grep -Eo '[A-Za-z]+: 10000 cycles.*' "$tmp/hardening.log" || true)
 
 # 2. valgrind memcheck over full runs: the three simulation FMUs (scenario C, both
 #    controllers, 60 s each), and the rig adapter against the emulator (5 s).

@@ -74,8 +74,19 @@ pub struct EmulatorHandle {
     pub path: String,
     /// Every frame the emulator received, in order.
     pub received: Arc<Mutex<Vec<Frame>>>,
+    /// When the motors went on (true) or off (false), and when a fault first took effect.
+    pub events: Arc<Mutex<EmulatorEvents>>,
     stop: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
+}
+
+/// Timestamps the soak test needs.
+#[derive(Debug, Default, Clone)]
+pub struct EmulatorEvents {
+    /// Arm state changes: (when, armed).
+    pub motors: Vec<(Instant, bool)>,
+    /// When the injected fault first took effect.
+    pub fault_at: Option<Instant>,
 }
 
 impl EmulatorHandle {
@@ -109,15 +120,20 @@ pub fn spawn(config: EmulatorConfig) -> Result<EmulatorHandle, String> {
     let path = slave.name().ok_or("the pseudo-terminal has no name")?;
     master.set_timeout(Duration::from_millis(1)).map_err(|e| e.to_string())?;
     let received = Arc::new(Mutex::new(Vec::new()));
+    let events = Arc::new(Mutex::new(EmulatorEvents::default()));
     let stop = Arc::new(AtomicBool::new(false));
     let thread = {
-        let (received, stop) = (received.clone(), stop.clone());
+        let (received, stop, ev) = (received.clone(), stop.clone(), events.clone());
         std::thread::Builder::new()
             .name("rig-emulator".into())
-            .spawn(move || Firmware::new(config).run(master, slave, received, stop))
+            .spawn(move || {
+                let mut fw = Firmware::new(config);
+                fw.events = ev;
+                fw.run(master, slave, received, stop)
+            })
             .map_err(|e| e.to_string())?
     };
-    Ok(EmulatorHandle { path, received, stop, thread: Some(thread) })
+    Ok(EmulatorHandle { path, received, events, stop, thread: Some(thread) })
 }
 
 struct Firmware {
@@ -138,6 +154,8 @@ struct Firmware {
     rx_err: u8,
     tlm_count: u32,
     rng: u64,
+    events: Arc<Mutex<EmulatorEvents>>,
+    was_armed: bool,
 }
 
 impl Firmware {
@@ -164,6 +182,8 @@ impl Firmware {
             rx_err: 0,
             tlm_count: 0,
             rng,
+            events: Arc::default(),
+            was_armed: false,
         }
     }
 
@@ -176,7 +196,24 @@ impl Firmware {
     }
 
     fn after(&self, t: Option<f64>) -> bool {
-        matches!((t, self.since_hello()), (Some(t), Some(now)) if now >= t)
+        let hit = matches!((t, self.since_hello()), (Some(t), Some(now)) if now >= t);
+        if hit {
+            if let Ok(mut e) = self.events.lock() {
+                e.fault_at.get_or_insert_with(Instant::now);
+            }
+        }
+        hit
+    }
+
+    /// Records arm state changes; an unplug or reset turns the motors off too.
+    fn note_motors(&mut self, force_off: bool) {
+        let armed = self.armed && !force_off;
+        if armed != self.was_armed {
+            self.was_armed = armed;
+            if let Ok(mut e) = self.events.lock() {
+                e.motors.push((Instant::now(), armed));
+            }
+        }
     }
 
     fn disarm(&mut self) {
@@ -307,7 +344,8 @@ impl Firmware {
         let mut reset_done = false;
         while !stop.load(Ordering::SeqCst) {
             if self.after(self.cfg.faults.unplug_at) {
-                // The device vanishes: close both ends and stop.
+                // The device vanishes (a USB-powered board loses power: motors off).
+                self.note_motors(true);
                 slave.take();
                 return;
             }
@@ -347,6 +385,7 @@ impl Firmware {
                 Err(e) if e.kind() == ErrorKind::TimedOut => {}
                 Err(_) => std::thread::sleep(Duration::from_millis(1)),
             }
+            self.note_motors(false);
             let now = Instant::now();
             if self.armed && now.duration_since(self.last_cmd) > self.watchdog {
                 self.faults |= status::FAULT_WDT;
