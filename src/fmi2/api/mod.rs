@@ -1,0 +1,164 @@
+//! The bodies of the FMI 2.0 functions, generic over the model. `export_fmu!` wraps each in
+//! an `extern "C"` symbol. Every body runs under `catch_unwind` (FMI-EXPORT.md item 6): a
+//! panic that reached the C boundary would abort the master's process.
+
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::slice;
+
+use super::ffi::*;
+use super::instance::{Instance, INSTANCE_MAGIC};
+use super::lifecycle::{Call, LifeState};
+use super::model::FmuModel;
+use super::registry::{self, Kind};
+use super::variables::{Causality, Variable};
+
+/// What an argument check returns: a status, or a reason logged with fmi2Error.
+pub(super) type CallResult = Result<Fmi2Status, String>;
+
+pub(super) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_string()
+    }
+}
+
+/// Runs `body` on the instance behind `c` when `call` is legal in its state (section
+/// 4.2.4). An argument error is logged and returns fmi2Error with the instance unchanged;
+/// a panic is logged and leaves the instance in the Error state.
+///
+/// # Safety
+/// `c` must be null or a handle returned by `instantiate::<M>` and not yet freed.
+pub(super) unsafe fn with_instance<M: FmuModel>(
+    c: Fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> Fmi2Status {
+    if c.is_null() {
+        return Fmi2Status::Error;
+    }
+    if !registry::is_live(c as usize, Kind::Instance) {
+        // Freed, foreign or garbage: never dereferenced.
+        return Fmi2Status::Error;
+    }
+    let ptr = c as *mut Instance<M>;
+    // SAFETY: a live handle made by `instantiate::<M>` of this binary (registry above).
+    let inst = unsafe { &mut *ptr };
+    if inst.magic != INSTANCE_MAGIC {
+        return Fmi2Status::Error;
+    }
+    if !call.allowed_in(inst.state) {
+        let why = if call == Call::CancelStep {
+            " (fmi2DoStep is synchronous here: there is never a step in progress to cancel)"
+        } else {
+            ""
+        };
+        inst.logger
+            .log(Fmi2Status::Error, &format!("{}: Illegal call sequence.{why} (state {:?})", call.name(), inst.state));
+        return Fmi2Status::Error;
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(inst))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(reason)) => {
+            // SAFETY: same pointer as above; the closure's borrow has ended.
+            let inst = unsafe { &mut *ptr };
+            inst.logger.log(Fmi2Status::Error, &format!("{}: {reason}", call.name()));
+            Fmi2Status::Error
+        }
+        Err(payload) => {
+            // SAFETY: as above. The model may be half-updated, hence the Error state.
+            let inst = unsafe { &mut *ptr };
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.model.emergency_stop()));
+            inst.state = LifeState::Error;
+            inst.logger.log(
+                Fmi2Status::Error,
+                &format!(
+                    "{}: internal error (contained panic: {}); reset or free the instance",
+                    call.name(),
+                    panic_message(payload.as_ref())
+                ),
+            );
+            Fmi2Status::Error
+        }
+    }
+}
+
+/// Reads a C string argument; None for null or invalid UTF-8.
+pub(super) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
+    if p.is_null() {
+        return None;
+    }
+    // SAFETY: the master passes NUL-terminated strings (FMI 2.0 section 2.1.2).
+    unsafe { CStr::from_ptr(p) }.to_str().ok()
+}
+
+/// Checks an array argument pair and views it as slices.
+pub(super) unsafe fn arrays<'a, T>(
+    vr: *const Fmi2ValueReference,
+    values: *const T,
+    nvr: usize,
+) -> Result<(&'a [Fmi2ValueReference], *const T), String> {
+    if vr.is_null() || values.is_null() {
+        return Err(format!("null vr or value array with nvr = {nvr}"));
+    }
+    // SAFETY: the master passes nvr elements (FMI 2.0 section 2.1.7).
+    Ok((unsafe { slice::from_raw_parts(vr, nvr) }, values))
+}
+
+pub(super) fn lookup<M: FmuModel>(vr: Fmi2ValueReference) -> Result<&'static Variable<M>, String> {
+    M::variables().get(vr as usize).ok_or_else(|| {
+        format!(
+            "unknown value reference {vr} ({} declares 0..{})",
+            M::info().identifier,
+            M::variables().len().saturating_sub(1)
+        )
+    })
+}
+
+pub(super) fn wrong_type<M>(v: &Variable<M>, vr: Fmi2ValueReference, wanted: &str) -> String {
+    format!("value reference {vr} is '{}', a {} variable, not {wanted}", v.name, v.type_tag())
+}
+
+pub(super) fn check_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: LifeState) -> Result<(), String> {
+    if v.settable_in(state) {
+        return Ok(());
+    }
+    let why = match v.causality {
+        Causality::Output | Causality::Local | Causality::CalculatedParameter => {
+            format!("is an {}, which the FMU computes", v.causality.as_str())
+        }
+        Causality::Parameter => {
+            format!("is a {} parameter, settable only before fmi2ExitInitializationMode", v.variability.as_str())
+        }
+        Causality::Input => "is an input".to_string(),
+    };
+    Err(format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name))
+}
+
+pub(super) fn check_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Result<(), String> {
+    if !x.is_finite() {
+        return Err(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
+    }
+    if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+        return Err(format!(
+            "value {x} for '{}' (vr {vr}) is outside [{}, {}]",
+            v.name,
+            v.min.map_or("-inf".into(), |m| m.to_string()),
+            v.max.map_or("inf".into(), |m| m.to_string())
+        ));
+    }
+    Ok(())
+}
+
+mod calls;
+mod state;
+mod step;
+mod values;
+
+pub use calls::*;
+pub use state::*;
+pub use step::*;
+pub use values::*;

@@ -1,0 +1,255 @@
+//! fmi2GetXxx and fmi2SetXxx (FMI 2.0 section 2.1.7).
+
+use std::slice;
+
+use super::*;
+use crate::fmi2::lifecycle::Call;
+use crate::fmi2::model::FmuModel;
+use crate::fmi2::variables::{Access, Causality, Variable};
+
+macro_rules! getter {
+    ($fn_name:ident, $call:expr, $t:ty, $what:literal, $pat:pat => $conv:expr) => {
+        /// The fmi2GetXxx of this type.
+        ///
+        /// # Safety
+        /// See `with_instance`; the arrays must hold `nvr` elements.
+        pub unsafe fn $fn_name<M: FmuModel>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            nvr: usize,
+            value: *mut $t,
+        ) -> Fmi2Status {
+            unsafe {
+                with_instance::<M>(c, $call, |inst| {
+                    if nvr == 0 {
+                        return Ok(Fmi2Status::Ok);
+                    }
+                    let (vrs, out) = arrays(vr, value as *const $t, nvr)?;
+                    let out = slice::from_raw_parts_mut(out as *mut $t, nvr);
+                    for (slot, &r) in out.iter_mut().zip(vrs) {
+                        let v = lookup::<M>(r)?;
+                        *slot = match &v.access {
+                            $pat => $conv(&inst.model),
+                            _ => return Err(wrong_type(v, r, $what)),
+                        };
+                    }
+                    Ok(Fmi2Status::Ok)
+                })
+            }
+        }
+    };
+}
+
+getter!(get_real, Call::GetReal, f64, "Real", Access::Real { get, .. } => get);
+getter!(get_integer, Call::GetInteger, Fmi2Integer, "Integer or Enumeration",
+    Access::Integer { get, .. } | Access::Enumeration { get, .. } => get);
+getter!(get_boolean, Call::GetBoolean, Fmi2Boolean, "Boolean",
+    Access::Boolean { get, .. } => |m| if get(m) { FMI2_TRUE } else { FMI2_FALSE });
+
+/// fmi2GetString: the strings stay valid until the next call on this instance.
+///
+/// # Safety
+/// See `with_instance`; the arrays must hold `nvr` elements.
+pub unsafe fn get_string<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Call::GetString, |inst| {
+            if nvr == 0 {
+                return Ok(Fmi2Status::Ok);
+            }
+            let (vrs, out) = arrays(vr, value as *const Fmi2String, nvr)?;
+            let out = slice::from_raw_parts_mut(out as *mut Fmi2String, nvr);
+            inst.strings.clear();
+            for &r in vrs {
+                let v = lookup::<M>(r)?;
+                let Access::Str { get, .. } = &v.access else {
+                    return Err(wrong_type(v, r, "String"));
+                };
+                inst.strings.push(crate::fmi2::logging::to_cstring(&get(&inst.model)));
+            }
+            for (slot, s) in out.iter_mut().zip(&inst.strings) {
+                *slot = s.as_ptr();
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
+
+/// fmi2SetReal: every value is checked (type, causality, state, finite, min/max) before
+/// any is written, so a rejected call changes nothing.
+///
+/// # Safety
+/// See `with_instance`; the arrays must hold `nvr` elements.
+pub unsafe fn set_real<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Call::SetReal, |inst| {
+            if nvr == 0 {
+                return Ok(Fmi2Status::Ok);
+            }
+            let (vrs, vals) = arrays(vr, value, nvr)?;
+            let vals = slice::from_raw_parts(vals, nvr);
+            // Two passes, so that nothing is written unless every value is accepted, without
+            // allocating on the per-step path.
+            for (&r, &x) in vrs.iter().zip(vals) {
+                let v = lookup::<M>(r)?;
+                if !matches!(v.access, Access::Real { .. }) {
+                    return Err(wrong_type(v, r, "Real"));
+                }
+                check_settable(v, r, inst.state)?;
+                if let Err(e) = check_range(v, r, x) {
+                    if !x.is_finite() && v.causality == Causality::Input {
+                        // A non-finite input means the master's loop is broken: make hardware
+                        // safe now (RIG.md: NaN -> STOP + fmi2Error); a no-op for models.
+                        inst.model.emergency_stop();
+                    }
+                    return Err(e);
+                }
+            }
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if let Ok(Variable { access: Access::Real { set: Some(set), .. }, .. }) = lookup::<M>(r) {
+                    set(&mut inst.model, x);
+                }
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
+
+/// fmi2SetInteger (also Enumerations, whose value must be a declared item).
+///
+/// # Safety
+/// See `with_instance`; the arrays must hold `nvr` elements.
+pub unsafe fn set_integer<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Call::SetInteger, |inst| {
+            if nvr == 0 {
+                return Ok(Fmi2Status::Ok);
+            }
+            let (vrs, vals) = arrays(vr, value, nvr)?;
+            let vals = slice::from_raw_parts(vals, nvr);
+            let mut setters = Vec::new();
+            for (&r, &x) in vrs.iter().zip(vals) {
+                let v = lookup::<M>(r)?;
+                let set = match &v.access {
+                    Access::Integer { set, .. } => {
+                        check_range(v, r, f64::from(x))?;
+                        set
+                    }
+                    Access::Enumeration { type_name, set, .. } => {
+                        let ty = M::info().enumerations.iter().find(|e| e.name == *type_name);
+                        let n = ty.map_or(0, |t| t.items.len()) as i32;
+                        if !(1..=n).contains(&x) {
+                            let names: Vec<String> = ty
+                                .map(|t| {
+                                    t.items.iter().enumerate().map(|(i, it)| format!("{}={}", i + 1, it.name)).collect()
+                                })
+                                .unwrap_or_default();
+                            return Err(format!(
+                                "value {x} for '{}' (vr {r}) is not an item of {type_name} ({})",
+                                v.name,
+                                names.join(", ")
+                            ));
+                        }
+                        set
+                    }
+                    _ => return Err(wrong_type(v, r, "Integer or Enumeration")),
+                };
+                check_settable(v, r, inst.state)?;
+                if let Some(set) = set {
+                    setters.push((*set, x));
+                }
+            }
+            for (set, x) in setters {
+                set(&mut inst.model, x);
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
+
+/// fmi2SetBoolean.
+///
+/// # Safety
+/// See `with_instance`; the arrays must hold `nvr` elements.
+pub unsafe fn set_boolean<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Call::SetBoolean, |inst| {
+            if nvr == 0 {
+                return Ok(Fmi2Status::Ok);
+            }
+            let (vrs, vals) = arrays(vr, value, nvr)?;
+            let vals = slice::from_raw_parts(vals, nvr);
+            let mut setters = Vec::new();
+            for (&r, &x) in vrs.iter().zip(vals) {
+                let v = lookup::<M>(r)?;
+                let Access::Boolean { set, .. } = &v.access else {
+                    return Err(wrong_type(v, r, "Boolean"));
+                };
+                check_settable(v, r, inst.state)?;
+                if let Some(set) = set {
+                    setters.push((*set, x != 0));
+                }
+            }
+            for (set, x) in setters {
+                set(&mut inst.model, x);
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
+
+/// fmi2SetString.
+///
+/// # Safety
+/// See `with_instance`; the arrays must hold `nvr` elements.
+pub unsafe fn set_string<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, Call::SetString, |inst| {
+            if nvr == 0 {
+                return Ok(Fmi2Status::Ok);
+            }
+            let (vrs, vals) = arrays(vr, value, nvr)?;
+            let vals = slice::from_raw_parts(vals, nvr);
+            let mut setters = Vec::new();
+            for (&r, &p) in vrs.iter().zip(vals) {
+                let v = lookup::<M>(r)?;
+                let Access::Str { set, .. } = &v.access else {
+                    return Err(wrong_type(v, r, "String"));
+                };
+                check_settable(v, r, inst.state)?;
+                let s = c_str(p).ok_or_else(|| format!("value for '{}' (vr {r}) is null or not UTF-8", v.name))?;
+                if let Some(set) = set {
+                    setters.push((*set, s));
+                }
+            }
+            for (set, s) in setters {
+                set(&mut inst.model, s);
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
