@@ -19,7 +19,7 @@ fn random_bytes_then_valid_telemetry() {
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
-        *b = if x % 11 == 0 { 0 } else { (x >> 32) as u8 };
+        *b = if x.is_multiple_of(11) { 0 } else { (x >> 32) as u8 };
     }
     let good = Frame::Tlm(Tlm { seq: 77, t_us: 5, enc_count: 123, ack_seq: 0, status: 0, rx_err: 0 }).encode();
     let start = Instant::now();
