@@ -165,3 +165,16 @@ fn u_is_available_before_the_step_commits_it() {
     c.step(0.0, 0.002);
     assert_eq!(c.ticks(), 1);
 }
+
+#[test]
+fn a_step_spanning_millions_of_samples_is_refused_through_the_fmi_layer() {
+    use vtol_fmi::fmi2::ffi::Fmi2Status;
+    let c = common::inproc::Inst::<LqRviController>::new("huge");
+    let t_vr = common::inproc::vr::<LqRviController>("T");
+    assert_eq!(c.setup(None), Fmi2Status::Ok);
+    assert_eq!(c.enter_init(), Fmi2Status::Ok);
+    assert_eq!(c.set_real(&[t_vr], &[1e-12]), Fmi2Status::Ok);
+    assert_eq!(c.exit_init(), Fmi2Status::Ok);
+    assert_eq!(c.step(0.0, 1.0), Fmi2Status::Error);
+    assert!(c.log_text().contains("spans"), "{}", c.log_text());
+}

@@ -146,3 +146,14 @@ fn invalid_parameters_are_named() {
     let err = AeroPendulum::new(p).initialize().unwrap_err();
     assert!(err.contains("integrator"), "{err}");
 }
+
+#[test]
+fn a_step_that_needs_too_many_substeps_is_an_error_not_a_stall() {
+    let mut p = PlantParams::default();
+    p.integrator = Integrator::Rk4;
+    p.rk4_max_substep = 1e-300;
+    let mut plant = AeroPendulum::new(p);
+    plant.initialize().unwrap();
+    let err = plant.step(0.002).unwrap_err();
+    assert!(err.contains("rk4_max_substep"), "{err}");
+}

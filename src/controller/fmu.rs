@@ -78,6 +78,9 @@ macro_rules! tick_output {
 
 type C = LqRviController;
 
+/// Most sample ticks one communication step may run.
+const MAX_TICKS_PER_STEP: f64 = 1e6;
+
 const ALL_INPUTS: &[&str] =
     &["theta_ref", "theta", "thetadot", "thetaddot", "e_noise", "theta_ref_dot", "theta_ref_ddot"];
 const REF_RATE: &[&str] = &["theta_ref", "theta_ref_dot"];
@@ -293,6 +296,16 @@ impl FmuModel for LqRviController {
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
+        // One tick per sample instant: a step of millions of samples (a tiny T, a huge h)
+        // would stall the master, so it is refused.
+        let ticks = h / self.params.law.t;
+        if ticks.is_nan() || ticks > MAX_TICKS_PER_STEP {
+            return Err(ModelError::error(format!(
+                "a step of {h} s spans {ticks:.3e} samples of T = {} s (limit {MAX_TICKS_PER_STEP:e}): \
+                 take shorter steps or a longer T",
+                self.params.law.t
+            )));
+        }
         self.step(t, h);
         if self.output().u.is_finite() {
             Ok(())

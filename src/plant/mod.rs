@@ -11,6 +11,10 @@ use dynamics::{substeps, Coefficients};
 use params::PlantParams;
 use zoh::Zoh;
 
+/// Most RK4 substeps one step may take: more would stall the master (a tiny
+/// rk4_max_substep with a long step), so it is an error instead.
+pub const MAX_SUBSTEPS: f64 = 1e6;
+
 /// The plant's inputs, held over each step.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlantInputs {
@@ -109,6 +113,14 @@ impl AeroPendulum {
                 zoh.step(&mut self.z, v, tau_d);
             }
         } else {
+            let ratio = h / self.params.rk4_max_substep;
+            if ratio.is_nan() || ratio > MAX_SUBSTEPS {
+                return Err(format!(
+                    "a step of {h} s needs {ratio:.3e} RK4 substeps of at most rk4_max_substep = {} s \
+                     (limit {MAX_SUBSTEPS:e}): take shorter steps or raise rk4_max_substep",
+                    self.params.rk4_max_substep
+                ));
+            }
             c.rk4(&mut self.z, v, tau_d, h, substeps(h, self.params.rk4_max_substep));
         }
         if self.z.iter().all(|x| x.is_finite()) {
