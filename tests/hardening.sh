@@ -51,7 +51,7 @@ if ! command -v cargo-fuzz >/dev/null; then
 fi
 for target in protocol_decode fmi_value_access; do
   if (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run "$target" "corpus/$target" -- \
-        -max_total_time="$FUZZ_SECONDS" -timeout=10 -print_final_stats=1) > "$tmp/fuzz-$target.log" 2>&1; then
+        -max_total_time="$FUZZ_SECONDS" -timeout=10 -max_len=256 -print_final_stats=1) > "$tmp/fuzz-$target.log" 2>&1; then
     execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$tmp/fuzz-$target.log" | grep -Eo '[0-9]+$' || echo "?")
     row "cargo fuzz: $target (${FUZZ_SECONDS} s)" pass "$execs runs, no crash"
   else

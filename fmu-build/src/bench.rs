@@ -42,7 +42,9 @@ fn c_abi_step(inst: &Instance, inputs: &[u32], outputs: &[u32], n: u64) -> Resul
     let mut err = Ok(());
     let ns = ns_per(n, 5, || {
         for _ in 0..n {
-            if let Err(e) = inst.set(inputs, &vals).and_then(|_| inst.step(t, 0.002)).and_then(|_| inst.get(outputs, &mut out)) {
+            if let Err(e) =
+                inst.set(inputs, &vals).and_then(|_| inst.step(t, 0.002)).and_then(|_| inst.get(outputs, &mut out))
+            {
                 err = Err(e);
                 return;
             }
@@ -77,7 +79,8 @@ fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let a = Archive::open(&dist.join("LqRviController.fmu"))?;
     let i = a.instantiate("bench")?;
     i.initialize(0.0, None, &[])?;
-    let ins: Vec<u32> = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
+    let ins: Vec<u32> =
+        ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let outs = [i.vr("u")?];
     let c_abi = c_abi_step(&i, &ins, &outs, n)?;
     let mut c = LqRviController::default();
@@ -85,7 +88,14 @@ fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let mut t = 0.0;
     let direct = ns_per(n, 5, || {
         for _ in 0..n {
-            c.set_inputs(ControllerInputs { theta_ref: 0.5, theta: 0.5, thetadot: 0.5, thetaddot: 0.5, e_noise: 0.5, ..Default::default() });
+            c.set_inputs(ControllerInputs {
+                theta_ref: 0.5,
+                theta: 0.5,
+                thetadot: 0.5,
+                thetaddot: 0.5,
+                e_noise: 0.5,
+                ..Default::default()
+            });
             acc += c.output().u;
             c.step(t, 0.002);
             t += 0.002;
@@ -97,9 +107,11 @@ fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let a = Archive::open(&dist.join("ScenarioSignals.fmu"))?;
     let i = a.instantiate("bench")?;
     i.initialize(0.0, None, &[])?;
-    let outs: Vec<u32> = ["theta_ref", "u_dist", "tau_d", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
+    let outs: Vec<u32> =
+        ["theta_ref", "u_dist", "tau_d", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let c_abi = c_abi_step(&i, &[], &outs, n)?;
-    let mut s = ScenarioSignals { scenario: Scenario::new(ScenarioId::D), ..Default::default() };
+    let mut s = ScenarioSignals::default();
+    s.scenario = Scenario::new(ScenarioId::D);
     s.initialize(0.0)?;
     let mut t = 0.0;
     let direct = ns_per(n, 5, || {
@@ -154,7 +166,11 @@ fn suite(opts: &RunOptions) -> Result<Duration, String> {
 fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     format!("{cpu}, {cores} cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
@@ -168,8 +184,12 @@ pub fn bench(opts: &RunOptions, out: &Path, steps: u64) -> Result<(), String> {
     let _ = writeln!(md, "Machine: {}. Every figure is the median of 5 runs in one process.\n", machine());
     let costs = step_costs(&opts.dist, steps)?;
     let _ = writeln!(md, "## Cost of one co-simulation step\n");
-    let _ = writeln!(md, "Set the inputs, fmi2DoStep, get the outputs, through the C ABI from a Rust master (fmi-rs over");
-    let _ = writeln!(md, "dlopen), against the same arithmetic called directly in Rust (the floor); {steps} steps of 2 ms.\n");
+    let _ =
+        writeln!(md, "Set the inputs, fmi2DoStep, get the outputs, through the C ABI from a Rust master (fmi-rs over");
+    let _ = writeln!(
+        md,
+        "dlopen), against the same arithmetic called directly in Rust (the floor); {steps} steps of 2 ms.\n"
+    );
     let _ = writeln!(md, "| FMU | C ABI ns/step | direct ns/step | ratio |\n|---|---|---|---|");
     for c in &costs {
         let _ = writeln!(md, "| {} | {:.0} | {:.0} | {:.1} |", c.name, c.c_abi, c.direct, c.c_abi / c.direct.max(1e-9));

@@ -1,5 +1,6 @@
 //! `fmu-build`: builds and packages the project's FMUs.
 
+mod bench;
 mod catalogue;
 mod master;
 mod package;
@@ -34,6 +35,15 @@ enum Cmd {
     },
     /// Print the markdown tables of every FMU's variables (as in the README).
     Doc,
+    /// Measure per-step cost, the suite, instance scaling; write BENCHMARKS.md.
+    Bench {
+        /// Steps per per-step measurement.
+        #[arg(long, default_value_t = 200_000)]
+        steps: u64,
+        /// Where to write the report.
+        #[arg(long, default_value = "BENCHMARKS.md")]
+        out: PathBuf,
+    },
     /// Run the article's experiments through the packaged FMUs: tables, CSVs, plots, report.
     Run(RunArgs),
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
@@ -118,6 +128,23 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Cmd::Run(args) => run_command(&root, args),
+        Cmd::Bench { steps, out } => {
+            let dist = root.join("dist");
+            let opts = run::RunOptions {
+                scenarios: vtol_fmi::scenario::ScenarioId::ALL.to_vec(),
+                controllers: vec![run::presets::Controller::Lqi, run::presets::Controller::Lqrvi],
+                preset: run::presets::Preset::Calibrated,
+                rvi_form: run::presets::RviForm::Recursive,
+                master: run::cosim::Master::GaussSeidel,
+                plant_fmu: dist.join("AeroPendulum.fmu"),
+                plant_extra: vec![],
+                plant_strings: vec![],
+                dist,
+                duration: run::DURATION,
+            };
+            let out = if out.is_absolute() { out } else { root.join(out) };
+            bench::bench(&opts, &out, steps)
+        }
         Cmd::Doc => {
             for s in &specs {
                 println!("<!-- variables:{} -->\n{}<!-- /variables -->\n", s.identifier, (s.doc)());

@@ -118,8 +118,17 @@ pub fn design(model: &DesignModel, w: &Weights) -> Result<LqDesign, String> {
     }
     let k_row = b.transpose() * p / w.r;
     let k = [k_row[0], k_row[1], k_row[2], k_row[3]];
+    if !k.iter().chain(p.iter()).all(|x| x.is_finite()) {
+        return Err(format!(
+            "the Riccati solution is not finite for Q = diag({:?}), R = {}: the weights are too far apart",
+            w.q, w.r
+        ));
+    }
     let acl = a - b * k_row;
-    let max_re = acl.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    // A bounded Schur iteration: an unbounded one never returns on a matrix it cannot reduce.
+    let schur = nalgebra::linalg::Schur::try_new(acl, f64::EPSILON, 10_000)
+        .ok_or("the closed-loop eigenvalues did not converge (ill-conditioned weights)")?;
+    let max_re = schur.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     if max_re.is_nan() || max_re >= 0.0 {
         return Err(format!(
             "the design model (Kt, J, B, K, Rm, Lm) with these weights has no stabilising LQ gain \
@@ -145,6 +154,9 @@ fn sign_function_solution(a: &Mat4, g: &Mat4, q: &Mat4) -> Result<Mat4, String> 
         )?;
         let c = z.determinant().abs().powf(1.0 / 8.0);
         let next = (z / c + inv * c) * 0.5;
+        if !next.iter().all(|x| x.is_finite()) {
+            return Err("the Riccati iteration overflowed: the weights or the model are too far apart".into());
+        }
         let change = (next - z).norm() / next.norm();
         z = next;
         if change < 1e-14 {
@@ -160,7 +172,9 @@ fn sign_function_solution(a: &Mat4, g: &Mat4, q: &Mat4) -> Result<Mat4, String> 
     let mut rhs = SMatrix::<f64, 8, 4>::zeros();
     rhs.fixed_view_mut::<4, 4>(0, 0).copy_from(&(-(z.fixed_view::<4, 4>(0, 0) + i4)));
     rhs.fixed_view_mut::<4, 4>(4, 0).copy_from(&(-z.fixed_view::<4, 4>(4, 0)));
-    let p = lhs.svd(true, true).solve(&rhs, 1e-14).map_err(|e| format!("Riccati solve failed: {e}"))?;
+    // Bounded iterations: nalgebra's unbounded SVD never returns on a matrix it cannot reduce.
+    let svd = lhs.try_svd(true, true, f64::EPSILON, 10_000).ok_or("the Riccati solve did not converge")?;
+    let p = svd.solve(&rhs, 1e-14).map_err(|e| format!("Riccati solve failed: {e}"))?;
     Ok((p + p.transpose()) * 0.5)
 }
 
@@ -234,6 +248,18 @@ mod tests {
         assert!(err(Weights::PUBLISHED, DesignModel { kt: 0.0, ..m }).starts_with("Kt = 0"));
         assert!(err(Weights { q: [1.0, 1.0, 1.0, 0.0], r: 1.0 }, m).starts_with("q_eps = 0"));
         assert!(err(Weights::PUBLISHED, DesignModel { j: 0.0, ..m }).contains("J = 0"));
+    }
+
+    #[test]
+    fn absurd_weights_fail_fast_instead_of_hanging() {
+        // Found by fuzzing: q_thd = 1e270 used to send the eigenvalue iteration into a loop.
+        let w = Weights { q: [65.82, 1.0565890622713307e270, 2.15, 50.74], r: 1.14 };
+        let start = std::time::Instant::now();
+        let r = design(&DesignModel::TABLE1, &w);
+        assert!(start.elapsed() < std::time::Duration::from_secs(2));
+        if let Ok(d) = r {
+            assert!(d.k.iter().all(|k| k.is_finite()));
+        }
     }
 
     #[test]
