@@ -14,6 +14,8 @@ command -v xmllint >/dev/null || missing+=(libxml2-utils)
 command -v nm >/dev/null || missing+=(binutils)
 python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
 command -v avr-gcc >/dev/null || missing+=(gcc-avr binutils-avr)
+command -v valgrind >/dev/null || missing+=(valgrind)
+command -v g++ >/dev/null || missing+=(g++) # libFuzzer for cargo fuzz
 [ -f /usr/lib/avr/include/avr/io.h ] || missing+=(avr-libc)
 if ((${#missing[@]})); then
   apt-get update -qq
