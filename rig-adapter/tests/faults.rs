@@ -51,13 +51,17 @@ fn set_reals(rig: &Rig, pairs: &[(&str, f64)]) {
 /// A rig instance configured for the emulator at `path` (short timeouts for tests).
 fn rig_for(path: &str) -> Rig {
     let rig = Rig::new("rig");
-    assert_eq!(set_string(&rig, "port", path), Fmi2Status::Ok);
-    // Generous lateness: two cores run the emulator, the test and other tests at once.
+    configure(&rig, path);
+    rig
+}
+
+/// The test settings (again after fmi2Reset, which restores every start value).
+fn configure(rig: &Rig, path: &str) {
+    assert_eq!(set_string(rig, "port", path), Fmi2Status::Ok);
     // Generous timing (RIG.md: a 2-core machine running the emulator, the test and the
     // reader at once shows pauses of tens of ms): comm_timeout and the rig watchdog at 0.3 s.
-    set_reals(&rig, &[("arm_delay", 0.05), ("hello_timeout", 1.0), ("comm_timeout", 0.3), ("max_lateness", 0.25)]);
+    set_reals(rig, &[("arm_delay", 0.05), ("hello_timeout", 1.0), ("comm_timeout", 0.3), ("max_lateness", 0.25)]);
     assert_eq!(rig.set_integer(&[vr::<RigAdapter>("rig_watchdog_ms")], &[300]), Fmi2Status::Ok);
-    rig
 }
 
 fn start(rig: &Rig) -> Fmi2Status {
@@ -286,8 +290,7 @@ fn reset_and_free_stop_the_motors_and_close_the_port() {
         assert_eq!(rig.reset(), Fmi2Status::Ok);
         assert_last_frames_stop(emu);
         // After the reset the port is free again: a new initialisation can open it.
-        assert_eq!(set_string(&rig, "port", &emu.path), Fmi2Status::Ok);
-        set_reals(&rig, &[("arm_delay", 0.05)]);
+        configure(&rig, &emu.path);
         assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
         assert_eq!(run(&rig, 50, 3.0).0, Fmi2Status::Ok);
         drop(rig);
