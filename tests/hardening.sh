@@ -13,7 +13,7 @@ rows=()
 row() { rows+=("$(printf '| %-44s | %-8s | %s |' "$1" "$2" "$3")"); }
 
 # 1. Misuse, 10,000 cycles, threads (Rust, dlopen of every packaged FMU).
-if cargo test --release --locked -q --test hardening -- --nocapture > "$tmp/hardening.log" 2>&1; then
+if timeout -k 10 900 cargo test --release --locked -q --test hardening -- --nocapture > "$tmp/hardening.log" 2>&1; then
   row "misuse: every call x state, bad args (4 FMUs)" pass "$(grep -Eo '[0-9]+ passed' "$tmp/hardening.log" | tail -1)"
 else
   cat "$tmp/hardening.log"; row "misuse / cycles / threads" FAIL "see log"; fail=1
@@ -25,7 +25,7 @@ done < <(grep -Eo '[A-Za-z]+: 10000 cycles.*' "$tmp/hardening.log" || true)
 
 # 2. valgrind memcheck over full runs: the three simulation FMUs (scenario C, both
 #    controllers, 60 s each), and the rig adapter against the emulator (5 s).
-vg=(valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=9 -q)
+vg=(timeout -k 10 900 valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=9 -q)
 run=(target/release/fmu-build run --dist "$ROOT/dist")
 if "${vg[@]}" "${run[@]}" --scenario C --controller both --out "$tmp/vg" > "$tmp/vg.log" 2>&1; then
   row "valgrind: signals+controller+plant, C x2" pass "0 errors, 0 bytes definitely lost"
@@ -47,10 +47,10 @@ pkill -f "rig-emulator --duration" 2>/dev/null || true
 # 3. cargo fuzz (libFuzzer + ASan) on the stable toolchain: RUSTC_BOOTSTRAP lets it use the
 #    sanitizer flags. The committed corpus is under fuzz/corpus/.
 if ! command -v cargo-fuzz >/dev/null; then
-  cargo install cargo-fuzz --locked --version 0.13.2 -q
+  timeout -k 10 1200 cargo install cargo-fuzz --locked --version 0.13.2 -q
 fi
 for target in protocol_decode fmi_value_access; do
-  if (cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run "$target" "corpus/$target" -- \
+  if (cd fuzz && RUSTC_BOOTSTRAP=1 timeout -k 10 1200 cargo fuzz run "$target" "corpus/$target" -- \
         -max_total_time="$FUZZ_SECONDS" -timeout=10 -max_len=256 -print_final_stats=1) > "$tmp/fuzz-$target.log" 2>&1; then
     execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$tmp/fuzz-$target.log" | grep -Eo '[0-9]+$' || echo "?")
     row "cargo fuzz: $target (${FUZZ_SECONDS} s)" pass "$execs runs, no crash"

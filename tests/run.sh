@@ -6,7 +6,36 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 
-step() { printf '\n==> %s\n' "$*"; }
+step() { printf '\n==> %s (%s)\n' "$*" "$(date -u +%H:%M:%S)"; }
+export CARGO_TERM_COLOR=never
+
+# A hang must name itself, not eat the CI budget: every long step runs under `timeout`, and
+# this watcher prints, once per process, what a test process running for over 4 minutes is
+# blocked on (per thread: kernel wait channel and stack, and a gdb backtrace when gdb is
+# there), on stderr, while the step is still running.
+watch_stuck() {
+  local seen=" " pid age t
+  while sleep 20; do
+    for pid in $(pgrep -f 'target/release/(deps/|fmu-build|rig-)|pytest|cargo-fuzz' || true); do
+      age=$(ps -o etimes= -p "$pid" 2>/dev/null | tr -d ' ')
+      [ "${age:-0}" -gt 240 ] && [[ $seen != *" $pid "* ]] || continue
+      seen+="$pid "
+      {
+        echo "!! pid $pid has run ${age} s: $(tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null | cut -c1-300)"
+        for t in /proc/"$pid"/task/*; do
+          echo "   thread $(cat "$t/comm" 2>/dev/null) wchan=$(cat "$t/wchan" 2>/dev/null)"
+          sed 's/^/      /' "$t/stack" 2>/dev/null | head -8
+        done
+        if command -v gdb >/dev/null; then
+          timeout 60 gdb -p "$pid" -batch -ex 'thread apply all bt 12' 2>/dev/null | grep -E '^(Thread|#)' | head -80
+        fi
+      } >&2
+    done
+  done
+}
+watch_stuck &
+watcher=$!
+trap 'kill "$watcher" 2>/dev/null || true' EXIT
 
 step "system packages"
 missing=()
@@ -36,21 +65,43 @@ step "build and package the FMUs"
 cargo run --release --locked -q -p fmu-build -- build
 
 step "Rust tests (models, FMI layer, packaged FMUs through the fmi-rs importer)"
-cargo test --release --locked --workspace 2>&1 | tee "$ROOT/target/cargo-test.log" | grep -E '^(test |running|test result|error|warning|thread)' || true
-if grep -qE '^test result: FAILED|^error' "$ROOT/target/cargo-test.log" || ! grep -q '^test result: ok' "$ROOT/target/cargo-test.log"; then
-  echo "cargo test failed"; tail -50 "$ROOT/target/cargo-test.log"; exit 1
+# cargo-nextest (on the machine with the toolchain) runs each test in its own process, kills
+# a test stuck past .config/nextest.toml's limit and names it; plain cargo test otherwise.
+if cargo nextest --version >/dev/null 2>&1; then
+  set +e
+  timeout -k 30 1800 cargo nextest run --release --locked --workspace --profile ci 2>&1 |
+    tee "$ROOT/target/cargo-test.log" | grep --line-buffered -E '^ +(PASS|FAIL|FLAKY|SLOW|TIMEOUT|TRY|SIGSEGV|SIGABRT|ABORT)|Summary|^error|^warning|panicked'
+  rc=${PIPESTATUS[0]}
+  set -e
+  if [ "$rc" != 0 ]; then
+    echo "cargo nextest failed (exit $rc)"; tail -80 "$ROOT/target/cargo-test.log"; exit 1
+  fi
+  rust_passed=$(grep -Eo 'tests run: [0-9]+ passed' "$ROOT/target/cargo-test.log" | tail -1 | grep -Eo '[0-9]+ passed' | grep -Eo '[0-9]+')
+else
+  set +e
+  timeout -k 30 1800 cargo test --release --locked --workspace 2>&1 | tee "$ROOT/target/cargo-test.log" |
+    grep --line-buffered -E '^(test |running|test result|error|warning|thread)|^ +Running'
+  rc=${PIPESTATUS[0]}
+  set -e
+  if [ "$rc" != 0 ] || grep -qE '^test result: FAILED|^error' "$ROOT/target/cargo-test.log"; then
+    echo "cargo test failed (exit $rc)"; tail -80 "$ROOT/target/cargo-test.log"; exit 1
+  fi
+  rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-test.log" | awk '{s+=$4} END {print s+0}')
 fi
-rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-test.log" | awk '{s+=$4} END {print s+0}')
 
 step "firmware: the sketch for the ATmega328P with avr-gcc"
 bash rig-adapter/firmware/build_avr.sh "$(mktemp -d)"
 
 step "hardening: valgrind over full runs, fuzzing (tests/hardening.sh prints the summary)"
-bash tests/hardening.sh
+timeout -k 30 2400 bash tests/hardening.sh
 
 step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap)"
 cd tests/python
-"$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider 2>&1 | tee "$ROOT/target/pytest.log"
+set +e
+timeout -k 30 1800 "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider --timeout=300 2>&1 | tee "$ROOT/target/pytest.log"
+rc=${PIPESTATUS[0]}
+set -e
+[ "$rc" = 0 ] || { echo "pytest failed (exit $rc)"; exit 1; }
 cd "$ROOT"
 py_passed=$(grep -Eo '[0-9]+ passed' target/pytest.log | tail -1 | awk '{print $1}')
 

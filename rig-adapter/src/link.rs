@@ -46,8 +46,12 @@ pub struct Link {
 
 /// The error a failed open gives: path, OS error, available ports, hints.
 pub fn open_error(path: &str, e: &serialport::Error) -> String {
-    let ports: Vec<String> =
-        serialport::available_ports().map(|v| v.into_iter().map(|p| p.port_name).collect()).unwrap_or_default();
+    // serialport's sysfs scan panics where /sys/class/tty is missing (some containers).
+    let ports: Vec<String> = if cfg!(target_os = "linux") && !std::path::Path::new("/sys/class/tty").is_dir() {
+        Vec::new()
+    } else {
+        serialport::available_ports().map(|v| v.into_iter().map(|p| p.port_name).collect()).unwrap_or_default()
+    };
     let errno = std::io::Error::last_os_error();
     format!(
         "cannot open the rig port '{path}': {e} (last OS error: {errno}). Available ports: [{}]. Hints: \
