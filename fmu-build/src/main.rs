@@ -6,6 +6,7 @@ mod master;
 mod package;
 mod run;
 mod ssp;
+mod tune;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,17 +36,44 @@ enum Cmd {
     },
     /// Print the markdown tables of every FMU's variables (as in the README).
     Doc,
-    /// Measure per-step cost, the suite, instance scaling; write BENCHMARKS.md.
+    /// Measure per-step cost, the suite (ours and fmpy), the PythonFMU baseline, instance
+    /// scaling and the rig loop on the emulator; write BENCHMARKS.md.
     Bench {
         /// Steps per per-step measurement.
         #[arg(long, default_value_t = 200_000)]
         steps: u64,
+        /// Steps of each rig loop on the emulator (500 Hz real time: 100,000 take 200 s); 0 skips.
+        #[arg(long, default_value_t = 100_000)]
+        rig_steps: u64,
+        /// Python with pythonfmu and fmpy for the baselines [default: .venv/bin/python, else python3].
+        #[arg(long)]
+        python: Option<PathBuf>,
+        /// Skip the Python baselines (PythonFMU, fmpy).
+        #[arg(long)]
+        no_python: bool,
         /// Where to write the report.
         #[arg(long, default_value = "BENCHMARKS.md")]
         out: PathBuf,
     },
+    /// (internal) The PythonFMU half of `bench`, run with libpython preloaded.
+    #[command(hide = true)]
+    BenchPythonChild {
+        /// The PythonFMU.
+        #[arg(long)]
+        pythonfmu: PathBuf,
+        /// Our LqRviController.fmu.
+        #[arg(long)]
+        ours: PathBuf,
+        /// Steps for our controller (the PythonFMU gets a hundredth).
+        #[arg(long)]
+        steps: u64,
+    },
     /// Run the article's experiments through the packaged FMUs: tables, CSVs, plots, report.
     Run(RunArgs),
+    /// Section 4's offline tuning of LQ-RVI, in simulation through the FMUs (parallel trials).
+    Tune(TuneArgs),
+    /// Table 3: Ka, alpha_max and delta_max at +-10 %, experiment A, beside the article.
+    Sensitivity(SensitivityArgs),
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
     Xml {
         /// Overwrite modelDescription/<Name>.xml with the generated XML.
@@ -92,6 +120,88 @@ struct RunArgs {
     duration: f64,
 }
 
+/// What the tuning and sensitivity runs simulate.
+#[derive(clap::Args)]
+struct ModelArgs {
+    /// Plant strength (and the LQI baseline's gains).
+    #[arg(long, value_enum, default_value = "calibrated")]
+    preset: run::presets::Preset,
+    /// Reading of Eq. 37.
+    #[arg(long, value_enum, default_value = "recursive")]
+    rvi_form: run::presets::RviForm,
+    /// Folder of the packaged FMUs.
+    #[arg(long, default_value = "dist")]
+    dist: PathBuf,
+    /// Extra LQ-RVI start values, NAME=VALUE, repeatable (e.g. reference_derivative=2 and
+    /// tau_r=0.1: with the default backward differences a step never brakes, so Ka and
+    /// delta_max have no effect in experiment A).
+    #[arg(long = "controller-set", value_parser = parse_assignment)]
+    controller_set: Vec<(String, f64)>,
+}
+
+/// Options of `tune`.
+#[derive(clap::Args)]
+struct TuneArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Most trials (co-simulations) in all; the article used 25 on the rig, a simulated trial
+    /// costs about 10 ms.
+    #[arg(long, default_value_t = 400)]
+    k_max: usize,
+    /// Stop when J_e reaches this [default: 0.01 J_e of the start point, the article's rule].
+    #[arg(long)]
+    threshold: Option<f64>,
+    /// Size of the coarse global sample (Halton points) before Nelder-Mead.
+    #[arg(long, default_value_t = 64)]
+    coarse: usize,
+    /// Nelder-Mead searches side by side [default: one per core].
+    #[arg(long)]
+    starts: Option<usize>,
+    /// Skip the A-F comparison of the tuned LQ-RVI against LQI.
+    #[arg(long)]
+    no_compare: bool,
+    /// Output folder.
+    #[arg(long, default_value = "out/tune")]
+    out: PathBuf,
+}
+
+/// Options of `sensitivity`.
+#[derive(clap::Args)]
+struct SensitivityArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Nominal Ka [default: the controller's, 8.18].
+    #[arg(long)]
+    ka: Option<f64>,
+    /// Nominal alpha_max [default: 36.8].
+    #[arg(long)]
+    alpha_max: Option<f64>,
+    /// Nominal delta_max [default: 25.6].
+    #[arg(long)]
+    delta_max: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "out/sensitivity")]
+    out: PathBuf,
+}
+
+/// Run options for experiment A with LQ-RVI on the model (tuning and sensitivity).
+fn model_options(root: &std::path::Path, m: &ModelArgs) -> run::RunOptions {
+    let dist = if m.dist.is_absolute() { m.dist.clone() } else { root.join(&m.dist) };
+    run::RunOptions {
+        scenarios: vec![vtol_fmi::scenario::ScenarioId::A],
+        controllers: vec![run::presets::Controller::Lqrvi],
+        preset: m.preset,
+        rvi_form: m.rvi_form,
+        master: run::cosim::Master::GaussSeidel,
+        plant_fmu: dist.join("AeroPendulum.fmu"),
+        plant_extra: vec![],
+        plant_strings: vec![],
+        lqrvi_extra: m.controller_set.clone(),
+        dist,
+        duration: run::DURATION,
+    }
+}
+
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum ControllerChoice {
     Lqi,
@@ -128,7 +238,25 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Cmd::Run(args) => run_command(&root, args),
-        Cmd::Bench { steps, out } => {
+        Cmd::Tune(a) => {
+            let base = model_options(&root, &a.model);
+            let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+            let limits = tune::search::Limits {
+                k_max: a.k_max,
+                coarse: a.coarse,
+                starts: a.starts.unwrap_or(cores),
+                threshold: a.threshold,
+            };
+            let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
+            tune::tune(&base, limits, &out, !a.no_compare)
+        }
+        Cmd::Sensitivity(a) => {
+            let base = model_options(&root, &a.model);
+            let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
+            tune::sensitivity(&base, tune::nominal([a.ka, a.alpha_max, a.delta_max]), &out)
+        }
+        Cmd::BenchPythonChild { pythonfmu, ours, steps } => bench::python_child(&pythonfmu, &ours, steps),
+        Cmd::Bench { steps, rig_steps, python, no_python, out } => {
             let dist = root.join("dist");
             let opts = run::RunOptions {
                 scenarios: vtol_fmi::scenario::ScenarioId::ALL.to_vec(),
@@ -139,11 +267,14 @@ fn run(cli: Cli) -> Result<(), String> {
                 plant_fmu: dist.join("AeroPendulum.fmu"),
                 plant_extra: vec![],
                 plant_strings: vec![],
+                lqrvi_extra: vec![],
                 dist,
                 duration: run::DURATION,
             };
             let out = if out.is_absolute() { out } else { root.join(out) };
-            bench::bench(&opts, &out, steps)
+            let python = (!no_python).then(|| bench::default_python(&root, python));
+            let bo = bench::BenchOptions { steps, rig_steps, python, root: root.clone() };
+            bench::bench(&opts, &bo, &out)
         }
         Cmd::Doc => {
             for s in &specs {
@@ -205,6 +336,7 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         plant_fmu,
         plant_extra: args.plant_set,
         plant_strings,
+        lqrvi_extra: vec![],
         dist,
         duration: args.duration,
     };

@@ -117,6 +117,13 @@ impl Instance<'_> {
         check(self.fmu.getReal(vrs, out), "fmi2GetReal", &self.name)
     }
 
+    /// fmi2GetInteger of one variable by name.
+    pub fn get_integer(&self, name: &str) -> Result<i64, String> {
+        let mut out = [0];
+        check(self.fmu.getInteger(&[self.vr(name)?], &mut out), "fmi2GetInteger", &self.name)?;
+        Ok(i64::from(out[0]))
+    }
+
     /// fmi2DoStep.
     pub fn step(&self, t: f64, h: f64) -> Result<(), String> {
         check(self.fmu.doStep(t, h, 1), "fmi2DoStep", &self.name)

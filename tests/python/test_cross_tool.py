@@ -20,7 +20,7 @@ from conftest import DIST, ROOT, Slave
 RUNNER = ROOT / "target" / "release" / "fmu-build"
 SSP = DIST / "AeroPendulumLoop.ssp"
 T = 0.002
-SCENARIO_ITEM = {"A": 1, "D": 4}
+SCENARIO_ITEM = {s: k + 1 for k, s in enumerate("ABCDEF")}
 CONTROLLER_ITEM = {"lqi": 1, "lqrvi": 2}
 
 

@@ -41,6 +41,9 @@ pub struct RunOptions {
     pub plant_extra: Vec<(String, f64)>,
     /// String start values for the plant (the rig's port).
     pub plant_strings: Vec<(String, String)>,
+    /// Start values for the LQ-RVI controller after the preset's (tuned or perturbed
+    /// parameters; the LQI baseline keeps the preset).
+    pub lqrvi_extra: Vec<(String, f64)>,
     /// Folder of the packaged FMUs.
     pub dist: PathBuf,
     /// Length of each run, s.
@@ -93,7 +96,11 @@ pub fn run_one(
     let n = (opts.duration / STEP).round() as usize;
     let stop = Some(n as f64 * STEP);
     signals.initialize(0.0, stop, &presets::signal_params(&scenario))?;
-    ctrl.initialize(0.0, stop, &presets::controller_params(opts.preset, controller, opts.rvi_form))?;
+    let mut ctrl_params = presets::controller_params(opts.preset, controller, opts.rvi_form);
+    if controller == Controller::Lqrvi {
+        ctrl_params.extend(opts.lqrvi_extra.iter().map(|(k, v)| (k.as_str(), *v)));
+    }
+    ctrl.initialize(0.0, stop, &ctrl_params)?;
     let mut plant_params = presets::plant_params(opts.preset, &scenario);
     plant_params.retain(|(name, _)| plant.has(name));
     let extra: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();

@@ -13,7 +13,7 @@ use super::RunResult;
 
 /// Registers the embedded font once: plotters' default text path needs fontconfig, which a
 /// fresh machine may lack; ab_glyph with a bundled TTF needs nothing.
-fn fonts() {
+pub(crate) fn fonts() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);

@@ -1,0 +1,229 @@
+//! `fmu-build bench`: per-step cost through the C ABI against the same arithmetic called
+//! directly, the whole suite in our runner and in fmpy, the PythonFMU baseline, scaling with
+//! the number of instances, and the rig loop on the emulator; writes BENCHMARKS.md. Every
+//! ratio compares figures measured in this same run.
+
+mod python;
+mod rig;
+mod steps;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub use python::child as python_child;
+
+use crate::run::RunOptions;
+
+/// Median of `reps` timings of `f`, in ns per `n` iterations.
+fn ns_per(n: u64, reps: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..reps)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_nanos() as f64 / n as f64
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cpu}, {cores} cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+}
+
+/// What to run besides the in-process figures.
+pub struct BenchOptions {
+    /// Steps per per-step measurement.
+    pub steps: u64,
+    /// Steps of each rig loop (0: skip the rig).
+    pub rig_steps: u64,
+    /// The Python with pythonfmu and fmpy (None: skip the Python baselines).
+    pub python: Option<PathBuf>,
+    /// The workspace root.
+    pub root: PathBuf,
+}
+
+/// The interpreter `--python` names, else the test venv's, else `python3`.
+pub fn default_python(root: &Path, explicit: Option<PathBuf>) -> PathBuf {
+    python::interpreter(root, explicit)
+}
+
+/// Runs the benchmarks and writes `out` (BENCHMARKS.md).
+pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), String> {
+    let steps = bo.steps;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Benchmarks\n");
+    let _ = writeln!(
+        md,
+        "Regenerate with `cargo run --release -p fmu-build -- bench` (after `-- build` and `tests/run.sh`,"
+    );
+    let _ = writeln!(md, "whose venv has pythonfmu and fmpy). Machine: {}.", machine());
+    let _ = writeln!(md, "Every figure is from this one run; per-step figures are medians of 5 repetitions.\n");
+
+    eprintln!("bench: per-step cost");
+    let costs = steps::step_costs(&opts.dist, steps)?;
+    let _ = writeln!(md, "## Cost of one co-simulation step\n");
+    let _ = writeln!(
+        md,
+        "Set the inputs, get the outputs, fmi2DoStep (the Gauss-Seidel order: the controller's u is direct\n\
+         feedthrough, read before the step commits its tick), through the C ABI from a Rust master (fmi-rs over"
+    );
+    let _ = writeln!(
+        md,
+        "dlopen), against the same arithmetic called directly in Rust (the floor); {steps} steps of 2 ms.\n"
+    );
+    let _ = writeln!(md, "| FMU | C ABI ns/step | direct ns/step | ratio | target |\n|---|---|---|---|---|");
+    for c in &costs {
+        let target = if c.name == "ScenarioSignals" { "-".to_string() } else { verdict(c.c_abi < 200.0, "< 200 ns") };
+        let _ = writeln!(
+            md,
+            "| {} | {:.0} | {:.0} | {:.1} | {target} |",
+            c.name,
+            c.c_abi,
+            c.direct,
+            c.c_abi / c.direct.max(1e-9)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nNo allocation per step: `tests/allocation.rs` counts heap allocations (a counting global allocator)\n\
+         over 1,000 set/step/get cycles of each model through the FMI layer and asserts none (it runs in\n\
+         `tests/run.sh`)."
+    );
+
+    eprintln!("bench: the suite in our runner");
+    let suite_time = steps::suite(opts)?;
+    let py = match &bo.python {
+        Some(p) => {
+            eprintln!("bench: PythonFMU baseline and the fmpy suite ({})", p.display());
+            Some(python::baselines(&bo.root, &opts.dist, p, steps))
+        }
+        None => None,
+    };
+    let _ = writeln!(md, "\n## The whole suite\n");
+    let _ = writeln!(
+        md,
+        "Scenarios A-F, both controllers, 60 s at 500 Hz each (12 runs of 30,000 steps of three FMUs), Gauss-Seidel.\n"
+    );
+    let _ = writeln!(md, "| master | seconds | target |\n|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| our runner (`fmu-build run`, fmi-rs) | {:.3} | {} |",
+        suite_time.as_secs_f64(),
+        verdict(suite_time.as_secs_f64() < 2.0, "< 2 s")
+    );
+    match &py {
+        Some(Ok(f)) => {
+            let _ = writeln!(
+                md,
+                "| fmpy, hand-written FMU2Slave loop (`tests/python/bench_fmpy_suite.py`) | {:.2} | - |\n\n\
+                 fmpy / ours: {:.0}x (the fmpy loop also unzips each FMU per run; that is under 1 % of its time).",
+                f.fmpy_suite_s,
+                f.fmpy_suite_s / suite_time.as_secs_f64()
+            );
+        }
+        Some(Err(e)) => {
+            let _ = writeln!(md, "\nfmpy: not measured: {e}");
+        }
+        None => {
+            let _ = writeln!(md, "\nfmpy: not measured (--no-python).");
+        }
+    }
+
+    let _ = writeln!(md, "\n## Baseline: the same LQI controller as a PythonFMU\n");
+    match &py {
+        Some(Ok(f)) => {
+            let ratio = f.python_ns / f.ours_ns;
+            let _ = writeln!(
+                md,
+                "`fmu-build/bench/lqi_python.py`, built by `python -m pythonfmu build` ({}), and our\n\
+                 LqRviController (controller = lqi, measured_derivative = inputs), stepped by the same Rust master\n\
+                 loop in one child process. Over {} steps of varying inputs the two give the same u to\n\
+                 {:.1e} V.\n",
+                f.versions, f.agreement_steps, f.max_du
+            );
+            let _ = writeln!(md, "| controller | ns/step |\n|---|---|");
+            let _ = writeln!(md, "| LqRviController (Rust) | {:.0} |", f.ours_ns);
+            let _ = writeln!(md, "| LqiPython (PythonFMU) | {:.0} |", f.python_ns);
+            let _ = writeln!(md, "\nRatio: {ratio:.0}x per step ({}).", verdict(ratio >= 100.0, "at least 100x"));
+        }
+        Some(Err(e)) => {
+            let _ = writeln!(md, "Not measured: {e}");
+        }
+        None => {
+            let _ = writeln!(md, "Not measured (--no-python).");
+        }
+    }
+
+    eprintln!("bench: scaling");
+    let scale = steps::scaling(&opts.dist, &[1, 10, 100, 1000], 2000)?;
+    let _ = writeln!(md, "\n## Scaling with the number of plant instances stepped together\n");
+    let _ = writeln!(md, "| instances | ns per instance-step |\n|---|---|");
+    for (n, ns) in &scale {
+        let _ = writeln!(md, "| {n} | {ns:.0} |");
+    }
+
+    let _ = writeln!(md, "\n## The rig loop on the emulator\n");
+    if bo.rig_steps == 0 {
+        let _ = writeln!(md, "Not measured (--rig-steps 0).");
+    } else {
+        let _ = writeln!(
+            md,
+            "LqRviController (LQI) and RigAdapter in closed loop at 500 Hz against `rig-emulator` on a pseudo-terminal,\n\
+             paced in real time by the adapter, reference +60 deg. Round trip: a command's seq to the first telemetry\n\
+             frame that acknowledges it, so it includes the wait for the next telemetry slot. Missed deadlines: the\n\
+             adapter's `late_steps` (a step that ends over 1 ms past its wall-clock deadline).\n"
+        );
+        let _ = writeln!(
+            md,
+            "| telemetry period | steps | rtt p50 us | rtt p99 us | rtt max us | sample age p99 us | missed deadlines | wall s | target |\n\
+             |---|---|---|---|---|---|---|---|---|"
+        );
+        for period in [2000u32, 250] {
+            eprintln!("bench: rig loop, {} steps, telemetry every {period} us", bo.rig_steps);
+            match rig::rig_loop(&opts.dist, bo.rig_steps, period) {
+                Ok(r) => {
+                    let ok = r.rtt_us[1] < 1000.0 && r.late_steps == 0;
+                    let _ = writeln!(
+                        md,
+                        "| {} us | {} | {:.0} | {:.0} | {:.0} | {:.0} | {} | {:.1} | {} |",
+                        r.telemetry_period_us,
+                        r.steps,
+                        r.rtt_us[0],
+                        r.rtt_us[1],
+                        r.rtt_us[2],
+                        r.age_us[1],
+                        r.late_steps,
+                        r.wall_s,
+                        verdict(ok, "p99 < 1 ms, 0 missed")
+                    );
+                }
+                Err(e) => {
+                    let _ = writeln!(md, "| {period} us | failed: {e} | | | | | | | |");
+                }
+            }
+        }
+        let _ = writeln!(
+            md,
+            "\nAt the default 2000 us telemetry period a command waits on average half a period for the frame that\n\
+             acknowledges it, so p99 near 2 ms is the protocol's, not the link's; the 250 us row shows the transport."
+        );
+    }
+    std::fs::write(out, &md).map_err(|e| format!("{}: {e}", out.display()))?;
+    print!("{md}");
+    Ok(())
+}
+
+fn verdict(ok: bool, target: &str) -> String {
+    format!("{} ({target})", if ok { "met" } else { "MISSED" })
+}

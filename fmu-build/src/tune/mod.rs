@@ -1,0 +1,114 @@
+//! `fmu-build tune` (Section 4's offline tuning, in simulation through the FMUs) and
+//! `fmu-build sensitivity` (Table 3).
+
+pub mod cost;
+pub mod history;
+pub mod search;
+pub mod sensitivity;
+pub mod space;
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+use std::time::Instant;
+
+use vtol_fmi::controller::LqRviController;
+use vtol_fmi::scenario::ScenarioId;
+
+use crate::run::presets::Controller;
+use crate::run::RunOptions;
+use search::{Limits, Outcome};
+use space::{NAMES, START};
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The report of a search, markdown.
+fn summary(o: &Outcome, header: &str, seconds: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "Tuning LQ-RVI on experiment A (+60 deg, {} s) [{header}]\n", cost::TRIAL_SECONDS);
+    let _ = writeln!(
+        s,
+        "{} trials in {seconds:.1} s; stopped: {}. J_e = integral of e^2 + u^2 dt, e in deg, u in V \
+         (deg^2 s + V^2 s).\n",
+        o.trials.len(),
+        o.stopped
+    );
+    let _ = writeln!(s, "| | J_e | {} |", NAMES.join(" | "));
+    let _ = writeln!(s, "|---|---|{}", "---|".repeat(NAMES.len()));
+    let row = |label: &str, j: f64, p: &[f64; 8]| {
+        let vals: Vec<String> = p.iter().map(|v| format!("{v:.4}")).collect();
+        format!("| {label} | {j:.4e} | {} |\n", vals.join(" | "))
+    };
+    s.push_str(&row("start (Section 4)", o.j0, &START));
+    if let Some(b) = o.best() {
+        s.push_str(&row(&format!("best (trial {}, {})", b.index, b.phase), b.cost, &b.params));
+        let _ = writeln!(
+            s,
+            "\nJ_e fell from {:.4e} to {:.4e} ({:.1} % lower); threshold {:.4e}. The article reports J_e,min^0 of \
+             about 0.62e6 at the start and stops at 0.6e4 (0.01 J_e,min^0) or k_max = 25 trials on the rig.",
+            o.j0,
+            b.cost,
+            100.0 * (1.0 - b.cost / o.j0),
+            o.threshold
+        );
+    }
+    s
+}
+
+/// Runs the search, writes the history and the best parameters, then (if `compare`) runs
+/// A-F with the tuned LQ-RVI against the preset's LQI in the Table 2 format.
+pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool) -> Result<(), String> {
+    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let header = format!("preset {}, {:?}", base.preset.name(), base.rvi_form);
+    let started = Instant::now();
+    let outcome = search::search(base, limits)?;
+    let seconds = started.elapsed().as_secs_f64();
+    history::write_csv(&out.join("history.csv"), &outcome.trials)?;
+    history::plot(&out.join("history.png"), &outcome.trials, outcome.threshold)?;
+    let text = summary(&outcome, &header, seconds);
+    print!("{text}");
+    write(&out.join("tune.md"), &text)?;
+    let best = outcome.best().ok_or("no trial ran")?;
+    let params: serde_json::Map<String, serde_json::Value> =
+        NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), serde_json::json!(v))).collect();
+    let json = serde_json::json!({
+        "best": params, "J_e": best.cost, "J_e_start": outcome.j0, "threshold": outcome.threshold,
+        "trials": outcome.trials.len(), "stopped": outcome.stopped, "preset": base.preset.name(),
+        "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
+    });
+    write(&out.join("best.json"), &format!("{json:#}\n"))?;
+    println!("wrote {}/{{history.csv, history.png, tune.md, best.json}}", out.display());
+    if compare {
+        let mut opts = base.clone();
+        opts.scenarios = ScenarioId::ALL.to_vec();
+        opts.controllers = vec![Controller::Lqi, Controller::Lqrvi];
+        opts.duration = crate::run::DURATION;
+        opts.lqrvi_extra.extend(cost::lqrvi_values(base.preset.kt(), &best.params));
+        println!("\nThe tuned LQ-RVI against the preset's LQI, A-F (60 s each):\n");
+        crate::run::suite::run_suite(&opts, &out.join("compare"))?;
+    }
+    Ok(())
+}
+
+/// The nominal Ka, alpha_max, delta_max: given, else the controller's defaults (SPEC.md's
+/// tuned values 8.18, 36.8, 25.6).
+pub fn nominal(given: [Option<f64>; 3]) -> [f64; 3] {
+    let law = LqRviController::default().params.law;
+    let d = [law.ka, law.alpha_max, law.delta_max];
+    [0, 1, 2].map(|i| given[i].unwrap_or(d[i]))
+}
+
+/// Table 3: runs, prints and writes sensitivity.md and sensitivity.json under `out`.
+pub fn sensitivity(base: &RunOptions, nominal: [f64; 3], out: &Path) -> Result<(), String> {
+    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let header = format!("preset {}, {:?}", base.preset.name(), base.rvi_form);
+    let grid = sensitivity::run(base, nominal)?;
+    let text = sensitivity::table(&grid, nominal, &header);
+    print!("{text}");
+    write(&out.join("sensitivity.md"), &text)?;
+    write(&out.join("sensitivity.json"), &format!("{:#}\n", sensitivity::json(&grid, nominal)))?;
+    println!("wrote {}/{{sensitivity.md, sensitivity.json}}", out.display());
+    Ok(())
+}

@@ -1,0 +1,128 @@
+//! No heap allocation per co-simulation step: each model, through the FMI layer in-process,
+//! under a global allocator that counts, over 1,000 set-inputs / fmi2DoStep / get-outputs
+//! cycles after a warm-up (issue 7's target; the C ABI path is this same code).
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+
+use common::inproc::{vr, Inst};
+use vtol_fmi::controller::LqRviController;
+use vtol_fmi::fmi2::api;
+use vtol_fmi::fmi2::ffi::Fmi2Status;
+use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::plant::AeroPendulum;
+use vtol_fmi::scenario::ScenarioSignals;
+
+/// Counts the allocations of the thread that set `COUNTING` (the harness's own threads
+/// allocate whenever they like and are not counted).
+struct Counting;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+static ALLOCS: AtomicU64 = AtomicU64::new(0);
+/// One measurement at a time: the total is process-wide.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn counting() -> bool {
+    COUNTING.try_with(Cell::get).unwrap_or(false)
+}
+
+fn set_counting(on: bool) {
+    COUNTING.with(|c| c.set(on));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if counting() {
+            ALLOCS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if counting() {
+            ALLOCS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations during 1,000 steps of `M` (after 100 warm-up steps), inputs varying per step.
+fn allocations_per_1000_steps<M: FmuModel>(params: &[(&str, f64)], inputs: &[&str], outputs: &[&str]) -> u64 {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let inst = Inst::<M>::new("alloc");
+    assert_eq!(inst.setup(None), Fmi2Status::Ok);
+    assert_eq!(inst.enter_init(), Fmi2Status::Ok);
+    for (n, v) in params {
+        assert_eq!(inst.set_real(&[vr::<M>(n)], &[*v]), Fmi2Status::Ok, "{n}");
+    }
+    assert_eq!(inst.exit_init(), Fmi2Status::Ok, "{}", inst.log_text());
+    let ins: Vec<u32> = inputs.iter().map(|n| vr::<M>(n)).collect();
+    let outs: Vec<u32> = outputs.iter().map(|n| vr::<M>(n)).collect();
+    let mut x = vec![0.0; ins.len()];
+    let mut y = vec![0.0; outs.len()];
+    let mut cycle = |k: usize| {
+        let t = k as f64 * 0.002;
+        for (j, v) in x.iter_mut().enumerate() {
+            *v = 0.1 * ((k + j) as f64 * 0.01).sin();
+        }
+        unsafe {
+            assert_eq!(api::set_real::<M>(inst.c, ins.as_ptr(), ins.len(), x.as_ptr()), Fmi2Status::Ok);
+            assert_eq!(api::do_step::<M>(inst.c, t, 0.002, 1), Fmi2Status::Ok);
+            assert_eq!(api::get_real::<M>(inst.c, outs.as_ptr(), outs.len(), y.as_mut_ptr()), Fmi2Status::Ok);
+        }
+    };
+    for k in 0..100 {
+        cycle(k);
+    }
+    ALLOCS.store(0, Ordering::SeqCst);
+    set_counting(true);
+    for k in 100..1100 {
+        cycle(k);
+    }
+    set_counting(false);
+    ALLOCS.load(Ordering::SeqCst)
+}
+
+#[test]
+fn the_plant_does_not_allocate_per_step() {
+    let outs = ["theta", "thetadot", "thetaddot", "I"];
+    // Linear (exact ZOH) and nonlinear (RK4 with sin gravity) paths.
+    assert_eq!(allocations_per_1000_steps::<AeroPendulum>(&[], &["u", "u_dist", "tau_d"], &outs), 0);
+    assert_eq!(allocations_per_1000_steps::<AeroPendulum>(&[("tau_c", 0.01)], &["u", "u_dist", "tau_d"], &outs), 0);
+}
+
+#[test]
+fn the_controller_does_not_allocate_per_step() {
+    let ins = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"];
+    let outs = ["u", "e", "eps", "m", "alpha", "delta", "brk", "thref_dot", "thref_ddot"];
+    assert_eq!(allocations_per_1000_steps::<LqRviController>(&[], &ins, &outs), 0);
+}
+
+#[test]
+fn the_signals_do_not_allocate_per_step() {
+    let outs = ["theta_ref", "u_dist", "tau_d", "e_noise"];
+    assert_eq!(allocations_per_1000_steps::<ScenarioSignals>(&[], &[], &outs), 0);
+}
+
+#[test]
+fn the_counter_sees_an_allocation() {
+    // The instrument itself: a boxed value inside the counting window is counted.
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    ALLOCS.store(0, Ordering::SeqCst);
+    set_counting(true);
+    let b = std::hint::black_box(Box::new(42u64));
+    set_counting(false);
+    drop(b);
+    assert!(ALLOCS.load(Ordering::SeqCst) >= 1);
+}
