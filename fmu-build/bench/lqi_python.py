@@ -1,7 +1,7 @@
 """The LQI tracker of SPEC.md section 3 written as a PythonFMU: the baseline that
 `fmu-build bench` steps with the same Rust master as our LqRviController, for the per-step
 cost ratio. Same inputs, output and arithmetic as LqRviController with controller = lqi,
-measured_derivative = inputs and encoder_cpr = 0; the gains come in as parameters (the bench
+derivative_source = inputs and encoder_cpr = 0; the gains come in as parameters (the bench
 copies ours). Build: python -m pythonfmu build -f lqi_python.py -d DIR (gives LqiPython.fmu).
 """
 

@@ -4,8 +4,11 @@
 //!
 //! This is the library's only global: addresses, never model state.
 
-use std::collections::HashMap;
 use std::sync::RwLock;
+
+// Every FMI call checks its handle here: FxHash of an address costs a multiply, where the
+// default SipHash cost about 100 instructions per call (callgrind).
+use rustc_hash::FxHashMap as HashMap;
 
 /// What a handle points to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,7 +24,7 @@ static LIVE: RwLock<Option<HashMap<usize, Kind>>> = RwLock::new(None);
 /// Records a new handle.
 pub fn register(addr: usize, kind: Kind) {
     let mut live = LIVE.write().unwrap_or_else(|e| e.into_inner());
-    live.get_or_insert_with(HashMap::new).insert(addr, kind);
+    live.get_or_insert_with(HashMap::default).insert(addr, kind);
 }
 
 /// Forgets a handle; false if it was not live with that kind.

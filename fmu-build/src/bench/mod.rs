@@ -147,7 +147,7 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
             let _ = writeln!(
                 md,
                 "`fmu-build/bench/lqi_python.py`, built by `python -m pythonfmu build` ({}), and our\n\
-                 LqRviController (controller = lqi, measured_derivative = inputs), stepped by the same Rust master\n\
+                 LqRviController (controller = lqi, derivative_source = inputs), stepped by the same Rust master\n\
                  loop in one child process. Over {} steps of varying inputs the two give the same u to\n\
                  {:.1e} V.\n",
                 f.versions, f.agreement_steps, f.max_du

@@ -130,7 +130,7 @@ const INPUTS: [&str; 5] = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noi
 pub fn child(pythonfmu: &Path, ours: &Path, steps: u64) -> Result<(), String> {
     let oa = Archive::open(ours)?;
     let o = oa.instantiate("ours")?;
-    o.initialize(0.0, None, &[("controller", 1.0), ("measured_derivative", 1.0), ("encoder_cpr", 0.0)])?;
+    o.initialize(0.0, None, &[("controller", 1.0), ("derivative_source", 1.0), ("encoder_cpr", 0.0)])?;
     let mut k = [0.0; 6];
     let names = ["gain_th", "gain_thd", "gain_thdd", "gain_eps", "T", "u_max"];
     let vrs: Vec<u32> = names.iter().map(|n| o.vr(n)).collect::<Result<_, _>>()?;
