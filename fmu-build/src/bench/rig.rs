@@ -4,7 +4,7 @@
 //! trip (CMD seq to the telemetry that acknowledges it) and the age of the sample used.
 
 use std::path::Path;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use rig_adapter::emulator::{spawn, EmulatorConfig};
 
@@ -23,6 +23,8 @@ pub struct RigFigures {
     pub age_us: [f64; 3],
     /// Steps that ended more than 1 ms past their deadline (the adapter's `late_steps`).
     pub late_steps: i64,
+    /// How late each step ended against t0 + (k + 1) h, p50, p99, max, us (the master's view).
+    pub lateness_us: [f64; 3],
     /// Wall time of the run, s.
     pub wall_s: f64,
 }
@@ -38,13 +40,23 @@ fn percentiles(mut v: Vec<f64>) -> [f64; 3] {
 
 /// Runs `steps` steps of 2 ms against a fresh emulator with the given telemetry period.
 pub fn rig_loop(dist: &Path, steps: u64, telemetry_period_us: u32) -> Result<RigFigures, String> {
-    let emu = spawn(EmulatorConfig::default())?;
-    let ra = Archive::open(&dist.join("RigAdapter.fmu"))?;
-    let rig = ra.instantiate("rig")?;
-    rig.initialize_with(0.0, None, &[("telemetry_period_us", f64::from(telemetry_period_us))], &[("port", &emu.path)])?;
+    // The controller first: the adapter's real-time clock starts at its initialisation.
     let ca = Archive::open(&dist.join("LqRviController.fmu"))?;
     let ctl = ca.instantiate("controller")?;
     ctl.initialize(0.0, None, &controller_params(Preset::Calibrated, Controller::Lqi, RviForm::Recursive))?;
+    let emu = spawn(EmulatorConfig::default())?;
+    let ra = Archive::open(&dist.join("RigAdapter.fmu"))?;
+    let rig = ra.instantiate("rig")?;
+    // A late step is counted, not fatal, so that one run gives the whole distribution: this
+    // VM pauses for tens of ms now and then, past RIG.md's default 20 ms max_lateness and
+    // near its 100 ms watchdog.
+    let params = [
+        ("telemetry_period_us", f64::from(telemetry_period_us)),
+        ("max_lateness", 1.0),
+        ("comm_timeout", 1.0),
+        ("rig_watchdog_ms", 1000.0),
+    ];
+    rig.initialize_with(0.0, None, &params, &[("port", &emu.path)])?;
     let rig_out: Vec<u32> =
         ["theta", "thetadot", "thetaddot", "rtt", "sample_age"].iter().map(|n| rig.vr(n)).collect::<Result<_, _>>()?;
     let ctl_in: Vec<u32> =
@@ -53,7 +65,9 @@ pub fn rig_loop(dist: &Path, steps: u64, telemetry_period_us: u32) -> Result<Rig
     let h = 0.002;
     let reference = 60f64.to_radians();
     let (mut y, mut u) = ([0.0; 5], [0.0]);
-    let (mut rtts, mut ages) = (Vec::with_capacity(steps as usize), Vec::with_capacity(steps as usize));
+    let cap = steps as usize;
+    let (mut rtts, mut ages, mut lateness) =
+        (Vec::with_capacity(cap), Vec::with_capacity(cap), Vec::with_capacity(cap));
     let start = Instant::now();
     let mut result = Ok(());
     for k in 0..steps {
@@ -69,6 +83,8 @@ pub fn rig_loop(dist: &Path, steps: u64, telemetry_period_us: u32) -> Result<Rig
             result = Err(format!("rig loop stopped at step {k} (t = {t:.3} s): {e}"));
             break;
         }
+        let due = start + Duration::from_secs_f64((k + 1) as f64 * h);
+        lateness.push(Instant::now().saturating_duration_since(due).as_secs_f64());
         if k > 0 {
             rtts.push(y[3]);
             ages.push(y[4]);
@@ -87,6 +103,25 @@ pub fn rig_loop(dist: &Path, steps: u64, telemetry_period_us: u32) -> Result<Rig
         rtt_us: percentiles(rtts),
         age_us: percentiles(ages),
         late_steps,
+        lateness_us: percentiles(lateness),
         wall_s,
     })
+}
+
+/// The machine's own floor: a bare loop sleeping to the same absolute 2 ms deadlines, no
+/// FMU and no port. Returns the lateness p50, p99, max (us) and the steps over 1 ms late.
+pub fn pacing_floor(steps: u64) -> ([f64; 3], usize) {
+    let h = Duration::from_micros(2000);
+    let start = Instant::now();
+    let mut lateness = Vec::with_capacity(steps as usize);
+    for k in 1..=steps as u32 {
+        let due = start + h * k;
+        let now = Instant::now();
+        if due > now {
+            std::thread::sleep(due - now);
+        }
+        lateness.push(Instant::now().saturating_duration_since(due).as_secs_f64());
+    }
+    let missed = lateness.iter().filter(|&&l| l > 1e-3).count();
+    (percentiles(lateness), missed)
 }
