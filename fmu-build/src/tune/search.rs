@@ -111,10 +111,10 @@ impl CostFunction for Problem<'_, '_> {
         // Outside the box the search sees the clamped point's cost plus a penalty, so the
         // simplex is pushed back in instead of stalling on a flat face.
         let outside: f64 = x.iter().map(|v| (v - v.clamp(0.0, 1.0)).abs()).sum();
-        match self.recorder.evaluate(&self.archives, x, &self.phase) {
-            Some(c) => Ok(c * (1.0 + outside)),
-            None => Err(Error::msg("trial budget spent or threshold reached")),
-        }
+        // Past the budget or the threshold no co-simulation runs and the point costs FAILED.
+        // (Not an Err: argmin's Nelder-Mead unwraps the costs of its initial simplex.) The
+        // simplex then ends within max_iters cheap iterations; the record keeps the trials.
+        Ok(self.recorder.evaluate(&self.archives, x, &self.phase).map_or(FAILED, |c| c * (1.0 + outside)))
     }
 }
 
@@ -171,9 +171,8 @@ pub fn search(base: &RunOptions, limits: Limits) -> Result<Outcome, String> {
         .map(|(n, x0)| {
             let problem = Problem { recorder: &rec, archives: Archives::open(base)?, phase: format!("nm-{}", n + 1) };
             let solver = NelderMead::new(simplex(&x0)).with_sd_tolerance(1e-9).map_err(|e| e.to_string())?;
-            // The budget and the threshold end the search through the cost function's error;
-            // a converged simplex ends it here.
-            let _ = Executor::new(problem, solver).configure(|s| s.max_iters(1_000_000)).run();
+            // Every iteration costs at least one evaluation, so k_max iterations outlast the budget.
+            let _ = Executor::new(problem, solver).configure(|s| s.max_iters(limits.k_max as u64)).run();
             Ok(())
         })
         .collect();
