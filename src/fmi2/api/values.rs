@@ -79,8 +79,42 @@ pub unsafe fn get_string<M: FmuModel>(
     }
 }
 
-/// fmi2SetReal: every value is checked (type, causality, state, finite, min/max) before
-/// any is written, so a rejected call changes nothing.
+/// The two passes of every fmi2SetXxx: `validate` checks each value (type, settable in this
+/// state, range) and `apply` writes them only once all are accepted, so a refused call loses
+/// nothing and changes nothing; no allocation on the per-step path.
+///
+/// # Safety
+/// See `with_instance`; the arrays must hold `nvr` elements.
+unsafe fn set_values<M: FmuModel, T: Copy>(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    validate: impl Fn(&mut Instance<M>, &'static Variable<M>, Fmi2ValueReference, T) -> Result<(), String>,
+    apply: impl Fn(&mut M, &'static Variable<M>, T),
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, call, |inst| {
+            if nvr == 0 {
+                return Ok(Fmi2Status::Ok);
+            }
+            let (vrs, vals) = arrays(vr, value, nvr)?;
+            let vals = slice::from_raw_parts(vals, nvr);
+            for (&r, &x) in vrs.iter().zip(vals) {
+                validate(inst, lookup::<M>(r)?, r, x)?;
+            }
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if let Ok(v) = lookup::<M>(r) {
+                    apply(&mut inst.model, v, x);
+                }
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
+
+/// fmi2SetReal.
 ///
 /// # Safety
 /// See `with_instance`; the arrays must hold `nvr` elements.
@@ -90,38 +124,25 @@ pub unsafe fn set_real<M: FmuModel>(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Call::SetReal, |inst| {
-            if nvr == 0 {
-                return Ok(Fmi2Status::Ok);
+    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: f64| {
+        if !matches!(v.access, Access::Real { .. }) {
+            return Err(wrong_type(v, r, "Real"));
+        }
+        check_settable(v, r, inst.state)?;
+        check_range(v, r, x).inspect_err(|_| {
+            if !x.is_finite() && v.causality == Causality::Input {
+                // A non-finite input means the master's loop is broken: make hardware safe
+                // now (RIG.md: NaN -> STOP + fmi2Error); a no-op for models.
+                inst.model.emergency_stop();
             }
-            let (vrs, vals) = arrays(vr, value, nvr)?;
-            let vals = slice::from_raw_parts(vals, nvr);
-            // Two passes, so that nothing is written unless every value is accepted, without
-            // allocating on the per-step path.
-            for (&r, &x) in vrs.iter().zip(vals) {
-                let v = lookup::<M>(r)?;
-                if !matches!(v.access, Access::Real { .. }) {
-                    return Err(wrong_type(v, r, "Real"));
-                }
-                check_settable(v, r, inst.state)?;
-                if let Err(e) = check_range(v, r, x) {
-                    if !x.is_finite() && v.causality == Causality::Input {
-                        // A non-finite input means the master's loop is broken: make hardware
-                        // safe now (RIG.md: NaN -> STOP + fmi2Error); a no-op for models.
-                        inst.model.emergency_stop();
-                    }
-                    return Err(e);
-                }
-            }
-            for (&r, &x) in vrs.iter().zip(vals) {
-                if let Ok(Variable { access: Access::Real { set: Some(set), .. }, .. }) = lookup::<M>(r) {
-                    set(&mut inst.model, x);
-                }
-            }
-            Ok(Fmi2Status::Ok)
         })
-    }
+    };
+    let apply = |m: &mut M, v: &'static Variable<M>, x| {
+        if let Access::Real { set: Some(set), .. } = &v.access {
+            set(m, x);
+        }
+    };
+    unsafe { set_values(c, Call::SetReal, vr, nvr, value, validate, apply) }
 }
 
 /// fmi2SetInteger (also Enumerations, whose value must be a declared item).
@@ -134,51 +155,32 @@ pub unsafe fn set_integer<M: FmuModel>(
     nvr: usize,
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Call::SetInteger, |inst| {
-            if nvr == 0 {
-                return Ok(Fmi2Status::Ok);
-            }
-            let (vrs, vals) = arrays(vr, value, nvr)?;
-            let vals = slice::from_raw_parts(vals, nvr);
-            let mut setters = Vec::new();
-            for (&r, &x) in vrs.iter().zip(vals) {
-                let v = lookup::<M>(r)?;
-                let set = match &v.access {
-                    Access::Integer { set, .. } => {
-                        check_range(v, r, f64::from(x))?;
-                        set
-                    }
-                    Access::Enumeration { type_name, set, .. } => {
-                        let ty = M::info().enumerations.iter().find(|e| e.name == *type_name);
-                        let n = ty.map_or(0, |t| t.items.len()) as i32;
-                        if !(1..=n).contains(&x) {
-                            let names: Vec<String> = ty
-                                .map(|t| {
-                                    t.items.iter().enumerate().map(|(i, it)| format!("{}={}", i + 1, it.name)).collect()
-                                })
-                                .unwrap_or_default();
-                            return Err(format!(
-                                "value {x} for '{}' (vr {r}) is not an item of {type_name} ({})",
-                                v.name,
-                                names.join(", ")
-                            ));
-                        }
-                        set
-                    }
-                    _ => return Err(wrong_type(v, r, "Integer or Enumeration")),
-                };
-                check_settable(v, r, inst.state)?;
-                if let Some(set) = set {
-                    setters.push((*set, x));
+    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: Fmi2Integer| {
+        match &v.access {
+            Access::Integer { .. } => check_range(v, r, f64::from(x))?,
+            Access::Enumeration { type_name, .. } => {
+                let ty = M::info().enumerations.iter().find(|e| e.name == *type_name);
+                let n = ty.map_or(0, |t| t.items.len()) as i32;
+                if !(1..=n).contains(&x) {
+                    let names: Vec<String> = ty
+                        .map(|t| t.items.iter().enumerate().map(|(i, it)| format!("{}={}", i + 1, it.name)).collect())
+                        .unwrap_or_default();
+                    return Err(format!(
+                        "value {x} for '{}' (vr {r}) is not an item of {type_name} ({})",
+                        v.name,
+                        names.join(", ")
+                    ));
                 }
             }
-            for (set, x) in setters {
-                set(&mut inst.model, x);
-            }
-            Ok(Fmi2Status::Ok)
-        })
-    }
+            _ => return Err(wrong_type(v, r, "Integer or Enumeration")),
+        }
+        check_settable(v, r, inst.state)
+    };
+    let apply = |m: &mut M, v: &'static Variable<M>, x| match &v.access {
+        Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
+        _ => {}
+    };
+    unsafe { set_values(c, Call::SetInteger, vr, nvr, value, validate, apply) }
 }
 
 /// fmi2SetBoolean.
@@ -191,30 +193,18 @@ pub unsafe fn set_boolean<M: FmuModel>(
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Call::SetBoolean, |inst| {
-            if nvr == 0 {
-                return Ok(Fmi2Status::Ok);
-            }
-            let (vrs, vals) = arrays(vr, value, nvr)?;
-            let vals = slice::from_raw_parts(vals, nvr);
-            let mut setters = Vec::new();
-            for (&r, &x) in vrs.iter().zip(vals) {
-                let v = lookup::<M>(r)?;
-                let Access::Boolean { set, .. } = &v.access else {
-                    return Err(wrong_type(v, r, "Boolean"));
-                };
-                check_settable(v, r, inst.state)?;
-                if let Some(set) = set {
-                    setters.push((*set, x != 0));
-                }
-            }
-            for (set, x) in setters {
-                set(&mut inst.model, x);
-            }
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, _: Fmi2Boolean| {
+        if !matches!(v.access, Access::Boolean { .. }) {
+            return Err(wrong_type(v, r, "Boolean"));
+        }
+        check_settable(v, r, inst.state)
+    };
+    let apply = |m: &mut M, v: &'static Variable<M>, x: Fmi2Boolean| {
+        if let Access::Boolean { set: Some(set), .. } = &v.access {
+            set(m, x != 0);
+        }
+    };
+    unsafe { set_values(c, Call::SetBoolean, vr, nvr, value, validate, apply) }
 }
 
 /// fmi2SetString.
@@ -227,29 +217,19 @@ pub unsafe fn set_string<M: FmuModel>(
     nvr: usize,
     value: *const Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance::<M>(c, Call::SetString, |inst| {
-            if nvr == 0 {
-                return Ok(Fmi2Status::Ok);
-            }
-            let (vrs, vals) = arrays(vr, value, nvr)?;
-            let vals = slice::from_raw_parts(vals, nvr);
-            let mut setters = Vec::new();
-            for (&r, &p) in vrs.iter().zip(vals) {
-                let v = lookup::<M>(r)?;
-                let Access::Str { set, .. } = &v.access else {
-                    return Err(wrong_type(v, r, "String"));
-                };
-                check_settable(v, r, inst.state)?;
-                let s = c_str(p).ok_or_else(|| format!("value for '{}' (vr {r}) is null or not UTF-8", v.name))?;
-                if let Some(set) = set {
-                    setters.push((*set, s));
-                }
-            }
-            for (set, s) in setters {
-                set(&mut inst.model, s);
-            }
-            Ok(Fmi2Status::Ok)
-        })
-    }
+    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, p: Fmi2String| {
+        if !matches!(v.access, Access::Str { .. }) {
+            return Err(wrong_type(v, r, "String"));
+        }
+        check_settable(v, r, inst.state)?;
+        // SAFETY: the master passes C strings (null is refused here).
+        unsafe { c_str(p) }.map(|_| ()).ok_or_else(|| format!("value for '{}' (vr {r}) is null or not UTF-8", v.name))
+    };
+    let apply = |m: &mut M, v: &'static Variable<M>, p: Fmi2String| {
+        // SAFETY: as validated above, in this same call.
+        if let (Access::Str { set: Some(set), .. }, Some(s)) = (&v.access, unsafe { c_str(p) }) {
+            set(m, s);
+        }
+    };
+    unsafe { set_values(c, Call::SetString, vr, nvr, value, validate, apply) }
 }
