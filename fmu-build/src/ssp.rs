@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
+use vtol_fmi::fmi2::model_description::write_base_unit;
 use vtol_fmi::scenario::{Scenario, ScenarioId};
 use vtol_fmi::units::UNITS;
 
@@ -152,13 +153,9 @@ fn ssd(name: &str, plant: &Component) -> String {
             w.create_element("ssd:Units").write_inner_content(|w| {
                 let used: Vec<&str> = components.iter().flat_map(|c| c.connectors.iter().map(|x| x.2)).collect();
                 for u in UNITS.iter().filter(|u| used.contains(&u.name)) {
-                    let exps: Vec<(&str, String)> = u.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
-                    w.create_element("ssc:Unit").with_attribute(("name", u.name)).write_inner_content(|w| {
-                        w.create_element("ssc:BaseUnit")
-                            .with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str())))
-                            .write_empty()?;
-                        Ok(())
-                    })?;
+                    w.create_element("ssc:Unit")
+                        .with_attribute(("name", u.name))
+                        .write_inner_content(|w| write_base_unit(w, "ssc:BaseUnit", u))?;
                 }
                 Ok(())
             })?;

@@ -8,6 +8,7 @@ use quick_xml::Writer;
 
 use super::logging::LOG_CATEGORIES;
 use super::model::FmuModel;
+use super::variables::UnitDef;
 use super::variables::{Access, Causality, Variable};
 
 /// Name and version of this generator, written as generationTool.
@@ -27,6 +28,14 @@ pub fn model_description<M: FmuModel>() -> String {
 }
 
 /// Formats a double so that it reads back to the same bits.
+/// Writes `<tag kg="1" m="2" .../>`, the SI exponents of `unit` (the FMI `BaseUnit`; the SSP
+/// `ssc:BaseUnit` has the same attributes).
+pub fn write_base_unit<W: std::io::Write>(w: &mut Writer<W>, tag: &str, unit: &UnitDef) -> std::io::Result<()> {
+    let exps: Vec<(&str, String)> = unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
+    w.create_element(tag).with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str()))).write_empty()?;
+    Ok(())
+}
+
 fn num(v: f64) -> String {
     format!("{v}")
 }
@@ -74,11 +83,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
                 w.create_element("UnitDefinitions").write_inner_content(|w| {
                     for unit in &used {
                         w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
-                            let exps: Vec<(&str, String)> =
-                                unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
-                            w.create_element("BaseUnit")
-                                .with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str())))
-                                .write_empty()?;
+                            write_base_unit(w, "BaseUnit", unit)?;
                             for (name, factor) in unit.display {
                                 w.create_element("DisplayUnit")
                                     .with_attributes([("name", *name), ("factor", num(*factor).as_str())])
