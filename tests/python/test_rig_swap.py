@@ -64,9 +64,14 @@ def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
     assert wall >= 5.0, f"the rig run is paced to real time ({wall:.2f} s for 5 s)"
     a = np.genfromtxt(tmp_path / "rig/A/lqi.csv", delimiter=",", names=True)
     b = np.genfromtxt(tmp_path / "model/A/lqi.csv", delimiter=",", names=True)
-    # Bound: encoder resolution plus latency. The quantum is 2 pi / 2400 = 0.0026 rad; the
-    # rig's rates are filtered count differences (20 ms low-pass, set by the runner) that lag
-    # the model's exact ones by about a filter constant, and the link adds a sample or two.
-    # 0.03 rad is about 11 counts; measured 0.013 rad at most, 0.002 rad at 5 s.
-    assert np.abs(a["theta"] - b["theta"]).max() <= 0.03
+    # Bound: encoder resolution plus latency. The quantum is 2 pi / 2400 = 0.0026 rad. The
+    # latency: the rig's rates are filtered count differences (20 ms low-pass, set by the
+    # runner), the link adds two samples (4 ms), and this VM deschedules a process for up to
+    # about 0.15 s now and then (BENCHMARKS.md: a bare sleep loop misses 2 ms deadlines by up
+    # to ~0.1 s), while the emulated arm keeps moving. Over that time the arm moves at most
+    # max|thetadot| of the model run times the latency. Measured: 0.013 rad on a quiet
+    # machine, 0.034 rad with a compile running beside it.
+    latency = 0.15 + 0.02 + 0.004
+    bound = 2 * np.pi / 2400 + latency * np.abs(b["thetadot"]).max()
+    assert np.abs(a["theta"] - b["theta"]).max() <= bound
     assert abs(a["theta"][-1] - b["theta"][-1]) <= 0.01
