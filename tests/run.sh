@@ -15,7 +15,8 @@ export CARGO_TERM_COLOR=never
 # there), on stderr, while the step is still running.
 watch_stuck() {
   local seen=" " pid age t
-  while sleep 20; do
+  # (sleep without the output pipe: a sleep left behind must not hold the CI log open)
+  while sleep 20 </dev/null >/dev/null 2>&1; do
     for pid in $(pgrep -f 'target/release/(deps/|fmu-build|rig-)|pytest|cargo-fuzz' || true); do
       age=$(ps -o etimes= -p "$pid" 2>/dev/null | tr -d ' ')
       [ "${age:-0}" -gt 240 ] && [[ $seen != *" $pid "* ]] || continue
@@ -26,7 +27,8 @@ watch_stuck() {
           echo "   thread $(cat "$t/comm" 2>/dev/null) wchan=$(cat "$t/wchan" 2>/dev/null)"
           sed 's/^/      /' "$t/stack" 2>/dev/null | head -8
         done
-        if command -v gdb >/dev/null; then
+        # gdb only on our own binaries (not valgrind's tool process, not Python).
+        if command -v gdb >/dev/null && [[ $(readlink "/proc/$pid/exe" 2>/dev/null) == */target/* ]]; then
           timeout 60 gdb -p "$pid" -batch -ex 'thread apply all bt 12' 2>/dev/null | grep -E '^(Thread|#)' | head -80
         fi
       } >&2
