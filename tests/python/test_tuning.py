@@ -106,3 +106,13 @@ def test_sensitivity_prints_table_3_beside_the_article(tmp_path):
     metrics = json.loads((out / "metrics.json").read_text())["A"]["lqrvi"]
     assert nominal[0]["E_ss"] == metrics["E_ss"]
     assert math.isfinite(nominal[0]["U_ms"])
+
+
+def test_tune_stops_at_the_threshold(tmp_path):
+    # The start costs about 9.94e3; a threshold just below it is met within the coarse sample.
+    stdout = runner("tune", "--k-max", "200", "--coarse", "16", "--starts", "1", "--threshold", "9.5e3",
+                    "--no-compare", "--out", str(tmp_path))
+    best = json.loads((tmp_path / "best.json").read_text())
+    assert best["J_e"] <= 9.5e3 < best["J_e_start"]
+    assert best["trials"] < 200 and "threshold" in best["stopped"], best
+    assert "stopped: J_e reached the threshold" in stdout
