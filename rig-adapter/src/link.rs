@@ -38,6 +38,8 @@ pub struct Link {
     state: Arc<Mutex<LinkState>>,
     sent: Arc<Mutex<Vec<(u16, Instant)>>>,
     stop: Arc<AtomicBool>,
+    /// Set by `clear_input`, done and cleared by the reader thread.
+    flush: Arc<AtomicBool>,
     reader: Option<JoinHandle<()>>,
     seq: u16,
     /// The off pulse, for STOP frames.
@@ -73,14 +75,15 @@ impl Link {
         let state = Arc::new(Mutex::new(LinkState::default()));
         let sent = Arc::new(Mutex::new(Vec::new()));
         let stop = Arc::new(AtomicBool::new(false));
+        let flush = Arc::new(AtomicBool::new(false));
         let reader = {
-            let (state, sent, stop) = (state.clone(), sent.clone(), stop.clone());
+            let shared = Shared { state: state.clone(), sent: sent.clone(), stop: stop.clone(), flush: flush.clone() };
             std::thread::Builder::new()
                 .name("rig-reader".into())
-                .spawn(move || read_loop(reader_port, state, sent, stop))
+                .spawn(move || read_loop(reader_port, shared))
                 .map_err(|e| format!("cannot start the reader thread: {e}"))?
         };
-        Ok(Link { writer: port, state, sent, stop, reader: Some(reader), seq: 0, off_pulse: 1000 })
+        Ok(Link { writer: port, state, sent, stop, flush, reader: Some(reader), seq: 0, off_pulse: 1000 })
     }
 
     /// A copy of what the reader has seen.
@@ -89,10 +92,20 @@ impl Link {
     }
 
     /// Forgets everything received so far and flushes the OS input buffer.
+    ///
+    /// The reader thread does the flush between two of its reads: a flush from this thread
+    /// could empty the queue after the reader's poll saw data and before its read, and that
+    /// read would then block until the next byte, for ever if none comes (a test hung so).
     pub fn clear_input(&mut self) {
-        let _ = self.writer.clear(ClearBuffer::Input);
-        if let Ok(mut s) = self.state.lock() {
-            *s = LinkState { acks: std::mem::take(&mut s.acks), ..Default::default() };
+        self.flush.store(true, Ordering::SeqCst);
+        let until = Instant::now() + Duration::from_millis(500);
+        let reading = |l: &Link| l.reader.as_ref().is_some_and(|h| !h.is_finished());
+        while self.flush.load(Ordering::SeqCst) && reading(self) && Instant::now() < until {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        if self.flush.swap(false, Ordering::SeqCst) {
+            // No reader to race with (it has stopped): flush here.
+            clear(&self.writer, &self.state);
         }
     }
 
@@ -170,15 +183,32 @@ impl Drop for Link {
     }
 }
 
-fn read_loop(
-    mut port: TTYPort,
+/// What the reader thread shares with the link.
+struct Shared {
     state: Arc<Mutex<LinkState>>,
     sent: Arc<Mutex<Vec<(u16, Instant)>>>,
     stop: Arc<AtomicBool>,
-) {
+    flush: Arc<AtomicBool>,
+}
+
+/// Flushes the OS input queue and forgets what was received (the HELLO_ACKs stay).
+fn clear(port: &TTYPort, state: &Mutex<LinkState>) {
+    let _ = port.clear(ClearBuffer::Input);
+    if let Ok(mut s) = state.lock() {
+        *s = LinkState { acks: std::mem::take(&mut s.acks), ..Default::default() };
+    }
+}
+
+fn read_loop(mut port: TTYPort, shared: Shared) {
+    let Shared { state, sent, stop, flush } = shared;
     let mut deframer = Deframer::default();
     let mut buf = [0u8; 512];
     while !stop.load(Ordering::SeqCst) {
+        if flush.load(Ordering::SeqCst) {
+            clear(&port, &state);
+            deframer = Deframer::default();
+            flush.store(false, Ordering::SeqCst);
+        }
         match port.read(&mut buf) {
             Ok(0) => std::thread::sleep(Duration::from_millis(1)),
             Ok(n) => {
@@ -212,7 +242,7 @@ fn read_loop(
                     }
                 });
             }
-            Err(e) if e.kind() == ErrorKind::TimedOut || e.kind() == ErrorKind::Interrupted => {}
+            Err(e) if matches!(e.kind(), ErrorKind::TimedOut | ErrorKind::Interrupted | ErrorKind::WouldBlock) => {}
             Err(e) => {
                 if let Ok(mut s) = state.lock() {
                     s.broken = Some(e.to_string());

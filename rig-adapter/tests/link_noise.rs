@@ -46,3 +46,34 @@ fn random_bytes_then_valid_telemetry() {
     assert!(start.elapsed() < Duration::from_secs(10));
     drop(slave);
 }
+
+/// Regression: `clear_input` used to flush from the caller's thread, which could empty the
+/// queue between the reader's poll and its read; the reader then blocked in read() and
+/// dropping the link (which joins it) hung for good once the rig went quiet. Each round
+/// streams bytes, clears while the reader is still draining them, goes quiet and drops; a round that does not end within 2 s fails
+/// (the stuck round's thread is abandoned rather than joined, so the test fails, not hangs).
+#[test]
+fn clear_input_then_drop_never_blocks_the_reader() {
+    let (done_tx, done_rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for round in 0..200 {
+            let (mut master, slave) = TTYPort::pair().expect("pty pair");
+            let mut link = Link::open(&slave.name().expect("pty name"), 250_000).expect("open");
+            // 64 kB is more than the pty holds: write_all returns while the reader is still
+            // draining, and the clear lands in the middle of its poll-read cycle.
+            master.write_all(&[0x11; 65536]).expect("write");
+            link.clear_input();
+            drop(link);
+            drop(slave);
+            if done_tx.send(round).is_err() {
+                return;
+            }
+        }
+    });
+    for round in 0..200 {
+        match done_rx.recv_timeout(Duration::from_secs(2)) {
+            Ok(r) => assert_eq!(r, round),
+            Err(e) => panic!("round {round}: clear_input + drop did not return within 2 s ({e})"),
+        }
+    }
+}
