@@ -7,7 +7,7 @@
 mod inproc;
 
 use std::ffi::CString;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use inproc::{vr, Inst};
 use rig_adapter::emulator::{spawn, EmulatorConfig, EmulatorHandle, FaultPlan};
@@ -74,9 +74,19 @@ fn is_stop(f: &Frame) -> bool {
     matches!(f, Frame::Cmd(Cmd { flags: 0, pulse_a_us: 1000, pulse_b_us: 1000, .. }))
 }
 
+/// The emulator's last three received frames become STOP frames. The emulator reads on its
+/// own thread, which this VM can deschedule for tens of ms: what the adapter wrote before
+/// returning gets up to 1 s to arrive.
 fn assert_last_frames_stop(emu: &EmulatorHandle) {
-    let last = emu.last_frames(3);
-    assert!(last.len() == 3 && last.iter().all(is_stop), "last frames {last:?}");
+    let until = Instant::now() + Duration::from_secs(1);
+    loop {
+        let last = emu.last_frames(3);
+        if last.len() == 3 && last.iter().all(is_stop) {
+            return;
+        }
+        assert!(Instant::now() < until, "last frames {last:?}");
+        std::thread::sleep(Duration::from_millis(5));
+    }
 }
 
 /// Steps with u until `n` steps ran or a step fails; returns the last status.
@@ -135,6 +145,8 @@ fn wrong_device_times_out_the_handshake() {
         let rig = rig_for(&emu.path);
         assert_eq!(start(&rig), Fmi2Status::Error);
         assert!(rig.log_text().contains("no valid HELLO_ACK"), "{}", rig.log_text());
+        // Shown only if the test fails: whether the STOP frames could be written.
+        eprintln!("rig log:\n{}", rig.log_text());
         assert_last_frames_stop(emu);
     });
 }
