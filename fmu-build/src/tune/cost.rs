@@ -23,12 +23,10 @@ pub fn lqrvi_values(kt: f64, p: &[f64; 8]) -> Vec<(String, f64)> {
     v
 }
 
-/// The run options of a trial with parameters `p`.
+/// The run options of a trial with parameters `p` (`trial` names the scenario and controller).
 pub fn trial_options(base: &RunOptions, p: &[f64; 8]) -> RunOptions {
     let mut o = base.clone();
     o.duration = TRIAL_SECONDS;
-    o.scenarios = vec![ScenarioId::A];
-    o.controllers = vec![Controller::Lqrvi];
     // After the user's --controller-set values: the trial's own take precedence.
     o.lqrvi_extra.extend(lqrvi_values(base.preset.kt(), p));
     o
