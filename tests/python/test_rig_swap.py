@@ -41,12 +41,12 @@ def test_rig_ssp_differs_only_in_the_plant_component():
 
 
 def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
-    emu = subprocess.Popen([str(ROOT / "target/release/rig-emulator"), "--duration", "30"],
+    emu = subprocess.Popen([str(ROOT / "target/release/rig-emulator"), "--duration", "40"],
                            stdout=subprocess.PIPE, text=True)
     try:
         port = emu.stdout.readline().strip()
         assert port.startswith("/dev/")
-        common = ["--scenario", "A", "--controller", "lqi", "--duration", "5", "--dist", str(DIST)]
+        common = ["--scenario", "A", "--controller", "lqi", "--duration", "20", "--dist", str(DIST)]
         t0 = time.monotonic()
         rig = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--plant", "rig", "--port", port,
                               # Generous timing: this VM's ptys pause for up to ~0.1 s.
@@ -61,7 +61,7 @@ def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
     finally:
         emu.kill()
         emu.wait()
-    assert wall >= 5.0, f"the rig run is paced to real time ({wall:.2f} s for 5 s)"
+    assert wall >= 20.0, f"the rig run is paced to real time ({wall:.2f} s for 20 s)"
     a = np.genfromtxt(tmp_path / "rig/A/lqi.csv", delimiter=",", names=True)
     b = np.genfromtxt(tmp_path / "model/A/lqi.csv", delimiter=",", names=True)
     # Bound: encoder resolution plus latency. The quantum is 2 pi / 2400 = 0.0026 rad. The
@@ -74,4 +74,7 @@ def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
     latency = 0.15 + 0.02 + 0.004
     bound = 2 * np.pi / 2400 + latency * np.abs(b["thetadot"]).max()
     assert np.abs(a["theta"] - b["theta"]).max() <= bound
+    # At 20 s the arm has settled (LQI settles A in 14.4 s): both loops sit at the integral's
+    # equilibrium, so what is left is encoder resolution, within 4 counts. (At 5 s, still
+    # moving, one stall near the end put 0.016 rad between them.) Measured: 0.0008-0.0018 rad.
     assert abs(a["theta"][-1] - b["theta"][-1]) <= 0.01
