@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{340d987b-f0a2-505c-b14b-4dfd3a702972}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{738be954-719f-503c-a2c9-71469161a447}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AeroPendulum" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -69,9 +69,9 @@
   <LogCategories>
     <Category name="logEvents" description="Model events: parameter checks, mode changes, faults"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard (always logged)"/>
-    <Category name="logStatusError" description="Calls that returned fmi2Error (always logged)"/>
-    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (always logged)"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigAdapter" guid="{478adc48-db69-5071-8360-7162c0d6a800}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigAdapter" guid="{403984d4-86ad-55b0-ae8a-88a5595f2787}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigAdapter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -36,9 +36,9 @@
   <LogCategories>
     <Category name="logEvents" description="Model events: parameter checks, mode changes, faults"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard (always logged)"/>
-    <Category name="logStatusError" description="Calls that returned fmi2Error (always logged)"/>
-    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (always logged)"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ScenarioSignals" guid="{b7e2495c-842d-594b-b99b-e5a191ab3182}" description="Reference and disturbance signals of the article&apos;s experiments A-F (SPEC.md section 4), chosen by the parameter `scenario`, with an optional second-order reference prefilter that also supplies the reference derivatives." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ScenarioSignals" guid="{668e039c-fa1c-591f-8634-f01db1034b9d}" description="Reference and disturbance signals of the article&apos;s experiments A-F (SPEC.md section 4), chosen by the parameter `scenario`, with an optional second-order reference prefilter that also supplies the reference derivatives." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ScenarioSignals" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -45,9 +45,9 @@
   <LogCategories>
     <Category name="logEvents" description="Model events: parameter checks, mode changes, faults"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard (always logged)"/>
-    <Category name="logStatusError" description="Calls that returned fmi2Error (always logged)"/>
-    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal (always logged)"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>

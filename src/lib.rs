@@ -10,3 +10,4 @@ pub use postcard;
 pub mod controller;
 pub mod metrics;
 pub mod scenario;
+pub mod time;

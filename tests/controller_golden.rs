@@ -15,13 +15,29 @@ fn assert_close(what: &str, k: usize, got: f64, want: f64) {
     assert!((got - want).abs() <= TOL, "{what} at row {k}: {got} vs {want} (diff {:e})", got - want);
 }
 
+/// An LQI controller with explicit gains, not yet initialised (its first inputs are set
+/// before `initialize`, which commits the tick at t0 from them: SPEC.md section 6).
 fn lqi_with(k: [f64; 4], u_max: f64) -> LqRviController {
     let mut p = ControllerParams { gain_source: GainSource::Explicit, explicit_k: k, ..Default::default() };
     p.law.kind = ControllerKind::Lqi;
     p.law.u_max = u_max;
-    let mut c = LqRviController::new(p);
-    c.initialize(0.0).expect("valid");
-    c
+    LqRviController::new(p)
+}
+
+/// Feeds row i's inputs and reads row i's tick as a master obeying FMI 2.0 section 4.2.4
+/// does: row 0 in initialisation mode, then row i set before the step (t_{i-1}, t_i].
+fn drive(c: &mut LqRviController, t: f64, n: usize, mut inputs: impl FnMut(&mut LqRviController, usize)) -> Vec<f64> {
+    let mut u = Vec::with_capacity(n);
+    for i in 0..n {
+        inputs(c, i);
+        if i == 0 {
+            c.initialize(0.0).expect("valid");
+        } else {
+            c.step((i - 1) as f64 * t, t);
+        }
+        u.push(c.output().u);
+    }
+    u
 }
 
 #[test]
@@ -39,12 +55,16 @@ fn lqi_ticks_match_ctrl_lqi_csv() {
             theta_ref: row[cols[3]],
             ..Default::default()
         });
+        if i == 0 {
+            c.initialize(0.0).expect("valid");
+        } else {
+            c.step((i - 1) as f64 * t, t);
+        }
         let out = c.output();
         assert_close("e", i, out.e, row[cols[4]]);
         assert_close("eps", i, out.state.eps, row[cols[5]]);
         assert_close("u_raw", i, out.u_raw, row[cols[6]]);
         assert_close("u", i, out.u, row[cols[7]]);
-        c.step(i as f64 * t, t);
     }
     assert_eq!(c.ticks(), g.rows.len() as u64);
 }
@@ -97,17 +117,16 @@ fn controller_estimators_match_estimators_csv_through_u() {
             c.params.measured_derivative = source;
             c.params.tau = tau;
             c.params.encoder_cpr = g.param("cpr") as i32;
-            c.initialize(0.0).unwrap();
-            let want = g.column(col);
-            for (i, x) in g.column("x").iter().enumerate() {
-                c.inputs_mut().theta = *x;
-                assert_close(col, i, -c.output().u, want[i]);
-                c.step(i as f64 * t, t);
+            let x = g.column("x");
+            let u = drive(&mut c, t, x.len(), |c, i| c.inputs_mut().theta = x[i]);
+            for (i, (u, want)) in u.iter().zip(g.column(col)).enumerate() {
+                assert_close(col, i, -u, want);
             }
         }
     }
 }
 
+/// A controller initialised at t0 = 0 (one tick committed), then given new inputs.
 fn running(kind: ControllerKind) -> LqRviController {
     let mut p = ControllerParams::default();
     p.law.kind = kind;
@@ -127,8 +146,9 @@ fn a_step_spanning_several_instants_runs_one_tick_per_instant() {
         for i in 0..8 {
             b.step(i as f64 * 0.002, 0.002);
         }
-        assert_eq!(a.ticks(), 8);
-        assert_eq!(b.ticks(), 8);
+        // The tick at t0 (initialisation) and the eight in (0, 0.016].
+        assert_eq!(a.ticks(), 9);
+        assert_eq!(b.ticks(), 9);
         assert_eq!(a.output(), b.output());
     }
 }
@@ -137,33 +157,41 @@ fn a_step_spanning_several_instants_runs_one_tick_per_instant() {
 fn steps_shorter_than_t_hold_u_between_instants() {
     let mut c = running(ControllerKind::Lqi);
     let u0 = c.output().u;
+    assert_eq!(c.ticks(), 1, "the instant t = 0 ran at initialisation");
     c.step(0.0, 0.001);
-    assert_eq!(c.ticks(), 1, "the instant t = 0 ran");
-    // Between instants u is held even when the inputs change.
+    assert_eq!(c.ticks(), 1, "no instant in (0, 0.001]");
+    assert_eq!(c.output().u, u0, "u is held between instants");
+    // Inputs set mid-sample change nothing until the step that contains the next instant.
     c.inputs_mut().theta = 0.9;
     assert_eq!(c.output().u, u0);
     c.step(0.001, 0.001);
-    assert_eq!(c.ticks(), 1, "no instant in [0.001, 0.002)");
-    // At t = 0.002 the new tick sees the new input (direct feedthrough).
-    assert_ne!(c.output().u, u0);
+    assert_eq!(c.ticks(), 2, "the instant 0.002 is in (0.001, 0.002]");
+    let u1 = c.output().u;
+    assert_ne!(u1, u0, "the tick at 0.002 uses the inputs held over its step");
     c.step(0.002, 0.0005);
     assert_eq!(c.ticks(), 2);
-    // A step of 1.5 T from a sample instant covers two instants.
+    assert_eq!(c.output().u, u1);
+    // A step of 1.5 T from a sample instant covers one more instant.
     let mut d = running(ControllerKind::Lqi);
     d.step(0.0, 0.003);
     assert_eq!(d.ticks(), 2);
 }
 
 #[test]
-fn u_is_available_before_the_step_commits_it() {
-    let mut c = running(ControllerKind::LqRvi);
+fn outputs_follow_the_inputs_only_in_initialisation_mode() {
+    let mut c = LqRviController::new(ControllerParams::default());
     let before = c.output();
-    assert_eq!(c.ticks(), 0);
     c.inputs_mut().theta = 0.3;
     let changed = c.output();
-    assert_ne!(before.u, changed.u, "u follows the inputs set at t");
-    c.step(0.0, 0.002);
+    assert_ne!(before.u, changed.u, "in initialisation mode u is the tick at t0 of the inputs set");
+    c.initialize(0.0).unwrap();
     assert_eq!(c.ticks(), 1);
+    assert_eq!(c.output(), changed, "initialisation commits that tick");
+    // After initialisation a set input never revises an output already readable.
+    c.inputs_mut().theta = -0.5;
+    assert_eq!(c.output(), changed);
+    c.step(0.0, 0.002);
+    assert_ne!(c.output(), changed);
 }
 
 #[test]

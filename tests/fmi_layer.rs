@@ -291,7 +291,7 @@ fn instantiate_refuses_with_a_logged_reason() {
     let sink = common::inproc::Sink::default();
     let cb = common::inproc::callbacks(&sink);
     let c = unsafe {
-        api::instantiate::<Probe>(c"p".as_ptr(), FMI2_CO_SIMULATION, std::ptr::null(), std::ptr::null(), &cb, 0, 0)
+        api::instantiate::<Probe>(c"p".as_ptr(), FMI2_CO_SIMULATION, std::ptr::null(), std::ptr::null(), &cb, 0, 1)
     };
     assert!(c.is_null());
     assert!(sink.lock().unwrap().iter().any(|(_, _, m)| m.contains("fmuGUID is null")));
@@ -330,8 +330,14 @@ fn value_access_errors_name_the_problem_and_change_nothing() {
 #[test]
 fn bounds_and_enumerations_are_checked() {
     let p = probe_in(St::I);
-    assert_eq!(p.set_real(&[GAIN], &[11.0]), Fmi2Status::Error);
+    // Outside [min, max]: fmi2Discard (section 2.2.7), the value not taken.
+    let before = p.get_real(&[GAIN]).1[0];
+    assert_eq!(p.set_real(&[GAIN], &[11.0]), Fmi2Status::Discard);
     assert!(p.last_message().contains("outside [0, 10]"), "{}", p.last_message());
+    assert_eq!(p.sink.lock().unwrap().last().map(|m| m.1.clone()).as_deref(), Some("logStatusDiscard"));
+    assert_eq!(p.get_real(&[GAIN]).1[0], before, "gain kept its value");
+    // Not finite: an error.
+    assert_eq!(p.set_real(&[GAIN], &[f64::NAN]), Fmi2Status::Error);
     assert_eq!(p.set_integer(&[MODE], &[3]), Fmi2Status::Error);
     assert!(p.last_message().contains("1=a, 2=b"), "{}", p.last_message());
     assert_eq!(p.set_integer(&[MODE], &[2]), Fmi2Status::Ok);
@@ -392,11 +398,13 @@ fn debug_logging_categories() {
     let cats = [bad.as_ptr()];
     assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) }, Fmi2Status::Error);
     assert!(p.last_message().contains("unknown log category 'noSuch%s%n'"), "{}", p.last_message());
-    // Warnings are silent until their category is on.
+    // Every category off: warnings and errors are silent (section 2.1.5).
+    assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 0, 0, std::ptr::null()) }, Fmi2Status::Ok);
     assert_eq!(p.set_integer(&[BEHAVIOUR], &[9]), Fmi2Status::Ok);
     p.clear_log();
     assert_eq!(p.step(0.0, 0.1), Fmi2Status::Warning);
-    assert!(p.log_text().is_empty());
+    assert_eq!(p.get_real(&[9999]).0, Fmi2Status::Error);
+    assert!(p.log_text().is_empty(), "{}", p.log_text());
     let warn = CString::new("logStatusWarning").unwrap();
     let cats = [warn.as_ptr()];
     assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) }, Fmi2Status::Ok);
@@ -406,11 +414,35 @@ fn debug_logging_categories() {
         (got.0, got.1.as_str(), got.2.as_str()),
         (Fmi2Status::Warning as i32, "logStatusWarning", "probe warns")
     );
+    // Errors only once their category is on.
+    p.clear_log();
+    assert_eq!(p.get_real(&[9999]).0, Fmi2Status::Error);
+    assert!(p.log_text().is_empty(), "{}", p.log_text());
+    let err = CString::new("logStatusError").unwrap();
+    let cats = [err.as_ptr()];
+    assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 1, 1, cats.as_ptr()) }, Fmi2Status::Ok);
+    assert_eq!(p.get_real(&[9999]).0, Fmi2Status::Error);
+    let got = p.sink.lock().unwrap().last().cloned().unwrap();
+    assert_eq!((got.0, got.1.as_str()), (Fmi2Status::Error as i32, "logStatusError"));
+    assert!(got.2.contains("unknown value reference 9999"), "{}", got.2);
+    // fmi2SetDebugLogging(fmi2False, {"logStatusError"}) silences errors again.
+    assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 0, 1, cats.as_ptr()) }, Fmi2Status::Ok);
+    p.clear_log();
+    assert_eq!(p.get_real(&[9999]).0, Fmi2Status::Error);
+    assert!(p.log_text().is_empty(), "{}", p.log_text());
     // nCategories = 0 switches everything off.
     assert_eq!(unsafe { api::set_debug_logging::<Probe>(p.c, 0, 0, std::ptr::null()) }, Fmi2Status::Ok);
     p.clear_log();
     assert_eq!(p.step(0.2, 0.1), Fmi2Status::Warning);
     assert!(p.log_text().is_empty());
+}
+
+#[test]
+fn logging_off_at_instantiation_silences_errors_too() {
+    let p = Inst::<Probe>::try_new_logging("quiet", &guid::<Probe>(), FMI2_CO_SIMULATION, false).expect("instantiate");
+    assert_eq!(p.get_real(&[9999]).0, Fmi2Status::Error);
+    assert_eq!(p.step(0.0, 0.1), Fmi2Status::Error, "illegal in Instantiated");
+    assert!(p.log_text().is_empty(), "{}", p.log_text());
 }
 
 #[test]
@@ -449,10 +481,26 @@ fn fmu_state_round_trips_and_refuses_foreign_bytes() {
         Fmi2Status::Error
     );
     assert!(out.is_null());
-    let mut other_guid = bytes.clone();
+    // Every single-byte corruption is refused by the checksum, nothing changes.
+    for i in 0..bytes.len() {
+        for flip in [0x01u8, 0x80, 0xff] {
+            let mut bad = bytes.clone();
+            bad[i] ^= flip;
+            let status = unsafe {
+                api::de_serialize_fmu_state::<Probe>(p.c, bad.as_ptr() as *const Fmi2Byte, bad.len(), &mut out)
+            };
+            assert_eq!(status, Fmi2Status::Error, "byte {i} ^ {flip:#x} accepted");
+            assert!(out.is_null());
+        }
+    }
+    assert!(p.last_message().contains("corrupt FMU state"), "{}", p.last_message());
+    // Another GUID, correctly checksummed: refused by name.
+    let mut other_guid = bytes[..bytes.len() - 4].to_vec();
     if let Some(pos) = other_guid.iter().position(|&b| b == b'{') {
         other_guid[pos + 1] ^= 1;
     }
+    let crc = crc32fast::hash(&other_guid);
+    other_guid.extend_from_slice(&crc.to_le_bytes());
     assert_eq!(
         unsafe {
             api::de_serialize_fmu_state::<Probe>(

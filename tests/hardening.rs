@@ -153,14 +153,14 @@ fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
         let a = &fmu.api;
         let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
         unsafe {
-            assert!((a.instantiate)(c"x".as_ptr(), FMI2_CO_SIMULATION, wrong.as_ptr(), null(), &cb, 0, 0).is_null());
-            assert!((a.instantiate)(c"x".as_ptr(), FMI2_MODEL_EXCHANGE, fmu.guid.as_ptr(), null(), &cb, 0, 0).is_null());
-            assert!((a.instantiate)(c"".as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), &cb, 0, 0).is_null());
-            assert!((a.instantiate)(null(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), &cb, 0, 0).is_null());
+            assert!((a.instantiate)(c"x".as_ptr(), FMI2_CO_SIMULATION, wrong.as_ptr(), null(), &cb, 0, 1).is_null());
+            assert!((a.instantiate)(c"x".as_ptr(), FMI2_MODEL_EXCHANGE, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
+            assert!((a.instantiate)(c"".as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
+            assert!((a.instantiate)(null(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
             assert!(
-                (a.instantiate)(c"x".as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), null(), 0, 0).is_null()
+                (a.instantiate)(c"x".as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), null(), 0, 1).is_null()
             );
-            assert!((a.instantiate)(c"x".as_ptr(), 7, fmu.guid.as_ptr(), null(), &cb, 0, 0).is_null());
+            assert!((a.instantiate)(c"x".as_ptr(), 7, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
         }
         let log: Vec<String> = sink.lock().unwrap().iter().map(|m| m.2.clone()).collect();
         assert!(log.iter().any(|m| m.contains("GUID mismatch")), "{name}: {log:?}");

@@ -52,12 +52,17 @@ fn signals_description_is_committed_packed_and_valid() {
 }
 
 #[test]
-fn controller_declares_direct_feedthrough_and_calculated_gains() {
+fn controller_declares_its_sampled_outputs_and_calculated_gains() {
     let xml = model_description::<LqRviController>();
-    // u (index 8) depends on all seven inputs: direct feedthrough, declared truthfully.
-    assert!(xml.contains("<Unknown index=\"8\" dependencies=\"1 2 3 4 5 6 7\"/>"), "{xml}");
-    // e depends on theta_ref, theta and e_noise only.
-    assert!(xml.contains("<Unknown index=\"10\" dependencies=\"1 2 5\"/>"), "{xml}");
+    // After initialisation u (index 8) changes only in fmi2DoStep (SPEC.md section 6): no
+    // input at the same communication point moves it.
+    assert!(xml.contains("<Unknown index=\"8\" dependencies=\"\"/>"), "{xml}");
+    // In initialisation mode it is the tick at t0 of all seven inputs and the parameters
+    // (indices 18..47); e of theta_ref, theta and e_noise only.
+    let params: Vec<String> = (18..=47).map(|i| i.to_string()).collect();
+    let params = params.join(" ");
+    assert!(xml.contains(&format!("<Unknown index=\"8\" dependencies=\"1 2 3 4 5 6 7 {params}\"/>")), "{xml}");
+    assert!(xml.contains(&format!("<Unknown index=\"10\" dependencies=\"1 2 5 {params}\"/>")), "{xml}");
     assert_eq!(xml.matches("causality=\"calculatedParameter\"").count(), 5);
     assert!(xml.contains("stepSize=\"0.002\""));
 }

@@ -88,7 +88,6 @@ def trial_cost(params, dist):
                 s.setInteger([ref], [int(x)])
             else:
                 s.setReal([ref], [x])
-        s.exitInitializationMode()
         slaves[comp], vrs[comp] = s, {k: r for k, (r, _) in v.items()}
     sig, c, pl = slaves["signals"], slaves["controller"], slaves["plant"]
     sv = [vrs["signals"][n] for n in ["theta_ref", "u_dist", "tau_d", "e_noise"]]
@@ -98,18 +97,30 @@ def trial_cost(params, dist):
     n = round(TRIAL_SECONDS / STEP)
     cost = 0.0
     try:
+        # The zero-delay loop in the call order FMI 2.0 allows (section 4.2.4): the signals
+        # and the plant end initialisation first, their initial outputs go into the
+        # controller before it ends its own (its tick at t0); then each step the plant
+        # holds u(t), signals and plant step to t + h, and the controller, given their
+        # outputs at t + h, steps over the same interval and gives u(t + h).
+        sig.exitInitializationMode()
+        pl.exitInitializationMode()
+        r, ud, td, en = sig.getReal(sv)
+        th, thd, thdd = pl.getReal(pv)
+        c.setReal(cv, [r, th, thd, thdd, en])
+        c.exitInitializationMode()
+        u = c.getReal(cu)[0]
         for k in range(n):
             t = k * STEP
-            r, ud, td, en = sig.getReal(sv)
-            pl.setReal(pd, [ud, td])
-            th, thd, thdd = pl.getReal(pv)
-            c.setReal(cv, [r, th, thd, thdd, en])
-            u = c.getReal(cu)[0]
-            pl.setReal(pu, [u])
             e_deg = (r - th) * 180.0 / 3.141592653589793
             cost += (e_deg * e_deg + u * u) * STEP
-            for s in (sig, c, pl):
-                s.doStep(t, STEP)
+            pl.setReal(pu + pd, [u, ud, td])
+            sig.doStep(t, STEP)
+            pl.doStep(t, STEP)
+            r, ud, td, en = sig.getReal(sv)
+            th, thd, thdd = pl.getReal(pv)
+            c.setReal(cv, [r, th, thd, thdd, en])
+            c.doStep(t, STEP)
+            u = c.getReal(cu)[0]
     finally:
         for s in (sig, c, pl):
             s.terminate()

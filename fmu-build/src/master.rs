@@ -6,8 +6,24 @@ use std::path::Path;
 use std::sync::Arc;
 
 use fmi_rs::fmi2::builder::FMU2Builder;
+use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::fmi2::{CS, FMU2};
+
+/// The FMUs' messages on stderr, without their event messages: the instances are made with
+/// loggingOn (an FMU logs nothing otherwise, errors included: FMI 2.0 section 2.1.5), and
+/// fmi-rs's importer has no fmi2SetDebugLogging to turn the logEvents category off.
+struct StatusLogger;
+
+impl Logger for StatusLogger {
+    fn log_call(&self, _status: fmi2Status, _message: &str) {}
+
+    fn log_message(&self, status: fmi2Status, category: &str, message: &str) {
+        if !matches!(status, fmi2Status::Ok | fmi2Status::Pending) {
+            eprintln!("[{status:?}] [{category}] {}", message.trim_end());
+        }
+    }
+}
 
 /// One packaged FMU, unzipped; instances are made from it.
 pub struct Archive {
@@ -36,7 +52,20 @@ impl Archive {
 
     /// A new instance.
     pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
-        let fmu = self.builder.instantiate_cs(name).map_err(|e| format!("{}: instantiate: {e}", self.identifier))?;
+        let b = &self.builder;
+        let cs = b.model_description.coSimulation.as_ref().ok_or_else(|| format!("{}: not CS", self.identifier))?;
+        let fmu = FMU2::<CS>::new(
+            b.unzipdir.path(),
+            &self.identifier,
+            name,
+            &b.model_description.guid,
+            false,
+            true,
+            false,
+            Arc::new(StatusLogger),
+            !cs.canNotUseMemoryManagementFunctions,
+        )
+        .map_err(|e| format!("{}: instantiate: {e}", self.identifier))?;
         Ok(Instance { archive: self, fmu, name: name.to_string() })
     }
 
@@ -89,6 +118,20 @@ impl Instance<'_> {
         params: &[(&str, f64)],
         strings: &[(&str, &str)],
     ) -> Result<(), String> {
+        self.enter(start, stop, params, strings)?;
+        self.exit_initialization()
+    }
+
+    /// setupExperiment, enter initialisation mode and set the start values by name; the
+    /// instance stays in initialisation mode, where a master resolves the initial loop
+    /// (get after set is allowed there, FMI 2.0 section 4.2.4).
+    pub fn enter(
+        &self,
+        start: f64,
+        stop: Option<f64>,
+        params: &[(&str, f64)],
+        strings: &[(&str, &str)],
+    ) -> Result<(), String> {
         check(self.fmu.setupExperiment(None, start, stop), "fmi2SetupExperiment", &self.name)?;
         check(self.fmu.enterInitializationMode(), "fmi2EnterInitializationMode", &self.name)?;
         for (name, value) in strings {
@@ -104,6 +147,11 @@ impl Instance<'_> {
             };
             check(status, &format!("setting {name} = {value}"), &self.name)?;
         }
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization(&self) -> Result<(), String> {
         check(self.fmu.exitInitializationMode(), "fmi2ExitInitializationMode", &self.name)
     }
 

@@ -62,17 +62,19 @@ static INFO: ModelInfo = ModelInfo {
     can_get_and_set_state: true,
 };
 
-/// An input whose setter drops the cached pending tick.
+/// An input, used by the next tick.
 macro_rules! input {
     ($name:literal, $field:ident) => {
         Variable::real($name, |m: &C| m.inputs.$field, Some(|m: &mut C, v: f64| m.inputs_mut().$field = v)).input()
     };
 }
 
-/// An output read from the current tick.
+/// An output of the last committed tick: it changes only in fmi2DoStep (and, before
+/// initialisation ends, with the inputs), so after initialisation it depends on no input
+/// at the same communication point (SPEC.md section 6).
 macro_rules! tick_output {
     ($name:literal, $($field:ident).+ ; $deps:expr) => {
-        Variable::real($name, |m: &C| m.output().$($field).+, None).output($deps)
+        Variable::real($name, |m: &C| m.output().$($field).+, None).output(&[]).initial_dependencies($deps)
     };
 }
 

@@ -7,8 +7,6 @@ pub mod params;
 pub mod riccati;
 pub mod sampling;
 
-use std::cell::Cell;
-
 use serde::{Deserialize, Serialize};
 
 use estimators::{quantize, DoubleDerivative};
@@ -36,7 +34,7 @@ pub struct ControllerInputs {
     pub theta_ref_ddot: f64,
 }
 
-/// One tick's result together with the estimator samples it would commit.
+/// One tick's result together with the estimator samples it commits.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Pending {
     out: TickOutput,
@@ -45,7 +43,11 @@ struct Pending {
     ref_d: (f64, f64),
 }
 
-/// The sampled LQI / LQ-RVI tracker.
+/// The sampled LQI / LQ-RVI tracker (SPEC.md section 6): before [`LqRviController::initialize`]
+/// its outputs show the tick at t0 computed from the current inputs (initialisation mode,
+/// where a master resolves the initial loop); `initialize` commits that tick; afterwards a
+/// step over (t, t + h] commits one tick per instant in it from the inputs held over the
+/// step, and the outputs show the last committed tick, never revised.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct LqRviController {
     /// Parameters.
@@ -58,13 +60,8 @@ pub struct LqRviController {
     measured: DoubleDerivative,
     reference: DoubleDerivative,
     clock: SampleClock,
-    time: f64,
     held: TickOutput,
     initialized: bool,
-    /// The tick at the current sample instant from the current inputs, not yet committed;
-    /// derived (cleared whenever an input changes), so not saved.
-    #[serde(skip)]
-    pending: Cell<Option<Pending>>,
 }
 
 impl LqRviController {
@@ -83,7 +80,8 @@ impl LqRviController {
         }
     }
 
-    /// Checks the parameters, designs the gains and starts the sample clock at `start_time`.
+    /// Checks the parameters, designs the gains, starts the sample clock at `start_time` and
+    /// commits the tick at `start_time` from the inputs set so far.
     pub fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         self.params.validate()?;
         let (gains, residual) = self.compute_gains()?;
@@ -93,10 +91,9 @@ impl LqRviController {
         self.measured = DoubleDerivative::default();
         self.reference = DoubleDerivative::default();
         self.clock = SampleClock::new(start_time, self.params.law.t);
-        self.time = start_time;
         self.held = TickOutput::default();
         self.initialized = true;
-        self.pending.set(None);
+        self.commit_tick();
         Ok(())
     }
 
@@ -118,15 +115,13 @@ impl LqRviController {
         }
     }
 
-    /// Replaces the inputs (the cached pending tick is dropped).
+    /// Replaces the inputs; they are used by the next tick.
     pub fn set_inputs(&mut self, inputs: ControllerInputs) {
         self.inputs = inputs;
-        self.pending.set(None);
     }
 
-    /// Mutable access to the inputs; drops the cached pending tick.
+    /// Mutable access to the inputs.
     pub fn inputs_mut(&mut self) -> &mut ControllerInputs {
-        self.pending.set(None);
         &mut self.inputs
     }
 
@@ -159,47 +154,32 @@ impl LqRviController {
         Pending { out, theta_m, meas_d, ref_d }
     }
 
-    fn pending(&self) -> Pending {
-        if let Some(p) = self.pending.get() {
-            return p;
-        }
-        let p = self.compute_pending();
-        self.pending.set(Some(p));
-        p
-    }
-
-    /// What the outputs show now: at a sample instant, the tick from the current inputs
-    /// (direct feedthrough, not yet committed); between instants, the last tick, held.
+    /// What the outputs show: before initialisation, the tick at t0 from the current inputs
+    /// (nothing is cached, parameters may still change); after it, the last committed tick.
     pub fn output(&self) -> TickOutput {
-        if !self.initialized {
-            // Parameters may still change: nothing is cached before initialisation.
-            self.compute_pending().out
-        } else if self.clock.is_due(self.time) {
-            self.pending().out
-        } else {
+        if self.initialized {
             self.held
+        } else {
+            self.compute_pending().out
         }
     }
 
-    /// Commits the tick at the current instant and moves the clock on.
+    /// Commits the tick at the next instant from the inputs held and moves the clock on.
     fn commit_tick(&mut self) {
-        let p = self.pending();
+        let p = self.compute_pending();
         self.law_state = p.out.state;
         self.measured.commit(p.theta_m, p.meas_d);
         self.reference.commit(self.inputs.theta_ref, p.ref_d);
         self.held = p.out;
         self.clock.advance();
-        self.pending.set(None);
     }
 
     /// Advances from `t` to `t + h` with the inputs held: one tick per sample instant in
-    /// [t, t + h), so any step size is handled exactly.
+    /// (t, t + h], so any step size is handled exactly and u is held between instants.
     pub fn step(&mut self, t: f64, h: f64) {
-        let end = t + h;
-        while self.clock.due_before(end) {
+        while self.clock.due_by(t + h) {
             self.commit_tick();
         }
-        self.time = end;
     }
 
     /// Number of ticks committed so far.

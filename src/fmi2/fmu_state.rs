@@ -1,6 +1,7 @@
 //! FMU state (FMI 2.0 section 2.1.8): a snapshot of plain values with a versioned header
 //! and the GUID, so it round-trips bit-identically into a fresh process and a snapshot of
-//! another model or revision is refused (FMI-EXPORT.md item 10).
+//! another model or revision is refused (FMI-EXPORT.md item 10). A CRC-32 over all the
+//! bytes ends the snapshot, so a corrupted state is refused instead of loaded.
 
 use serde::{Deserialize, Serialize};
 
@@ -10,8 +11,8 @@ use super::model::FmuModel;
 
 /// First bytes of every serialized state.
 const STATE_MAGIC: &[u8; 8] = b"VTOLSTAT";
-/// Layout version of the bytes after the magic.
-const STATE_FORMAT: u16 = 1;
+/// Layout version of the bytes after the magic (2: CRC-32 trailer).
+const STATE_FORMAT: u16 = 2;
 /// Marks a live state object handed to the master.
 const BLOB_MAGIC: u64 = 0x5354_4154_452d_424c; // "STATE-BL"
 
@@ -64,11 +65,21 @@ pub(crate) fn save<M: FmuModel>(inst: &Instance<M>, guid: &str) -> Result<Vec<u8
     };
     let mut out = STATE_MAGIC.to_vec();
     postcard::to_io(&snap, &mut out).map_err(|e| format!("cannot serialize the state: {e}"))?;
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
     Ok(out)
 }
 
 fn decode(bytes: &[u8], guid: &str) -> Result<Snapshot, String> {
-    let body = bytes.strip_prefix(STATE_MAGIC.as_slice()).ok_or("not an FMU state of this exporter (bad header)")?;
+    if !bytes.starts_with(STATE_MAGIC.as_slice()) {
+        return Err("not an FMU state of this exporter (bad header)".into());
+    }
+    let (signed, trailer) = bytes.split_at_checked(bytes.len().saturating_sub(4)).unwrap_or((bytes, &[]));
+    let stored = <[u8; 4]>::try_from(trailer).map(u32::from_le_bytes).map_err(|_| "FMU state truncated")?;
+    if signed.len() < STATE_MAGIC.len() || crc32fast::hash(signed) != stored {
+        return Err("corrupt FMU state: checksum mismatch (the bytes changed after serialization)".into());
+    }
+    let body = &signed[STATE_MAGIC.len()..];
     let snap: Snapshot = postcard::from_bytes(body).map_err(|e| format!("corrupt FMU state: {e}"))?;
     if snap.format != STATE_FORMAT {
         return Err(format!("FMU state format {} is not {STATE_FORMAT}", snap.format));

@@ -17,9 +17,9 @@ pub struct LogCategory {
 pub const LOG_CATEGORIES: [LogCategory; 5] = [
     LogCategory { name: "logEvents", description: "Model events: parameter checks, mode changes, faults" },
     LogCategory { name: "logStatusWarning", description: "Calls that returned fmi2Warning" },
-    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard (always logged)" },
-    LogCategory { name: "logStatusError", description: "Calls that returned fmi2Error (always logged)" },
-    LogCategory { name: "logStatusFatal", description: "Calls that returned fmi2Fatal (always logged)" },
+    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard" },
+    LogCategory { name: "logStatusError", description: "Calls that returned fmi2Error" },
+    LogCategory { name: "logStatusFatal", description: "Calls that returned fmi2Fatal" },
 ];
 
 const EVENTS: u32 = 1 << 0;
@@ -70,19 +70,18 @@ impl Logger {
         Ok(())
     }
 
-    /// Logs `msg` with `status`; errors and fatals always go out, the rest only when their
-    /// category is enabled.
+    /// Logs `msg` with `status` when its category is enabled (FMI 2.0 section 2.1.5: the
+    /// logger is called only for the categories that loggingOn and fmi2SetDebugLogging
+    /// enabled, errors included, as the Reference FMUs do).
     pub fn log(&self, status: Fmi2Status, msg: &str) {
         let (category, bit) = match status {
             Fmi2Status::Ok | Fmi2Status::Pending => ("logEvents", EVENTS),
             Fmi2Status::Warning => ("logStatusWarning", WARNING),
-            Fmi2Status::Discard => ("logStatusDiscard", DISCARD | ALL),
-            Fmi2Status::Error => ("logStatusError", ERROR | ALL),
-            Fmi2Status::Fatal => ("logStatusFatal", FATAL | ALL),
+            Fmi2Status::Discard => ("logStatusDiscard", DISCARD),
+            Fmi2Status::Error => ("logStatusError", ERROR),
+            Fmi2Status::Fatal => ("logStatusFatal", FATAL),
         };
-        // A discarded step always says why: the master must know it has to stop.
-        let always = matches!(status, Fmi2Status::Discard | Fmi2Status::Error | Fmi2Status::Fatal);
-        if !always && self.enabled & bit == 0 {
+        if self.enabled & bit == 0 {
             return;
         }
         self.emit(status, category, msg);

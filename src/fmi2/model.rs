@@ -106,6 +106,11 @@ pub trait FmuModel: Sized + Send + 'static {
     /// A model with every start value (also what fmi2Reset returns to).
     fn new(env: &ModelEnv) -> Self;
 
+    /// fmi2SetupExperiment and fmi2EnterInitializationMode: the start time, so that the
+    /// initial unknowns read in initialisation mode have their values at startTime (FMI 2.0
+    /// section 4.2.4), not at t = 0.
+    fn set_start_time(&mut self, _start_time: f64) {}
+
     /// fmi2ExitInitializationMode: check parameters, set up the initial state.
     fn initialize(&mut self, start_time: f64, log: &mut ModelLog) -> Result<(), ModelError>;
 

@@ -148,8 +148,9 @@ fn write<M: FmuModel>(guid: &str) -> String {
 }
 
 /// ModelStructure (FMI 2.0 section 2.2.8): every output with the inputs it depends on
-/// directly, then the initial unknowns (outputs and calculated parameters, which may depend
-/// on any parameter or input, as an absent `dependencies` says).
+/// directly at a communication point, then the initial unknowns (outputs and calculated
+/// parameters): with the inputs and parameters they depend on in initialisation mode where
+/// the model declares them, otherwise without `dependencies` (may depend on every known).
 fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
     let index_of = |name: &str| {
         vars.iter().position(|x| x.name == name).map(|p| (p + 1).to_string()).unwrap_or_else(|| format!("?{name}"))
@@ -175,7 +176,22 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io:
     if !initial.is_empty() {
         w.create_element("InitialUnknowns").write_inner_content(|w| {
             for &i in &initial {
-                w.create_element("Unknown").with_attribute(("index", (i + 1).to_string().as_str())).write_empty()?;
+                let index = (i + 1).to_string();
+                let element = w.create_element("Unknown").with_attribute(("index", index.as_str()));
+                match vars[i].initial_depends_on {
+                    // Knowns in initialisation mode: the inputs named, and every parameter
+                    // (all are initial="exact"), listed in index order.
+                    Some(inputs) => {
+                        let deps: Vec<String> = (0..vars.len())
+                            .filter(|&j| vars[j].causality == Causality::Parameter || inputs.contains(&vars[j].name))
+                            .map(|j| (j + 1).to_string())
+                            .collect();
+                        element.with_attribute(("dependencies", deps.join(" ").as_str())).write_empty()?;
+                    }
+                    None => {
+                        element.write_empty()?;
+                    }
+                }
             }
             Ok(())
         })?;

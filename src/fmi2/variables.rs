@@ -115,8 +115,13 @@ pub struct Variable<M> {
     pub min: Option<f64>,
     /// Upper bound, inclusive.
     pub max: Option<f64>,
-    /// For outputs: the inputs it depends on directly within a step (direct feedthrough).
+    /// For outputs: the inputs it depends on directly at a communication point after
+    /// initialisation (direct feedthrough; ModelStructure/Outputs).
     pub depends_on: &'static [&'static str],
+    /// For outputs: the inputs it depends on in initialisation mode, when they differ from
+    /// `depends_on` (ModelStructure/InitialUnknowns, which then also list every parameter);
+    /// `None` writes no `dependencies`, which says "may depend on every known".
+    pub initial_depends_on: Option<&'static [&'static str]>,
 }
 
 impl<M> Variable<M> {
@@ -132,6 +137,7 @@ impl<M> Variable<M> {
             min: None,
             max: None,
             depends_on: &[],
+            initial_depends_on: None,
         }
     }
 
@@ -182,6 +188,13 @@ impl<M> Variable<M> {
     pub const fn output(mut self, depends_on: &'static [&'static str]) -> Self {
         self.causality = Causality::Output;
         self.depends_on = depends_on;
+        self
+    }
+
+    /// The inputs an output depends on in initialisation mode (FMI 2.0 section 2.2.8:
+    /// get after set is allowed there, so a master resolves the initial loop with them).
+    pub const fn initial_dependencies(mut self, depends_on: &'static [&'static str]) -> Self {
+        self.initial_depends_on = Some(depends_on);
         self
     }
 

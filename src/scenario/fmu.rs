@@ -86,6 +86,10 @@ impl FmuModel for ScenarioSignals {
         ScenarioSignals::default()
     }
 
+    fn set_start_time(&mut self, start_time: f64) {
+        self.time = start_time;
+    }
+
     fn initialize(&mut self, start_time: f64, log: &mut ModelLog) -> Result<(), ModelError> {
         ScenarioSignals::initialize(self, start_time).map_err(ModelError::error)?;
         log.event(format!("ScenarioSignals: scenario {} ({})", self.scenario.id.letter(), self.scenario.id.what()));

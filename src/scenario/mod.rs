@@ -144,11 +144,9 @@ impl Default for Scenario {
     }
 }
 
-/// Tolerance for "at or after" an event time: masters accumulate time by addition.
-const TIME_TOL: f64 = 1e-9;
-
+/// "At or after" an event time, with the tolerance of accumulated time (crate::time).
 fn at_or_after(t: f64, event: f64) -> bool {
-    t >= event - TIME_TOL
+    t >= event - crate::time::time_tolerance(event)
 }
 
 impl Scenario {
@@ -209,7 +207,7 @@ impl Scenario {
         if self.id != ScenarioId::C || !at_or_after(t, 0.0) {
             return 0.0;
         }
-        let i = ((t + TIME_TOL) / NOISE_HOLD).floor() as usize;
+        let i = ((t + crate::time::time_tolerance(t)) / NOISE_HOLD).floor() as usize;
         noise_c().get(i).copied().unwrap_or(0.0)
     }
 

@@ -152,7 +152,7 @@ impl<'a> Inst<'a> {
         let cb = Box::new(callbacks(&sink));
         let n = CString::new(name).unwrap();
         let c = unsafe {
-            (fmu.api.instantiate)(n.as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), fmu.resources.as_ptr(), &*cb, 0, 0)
+            (fmu.api.instantiate)(n.as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), fmu.resources.as_ptr(), &*cb, 0, 1)
         };
         assert!(!c.is_null(), "instantiate {}", fmu.name);
         Inst { fmu, c, sink, _cb: cb, freed: false }

@@ -66,12 +66,24 @@ impl<M: FmuModel> Inst<M> {
         Self::try_new(name, &guid::<M>(), FMI2_CO_SIMULATION).expect("instantiate")
     }
 
+    /// loggingOn = true: every category enabled (FMI 2.0 section 2.1.5).
     pub fn try_new(name: &str, g: &str, kind: c_int) -> Result<Self, Vec<(i32, String, String)>> {
+        Self::try_new_logging(name, g, kind, true)
+    }
+
+    pub fn try_new_logging(
+        name: &str,
+        g: &str,
+        kind: c_int,
+        logging_on: bool,
+    ) -> Result<Self, Vec<(i32, String, String)>> {
         let sink: Box<Sink> = Box::new(Mutex::new(Vec::new()));
         let cb = Box::new(callbacks(&sink));
         let name = CString::new(name).unwrap();
         let g = CString::new(g).unwrap();
-        let c = unsafe { api::instantiate::<M>(name.as_ptr(), kind, g.as_ptr(), c"file:///tmp".as_ptr(), &*cb, 0, 0) };
+        let c = unsafe {
+            api::instantiate::<M>(name.as_ptr(), kind, g.as_ptr(), c"file:///tmp".as_ptr(), &*cb, 0, logging_on as i32)
+        };
         if c.is_null() {
             let msgs = sink.lock().unwrap().clone();
             return Err(msgs);

@@ -94,7 +94,7 @@ def recording_callbacks(messages):
 class Slave:
     """An FMU2Slave with value references looked up by name."""
 
-    def __init__(self, name="AeroPendulum", instance="fmpy"):
+    def __init__(self, name="AeroPendulum", instance="fmpy", logging_on=True):
         path = fmu_path(name)
         self.md = read_model_description(path)
         self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -104,7 +104,7 @@ class Slave:
                              modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance)
         self.messages = []
         self.callbacks = recording_callbacks(self.messages)
-        self.fmu.instantiate(callbacks=self.callbacks)
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
 
     def set(self, params):
         for k, v in params.items():
@@ -113,8 +113,8 @@ class Slave:
             else:
                 self.fmu.setReal([self.vrs[k]], [float(v)])
 
-    def start(self, params, exit=True):
-        self.fmu.setupExperiment(startTime=0.0)
+    def start(self, params, exit=True, start_time=0.0):
+        self.fmu.setupExperiment(startTime=start_time)
         self.fmu.enterInitializationMode()
         self.set(params)
         if exit:
@@ -129,6 +129,44 @@ class Slave:
         restore_default_logger()
 
 
+
+
+SIG_OUT = ["theta_ref", "u_dist", "tau_d", "e_noise"]
+PLANT_OUT = ["theta", "thetadot", "thetaddot"]
+CTRL_IN = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"]
+
+
+def strict_gauss_seidel(sig, ctl, plant, n, h):
+    """The zero-delay loop in the call order FMI 2.0 section 4.2.4 allows (SPEC.md section 6):
+    the three slaves come in initialisation mode (`start(..., exit=False)`); signals and plant
+    end it, their initial outputs go into the controller, which then ends it (its tick at t0);
+    then per step: plant gets u(t) and the disturbances at t, signals and plant step over
+    (t, t + h], their outputs at t + h go into the controller, which steps over the same
+    interval, and u(t + h) is read. Yields (t, r, u_dist, tau_d, e_noise, theta, thetadot,
+    thetaddot, u) at t_k = k h, k = 0..n; no output is read after a set without a step."""
+    sv = [sig.vrs[x] for x in SIG_OUT]
+    pv = [plant.vrs[x] for x in PLANT_OUT]
+    cv = [ctl.vrs[x] for x in CTRL_IN]
+    cu, pu, pd = [ctl.vrs["u"]], [plant.vrs["u"]], [plant.vrs["u_dist"], plant.vrs["tau_d"]]
+    sig.fmu.exitInitializationMode()
+    plant.fmu.exitInitializationMode()
+    r, ud, td, en = sig.fmu.getReal(sv)
+    th, thd, thdd = plant.fmu.getReal(pv)
+    ctl.fmu.setReal(cv, [r, th, thd, thdd, en])
+    ctl.fmu.exitInitializationMode()
+    u = ctl.fmu.getReal(cu)[0]
+    yield 0.0, r, ud, td, en, th, thd, thdd, u
+    for k in range(n):
+        t = k * h
+        plant.fmu.setReal(pu + pd, [u, ud, td])
+        sig.fmu.doStep(t, h)
+        plant.fmu.doStep(t, h)
+        r, ud, td, en = sig.fmu.getReal(sv)
+        th, thd, thdd = plant.fmu.getReal(pv)
+        ctl.fmu.setReal(cv, [r, th, thd, thdd, en])
+        ctl.fmu.doStep(t, h)
+        u = ctl.fmu.getReal(cu)[0]
+        yield (k + 1) * h, r, ud, td, en, th, thd, thdd, u
 
 
 @pytest.fixture(autouse=True)

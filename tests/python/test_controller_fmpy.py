@@ -17,16 +17,21 @@ def test_lqi_matches_ctrl_lqi_csv():
     g = Golden("ctrl_lqi.csv")
     k = [float(x) for x in g.params["K"].split()]
     s = Slave("LqRviController", "lqi")
-    s.start({"controller": LQI, "gain_source": EXPLICIT, "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
-             "k_eps": k[3], "u_max": g.param("umax"), "T": g.param("T")})
     T = g.param("T")
     ins = ["theta", "thetadot", "thetaddot", "theta_ref"]
     outs = ["e", "eps", "u_raw", "u"]
     got = []
+    # Row 0 in initialisation mode (the tick at t0); row i set before the step (t_i-1, t_i]:
+    # outputs are read only after a step (FMI 2.0 section 4.2.4, SPEC.md section 6).
+    s.start({"controller": LQI, "gain_source": EXPLICIT, "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
+             "k_eps": k[3], "u_max": g.param("umax"), "T": g.param("T")}, exit=False)
     for i, row in enumerate(g.data):
         s.fmu.setReal([s.vrs[n] for n in ins], [row[g.columns.index(n)] for n in ins])
+        if i == 0:
+            s.fmu.exitInitializationMode()
+        else:
+            s.fmu.doStep((i - 1) * T, T)
         got.append(s.get(outs))
-        s.fmu.doStep(i * T, T)
     s.close()
     got = np.array(got)
     for j, col in enumerate(outs):
@@ -43,12 +48,15 @@ def test_estimators_match_estimators_csv_through_u(source, tau, suffix):
         s = Slave("LqRviController", "est")
         gains = {"k_th": 0.0, "k_thd": 0.0, "k_thdd": 0.0, "k_eps": 0.0, gain: 1.0}
         s.start({"controller": LQI, "gain_source": EXPLICIT, "u_max": 1e9, "derivative_source": source,
-                 "tau": tau, "encoder_cpr": int(g.param("cpr")), **gains})
+                 "tau": tau, "encoder_cpr": int(g.param("cpr")), **gains}, exit=False)
         u = []
         for i, x in enumerate(g["x"]):
             s.fmu.setReal([s.vrs["theta"]], [x])
+            if i == 0:
+                s.fmu.exitInitializationMode()
+            else:
+                s.fmu.doStep((i - 1) * T, T)
             u.append(-s.get(["u"])[0])
-            s.fmu.doStep(i * T, T)
         s.close()
         err = np.abs(np.array(u) - g[col]).max()
         assert err <= 1e-12, f"{col}: {err:.3e}"
@@ -103,8 +111,8 @@ def test_steps_spanning_several_samples_run_every_tick():
 
 
 def test_steps_that_are_not_multiples_of_t_are_handled_exactly():
-    # 0.003 s steps: 0.012 s = 4 steps covers instants 0, 2, 4, 6, 8, 10 ms (six ticks), like
-    # six 2 ms steps; both then show the pending tick at t = 12 ms.
+    # 0.003 s steps: 0.012 s = 4 steps covers the instants 2, 4, ..., 12 ms (six ticks, after
+    # the one at t0), like six 2 ms steps.
     assert run_constant(0.003, 4) == run_constant(0.002, 6)
 
 
@@ -114,5 +122,6 @@ def test_simulate_fmu_with_its_default_step_size():
                        output=["u", "eps"], stop_time=4.0)
     eps = res["eps"][-1]
     # Arm held at 0: e = 60 deg; LQ-RVI's modulator sees edot = 0 after the step, so eps
-    # integrates e at 500 Hz (one tick is not yet committed at t = 4 s: 2000 ticks).
+    # integrates e at 500 Hz: the ticks at 2 ms .. 4 s (at t0 the reference's impulse rate
+    # gives m = 0).
     assert eps == pytest.approx(np.radians(60) * 0.002 * 2000 * 1.0, rel=1e-3)

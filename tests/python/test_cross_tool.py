@@ -15,7 +15,7 @@ from fmpy import simulate_fmu
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
-from conftest import DIST, ROOT, Slave
+from conftest import DIST, ROOT, Slave, strict_gauss_seidel
 
 RUNNER = ROOT / "target" / "release" / "fmu-build"
 SSP = DIST / "AeroPendulumLoop.ssp"
@@ -66,7 +66,8 @@ def parameters_for(scenario, controller):
 
 
 def hand_written_gauss_seidel(scenario, controller):
-    """signals -> plant outputs -> controller -> u -> plant, then step all: no delay."""
+    """Signals and plant step first, then the controller sees them at t + h: no delay, in
+    the call order FMI 2.0 allows (conftest.strict_gauss_seidel)."""
     ps = parameters_for(scenario, controller)
     start = {"signals": {}, "controller": {}, "plant": {}}
     for p in ps.parameters:
@@ -76,28 +77,11 @@ def hand_written_gauss_seidel(scenario, controller):
     ctl = Slave("LqRviController", "controller")
     plant = Slave("AeroPendulum", "plant")
     for s, name in [(sig, "signals"), (ctl, "controller"), (plant, "plant")]:
-        s.start(start[name])
-    sv = [sig.vrs[n] for n in ["theta_ref", "u_dist", "tau_d", "e_noise"]]
-    pv = [plant.vrs[n] for n in ["theta", "thetadot", "thetaddot"]]
-    cv = [ctl.vrs[n] for n in ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"]]
-    theta, u = [], []
-    for k in range(30001):
-        t = k * T
-        r, ud, td, en = sig.fmu.getReal(sv)
-        plant.fmu.setReal([plant.vrs["u_dist"], plant.vrs["tau_d"]], [ud, td])
-        th, thd, thdd = plant.fmu.getReal(pv)
-        ctl.fmu.setReal(cv, [r, th, thd, thdd, en])
-        uk = ctl.fmu.getReal([ctl.vrs["u"]])[0]
-        plant.fmu.setReal([plant.vrs["u"]], [uk])
-        theta.append(th)
-        u.append(uk)
-        if k == 30000:
-            break
-        for s in (sig, ctl, plant):
-            s.fmu.doStep(t, T)
+        s.start(start[name], exit=False)
+    rows = list(strict_gauss_seidel(sig, ctl, plant, 30000, T))
     for s in (sig, ctl, plant):
         s.close()
-    return np.array(theta), np.array(u)
+    return np.array([r[5] for r in rows]), np.array([r[8] for r in rows])
 
 
 @pytest.mark.parametrize("scenario", ["A", "D"])
@@ -127,9 +111,11 @@ def test_simulate_ssp_matches_the_runner_with_jacobi(jacobi, scenario, controlle
 def test_fmucontainer_from_the_ssp_runs_in_fmpy(jacobi, tmp_path):
     """fmucontainer packs the .ssp's FMUs into one FMU. Its SSD reader ignores
     ParameterBindings, so the bound preset is added as container start values through the
-    toolbox's own API. Its links start from the initial outputs rather than from 0, so its
-    loop runs one communication step ahead of simulate_ssp's; scenario A is time-invariant
-    after t = 0, so the trajectories then agree exactly under a one-sample shift."""
+    toolbox's own API. Its links start from the initial outputs rather than from 0, so the
+    controller first acts on the reference at t = 2 ms in it and at 6 ms in simulate_ssp (whose
+    connections start at 0 and carry each value one step): its loop runs two communication
+    steps ahead. Scenario A is time-invariant after t = 0, so the trajectories then agree
+    exactly under a two-sample shift."""
     from fmu_manipulation_toolbox.assembly import Assembly
     shutil.copy(SSP, tmp_path / SSP.name)
     assembly = Assembly(SSP.name, default_step_size=T, fmu_directory=tmp_path)
@@ -145,8 +131,8 @@ def test_fmucontainer_from_the_ssp_runs_in_fmpy(jacobi, tmp_path):
                        output=["aeropendulum.theta", "lqrvicontroller.u"])
     ours = load(jacobi, "A", "lqrvi")
     assert len(res) == len(ours)
-    assert np.abs(res["aeropendulum.theta"][:-1] - ours["theta"][1:]).max() <= 1e-12
-    assert np.abs(res["lqrvicontroller.u"][:-1] - ours["u"][1:]).max() <= 1e-12
+    assert np.abs(res["aeropendulum.theta"][:-2] - ours["theta"][2:]).max() <= 1e-12
+    assert np.abs(res["lqrvicontroller.u"][:-2] - ours["u"][2:]).max() <= 1e-12
 
 
 def test_ssd_validates_against_the_ssp_1_0_schema(tmp_path):

@@ -72,7 +72,7 @@ def test_bad_parameters_fail_initialisation_with_the_name():
     msgs = []
     with pytest.raises(Exception):
         simulate_fmu(fmu_path("AeroPendulum"), start_values={"J": 0.0}, stop_time=0.1,
-                     logger=lambda *a: msgs.append(a))
+                     debug_logging=True, logger=lambda *a: msgs.append(a))
     text = " ".join(str(m[4]) for m in msgs)
     assert "J = 0" in text, text
 

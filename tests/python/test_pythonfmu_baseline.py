@@ -38,8 +38,8 @@ def test_the_pythonfmu_lqi_computes_what_ours_computes(tmp_path):
         t = k * h
         x = [1.0, math.sin(0.7 * t), 0.7 * math.cos(0.7 * t), -0.49 * math.sin(0.7 * t), 1e-3 * math.sin(13 * t)]
         ours.fmu.setReal([ours.vrs[n] for n in INPUTS], x)
-        u_ours = ours.get(["u"])[0]
         ours.fmu.doStep(t, h)
+        u_ours = ours.get(["u"])[0]
         py.setReal([pvr[n] for n in INPUTS], x)
         py.doStep(t, h)
         u_py = py.getReal([pvr["u"]])[0]

@@ -75,8 +75,8 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
     let _ = writeln!(md, "## Cost of one co-simulation step\n");
     let _ = writeln!(
         md,
-        "Set the inputs, get the outputs, fmi2DoStep (the Gauss-Seidel order: the controller's u is direct\n\
-         feedthrough, read before the step commits its tick), through the C ABI from a Rust master (fmi-rs over"
+        "Set the inputs, fmi2DoStep, get the outputs (the only order FMI 2.0 section 4.2.4 allows after\n\
+         initialisation; the controller computes its tick in the step), through the C ABI from a Rust master (fmi-rs over"
     );
     let _ = writeln!(
         md,

@@ -147,11 +147,10 @@ pub fn child(pythonfmu: &Path, ours: &Path, steps: u64) -> Result<(), String> {
     for s in 0..agreement_steps {
         let t = s as f64 * h;
         let x = [1.0, (0.7 * t).sin(), 0.7 * (0.7 * t).cos(), -0.49 * (0.7 * t).sin(), 1e-3 * (13.0 * t).sin()];
-        // Ours is direct feedthrough: u at t is read before the step commits the tick;
-        // the PythonFMU computes the tick in do_step.
+        // Both compute the tick in the step from the inputs set before it (SPEC.md section 6).
         o.set(&oi, &x)?;
-        o.get(&ou, &mut uo)?;
         o.step(t, h)?;
+        o.get(&ou, &mut uo)?;
         p.set(&pi, &x)?;
         p.step(t, h)?;
         p.get(&pu, &mut up)?;

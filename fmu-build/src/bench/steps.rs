@@ -24,8 +24,8 @@ pub struct StepCost {
     pub direct: f64,
 }
 
-/// ns per set-inputs, get-outputs, fmi2DoStep cycle of `inst` (median of 5 runs of `n`): the
-/// Gauss-Seidel order, in which a direct-feedthrough output is read before the step commits it.
+/// ns per set-inputs, fmi2DoStep, get-outputs cycle of `inst` (median of 5 runs of `n`): the
+/// order FMI 2.0 section 4.2.4 allows after initialisation, which both masters use.
 pub fn c_abi_step(inst: &Instance, inputs: &[u32], outputs: &[u32], n: u64, t0: f64, h: f64) -> Result<f64, String> {
     let mut out = vec![0.0; outputs.len()];
     let vals = vec![0.5; inputs.len()];
@@ -34,7 +34,7 @@ pub fn c_abi_step(inst: &Instance, inputs: &[u32], outputs: &[u32], n: u64, t0: 
     let ns = ns_per(n, 5, || {
         for _ in 0..n {
             if let Err(e) =
-                inst.set(inputs, &vals).and_then(|_| inst.get(outputs, &mut out)).and_then(|_| inst.step(t, h))
+                inst.set(inputs, &vals).and_then(|_| inst.step(t, h)).and_then(|_| inst.get(outputs, &mut out))
             {
                 err = Err(e);
                 return;
@@ -88,8 +88,8 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
                 e_noise: 0.5,
                 ..Default::default()
             });
-            acc += c.output().u;
             c.step(t, 0.002);
+            acc += c.output().u;
             t += 0.002;
         }
     });

@@ -3,13 +3,18 @@
 
 use crate::master::Instance;
 
-/// How the master orders the exchange.
+/// How the master orders the exchange. Both obey FMI 2.0 section 4.2.4: after
+/// initialisation an instance's outputs are read only after its fmi2DoStep, never after an
+/// fmi2SetXXX without a step in between.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Master {
-    /// Plant outputs -> controller inputs -> u -> plant, then step all: no delay.
+    /// Signals and plant step over (t, t + h] first, their outputs at t + h go into the
+    /// controller, which then steps over the same interval: its tick at t + h sees the
+    /// plant at t + h, so the loop has no delay (SPEC.md section 6).
     GaussSeidel,
-    /// Every connection carries the value of the previous communication point (and 0 before
-    /// the first one), as SSP masters such as fmpy's simulate_ssp do: one step of delay.
+    /// Every FMU steps from the values of t; every connection carries the value of the
+    /// previous communication point (and 0 before the first one), as SSP masters such as
+    /// fmpy's simulate_ssp do: one sample of delay.
     Jacobi,
 }
 
@@ -125,34 +130,50 @@ impl<'a> Loop<'a> {
         self.controller.get(&self.ctrl_out, c)
     }
 
-    /// Runs `n` steps of `h` from t = 0 and records n + 1 rows; `on_step` sees each k.
+    /// Ends initialisation of the three instances (all in initialisation mode). Gauss-Seidel:
+    /// signals and plant first, then their initial outputs go into the controller while it
+    /// is still in initialisation mode, so its tick at t0 sees them. Jacobi: every
+    /// connection starts at 0, as in fmpy's simulate_ssp.
+    pub fn initialize(&self, master: Master) -> Result<(), String> {
+        self.signals.exit_initialization()?;
+        self.plant.exit_initialization()?;
+        if master == Master::GaussSeidel {
+            let (mut s, mut p) = ([0.0; 4], [0.0; 4]);
+            self.signals.get(&self.sig_out, &mut s)?;
+            self.plant.get(&self.plant_out, &mut p[..self.plant_out.len()])?;
+            self.controller.set(&self.ctrl_in, &[s[0], p[0], p[1], p[2], s[3]])?;
+        }
+        self.controller.exit_initialization()
+    }
+
+    /// Runs `n` steps of `h` from t = 0 (after `initialize`) and records n + 1 rows; `on_step`
+    /// sees each k.
     pub fn run(&self, master: Master, h: f64, n: usize, mut on_step: impl FnMut(usize)) -> Result<Trace, String> {
         let has_current = self.plant_out.len() == 4;
         let mut rows = Vec::with_capacity(n + 1);
         let (mut s, mut p, mut c) = ([0.0; 4], [0.0; 4], [0.0; 9]);
+        self.read(&mut s, &mut p, &mut c)?;
+        rows.push(Self::row(0.0, &s, &p, &c, has_current));
         match master {
             Master::GaussSeidel => {
-                for k in 0..=n {
+                for k in 0..n {
                     let t = k as f64 * h;
-                    self.signals.get(&self.sig_out, &mut s)?;
-                    self.set_plant_disturbances(&s)?;
-                    self.plant.get(&self.plant_out, &mut p[..self.plant_out.len()])?;
-                    self.controller.set(&self.ctrl_in, &[s[0], p[0], p[1], p[2], s[3]])?;
-                    self.controller.get(&self.ctrl_out, &mut c)?;
+                    // The plant holds u(t) and the disturbances at t over (t, t + h].
                     self.plant.set(&[self.plant_u], &[c[0]])?;
-                    rows.push(Self::row(t, &s, &p, &c, has_current));
-                    if k == n {
-                        break;
-                    }
+                    self.set_plant_disturbances(&s)?;
                     self.signals.step(t, h)?;
-                    self.controller.step(t, h)?;
                     self.plant.step(t, h)?;
+                    self.signals.get(&self.sig_out, &mut s)?;
+                    self.plant.get(&self.plant_out, &mut p[..self.plant_out.len()])?;
+                    // The controller's tick at t + h from the plant and signals at t + h.
+                    self.controller.set(&self.ctrl_in, &[s[0], p[0], p[1], p[2], s[3]])?;
+                    self.controller.step(t, h)?;
+                    self.controller.get(&self.ctrl_out, &mut c)?;
+                    rows.push(Self::row((k + 1) as f64 * h, &s, &p, &c, has_current));
                     on_step(k);
                 }
             }
             Master::Jacobi => {
-                self.read(&mut s, &mut p, &mut c)?;
-                rows.push(Self::row(0.0, &s, &p, &c, has_current));
                 // Every connection starts at 0 and then carries the previous point's value.
                 let (mut cs, mut cp, mut cc) = ([0.0; 4], [0.0; 4], [0.0; 9]);
                 for k in 0..n {

@@ -95,19 +95,23 @@ pub fn run_one(
     let plant = archives.plant.instantiate(&format!("plant_{name}"))?;
     let n = (opts.duration / STEP).round() as usize;
     let stop = Some(n as f64 * STEP);
-    signals.initialize(0.0, stop, &presets::signal_params(&scenario))?;
+    // Every instance enters initialisation mode with its start values; the loop then
+    // resolves the initial values and ends initialisation (Loop::initialize).
+    signals.enter(0.0, stop, &presets::signal_params(&scenario), &[])?;
     let mut ctrl_params = presets::controller_params(opts.preset, controller, opts.rvi_form);
     if controller == Controller::Lqrvi {
         ctrl_params.extend(opts.lqrvi_extra.iter().map(|(k, v)| (k.as_str(), *v)));
     }
-    ctrl.initialize(0.0, stop, &ctrl_params)?;
+    ctrl.enter(0.0, stop, &ctrl_params, &[])?;
     let mut plant_params = presets::plant_params(opts.preset, &scenario);
     plant_params.retain(|(name, _)| plant.has(name));
     let extra: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();
     plant_params.extend(extra);
     let strings: Vec<(&str, &str)> = opts.plant_strings.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
-    plant.initialize_with(0.0, stop, &plant_params, &strings)?;
-    let trace = Loop::new(&signals, &ctrl, &plant)?.run(opts.master, STEP, n, on_step)?;
+    plant.enter(0.0, stop, &plant_params, &strings)?;
+    let closed_loop = Loop::new(&signals, &ctrl, &plant)?;
+    closed_loop.initialize(opts.master)?;
+    let trace = closed_loop.run(opts.master, STEP, n, on_step)?;
     for inst in [&signals, &ctrl, &plant] {
         inst.terminate();
     }

@@ -164,6 +164,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
             inst.start_time = start_time;
             inst.time = start_time;
             inst.stop_time = stop;
+            inst.model.set_start_time(start_time);
             Ok(Fmi2Status::Ok)
         })
     }
@@ -176,6 +177,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::EnterInitializationMode, |inst| {
+            inst.model.set_start_time(inst.start_time);
             inst.state = LifeState::InitializationMode;
             Ok(Fmi2Status::Ok)
         })

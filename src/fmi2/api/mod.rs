@@ -138,17 +138,33 @@ pub(super) fn check_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: 
     Err(format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name))
 }
 
-pub(super) fn check_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Result<(), String> {
+/// Why a value was refused: most reasons are errors; a value outside the variable's
+/// [min, max] is a discard (FMI 2.0 section 2.2.7: the instance is fine, only this value is
+/// not taken).
+pub(super) enum Refusal {
+    /// Logged under logStatusError, fmi2Error.
+    Error(String),
+    /// Logged under logStatusDiscard, fmi2Discard.
+    Discard(String),
+}
+
+impl From<String> for Refusal {
+    fn from(reason: String) -> Self {
+        Refusal::Error(reason)
+    }
+}
+
+pub(super) fn check_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Result<(), Refusal> {
     if !x.is_finite() {
-        return Err(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
+        return Err(Refusal::Error(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name)));
     }
     if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-        return Err(format!(
-            "value {x} for '{}' (vr {vr}) is outside [{}, {}]",
+        return Err(Refusal::Discard(format!(
+            "value {x} for '{}' (vr {vr}) is outside [{}, {}] and was not set",
             v.name,
             v.min.map_or("-inf".into(), |m| m.to_string()),
             v.max.map_or("inf".into(), |m| m.to_string())
-        ));
+        )));
     }
     Ok(())
 }

@@ -5,6 +5,7 @@ use std::ffi::c_int;
 use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmi2::model::FmuModel;
+use crate::time::time_tolerance;
 
 /// A function that this FMU declares it does not provide: logged, fmi2Error.
 ///
@@ -55,26 +56,31 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_pri
     }
 }
 
-/// Tolerance for comparing communication points: masters accumulate time by repeated
-/// addition, so allow a few ulps of drift per step over long runs.
-pub fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
-
 /// fmi2GetStatus / fmi2GetIntegerStatus / fmi2GetStringStatus: only meaningful for
-/// asynchronous steps, which this FMU does not run.
+/// asynchronous steps, which this FMU does not run; section 4.2.3: a status the FMU cannot
+/// give returns fmi2Discard (the instance is fine, fmi2Error would oblige a reset).
 ///
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn status_unsupported<M: FmuModel>(c: Fmi2Component, call: Call, kind: c_int) -> Fmi2Status {
     unsafe {
-        with_instance::<M>(c, call, |_| {
-            Err(format!(
-                "status kind {kind} is not provided (fmi2DoStep is synchronous; \
-                 use fmi2GetRealStatus(fmi2LastSuccessfulTime) or fmi2GetBooleanStatus(fmi2Terminated))"
+        with_instance::<M>(c, call, |inst| {
+            Ok(status_not_available(
+                inst,
+                call,
+                format!(
+                    "status kind {kind} is not provided (fmi2DoStep is synchronous; \
+                     use fmi2GetRealStatus(fmi2LastSuccessfulTime) or fmi2GetBooleanStatus(fmi2Terminated))"
+                ),
             ))
         })
     }
+}
+
+/// Logs why a status is not available and returns fmi2Discard (section 4.2.3).
+fn status_not_available<M: FmuModel>(inst: &mut Instance<M>, call: Call, why: String) -> Fmi2Status {
+    inst.logger.log(Fmi2Status::Discard, &format!("{}: {why}", call.name()));
+    Fmi2Status::Discard
 }
 
 /// fmi2GetRealStatus: fmi2LastSuccessfulTime.
@@ -88,7 +94,8 @@ pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value:
                 return Err("value pointer is null".into());
             }
             if kind != status_kind::LAST_SUCCESSFUL_TIME {
-                return Err(format!("status kind {kind} is not a Real status (use fmi2LastSuccessfulTime)"));
+                let why = format!("status kind {kind} is not a Real status (use fmi2LastSuccessfulTime)");
+                return Ok(status_not_available(inst, Call::GetRealStatus, why));
             }
             *value = inst.last_successful_time;
             Ok(Fmi2Status::Ok)
@@ -107,7 +114,8 @@ pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: c_int, val
                 return Err("value pointer is null".into());
             }
             if kind != status_kind::TERMINATED {
-                return Err(format!("status kind {kind} is not a Boolean status (use fmi2Terminated)"));
+                let why = format!("status kind {kind} is not a Boolean status (use fmi2Terminated)");
+                return Ok(status_not_available(inst, Call::GetBooleanStatus, why));
             }
             *value = if inst.terminate_requested { FMI2_TRUE } else { FMI2_FALSE };
             Ok(Fmi2Status::Ok)

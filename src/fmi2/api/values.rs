@@ -81,7 +81,8 @@ pub unsafe fn get_string<M: FmuModel>(
 
 /// The two passes of every fmi2SetXxx: `validate` checks each value (type, settable in this
 /// state, range) and `apply` writes them only once all are accepted, so a refused call loses
-/// nothing and changes nothing; no allocation on the per-step path.
+/// nothing and changes nothing (fmi2Error, or fmi2Discard for a value outside [min, max]);
+/// no allocation on the per-step path.
 ///
 /// # Safety
 /// See `with_instance`; the arrays must hold `nvr` elements.
@@ -91,7 +92,7 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    validate: impl Fn(&mut Instance<M>, &'static Variable<M>, Fmi2ValueReference, T) -> Result<(), String>,
+    validate: impl Fn(&mut Instance<M>, &'static Variable<M>, Fmi2ValueReference, T) -> Result<(), Refusal>,
     apply: impl Fn(&mut M, &'static Variable<M>, T),
 ) -> Fmi2Status {
     unsafe {
@@ -102,7 +103,14 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
             let (vrs, vals) = arrays(vr, value, nvr)?;
             let vals = slice::from_raw_parts(vals, nvr);
             for (&r, &x) in vrs.iter().zip(vals) {
-                validate(inst, lookup::<M>(r)?, r, x)?;
+                match validate(inst, lookup::<M>(r)?, r, x) {
+                    Ok(()) => {}
+                    Err(Refusal::Error(reason)) => return Err(reason),
+                    Err(Refusal::Discard(reason)) => {
+                        inst.logger.log(Fmi2Status::Discard, &format!("{}: {reason}", call.name()));
+                        return Ok(Fmi2Status::Discard);
+                    }
+                }
             }
             for (&r, &x) in vrs.iter().zip(vals) {
                 if let Ok(v) = lookup::<M>(r) {
@@ -126,7 +134,7 @@ pub unsafe fn set_real<M: FmuModel>(
 ) -> Fmi2Status {
     let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: f64| {
         if !matches!(v.access, Access::Real { .. }) {
-            return Err(wrong_type(v, r, "Real"));
+            return Err(wrong_type(v, r, "Real").into());
         }
         check_settable(v, r, inst.state)?;
         check_range(v, r, x).inspect_err(|_| {
@@ -169,12 +177,13 @@ pub unsafe fn set_integer<M: FmuModel>(
                         "value {x} for '{}' (vr {r}) is not an item of {type_name} ({})",
                         v.name,
                         names.join(", ")
-                    ));
+                    )
+                    .into());
                 }
             }
-            _ => return Err(wrong_type(v, r, "Integer or Enumeration")),
+            _ => return Err(wrong_type(v, r, "Integer or Enumeration").into()),
         }
-        check_settable(v, r, inst.state)
+        Ok(check_settable(v, r, inst.state)?)
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x| match &v.access {
         Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
@@ -195,9 +204,9 @@ pub unsafe fn set_boolean<M: FmuModel>(
 ) -> Fmi2Status {
     let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, _: Fmi2Boolean| {
         if !matches!(v.access, Access::Boolean { .. }) {
-            return Err(wrong_type(v, r, "Boolean"));
+            return Err(wrong_type(v, r, "Boolean").into());
         }
-        check_settable(v, r, inst.state)
+        Ok(check_settable(v, r, inst.state)?)
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x: Fmi2Boolean| {
         if let Access::Boolean { set: Some(set), .. } = &v.access {
@@ -219,11 +228,13 @@ pub unsafe fn set_string<M: FmuModel>(
 ) -> Fmi2Status {
     let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, p: Fmi2String| {
         if !matches!(v.access, Access::Str { .. }) {
-            return Err(wrong_type(v, r, "String"));
+            return Err(wrong_type(v, r, "String").into());
         }
         check_settable(v, r, inst.state)?;
         // SAFETY: the master passes C strings (null is refused here).
-        unsafe { c_str(p) }.map(|_| ()).ok_or_else(|| format!("value for '{}' (vr {r}) is null or not UTF-8", v.name))
+        unsafe { c_str(p) }
+            .map(|_| ())
+            .ok_or_else(|| format!("value for '{}' (vr {r}) is null or not UTF-8", v.name).into())
     };
     let apply = |m: &mut M, v: &'static Variable<M>, p: Fmi2String| {
         // SAFETY: as validated above, in this same call.
