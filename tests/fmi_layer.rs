@@ -40,6 +40,7 @@ static PROBE_INFO: ModelInfo = ModelInfo {
         items: &[EnumItem { name: "a", description: "" }, EnumItem { name: "b", description: "" }],
     }],
     can_get_and_set_state: true,
+    documentation: "",
 };
 
 impl FmuModel for Probe {

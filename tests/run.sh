@@ -66,6 +66,10 @@ cargo clippy --release --locked --workspace --all-targets -q -- -D warnings
 step "build and package the FMUs"
 cargo run --release --locked -q -p fmu-build -- build
 
+step "portable FMUs (glibc 2.17 with cargo-zigbuild and zig from the venv) into target/dist-portable"
+PATH="$ROOT/.venv/bin:$PATH" timeout -k 30 1200 cargo run --release --locked -q -p fmu-build -- \
+  build --portable --out target/dist-portable
+
 step "Rust tests (models, FMI layer, packaged FMUs through the fmi-rs importer)"
 # cargo-nextest (on the machine with the toolchain) runs each test in its own process, kills
 # a test stuck past .config/nextest.toml's limit and names it; plain cargo test otherwise.

@@ -1,8 +1,10 @@
 //! The FMUs this project ships: where each binary comes from and its modelDescription.
 
-use vtol_fmi::fmi2::docs::variable_table;
+use vtol_fmi::fmi2::docs::{html_page, variable_table};
 use vtol_fmi::fmi2::model_description::model_description;
 use vtol_fmi::fmi2::FmuModel;
+
+use crate::icon::Icon;
 
 /// One FMU to build and package.
 pub struct FmuSpec {
@@ -16,6 +18,10 @@ pub struct FmuSpec {
     pub xml: fn() -> String,
     /// Generates the README table of its variables from the same declaration.
     pub doc: fn() -> String,
+    /// Generates its `documentation/index.html` from the same declaration.
+    pub html: fn() -> String,
+    /// What its `model.png` shows.
+    pub icon: Icon,
 }
 
 fn xml_of<M: FmuModel>() -> String {
@@ -31,6 +37,8 @@ pub fn all() -> Vec<FmuSpec> {
             lib_name: "aero_pendulum",
             xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
             doc: variable_table::<vtol_fmi::plant::AeroPendulum>,
+            html: html_page::<vtol_fmi::plant::AeroPendulum>,
+            icon: Icon::Arm,
         },
         FmuSpec {
             identifier: "LqRviController",
@@ -38,6 +46,8 @@ pub fn all() -> Vec<FmuSpec> {
             lib_name: "lq_rvi_controller",
             xml: xml_of::<vtol_fmi::controller::LqRviController>,
             doc: variable_table::<vtol_fmi::controller::LqRviController>,
+            html: html_page::<vtol_fmi::controller::LqRviController>,
+            icon: Icon::Controller,
         },
         FmuSpec {
             identifier: "ScenarioSignals",
@@ -45,6 +55,8 @@ pub fn all() -> Vec<FmuSpec> {
             lib_name: "scenario_signals",
             xml: xml_of::<vtol_fmi::scenario::ScenarioSignals>,
             doc: variable_table::<vtol_fmi::scenario::ScenarioSignals>,
+            html: html_page::<vtol_fmi::scenario::ScenarioSignals>,
+            icon: Icon::Signals,
         },
         FmuSpec {
             identifier: "RigAdapter",
@@ -52,6 +64,8 @@ pub fn all() -> Vec<FmuSpec> {
             lib_name: "rig_adapter_fmu",
             xml: xml_of::<rig_adapter::model::RigAdapter>,
             doc: variable_table::<rig_adapter::model::RigAdapter>,
+            html: html_page::<rig_adapter::model::RigAdapter>,
+            icon: Icon::Rig,
         },
     ]
 }

@@ -2,6 +2,7 @@
 
 mod bench;
 mod catalogue;
+mod icon;
 mod master;
 mod package;
 mod run;
@@ -33,6 +34,10 @@ enum Cmd {
         /// Output folder for the .fmu files.
         #[arg(long, default_value = "dist")]
         out: PathBuf,
+        /// Build against glibc 2.17 with cargo-zigbuild, fully stripped (the binaries a
+        /// release ships; needs `pip install cargo-zigbuild ziglang`).
+        #[arg(long)]
+        portable: bool,
     },
     /// Print the markdown tables of every FMU's variables (as in the README).
     Doc,
@@ -224,13 +229,14 @@ fn run(cli: Cli) -> Result<(), String> {
     let root = root.canonicalize().map_err(|e| format!("workspace root {}: {e}", root.display()))?;
     let specs = catalogue::all();
     match cli.command {
-        Cmd::Build { out } => {
+        Cmd::Build { out, portable } => {
             let dist = if out.is_absolute() { out } else { root.join(out) };
             let layout = Layout { root, dist };
             let xmls = specs.iter().map(|s| package::check_drift(&layout, s)).collect::<Result<Vec<_>, _>>()?;
-            package::cargo_build(&layout, &specs)?;
+            let build = if portable { package::Build::Portable } else { package::Build::Host };
+            package::cargo_build(&layout, &specs, build)?;
             for (spec, xml) in specs.iter().zip(&xmls) {
-                let path = package::pack(&layout, spec, xml)?;
+                let path = package::pack(&layout, spec, xml, build)?;
                 println!("packaged {}", path.display());
             }
             println!("packaged {}", ssp::pack_model_loop(&layout.dist)?.display());

@@ -1,5 +1,8 @@
 //! Builds the FMU binaries with Cargo and packs them into `.fmu` archives (FMI 2.0 section
-//! 2.3: modelDescription.xml at the root, `binaries/linux64/<modelIdentifier>.so`).
+//! 2.3: modelDescription.xml and model.png at the root, `binaries/linux64/<modelIdentifier>.so`,
+//! `documentation/index.html`). The portable build links against a glibc 2.17 baseline (the
+//! manylinux2014 level) with cargo-zigbuild, so the binaries load on RHEL/Rocky 8, Ubuntu
+//! 20.04, Debian 11 and later; the plain build needs only the Rust toolchain.
 
 use std::fs;
 use std::io::Write;
@@ -28,13 +31,51 @@ impl Layout {
     fn target_dir(&self) -> PathBuf {
         std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| self.root.join("target"))
     }
+
+    /// The portable build's own target folder: zigbuild's linker settings apply to the host
+    /// triple too, so sharing target/ would rebuild the host's build scripts every time.
+    fn portable_target_dir(&self) -> PathBuf {
+        self.target_dir().join("portable")
+    }
+
+    /// Where the cdylib of `spec` is after the build.
+    fn binary(&self, spec: &FmuSpec, build: Build) -> PathBuf {
+        let file = format!("lib{}.so", spec.lib_name);
+        match build {
+            Build::Host => self.target_dir().join("release").join(file),
+            Build::Portable => self.portable_target_dir().join(HOST_TRIPLE).join("release").join(file),
+        }
+    }
 }
 
+/// Which binaries to build and pack.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Build {
+    /// This machine's toolchain and glibc (the README's main command; Rust toolchain only).
+    Host,
+    /// cargo-zigbuild against glibc 2.17, fully stripped: the binaries a release ships.
+    Portable,
+}
+
+const HOST_TRIPLE: &str = "x86_64-unknown-linux-gnu";
+/// The glibc baseline of the portable build (manylinux2014).
+pub const PORTABLE_GLIBC: &str = "2.17";
+
 /// Compiles the cdylibs of `specs` in release mode.
-pub fn cargo_build(layout: &Layout, specs: &[FmuSpec]) -> Result<(), String> {
+pub fn cargo_build(layout: &Layout, specs: &[FmuSpec], build: Build) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(&layout.root).args(["build", "--release", "--locked"]);
+    cmd.current_dir(&layout.root);
+    match build {
+        Build::Host => {
+            cmd.args(["build", "--release", "--locked"]);
+        }
+        Build::Portable => {
+            let target = format!("{HOST_TRIPLE}.{PORTABLE_GLIBC}");
+            cmd.args(["zigbuild", "--release", "--locked", "--target", &target]);
+            cmd.env("CARGO_TARGET_DIR", layout.portable_target_dir());
+        }
+    }
     for s in specs {
         cmd.args(["-p", s.package]);
     }
@@ -42,6 +83,11 @@ pub fn cargo_build(layout: &Layout, specs: &[FmuSpec]) -> Result<(), String> {
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if status.success() {
         Ok(())
+    } else if build == Build::Portable {
+        Err(format!(
+            "cargo zigbuild failed ({status}); --portable needs cargo-zigbuild and zig on PATH: \
+             `pip install cargo-zigbuild ziglang` (tests/run.sh installs both into .venv)"
+        ))
     } else {
         Err(format!("cargo build failed ({status})"))
     }
@@ -76,14 +122,18 @@ pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec]) -> Result<(), Str
 }
 
 /// Packs one FMU archive and returns its path.
-pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str) -> Result<PathBuf, String> {
-    let so = layout.target_dir().join("release").join(format!("lib{}.so", spec.lib_name));
+pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str, build: Build) -> Result<PathBuf, String> {
+    let so = layout.binary(spec, build);
     let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
     fs::create_dir_all(&layout.dist).map_err(|e| format!("cannot create {}: {e}", layout.dist.display()))?;
     let out = layout.dist.join(format!("{}.fmu", spec.identifier));
+    let html = (spec.html)();
+    let icon = crate::icon::png(spec.icon)?;
     let entries: Vec<(String, &[u8])> = vec![
         ("modelDescription.xml".into(), xml.as_bytes()),
+        ("model.png".into(), &icon),
         (format!("binaries/linux64/{}.so", spec.identifier), &binary),
+        ("documentation/index.html".into(), html.as_bytes()),
     ];
     write_zip(&out, &entries)?;
     Ok(out)

@@ -25,6 +25,7 @@ static INFO: ModelInfo = ModelInfo {
         ],
     }],
     can_get_and_set_state: false,
+    documentation: include_str!("documentation.html"),
 };
 
 type R = RigAdapter;

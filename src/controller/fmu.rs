@@ -60,6 +60,7 @@ static INFO: ModelInfo = ModelInfo {
         },
     ],
     can_get_and_set_state: true,
+    documentation: include_str!("documentation.html"),
 };
 
 /// An input, used by the next tick.

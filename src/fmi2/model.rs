@@ -22,6 +22,9 @@ pub struct ModelInfo {
     pub enumerations: &'static [EnumType],
     /// canGetAndSetFMUstate and canSerializeFMUstate.
     pub can_get_and_set_state: bool,
+    /// The model's part of `documentation/index.html`: an XHTML fragment (HTML 4 elements)
+    /// with the equations it implements, its use in the loop and, for hardware, its safety.
+    pub documentation: &'static str,
 }
 
 /// Where the instance runs: what fmi2Instantiate was told.

@@ -33,6 +33,7 @@ static INFO: ModelInfo = ModelInfo {
         },
     ],
     can_get_and_set_state: true,
+    documentation: include_str!("documentation.html"),
 };
 
 fn gravity_from(v: i32) -> GravityModel {

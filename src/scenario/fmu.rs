@@ -26,6 +26,7 @@ static INFO: ModelInfo = ModelInfo {
         ],
     }],
     can_get_and_set_state: true,
+    documentation: include_str!("documentation.html"),
 };
 
 type S = ScenarioSignals;

@@ -10,13 +10,16 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
+# `fmu-build build --portable --out target/dist-portable` (tests/run.sh): glibc 2.17 binaries.
+PORTABLE = ROOT / "target" / "dist-portable"
 GOLDEN = pathlib.Path(os.environ.get("VTOL_GOLDEN_DIR", ROOT.parent / "shared" / "golden"))
 
 
-def fmu_path(name):
-    """A packaged FMU; fails (never skips) when it has not been built."""
-    p = DIST / f"{name}.fmu"
-    assert p.exists(), f"{p} missing: run `cargo run --release -p fmu-build -- build`"
+def fmu_path(name, build="host"):
+    """A packaged FMU (host or portable build); fails (never skips) when it has not been built."""
+    p = (DIST if build == "host" else PORTABLE) / f"{name}.fmu"
+    how = "" if build == "host" else " --portable --out target/dist-portable"
+    assert p.exists(), f"{p} missing: run `cargo run --release -p fmu-build -- build{how}`"
     return str(p)
 
 
@@ -94,8 +97,8 @@ def recording_callbacks(messages):
 class Slave:
     """An FMU2Slave with value references looked up by name."""
 
-    def __init__(self, name="AeroPendulum", instance="fmpy", logging_on=True):
-        path = fmu_path(name)
+    def __init__(self, name="AeroPendulum", instance="fmpy", logging_on=True, build="host"):
+        path = fmu_path(name, build)
         self.md = read_model_description(path)
         self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}

@@ -1,5 +1,5 @@
-"""Every packaged FMU passes fmpy's and fmutool's validators and the FMI 2.0 XSD, and
-exports exactly the 34 FMI 2.0 common and co-simulation functions."""
+"""Every packaged FMU, host-built and portable, passes fmpy's and fmutool's validators and the
+FMI 2.0 XSD, and exports exactly the 34 FMI 2.0 common and co-simulation functions."""
 
 import pathlib
 import subprocess
@@ -13,6 +13,7 @@ from fmpy.validation import validate_fmu
 from conftest import ROOT, fmu_path
 
 FMUS = ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"]
+BUILDS = ["host", "portable"]
 VENV_BIN = pathlib.Path(sys.executable).parent
 
 FMI2_CS_FUNCTIONS = sorted("""
@@ -27,21 +28,24 @@ fmi2GetBooleanStatus fmi2GetStringStatus
 """.split())
 
 
+@pytest.mark.parametrize("build", BUILDS)
 @pytest.mark.parametrize("name", FMUS)
-def test_fmpy_validate_cli_finds_no_problem(name):
-    r = subprocess.run([str(VENV_BIN / "fmpy"), "validate", fmu_path(name)], capture_output=True, text=True)
+def test_fmpy_validate_cli_finds_no_problem(name, build):
+    r = subprocess.run([str(VENV_BIN / "fmpy"), "validate", fmu_path(name, build)], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "No problems found" in r.stdout
 
 
+@pytest.mark.parametrize("build", BUILDS)
 @pytest.mark.parametrize("name", FMUS)
-def test_fmpy_validate_fmu_api(name):
-    assert validate_fmu(fmu_path(name)) == []
+def test_fmpy_validate_fmu_api(name, build):
+    assert validate_fmu(fmu_path(name, build)) == []
 
 
+@pytest.mark.parametrize("build", BUILDS)
 @pytest.mark.parametrize("name", FMUS)
-def test_fmutool_check_is_clean(name):
-    r = subprocess.run([str(VENV_BIN / "fmutool"), "-input", fmu_path(name), "-check"],
+def test_fmutool_check_is_clean(name, build):
+    r = subprocess.run([str(VENV_BIN / "fmutool"), "-input", fmu_path(name, build), "-check"],
                        capture_output=True, text=True)
     out = r.stdout + r.stderr
     assert r.returncode == 0, out
@@ -59,9 +63,10 @@ def test_xsd_schema_with_xmllint(name, tmp_path):
     assert r.returncode == 0, r.stderr
 
 
+@pytest.mark.parametrize("build", BUILDS)
 @pytest.mark.parametrize("name", FMUS)
-def test_exports_exactly_the_34_functions(name, tmp_path):
-    with zipfile.ZipFile(fmu_path(name)) as z:
+def test_exports_exactly_the_34_functions(name, build, tmp_path):
+    with zipfile.ZipFile(fmu_path(name, build)) as z:
         names = z.namelist()
         assert names[0] == "modelDescription.xml"
         assert f"binaries/linux64/{name}.so" in names
