@@ -8,6 +8,7 @@
 mod common;
 
 use common::dl::{Fmu, Inst};
+use vtol_fmi::controller::law::ControllerKind;
 use vtol_fmi::fmi2::ffi::Fmi2Status;
 
 const T: f64 = 0.002;
@@ -23,7 +24,8 @@ fn run(fmu: &Fmu, t0: f64, accumulate: bool) -> Vec<f64> {
     unsafe {
         assert_eq!((api.setup)(inst.c, 0, 0.0, t0, 0, 0.0), Fmi2Status::Ok);
         assert_eq!((api.enter)(inst.c), Fmi2Status::Ok);
-        assert_eq!((api.set_integer)(inst.c, &controller, 1, &1), Fmi2Status::Ok, "LQI");
+        let lqi = ControllerKind::Lqi.item();
+        assert_eq!((api.set_integer)(inst.c, &controller, 1, &lqi), Fmi2Status::Ok, "LQI");
         assert_eq!((api.exit)(inst.c), Fmi2Status::Ok);
         let mut t = t0;
         for k in 0..STEPS {

@@ -71,19 +71,23 @@ def trial_cost(params, dist):
     start = bound_start_values(dist)
     start["signals"]["scenario"] = 1.0  # A
     ctl = start["controller"]
-    ctl.update({"controller": 2.0, "gain_source": 1.0, "Kt": start["plant"]["Kt"]})
+    ctl.update({"controller": "lqrvi", "gain_source": "riccati", "Kt": start["plant"]["Kt"]})
     ctl.update(dict(zip(NAMES, params)))
     slaves, vrs = {}, {}
     for comp, name in [("signals", "ScenarioSignals"), ("controller", "LqRviController"), ("plant", "AeroPendulum")]:
         path = str(pathlib.Path(dist) / f"{name}.fmu")
         md = read_model_description(path)
         v = {m.name: (m.valueReference, m.type) for m in md.modelVariables}
+        items = {m.name: {i.name: int(i.value) for i in m.declaredType.items}
+                 for m in md.modelVariables if m.type == "Enumeration"}
         s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=name, instanceName=comp)
         s.instantiate()
         s.setupExperiment(startTime=0.0, stopTime=TRIAL_SECONDS)
         s.enterInitializationMode()
         for k, x in start[comp].items():
             ref, typ = v[k]
+            if isinstance(x, str):  # an Enumeration item by name, as the FMU declares it
+                x = items[k][x]
             if typ in ("Integer", "Enumeration"):
                 s.setInteger([ref], [int(x)])
             else:

@@ -99,9 +99,9 @@ struct RunArgs {
     /// Plant strength and gains.
     #[arg(long, value_enum, default_value = "calibrated")]
     preset: run::presets::Preset,
-    /// Reading of Eq. 37.
-    #[arg(long, value_enum, default_value = "recursive")]
-    rvi_form: run::presets::RviForm,
+    /// Reading of Eq. 37 (the controller's rvi_form items).
+    #[arg(long, default_value = "recursive", value_parser = item_parser(run::presets::RviForm::names()))]
+    rvi_form: String,
     /// Master algorithm.
     #[arg(long, value_enum, default_value = "gauss-seidel")]
     master: run::cosim::Master,
@@ -113,7 +113,7 @@ struct RunArgs {
     port: Option<String>,
     /// Extra plant start values, NAME=VALUE, repeatable (e.g. arm_delay=0.05 for the emulator).
     #[arg(long = "plant-set", value_parser = parse_assignment)]
-    plant_set: Vec<(String, f64)>,
+    plant_set: Vec<(String, String)>,
     /// Output folder.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -121,7 +121,7 @@ struct RunArgs {
     #[arg(long, default_value = "dist")]
     dist: PathBuf,
     /// Length of each experiment, s.
-    #[arg(long, default_value_t = run::DURATION)]
+    #[arg(long, default_value_t = run::DURATION, value_parser = parse_duration)]
     duration: f64,
 }
 
@@ -131,17 +131,17 @@ struct ModelArgs {
     /// Plant strength (and the LQI baseline's gains).
     #[arg(long, value_enum, default_value = "calibrated")]
     preset: run::presets::Preset,
-    /// Reading of Eq. 37.
-    #[arg(long, value_enum, default_value = "recursive")]
-    rvi_form: run::presets::RviForm,
+    /// Reading of Eq. 37 (the controller's rvi_form items).
+    #[arg(long, default_value = "recursive", value_parser = item_parser(run::presets::RviForm::names()))]
+    rvi_form: String,
     /// Folder of the packaged FMUs.
     #[arg(long, default_value = "dist")]
     dist: PathBuf,
-    /// Extra LQ-RVI start values, NAME=VALUE, repeatable (e.g. reference_derivative=2 and
-    /// tau_r=0.1: with the default backward differences a step never brakes, so Ka and
-    /// delta_max have no effect in experiment A).
+    /// Extra LQ-RVI start values, NAME=VALUE, repeatable; an enumeration takes its item name
+    /// (e.g. reference_derivative=dirty and tau_r=0.1: with the default backward differences
+    /// a step never brakes, so Ka and delta_max have no effect in experiment A).
     #[arg(long = "controller-set", value_parser = parse_assignment)]
-    controller_set: Vec<(String, f64)>,
+    controller_set: Vec<(String, String)>,
 }
 
 /// Options of `tune`.
@@ -190,21 +190,21 @@ struct SensitivityArgs {
 }
 
 /// Run options for experiment A with LQ-RVI on the model (tuning and sensitivity).
-fn model_options(root: &std::path::Path, m: &ModelArgs) -> run::RunOptions {
+fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOptions, String> {
     let dist = if m.dist.is_absolute() { m.dist.clone() } else { root.join(&m.dist) };
-    run::RunOptions {
+    Ok(run::RunOptions {
         scenarios: vec![vtol_fmi::scenario::ScenarioId::A],
-        controllers: vec![run::presets::Controller::Lqrvi],
+        controllers: vec![run::presets::Controller::LqRvi],
         preset: m.preset,
-        rvi_form: m.rvi_form,
+        rvi_form: item(&m.rvi_form)?,
         master: run::cosim::Master::GaussSeidel,
         plant_fmu: dist.join("AeroPendulum.fmu"),
         plant_extra: vec![],
         plant_strings: vec![],
-        lqrvi_extra: m.controller_set.clone(),
+        lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&m.controller_set)?,
         dist,
         duration: run::DURATION,
-    }
+    })
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -222,6 +222,16 @@ enum PlantChoice {
 
 fn default_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Accepts an enumeration's item names (from the model's declaration, listed in --help).
+fn item_parser(names: Vec<&'static str>) -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(names)
+}
+
+/// An item the parser above accepted.
+fn item<E: std::str::FromStr<Err = String>>(name: &str) -> Result<E, String> {
+    name.parse()
 }
 
 fn run(cli: Cli) -> Result<(), String> {
@@ -245,7 +255,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Cmd::Run(args) => run_command(&root, args),
         Cmd::Tune(a) => {
-            let base = model_options(&root, &a.model);
+            let base = model_options(&root, &a.model)?;
             let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
             let limits = tune::search::Limits {
                 k_max: a.k_max,
@@ -257,7 +267,7 @@ fn run(cli: Cli) -> Result<(), String> {
             tune::tune(&base, limits, &out, !a.no_compare)
         }
         Cmd::Sensitivity(a) => {
-            let base = model_options(&root, &a.model);
+            let base = model_options(&root, &a.model)?;
             let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
             tune::sensitivity(&base, tune::nominal([a.ka, a.alpha_max, a.delta_max]), &out)
         }
@@ -266,7 +276,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let dist = root.join("dist");
             let opts = run::RunOptions {
                 scenarios: vtol_fmi::scenario::ScenarioId::ALL.to_vec(),
-                controllers: vec![run::presets::Controller::Lqi, run::presets::Controller::Lqrvi],
+                controllers: vec![run::presets::Controller::Lqi, run::presets::Controller::LqRvi],
                 preset: run::presets::Preset::Calibrated,
                 rvi_form: run::presets::RviForm::Recursive,
                 master: run::cosim::Master::GaussSeidel,
@@ -302,10 +312,23 @@ fn run(cli: Cli) -> Result<(), String> {
     }
 }
 
-fn parse_assignment(s: &str) -> Result<(String, f64), String> {
+fn parse_assignment(s: &str) -> Result<(String, String), String> {
     let (k, v) = s.split_once('=').ok_or_else(|| format!("'{s}' is not NAME=VALUE"))?;
-    let v = v.trim().parse::<f64>().map_err(|e| format!("'{s}': {e}"))?;
-    Ok((k.trim().to_string(), v))
+    Ok((k.trim().to_string(), v.trim().to_string()))
+}
+
+/// NAME=VALUE pairs as start values of the model `M` (numbers, or enumeration item names).
+fn start_values<M: vtol_fmi::fmi2::FmuModel>(pairs: &[(String, String)]) -> Result<Vec<(String, f64)>, String> {
+    pairs.iter().map(|(k, v)| vtol_fmi::fmi2::enumeration::start_value::<M>(k, v).map(|x| (k.clone(), x))).collect()
+}
+
+/// A run's length: a positive, finite number of seconds.
+fn parse_duration(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(d) if d.is_finite() && d > 0.0 => Ok(d),
+        Ok(d) => Err(format!("{d} is not a positive, finite number of seconds")),
+        Err(e) => Err(format!("'{s}': {e}")),
+    }
 }
 
 fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
@@ -321,8 +344,8 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     };
     let controllers = match args.controller {
         ControllerChoice::Lqi => vec![Controller::Lqi],
-        ControllerChoice::Lqrvi => vec![Controller::Lqrvi],
-        ControllerChoice::Both => vec![Controller::Lqi, Controller::Lqrvi],
+        ControllerChoice::Lqrvi => vec![Controller::LqRvi],
+        ControllerChoice::Both => vec![Controller::Lqi, Controller::LqRvi],
     };
     let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
     let dist = rel(args.dist);
@@ -337,10 +360,13 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         scenarios,
         controllers,
         preset: args.preset,
-        rvi_form: args.rvi_form,
+        rvi_form: item(&args.rvi_form)?,
         master: args.master,
         plant_fmu,
-        plant_extra: args.plant_set,
+        plant_extra: match args.plant {
+            PlantChoice::Model => start_values::<vtol_fmi::plant::AeroPendulum>(&args.plant_set)?,
+            PlantChoice::Rig => start_values::<rig_adapter::model::RigAdapter>(&args.plant_set)?,
+        },
         plant_strings,
         lqrvi_extra: vec![],
         dist,

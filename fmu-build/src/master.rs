@@ -35,6 +35,13 @@ pub struct Archive {
 impl Archive {
     /// Unzips and reads `path`.
     pub fn open(path: &Path) -> Result<Archive, String> {
+        if !path.exists() {
+            return Err(format!(
+                "{} does not exist: `cargo run --release -p fmu-build -- build` makes the FMUs \
+                 (or pass --dist FOLDER where they are)",
+                path.display()
+            ));
+        }
         let builder = FMU2Builder::new(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         let md = &builder.model_description;
         let vrs = md

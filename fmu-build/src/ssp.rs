@@ -85,7 +85,7 @@ pub fn bound_parameters() -> Vec<(String, f64, bool)> {
     for (n, v) in presets::signal_params(&scenario) {
         out.push((format!("signals.{n}"), v, integer(n)));
     }
-    for (n, v) in presets::controller_params(Preset::Calibrated, Controller::Lqrvi, RviForm::Recursive) {
+    for (n, v) in presets::controller_params(Preset::Calibrated, Controller::LqRvi, RviForm::Recursive) {
         out.push((format!("controller.{n}"), v, integer(n)));
     }
     // The model's parameters only: the rig's own (port, filters) are the user's to bind.

@@ -1,7 +1,7 @@
 //! The RigAdapter FMU's variables: the plant FMU's interface plus diagnostics and the rig
 //! parameters of RIG.md. canGetAndSetFMUstate is false: hardware cannot roll back.
 
-use vtol_fmi::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use vtol_fmi::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use vtol_fmi::real_var;
 use vtol_fmi::units::UNITS;
 
@@ -16,14 +16,7 @@ static INFO: ModelInfo = ModelInfo {
     interface_date: "2026-12-12T00:00:00Z",
     default_experiment: (0.0, 60.0, 0.002),
     units: UNITS,
-    enumerations: &[EnumType {
-        name: "EscMode",
-        items: &[
-            EnumItem { name: "split", description: "two unidirectional ESCs: u > 0 drives A, u < 0 drives B" },
-            EnumItem { name: "bidirectional", description: "two 3D ESCs mirrored: A = N + k u, B = N - k u" },
-            EnumItem { name: "differential", description: "split with an idle bias on both motors" },
-        ],
-    }],
+    enumerations: &[EscMode::TYPE],
     can_get_and_set_state: false,
     documentation: include_str!("documentation.html"),
 };
@@ -46,14 +39,6 @@ macro_rules! bool_param {
     ($name:literal, $field:ident) => {
         Variable::boolean($name, |m: &R| m.params.$field, Some(|m: &mut R, v| m.params.$field = v)).parameter()
     };
-}
-
-fn esc_from(v: i32) -> EscMode {
-    match v {
-        2 => EscMode::Bidirectional,
-        3 => EscMode::Differential,
-        _ => EscMode::Split,
-    }
 }
 
 /// The variables, in value-reference order: a static, so a binary holds no heap state.
@@ -106,14 +91,7 @@ static VARS: &[Variable<RigAdapter>] = &[
         .max(1.0)
         .describe("+1 or -1: sign convention of the plant model"),
     real_var!(R, "V_max", params.v_max).parameter().unit("V").min(0.0).describe("Input clamp"),
-    Variable::enumeration(
-        "esc_mode",
-        "EscMode",
-        |m: &R| m.params.esc_mode as i32,
-        Some(|m: &mut R, v| m.params.esc_mode = esc_from(v)),
-    )
-    .parameter()
-    .describe("Voltage-to-pulse mapping"),
+    vtol_fmi::enum_var!(R, "esc_mode", EscMode, params.esc_mode).parameter().describe("Voltage-to-pulse mapping"),
     real_var!(R, "pulse_min_us", params.pulse_min_us).parameter().min(0.0).describe("Lowest pulse, us"),
     real_var!(R, "pulse_max_us", params.pulse_max_us).parameter().min(0.0).describe("Highest pulse, us"),
     real_var!(R, "pulse_neutral_us", params.pulse_neutral_us)

@@ -1,15 +1,16 @@
 //! Parameters of the RigAdapter FMU (RIG.md, "Variables").
 
-/// How u maps to the two ESC pulses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum EscMode {
-    /// Two unidirectional ESCs on opposing thrusters: u > 0 drives A, u < 0 drives B.
-    #[default]
-    Split = 1,
-    /// Two 3D ESCs, mirrored: A = N + k u, B = N - k u.
-    Bidirectional = 2,
-    /// Split with an idle bias on both motors.
-    Differential = 3,
+vtol_fmi::fmi_enum! {
+    /// How u maps to the two ESC pulses.
+    pub enum EscMode: "EscMode" {
+        /// Two unidirectional ESCs on opposing thrusters: u > 0 drives A, u < 0 drives B.
+        #[default]
+        Split = "split": "two unidirectional ESCs: u > 0 drives A, u < 0 drives B",
+        /// Two 3D ESCs, mirrored: A = N + k u, B = N - k u.
+        Bidirectional = "bidirectional": "two 3D ESCs mirrored: A = N + k u, B = N - k u",
+        /// Split with an idle bias on both motors.
+        Differential = "differential": "split with an idle bias on both motors",
+    }
 }
 
 /// Every parameter of the adapter.

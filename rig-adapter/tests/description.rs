@@ -24,3 +24,11 @@ fn readme_table_is_the_generated_one() {
     let block = format!("<!-- variables:RigAdapter -->\n{}<!-- /variables -->", variable_table::<RigAdapter>());
     assert!(root_file("README.md").contains(&block), "README.md's RigAdapter table drifted");
 }
+
+#[test]
+fn esc_mode_round_trips_every_item() {
+    assert_eq!(vtol_fmi::fmi2::enumeration::check_round_trip::<RigAdapter>(), Ok(3));
+    for (i, m) in rig_adapter::params::EscMode::ALL.iter().enumerate() {
+        assert_eq!(rig_adapter::params::EscMode::from_item(i as i32 + 1), Some(*m));
+    }
+}

@@ -4,13 +4,9 @@
 use super::law::{ControllerKind, RviForm};
 use super::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use super::LqRviController;
-use crate::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
-use crate::real_var;
+use crate::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
-
-const fn item(name: &'static str, description: &'static str) -> EnumItem {
-    EnumItem { name, description }
-}
+use crate::{enum_var, real_var};
 
 static INFO: ModelInfo = ModelInfo {
     identifier: "LqRviController",
@@ -21,43 +17,11 @@ static INFO: ModelInfo = ModelInfo {
     default_experiment: (0.0, 60.0, 0.002),
     units: UNITS,
     enumerations: &[
-        EnumType {
-            name: "ControllerKind",
-            items: &[
-                item("lqi", "linear quadratic integral tracker (Eq. 26)"),
-                item("lqrvi", "LQI with the rate-varying integral (Eq. 27-37)"),
-            ],
-        },
-        EnumType {
-            name: "RviForm",
-            items: &[
-                item("recursive", "Eq. 37 as printed: eps = (eps + (e + Ka brk) T) m"),
-                item("output_modulation", "unmodulated integrator z, eps = z m enters u"),
-            ],
-        },
-        EnumType {
-            name: "GainSource",
-            items: &[
-                item("riccati", "K from the continuous ARE of (Kt..Lm, Q, R)"),
-                item("explicit", "K = [k_th, k_thd, k_thdd, k_eps]"),
-            ],
-        },
-        EnumType {
-            name: "MeasuredDerivative",
-            items: &[
-                item("inputs", "thetadot and thetaddot inputs"),
-                item("backward", "backward differences of theta"),
-                item("dirty", "dirty derivative s/(tau s + 1) of theta, twice"),
-            ],
-        },
-        EnumType {
-            name: "ReferenceDerivative",
-            items: &[
-                item("backward", "backward differences of theta_ref, r[-1] = 0"),
-                item("dirty", "dirty derivative with tau_r, twice"),
-                item("inputs", "theta_ref_dot and theta_ref_ddot inputs"),
-            ],
-        },
+        ControllerKind::TYPE,
+        RviForm::TYPE,
+        GainSource::TYPE,
+        MeasuredDerivative::TYPE,
+        ReferenceDerivative::TYPE,
     ],
     can_get_and_set_state: true,
     documentation: include_str!("documentation.html"),
@@ -88,46 +52,6 @@ const ALL_INPUTS: &[&str] =
     &["theta_ref", "theta", "thetadot", "thetaddot", "e_noise", "theta_ref_dot", "theta_ref_ddot"];
 const REF_RATE: &[&str] = &["theta_ref", "theta_ref_dot"];
 const REF_ACC: &[&str] = &["theta_ref", "theta_ref_dot", "theta_ref_ddot"];
-
-fn kind_from(v: i32) -> ControllerKind {
-    if v == 1 {
-        ControllerKind::Lqi
-    } else {
-        ControllerKind::LqRvi
-    }
-}
-
-fn form_from(v: i32) -> RviForm {
-    if v == 2 {
-        RviForm::OutputModulation
-    } else {
-        RviForm::Recursive
-    }
-}
-
-fn gain_source_from(v: i32) -> GainSource {
-    if v == 2 {
-        GainSource::Explicit
-    } else {
-        GainSource::Riccati
-    }
-}
-
-fn measured_from(v: i32) -> MeasuredDerivative {
-    match v {
-        2 => MeasuredDerivative::Backward,
-        3 => MeasuredDerivative::Dirty,
-        _ => MeasuredDerivative::Inputs,
-    }
-}
-
-fn reference_from(v: i32) -> ReferenceDerivative {
-    match v {
-        2 => ReferenceDerivative::Dirty,
-        3 => ReferenceDerivative::Inputs,
-        _ => ReferenceDerivative::Backward,
-    }
-}
 
 /// The variables, in value-reference order: a static, so a binary holds no heap state.
 static VARS: &[Variable<LqRviController>] = &[
@@ -163,30 +87,13 @@ static VARS: &[Variable<LqRviController>] = &[
     tick_output!("thref_ddot", r_ddot; REF_ACC)
         .unit_display("rad/s2", "deg/s2")
         .describe("Reference acceleration in use"),
-    Variable::enumeration(
-        "controller",
-        "ControllerKind",
-        |m: &C| m.params.law.kind as i32,
-        Some(|m: &mut C, v| m.params.law.kind = kind_from(v)),
-    )
-    .parameter()
-    .describe("Control law: lqi or lqrvi"),
-    Variable::enumeration(
-        "rvi_form",
-        "RviForm",
-        |m: &C| m.params.law.form as i32,
-        Some(|m: &mut C, v| m.params.law.form = form_from(v)),
-    )
-    .parameter()
-    .describe("Reading of Eq. 37: recursive (as printed) or output modulation"),
-    Variable::enumeration(
-        "gain_source",
-        "GainSource",
-        |m: &C| m.params.gain_source as i32,
-        Some(|m: &mut C, v| m.params.gain_source = gain_source_from(v)),
-    )
-    .parameter()
-    .describe("Where K comes from: riccati design or explicit gains"),
+    enum_var!(C, "controller", ControllerKind, params.law.kind).parameter().describe("Control law: lqi or lqrvi"),
+    enum_var!(C, "rvi_form", RviForm, params.law.form)
+        .parameter()
+        .describe("Reading of Eq. 37: recursive (as printed) or output modulation"),
+    enum_var!(C, "gain_source", GainSource, params.gain_source)
+        .parameter()
+        .describe("Where K comes from: riccati design or explicit gains"),
     real_var!(C, "q_th", params.weights.q[0]).parameter().describe("Q weight of theta (Riccati design)"),
     real_var!(C, "q_thd", params.weights.q[1]).parameter().describe("Q weight of thetadot"),
     real_var!(C, "q_thdd", params.weights.q[2]).parameter().describe("Q weight of thetaddot"),
@@ -223,27 +130,17 @@ static VARS: &[Variable<LqRviController>] = &[
         .describe("Reference-acceleration scale of delta (not in the article)"),
     real_var!(C, "T", params.law.t).parameter().unit("s").min(0.0).describe("Sample period"),
     real_var!(C, "u_max", params.law.u_max).parameter().unit("V").min(0.0).describe("Output saturation |u| <= u_max"),
-    Variable::enumeration(
-        "derivative_source",
-        "MeasuredDerivative",
-        |m: &C| m.params.measured_derivative as i32,
-        Some(|m: &mut C, v| m.params.measured_derivative = measured_from(v)),
-    )
-    .parameter()
-    .describe("Where thetadot and thetaddot come from"),
+    enum_var!(C, "derivative_source", MeasuredDerivative, params.measured_derivative)
+        .parameter()
+        .describe("Where thetadot and thetaddot come from"),
     real_var!(C, "tau", params.tau)
         .parameter()
         .unit("s")
         .min(0.0)
         .describe("Time constant of the dirty measured derivative"),
-    Variable::enumeration(
-        "reference_derivative",
-        "ReferenceDerivative",
-        |m: &C| m.params.reference_derivative as i32,
-        Some(|m: &mut C, v| m.params.reference_derivative = reference_from(v)),
-    )
-    .parameter()
-    .describe("Where the reference derivatives come from"),
+    enum_var!(C, "reference_derivative", ReferenceDerivative, params.reference_derivative)
+        .parameter()
+        .describe("Where the reference derivatives come from"),
     real_var!(C, "tau_r", params.tau_r)
         .parameter()
         .unit("s")

@@ -8,24 +8,26 @@ pub fn sech(x: f64) -> f64 {
     2.0 * e / (1.0 + e * e)
 }
 
-/// Which law runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum ControllerKind {
-    /// Linear quadratic integral tracker.
-    Lqi = 1,
-    /// LQI with the rate-varying integral.
-    #[default]
-    LqRvi = 2,
+crate::fmi_enum! {
+    /// Which law runs.
+    pub enum ControllerKind: "ControllerKind" {
+        /// Linear quadratic integral tracker.
+        Lqi = "lqi": "linear quadratic integral tracker (Eq. 26)",
+        /// LQI with the rate-varying integral.
+        #[default]
+        LqRvi = "lqrvi": "LQI with the rate-varying integral (Eq. 27-37)",
+    }
 }
 
-/// How the modulation enters the integral (SPEC.md section 3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum RviForm {
-    /// Eq. 37 as printed: eps[k] = (eps[k-1] + (e + Ka brk) T) m.
-    #[default]
-    Recursive = 1,
-    /// An unmodulated integrator z runs; only eps = z m enters u.
-    OutputModulation = 2,
+crate::fmi_enum! {
+    /// How the modulation enters the integral (SPEC.md section 3).
+    pub enum RviForm: "RviForm" {
+        /// Eq. 37 as printed: eps[k] = (eps[k-1] + (e + Ka brk) T) m.
+        #[default]
+        Recursive = "recursive": "Eq. 37 as printed: eps = (eps + (e + Ka brk) T) m",
+        /// An unmodulated integrator z runs; only eps = z m enters u.
+        OutputModulation = "output_modulation": "unmodulated integrator z, eps = z m enters u",
+    }
 }
 
 /// The constants of the laws.

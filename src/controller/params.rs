@@ -5,38 +5,41 @@ use serde::{Deserialize, Serialize};
 use super::law::{ControllerKind, LawParams, RviForm};
 use super::riccati::{DesignModel, Weights};
 
-/// Where the gains come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum GainSource {
-    /// K from the continuous ARE of (design model, Q, R).
-    #[default]
-    Riccati = 1,
-    /// K given as k_th, k_thd, k_thdd, k_eps.
-    Explicit = 2,
+crate::fmi_enum! {
+    /// Where the gains come from.
+    pub enum GainSource: "GainSource" {
+        /// K from the continuous ARE of (design model, Q, R).
+        #[default]
+        Riccati = "riccati": "K from the continuous ARE of (Kt..Lm, Q, R)",
+        /// K given as k_th, k_thd, k_thdd, k_eps.
+        Explicit = "explicit": "K = [k_th, k_thd, k_thdd, k_eps]",
+    }
 }
 
-/// Where thetadot and thetaddot come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum MeasuredDerivative {
-    /// The thetadot / thetaddot inputs (the plant gives them exactly).
-    #[default]
-    Inputs = 1,
-    /// Backward differences of the (quantised) theta.
-    Backward = 2,
-    /// Dirty derivative s/(tau s + 1) of theta, applied twice.
-    Dirty = 3,
+crate::fmi_enum! {
+    /// Where thetadot and thetaddot come from.
+    pub enum MeasuredDerivative: "MeasuredDerivative" {
+        /// The thetadot / thetaddot inputs (the plant gives them exactly).
+        #[default]
+        Inputs = "inputs": "thetadot and thetaddot inputs",
+        /// Backward differences of the (quantised) theta.
+        Backward = "backward": "backward differences of theta",
+        /// Dirty derivative s/(tau s + 1) of theta, applied twice.
+        Dirty = "dirty": "dirty derivative s/(tau s + 1) of theta, twice",
+    }
 }
 
-/// Where the reference derivatives come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum ReferenceDerivative {
-    /// Backward differences of the sampled reference, r[-1] = 0.
-    #[default]
-    Backward = 1,
-    /// Dirty derivative with time constant tau_r, applied twice.
-    Dirty = 2,
-    /// The theta_ref_dot / theta_ref_ddot inputs, from a smooth reference source.
-    Inputs = 3,
+crate::fmi_enum! {
+    /// Where the reference derivatives come from.
+    pub enum ReferenceDerivative: "ReferenceDerivative" {
+        /// Backward differences of the sampled reference, r[-1] = 0.
+        #[default]
+        Backward = "backward": "backward differences of theta_ref, r[-1] = 0",
+        /// Dirty derivative with time constant tau_r, applied twice.
+        Dirty = "dirty": "dirty derivative with tau_r, twice",
+        /// The theta_ref_dot / theta_ref_ddot inputs, from a smooth reference source.
+        Inputs = "inputs": "theta_ref_dot and theta_ref_ddot inputs",
+    }
 }
 
 /// The published gains with the sign SPEC.md section 1 corrects: K_pub = [9.57 3.26 1.08 -11.24].

@@ -2,6 +2,7 @@
 
 pub mod api;
 pub mod docs;
+pub mod enumeration;
 pub mod export;
 pub mod ffi;
 pub mod fmu_state;

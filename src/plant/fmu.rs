@@ -3,9 +3,9 @@
 
 use super::params::{GravityModel, Integrator};
 use super::AeroPendulum;
-use crate::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
-use crate::real_var;
+use crate::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
+use crate::{enum_var, real_var};
 
 static INFO: ModelInfo = ModelInfo {
     identifier: "AeroPendulum",
@@ -15,42 +15,10 @@ static INFO: ModelInfo = ModelInfo {
     interface_date: "2026-12-12T00:00:00Z",
     default_experiment: (0.0, 60.0, 0.002),
     units: UNITS,
-    enumerations: &[
-        EnumType {
-            name: "GravityModel",
-            items: &[
-                EnumItem { name: "linear", description: "K theta (Eq. 10)" },
-                EnumItem { name: "sin", description: "K sin(theta), theta from the hanging vertical" },
-            ],
-        },
-        EnumType {
-            name: "Integrator",
-            items: &[
-                EnumItem { name: "auto", description: "exact ZOH when linear, RK4 otherwise" },
-                EnumItem { name: "zoh", description: "exact zero-order hold (linear model only)" },
-                EnumItem { name: "rk4", description: "classical RK4 with bounded substeps" },
-            ],
-        },
-    ],
+    enumerations: &[GravityModel::TYPE, Integrator::TYPE],
     can_get_and_set_state: true,
     documentation: include_str!("documentation.html"),
 };
-
-fn gravity_from(v: i32) -> GravityModel {
-    if v == GravityModel::Sin as i32 {
-        GravityModel::Sin
-    } else {
-        GravityModel::Linear
-    }
-}
-
-fn integrator_from(v: i32) -> Integrator {
-    match v {
-        2 => Integrator::Zoh,
-        3 => Integrator::Rk4,
-        _ => Integrator::Auto,
-    }
-}
 
 type P = AeroPendulum;
 
@@ -89,14 +57,9 @@ static VARS: &[Variable<AeroPendulum>] = &[
     real_var!(P, "I_0", params.i_0).parameter().unit("A").describe("Initial motor current"),
     real_var!(P, "m_p", params.m_p).parameter().unit("kg").min(0.0).describe("Added point mass (scenario B)"),
     real_var!(P, "l_p", params.l_p).parameter().unit("m").min(0.0).describe("Lever arm of the added mass"),
-    Variable::enumeration(
-        "gravity",
-        "GravityModel",
-        |m: &P| m.params.gravity as i32,
-        Some(|m: &mut P, v| m.params.gravity = gravity_from(v)),
-    )
-    .parameter()
-    .describe("Gravity model: linear K theta or K sin(theta)"),
+    enum_var!(P, "gravity", GravityModel, params.gravity)
+        .parameter()
+        .describe("Gravity model: linear K theta or K sin(theta)"),
     real_var!(P, "tau_c", params.tau_c).parameter().unit("N.m").min(0.0).describe("Coulomb friction torque (0 = off)"),
     real_var!(P, "tau_s", params.tau_s)
         .parameter()
@@ -104,14 +67,7 @@ static VARS: &[Variable<AeroPendulum>] = &[
         .min(0.0)
         .describe("Stiction breakaway torque, Karnopp model (0 = off)"),
     real_var!(P, "v_db", params.v_db).parameter().unit("V").min(0.0).describe("Motor dead zone half-width (0 = off)"),
-    Variable::enumeration(
-        "integrator",
-        "Integrator",
-        |m: &P| m.params.integrator as i32,
-        Some(|m: &mut P, v| m.params.integrator = integrator_from(v)),
-    )
-    .parameter()
-    .describe("How a step is integrated"),
+    enum_var!(P, "integrator", Integrator, params.integrator).parameter().describe("How a step is integrated"),
     real_var!(P, "rk4_max_substep", params.rk4_max_substep)
         .parameter()
         .unit("s")

@@ -5,26 +5,28 @@ use serde::{Deserialize, Serialize};
 /// Gravitational acceleration used for the added mass and the payload, m/s^2.
 pub const GRAVITY: f64 = 9.81;
 
-/// How gravity acts on the arm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum GravityModel {
-    /// K theta: the linear model of Eq. 10.
-    #[default]
-    Linear = 1,
-    /// K sin(theta): the physical restoring torque, theta from the hanging vertical.
-    Sin = 2,
+crate::fmi_enum! {
+    /// How gravity acts on the arm.
+    pub enum GravityModel: "GravityModel" {
+        /// K theta: the linear model of Eq. 10.
+        #[default]
+        Linear = "linear": "K theta (Eq. 10)",
+        /// K sin(theta): the physical restoring torque, theta from the hanging vertical.
+        Sin = "sin": "K sin(theta), theta from the hanging vertical",
+    }
 }
 
-/// How the state is advanced over a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum Integrator {
-    /// Exact zero-order hold when every nonlinear option is off, RK4 otherwise.
-    #[default]
-    Auto = 1,
-    /// Exact zero-order hold (only for the linear model).
-    Zoh = 2,
-    /// Classical RK4 with substeps no longer than `rk4_max_substep`.
-    Rk4 = 3,
+crate::fmi_enum! {
+    /// How the state is advanced over a step.
+    pub enum Integrator: "Integrator" {
+        /// Exact zero-order hold when every nonlinear option is off, RK4 otherwise.
+        #[default]
+        Auto = "auto": "exact ZOH when linear, RK4 otherwise",
+        /// Exact zero-order hold (only for the linear model).
+        Zoh = "zoh": "exact zero-order hold (linear model only)",
+        /// Classical RK4 with substeps no longer than `rk4_max_substep`.
+        Rk4 = "rk4": "classical RK4 with bounded substeps",
+    }
 }
 
 /// Every parameter of the plant.

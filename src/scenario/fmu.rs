@@ -2,9 +2,9 @@
 //! get/set dispatch and modelDescription.xml.
 
 use super::{ScenarioId, ScenarioSignals};
-use crate::fmi2::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
-use crate::real_var;
+use crate::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
+use crate::{enum_var, real_var};
 
 static INFO: ModelInfo = ModelInfo {
     identifier: "ScenarioSignals",
@@ -14,17 +14,7 @@ static INFO: ModelInfo = ModelInfo {
     interface_date: "2026-12-12T00:00:00Z",
     default_experiment: (0.0, 60.0, 0.002),
     units: UNITS,
-    enumerations: &[EnumType {
-        name: "Scenario",
-        items: &[
-            EnumItem { name: "A", description: "+60 deg step" },
-            EnumItem { name: "B", description: "A; set the plant's m_p = 0.15 kg (added mass)" },
-            EnumItem { name: "C", description: "A with held Gaussian noise on e (golden noise_C)" },
-            EnumItem { name: "D", description: "A with +1 V at 20 s and -1 V at 40 s for 0.1 s on u_dist" },
-            EnumItem { name: "E", description: "A with the payload torque -m_p g l_p sin(theta_ref) from 30 s" },
-            EnumItem { name: "F", description: "+60 deg, then +30 deg more at 30 s" },
-        ],
-    }],
+    enumerations: &[ScenarioId::TYPE],
     can_get_and_set_state: true,
     documentation: include_str!("documentation.html"),
 };
@@ -49,14 +39,7 @@ static VARS: &[Variable<ScenarioSignals>] = &[
     signal!("u_dist", u_dist).unit("V").describe("Actuator disturbance for the plant's u_dist (scenario D)"),
     signal!("tau_d", tau_d).unit("N.m").describe("Disturbance torque for the plant's tau_d (scenario E)"),
     signal!("e_noise", e_noise).unit_display("rad", "deg").describe("Noise for the controller's e_noise (scenario C)"),
-    Variable::enumeration(
-        "scenario",
-        "Scenario",
-        |m: &S| m.scenario.id as i32,
-        Some(|m: &mut S, v| m.scenario.id = ScenarioId::from_item(v).unwrap_or_default()),
-    )
-    .parameter()
-    .describe("Which experiment (SPEC.md section 4)"),
+    enum_var!(S, "scenario", ScenarioId, scenario.id).parameter().describe("Which experiment (SPEC.md section 4)"),
     real_var!(S, "step", scenario.step).parameter().unit_display("rad", "deg").describe("First reference step"),
     real_var!(S, "step2", scenario.step2).parameter().unit_display("rad", "deg").describe("Second step of F"),
     real_var!(S, "t_step2", scenario.t_step2).parameter().unit("s").describe("Time of F's second step"),

@@ -34,42 +34,34 @@ pub fn noise_c() -> &'static [f64] {
     })
 }
 
-/// Which experiment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, PartialOrd, Ord, Hash)]
-pub enum ScenarioId {
-    /// +60 deg step.
-    #[default]
-    A = 1,
-    /// A with 0.15 kg added at the arm (a plant parameter, see `added_mass`).
-    B = 2,
-    /// A with held Gaussian noise on e.
-    C = 3,
-    /// A with +1 V / -1 V actuator pulses at 20 s and 40 s.
-    D = 4,
-    /// A with the payload torque from 30 s.
-    E = 5,
-    /// +60 deg, then +30 deg more at 30 s.
-    F = 6,
+crate::fmi_enum! {
+    /// Which experiment.
+    pub enum ScenarioId: "Scenario" {
+        /// +60 deg step.
+        #[default]
+        A = "A": "+60 deg step",
+        /// A with 0.15 kg added at the arm (a plant parameter, see `added_mass`).
+        B = "B": "A; set the plant's m_p = 0.15 kg (added mass)",
+        /// A with held Gaussian noise on e.
+        C = "C": "A with held Gaussian noise on e (golden noise_C)",
+        /// A with +1 V / -1 V actuator pulses at 20 s and 40 s.
+        D = "D": "A with +1 V at 20 s and -1 V at 40 s for 0.1 s on u_dist",
+        /// A with the payload torque from 30 s.
+        E = "E": "A with the payload torque -m_p g l_p sin(theta_ref) from 30 s",
+        /// +60 deg, then +30 deg more at 30 s.
+        F = "F": "+60 deg, then +30 deg more at 30 s",
+    }
 }
 
 impl ScenarioId {
-    /// All six, in order.
-    pub const ALL: [ScenarioId; 6] =
-        [ScenarioId::A, ScenarioId::B, ScenarioId::C, ScenarioId::D, ScenarioId::E, ScenarioId::F];
-
-    /// The letter.
+    /// The letter (the item name).
     pub fn letter(self) -> &'static str {
-        ["A", "B", "C", "D", "E", "F"][self as usize - 1]
+        self.name()
     }
 
     /// From a letter (case-insensitive).
     pub fn from_letter(s: &str) -> Option<ScenarioId> {
-        ScenarioId::ALL.into_iter().find(|id| id.letter().eq_ignore_ascii_case(s))
-    }
-
-    /// From its enumeration item number (1 = A).
-    pub fn from_item(v: i32) -> Option<ScenarioId> {
-        usize::try_from(v - 1).ok().and_then(|i| ScenarioId::ALL.get(i).copied())
+        ScenarioId::ALL.iter().copied().find(|id| id.letter().eq_ignore_ascii_case(s))
     }
 
     /// One line saying what the experiment is.

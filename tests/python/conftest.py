@@ -1,5 +1,6 @@
 """Shared fixtures: where the packaged FMUs and the golden files are."""
 
+import functools
 import os
 import pathlib
 
@@ -13,6 +14,14 @@ DIST = ROOT / "dist"
 # `fmu-build build --portable --out target/dist-portable` (tests/run.sh): glibc 2.17 binaries.
 PORTABLE = ROOT / "target" / "dist-portable"
 GOLDEN = pathlib.Path(os.environ.get("VTOL_GOLDEN_DIR", ROOT.parent / "shared" / "golden"))
+
+
+@functools.lru_cache(maxsize=None)
+def item(fmu, variable, name):
+    """The number of an Enumeration item, by name, as the FMU's modelDescription declares it."""
+    md = read_model_description(fmu_path(fmu))
+    v = next(v for v in md.modelVariables if v.name == variable)
+    return next(int(i.value) for i in v.declaredType.items if i.name == name)
 
 
 def fmu_path(name, build="host"):
@@ -102,6 +111,7 @@ class Slave:
         self.md = read_model_description(path)
         self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
+        self.declared = {v.name: v.declaredType for v in self.md.modelVariables}
         self.dir = extract(path)
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                              modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance)
@@ -110,7 +120,10 @@ class Slave:
         self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
 
     def set(self, params):
+        """Start values by name; an Enumeration takes its item name (e.g. "lqi")."""
         for k, v in params.items():
+            if isinstance(v, str):
+                v = next(int(i.value) for i in self.declared[k].items if i.name == v)
             if self.types[k] in ("Integer", "Enumeration"):
                 self.fmu.setInteger([self.vrs[k]], [int(v)])
             else:

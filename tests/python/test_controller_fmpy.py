@@ -8,9 +8,6 @@ from fmpy.fmi1 import FMICallException
 
 from conftest import Golden, Slave, fmu_path
 
-LQI, LQRVI = 1, 2
-EXPLICIT = 2
-BACKWARD, DIRTY = 2, 3
 
 
 def test_lqi_matches_ctrl_lqi_csv():
@@ -23,7 +20,7 @@ def test_lqi_matches_ctrl_lqi_csv():
     got = []
     # Row 0 in initialisation mode (the tick at t0); row i set before the step (t_i-1, t_i]:
     # outputs are read only after a step (FMI 2.0 section 4.2.4, SPEC.md section 6).
-    s.start({"controller": LQI, "gain_source": EXPLICIT, "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
+    s.start({"controller": "lqi", "gain_source": "explicit", "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
              "k_eps": k[3], "u_max": g.param("umax"), "T": g.param("T")}, exit=False)
     for i, row in enumerate(g.data):
         s.fmu.setReal([s.vrs[n] for n in ins], [row[g.columns.index(n)] for n in ins])
@@ -39,7 +36,7 @@ def test_lqi_matches_ctrl_lqi_csv():
         assert err <= 1e-12, f"{col}: {err:.3e}"
 
 
-@pytest.mark.parametrize("source,tau,suffix", [(BACKWARD, 0.0, "0.0"), (DIRTY, 0.02, "0.02")])
+@pytest.mark.parametrize("source,tau,suffix", [("backward", 0.0, "0.0"), ("dirty", 0.02, "0.02")])
 def test_estimators_match_estimators_csv_through_u(source, tau, suffix):
     """With explicit gains e_j and no integral weight, u = -(estimate j) exactly."""
     g = Golden("estimators.csv")
@@ -47,7 +44,7 @@ def test_estimators_match_estimators_csv_through_u(source, tau, suffix):
     for gain, col in [("k_th", "x_quant2400"), ("k_thd", f"xd_tau{suffix}"), ("k_thdd", f"xdd_tau{suffix}")]:
         s = Slave("LqRviController", "est")
         gains = {"k_th": 0.0, "k_thd": 0.0, "k_thdd": 0.0, "k_eps": 0.0, gain: 1.0}
-        s.start({"controller": LQI, "gain_source": EXPLICIT, "u_max": 1e9, "derivative_source": source,
+        s.start({"controller": "lqi", "gain_source": "explicit", "u_max": 1e9, "derivative_source": source,
                  "tau": tau, "encoder_cpr": int(g.param("cpr")), **gains}, exit=False)
         u = []
         for i, x in enumerate(g["x"]):
@@ -90,7 +87,7 @@ def test_impossible_designs_fail_initialisation_naming_the_parameter(params, nam
     s.fmu.freeInstance()
 
 
-def run_constant(h, n_steps, controller=LQRVI):
+def run_constant(h, n_steps, controller="lqrvi"):
     """Constant inputs (a 60 deg reference, the arm at 10 deg), stepped by h."""
     s = Slave("LqRviController", "h")
     s.start({"controller": controller})

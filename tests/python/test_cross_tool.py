@@ -15,13 +15,11 @@ from fmpy import simulate_fmu
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
-from conftest import DIST, ROOT, Slave, strict_gauss_seidel
+from conftest import DIST, ROOT, Slave, item, strict_gauss_seidel
 
 RUNNER = ROOT / "target" / "release" / "fmu-build"
 SSP = DIST / "AeroPendulumLoop.ssp"
 T = 0.002
-SCENARIO_ITEM = {s: k + 1 for k, s in enumerate("ABCDEF")}
-CONTROLLER_ITEM = {"lqi": 1, "lqrvi": 2}
 
 
 def run_runner(out, *args):
@@ -59,9 +57,9 @@ def parameters_for(scenario, controller):
     ps = bound_parameters()
     for p in ps.parameters:
         if p.name == "signals.scenario":
-            p.value = str(SCENARIO_ITEM[scenario])
+            p.value = str(item("ScenarioSignals", "scenario", scenario))
         if p.name == "controller.controller":
-            p.value = str(CONTROLLER_ITEM[controller])
+            p.value = str(item("LqRviController", "controller", controller))
     return ps
 
 

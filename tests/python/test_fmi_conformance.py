@@ -102,7 +102,7 @@ def test_the_controller_ticks_once_per_sample_over_long_accumulated_runs():
     C ABI): eps of a constant error grows by e T per step, with no sample skipped or doubled."""
     s = Slave("LqRviController", "long")
     t, n = 86400.0, 200_000
-    s.start({"controller": 1}, exit=False, start_time=t)
+    s.start({"controller": "lqi"}, exit=False, start_time=t)
     s.fmu.setReal([s.vrs["theta_ref"]], [1e-3])
     s.fmu.exitInitializationMode()
     for _ in range(n):

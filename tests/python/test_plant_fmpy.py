@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import Golden, Slave, fmu_path
+from conftest import Golden, Slave, fmu_path, item
 
 CASES = [
     ("plant_zoh_table1.csv", {}, ["theta", "thetadot", "thetaddot"], True),
     ("plant_zoh_cal.csv", {"Kt": 0.20706}, ["theta", "thetadot", "thetaddot"], True),
-    ("plant_rk4_cal.csv", {"Kt": 0.20706, "rk4_max_substep": 0.0002, "integrator": 3},
+    ("plant_rk4_cal.csv", {"Kt": 0.20706, "rk4_max_substep": 0.0002, "integrator": "rk4"},
      ["theta", "thetadot", "thetaddot"], False),
-    ("plant_physical_sin_cal.csv", {"Kt": 0.20706, "rk4_max_substep": 0.0001, "gravity": 2},
+    ("plant_physical_sin_cal.csv", {"Kt": 0.20706, "rk4_max_substep": 0.0001, "gravity": "sin"},
      ["theta", "thetadot", "I"], False),
 ]
 GOLDEN_COLS = {"I": ["theta", "omega", "current"]}
@@ -61,7 +61,7 @@ def test_zoh_is_exact_for_fmpy_default_step_sizes():
 def test_simulate_fmu_runs_the_nonlinear_plant_with_logging():
     msgs = []
     res = simulate_fmu(fmu_path("AeroPendulum"),
-                       start_values={"Kt": 0.20706, "gravity": 2, "tau_c": 0.01, "tau_s": 0.02, "v_db": 0.3},
+                       start_values={"Kt": 0.20706, "gravity": item("AeroPendulum", "gravity", "sin"), "tau_c": 0.01, "tau_s": 0.02, "v_db": 0.3},
                        output=["theta", "I"], stop_time=2.0, step_size=0.002,
                        debug_logging=True, logger=lambda *a: msgs.append(a))
     assert np.all(np.isfinite(res["theta"]))

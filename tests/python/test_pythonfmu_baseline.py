@@ -25,7 +25,7 @@ def test_the_pythonfmu_lqi_computes_what_ours_computes(tmp_path):
     py = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
                    instanceName="python")
     ours = Slave("LqRviController", "ours")
-    ours.start({"controller": 1, "derivative_source": 1, "encoder_cpr": 0})
+    ours.start({"controller": "lqi", "derivative_source": "inputs", "encoder_cpr": 0})
     gains = ours.get(["gain_th", "gain_thd", "gain_thdd", "gain_eps", "T", "u_max"])
     py.instantiate()
     py.setupExperiment(startTime=0.0)

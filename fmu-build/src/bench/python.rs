@@ -11,6 +11,9 @@ use std::process::Command;
 
 use serde_json::Value;
 
+use vtol_fmi::controller::law::ControllerKind;
+use vtol_fmi::controller::params::MeasuredDerivative;
+
 use super::steps::c_abi_step;
 use crate::master::Archive;
 
@@ -130,7 +133,9 @@ const INPUTS: [&str; 5] = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noi
 pub fn child(pythonfmu: &Path, ours: &Path, steps: u64) -> Result<(), String> {
     let oa = Archive::open(ours)?;
     let o = oa.instantiate("ours")?;
-    o.initialize(0.0, None, &[("controller", 1.0), ("derivative_source", 1.0), ("encoder_cpr", 0.0)])?;
+    let lqi = f64::from(ControllerKind::Lqi.item());
+    let from_inputs = f64::from(MeasuredDerivative::Inputs.item());
+    o.initialize(0.0, None, &[("controller", lqi), ("derivative_source", from_inputs), ("encoder_cpr", 0.0)])?;
     let mut k = [0.0; 6];
     let names = ["gain_th", "gain_thd", "gain_thdd", "gain_eps", "T", "u_max"];
     let vrs: Vec<u32> = names.iter().map(|n| o.vr(n)).collect::<Result<_, _>>()?;

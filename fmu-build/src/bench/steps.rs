@@ -149,8 +149,8 @@ pub fn scaling(dist: &Path, counts: &[usize], steps: u64) -> Result<Vec<(usize, 
 pub fn suite(opts: &RunOptions) -> Result<Duration, String> {
     let archives = Archives::open(opts)?;
     let start = Instant::now();
-    for &id in &ScenarioId::ALL {
-        for c in [Controller::Lqi, Controller::Lqrvi] {
+    for &id in ScenarioId::ALL {
+        for c in [Controller::Lqi, Controller::LqRvi] {
             run_one(&archives, opts, id, c, |_| {})?;
         }
     }

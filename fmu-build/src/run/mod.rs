@@ -99,7 +99,7 @@ pub fn run_one(
     // resolves the initial values and ends initialisation (Loop::initialize).
     signals.enter(0.0, stop, &presets::signal_params(&scenario), &[])?;
     let mut ctrl_params = presets::controller_params(opts.preset, controller, opts.rvi_form);
-    if controller == Controller::Lqrvi {
+    if controller == Controller::LqRvi {
         ctrl_params.extend(opts.lqrvi_extra.iter().map(|(k, v)| (k.as_str(), *v)));
     }
     ctrl.enter(0.0, stop, &ctrl_params, &[])?;

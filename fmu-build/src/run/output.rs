@@ -65,7 +65,7 @@ pub fn rows(results: &[RunResult], id: ScenarioId) -> Vec<Row> {
         .map(|(&metric, paper)| Row {
             metric,
             lqi: metric_of(Controller::Lqi, metric),
-            lqrvi: metric_of(Controller::Lqrvi, metric),
+            lqrvi: metric_of(Controller::LqRvi, metric),
             paper,
         })
         .collect()
@@ -85,7 +85,7 @@ pub fn table(results: &[RunResult], id: ScenarioId, header: &str) -> String {
             "{:<14}{:>10}{:>12}{:>9}  |{:>11.2}{:>14.2}{:>9}\n",
             format!("{} [{}]", row.metric.key(), row.metric.unit()),
             sim(Controller::Lqi, row.lqi),
-            sim(Controller::Lqrvi, row.lqrvi),
+            sim(Controller::LqRvi, row.lqrvi),
             row.sim_improvement().map_or("-".into(), |v| format!("{v:.1}")),
             row.paper.0,
             row.paper.1,

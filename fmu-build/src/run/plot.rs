@@ -23,14 +23,14 @@ pub(crate) fn fonts() {
 fn colour(c: Controller) -> RGBColor {
     match c {
         Controller::Lqi => RGBColor(214, 39, 40),
-        Controller::Lqrvi => RGBColor(31, 119, 180),
+        Controller::LqRvi => RGBColor(31, 119, 180),
     }
 }
 
 fn label(c: Controller) -> &'static str {
     match c {
         Controller::Lqi => "LQI",
-        Controller::Lqrvi => "LQ-RVI",
+        Controller::LqRvi => "LQ-RVI",
     }
 }
 

@@ -1,6 +1,6 @@
 //! The parameter sets of a run: preset (SPEC.md section 2), controller, scenario.
 
-use vtol_fmi::controller::params::K_PUBLISHED;
+use vtol_fmi::controller::params::{GainSource, K_PUBLISHED};
 use vtol_fmi::scenario::Scenario;
 
 /// The actuator-strength factor of the calibrated preset (SPEC.md section 2).
@@ -17,50 +17,10 @@ pub enum Preset {
     Table1,
 }
 
-/// Which law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Controller {
-    /// The LQI tracker.
-    Lqi,
-    /// The LQ-RVI tracker.
-    Lqrvi,
-}
-
-impl Controller {
-    /// Name used in files and tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            Controller::Lqi => "lqi",
-            Controller::Lqrvi => "lqrvi",
-        }
-    }
-
-    /// The FMU's `controller` enumeration item.
-    fn item(self) -> f64 {
-        match self {
-            Controller::Lqi => 1.0,
-            Controller::Lqrvi => 2.0,
-        }
-    }
-}
-
-/// Which reading of Eq. 37.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum RviForm {
-    /// As printed (default).
-    Recursive,
-    /// Unmodulated integrator, modulated output.
-    OutputModulation,
-}
-
-impl RviForm {
-    fn item(self) -> f64 {
-        match self {
-            RviForm::Recursive => 1.0,
-            RviForm::OutputModulation => 2.0,
-        }
-    }
-}
+/// Which law: the model's own enumeration (its item names are the command line's words).
+pub use vtol_fmi::controller::law::ControllerKind as Controller;
+/// Which reading of Eq. 37: the model's own enumeration.
+pub use vtol_fmi::controller::law::RviForm;
 
 impl Preset {
     /// The plant torque constant.
@@ -99,9 +59,9 @@ pub fn plant_params(preset: Preset, scenario: &Scenario) -> Vec<(&'static str, f
 pub fn controller_params(preset: Preset, controller: Controller, form: RviForm) -> Vec<(&'static str, f64)> {
     let k = preset.gains();
     vec![
-        ("controller", controller.item()),
-        ("rvi_form", form.item()),
-        ("gain_source", 2.0),
+        ("controller", f64::from(controller.item())),
+        ("rvi_form", f64::from(form.item())),
+        ("gain_source", f64::from(GainSource::Explicit.item())),
         ("k_th", k[0]),
         ("k_thd", k[1]),
         ("k_thdd", k[2]),
@@ -111,7 +71,7 @@ pub fn controller_params(preset: Preset, controller: Controller, form: RviForm) 
 
 /// Start values of the signal source.
 pub fn signal_params(scenario: &Scenario) -> Vec<(&'static str, f64)> {
-    vec![("scenario", scenario.id as i32 as f64)]
+    vec![("scenario", f64::from(scenario.id.item()))]
 }
 
 #[cfg(test)]

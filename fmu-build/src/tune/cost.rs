@@ -43,7 +43,7 @@ pub fn cost(trace: &Trace) -> f64 {
 
 /// The cost of parameters `p` (FAILED if the co-simulation fails).
 pub fn trial(archives: &Archives, base: &RunOptions, p: &[f64; 8]) -> f64 {
-    match run_one(archives, &trial_options(base, p), ScenarioId::A, Controller::Lqrvi, |_| {}) {
+    match run_one(archives, &trial_options(base, p), ScenarioId::A, Controller::LqRvi, |_| {}) {
         Ok(r) => {
             let j = cost(&r.trace);
             if j.is_finite() {

@@ -83,7 +83,7 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool) -> Res
     if compare {
         let mut opts = base.clone();
         opts.scenarios = ScenarioId::ALL.to_vec();
-        opts.controllers = vec![Controller::Lqi, Controller::Lqrvi];
+        opts.controllers = vec![Controller::Lqi, Controller::LqRvi];
         opts.duration = crate::run::DURATION;
         opts.lqrvi_extra.extend(cost::lqrvi_values(base.preset.kt(), &best.params));
         println!("\nThe tuned LQ-RVI against the preset's LQI, A-F (60 s each):\n");

@@ -52,7 +52,7 @@ pub fn run(base: &RunOptions, nominal: [f64; 3]) -> Result<Grid, String> {
                     let v = if i == p { nominal[i] * FACTORS[f] } else { nominal[i] };
                     (n.to_string(), v)
                 }));
-                Ok(run_one(archives, &o, ScenarioId::A, Controller::Lqrvi, |_| {})?.metrics)
+                Ok(run_one(archives, &o, ScenarioId::A, Controller::LqRvi, |_| {})?.metrics)
             },
         )
         .collect();

@@ -1,0 +1,56 @@
+//! Every Enumeration variable of every FMU round-trips each of its items through the
+//! declaration's setter and getter, and every `fmi_enum!` maps numbers and names both ways.
+
+use vtol_fmi::controller::law::{ControllerKind, RviForm};
+use vtol_fmi::controller::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
+use vtol_fmi::controller::LqRviController;
+use vtol_fmi::fmi2::enumeration::check_round_trip;
+use vtol_fmi::plant::params::{GravityModel, Integrator};
+use vtol_fmi::plant::AeroPendulum;
+use vtol_fmi::scenario::{ScenarioId, ScenarioSignals};
+
+#[test]
+fn every_enumeration_variable_round_trips_every_item() {
+    assert_eq!(check_round_trip::<LqRviController>(), Ok(2 + 2 + 2 + 3 + 3));
+    assert_eq!(check_round_trip::<AeroPendulum>(), Ok(2 + 3));
+    assert_eq!(check_round_trip::<ScenarioSignals>(), Ok(6));
+}
+
+macro_rules! both_ways {
+    ($($t:ty),+) => {$(
+        for (i, v) in <$t>::ALL.iter().enumerate() {
+            assert_eq!(v.item(), i as i32 + 1);
+            assert_eq!(<$t>::from_item(v.item()), Some(*v));
+            assert_eq!(<$t>::from_name(v.name()), Some(*v));
+            assert_eq!(v.name(), <$t>::TYPE.items[i].name);
+            assert_eq!(v.name().parse::<$t>(), Ok(*v));
+        }
+        assert_eq!(<$t>::from_item(0), None);
+        assert_eq!(<$t>::from_item(<$t>::ALL.len() as i32 + 1), None);
+        assert!("no such item".parse::<$t>().unwrap_err().contains(<$t>::TYPE.name));
+    )+};
+}
+
+#[test]
+fn numbers_and_names_map_both_ways() {
+    both_ways!(
+        ControllerKind,
+        RviForm,
+        GainSource,
+        MeasuredDerivative,
+        ReferenceDerivative,
+        GravityModel,
+        Integrator,
+        ScenarioId
+    );
+}
+
+#[test]
+fn the_items_the_presets_name_are_the_declared_numbers() {
+    // What modelDescription.xml declares (TypeDefinitions) for the items the runner sets.
+    let xml = vtol_fmi::fmi2::model_description::model_description::<LqRviController>();
+    for (name, v) in [("lqi", ControllerKind::Lqi.item()), ("lqrvi", ControllerKind::LqRvi.item())] {
+        assert!(xml.contains(&format!("<Item name=\"{name}\" value=\"{v}\"")), "{name}");
+    }
+    assert!(xml.contains(&format!("<Item name=\"explicit\" value=\"{}\"", GainSource::Explicit.item())));
+}
