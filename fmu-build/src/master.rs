@@ -81,6 +81,27 @@ impl Archive {
         self.vrs.get(name).map(|(vr, _)| *vr)
     }
 
+    /// The GUID of its modelDescription.
+    pub fn guid(&self) -> &str {
+        &self.builder.model_description.guid
+    }
+
+    /// Where it is unzipped.
+    pub fn dir(&self) -> &Path {
+        self.builder.unzipdir.path()
+    }
+
+    /// The value references of every Real output, in declaration order.
+    pub fn outputs(&self) -> Vec<u32> {
+        self.builder
+            .model_description
+            .modelVariables
+            .iter()
+            .filter(|v| format!("{:?}", v.causality).eq_ignore_ascii_case("output") && v.variableType.name() == "Real")
+            .map(|v| v.valueReference)
+            .collect()
+    }
+
     /// Whether a variable is an Integer or Enumeration.
     fn is_integer(&self, name: &str) -> bool {
         self.vrs.get(name).is_some_and(|(_, t)| t == "Integer" || t == "Enumeration")

@@ -39,7 +39,7 @@ macro_rules! input {
 /// at the same communication point (SPEC.md section 6).
 macro_rules! tick_output {
     ($name:literal, $($field:ident).+ ; $deps:expr) => {
-        Variable::real($name, |m: &C| m.output().$($field).+, None).output(&[]).initial_dependencies($deps)
+        Variable::real($name, |m: &C| m.with_output(|o| o.$($field).+), None).output(&[]).initial_dependencies($deps)
     };
 }
 
@@ -207,7 +207,7 @@ impl FmuModel for LqRviController {
             )));
         }
         self.step(t, h);
-        if self.output().u.is_finite() {
+        if self.with_output(|o| o.u).is_finite() {
             Ok(())
         } else {
             Err(ModelError::error("the control output is not finite; check gains and inputs"))

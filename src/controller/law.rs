@@ -4,6 +4,11 @@ use serde::{Deserialize, Serialize};
 
 /// Hyperbolic secant without overflow: 2 e^{-|x|} / (1 + e^{-2|x|}).
 pub fn sech(x: f64) -> f64 {
+    if x == 0.0 {
+        // The common case (a constant reference has zero rate): exactly what the formula
+        // gives, without the exp call.
+        return 1.0;
+    }
     let e = (-x.abs()).exp();
     2.0 * e / (1.0 + e * e)
 }

@@ -164,6 +164,16 @@ impl LqRviController {
         }
     }
 
+    /// One value of what the outputs show, without copying the whole tick.
+    #[inline]
+    pub fn with_output(&self, f: impl Fn(&TickOutput) -> f64) -> f64 {
+        if self.initialized {
+            f(&self.held)
+        } else {
+            f(&self.compute_pending().out)
+        }
+    }
+
     /// Commits the tick at the next instant from the inputs held and moves the clock on.
     fn commit_tick(&mut self) {
         let p = self.compute_pending();

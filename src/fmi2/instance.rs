@@ -14,6 +14,9 @@ pub(crate) const INSTANCE_MAGIC: u64 = 0x5654_4f4c_2d46_4d55; // "VTOL-FMU"
 pub struct Instance<M: FmuModel> {
     pub(crate) magic: u64,
     pub(crate) logger: Logger,
+    /// The GUID of this binary's modelDescription, computed once at instantiation (FMU
+    /// states carry it, and it is checked on every restore).
+    pub(crate) guid: String,
     pub(crate) env: ModelEnv,
     /// Lifecycle state.
     pub state: LifeState,
@@ -33,11 +36,12 @@ pub struct Instance<M: FmuModel> {
 
 impl<M: FmuModel> Instance<M> {
     /// A new instance with every start value.
-    pub(crate) fn new(logger: Logger, env: ModelEnv) -> Self {
+    pub(crate) fn new(logger: Logger, env: ModelEnv, guid: String) -> Self {
         let model = M::new(&env);
         Instance {
             magic: INSTANCE_MAGIC,
             logger,
+            guid,
             env,
             state: LifeState::Instantiated,
             model,
@@ -65,7 +69,16 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Sends the model's queued messages to the logger.
+    #[inline]
     pub(crate) fn flush_model_log(&mut self) -> Fmi2Status {
+        if self.log.messages.is_empty() {
+            return Fmi2Status::Ok;
+        }
+        self.flush_messages()
+    }
+
+    #[cold]
+    fn flush_messages(&mut self) -> Fmi2Status {
         let mut status = Fmi2Status::Ok;
         for (warning, msg) in self.log.messages.drain(..) {
             if warning {

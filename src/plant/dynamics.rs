@@ -26,6 +26,13 @@ pub struct Coefficients {
     pub v_db: f64,
 }
 
+/// sin, out of line: LLVM treats the sin intrinsic as free of side effects and computed it
+/// on every linear step too (hoisted out of the branch; 4 % of a step in callgrind).
+#[inline(never)]
+fn sin(x: f64) -> f64 {
+    x.sin()
+}
+
 impl Coefficients {
     /// The voltage that reaches the winding after the dead zone.
     pub fn effective_voltage(&self, v: f64) -> f64 {
@@ -40,7 +47,7 @@ impl Coefficients {
 
     /// Every torque on the arm except friction, N m.
     pub fn drive_torque(&self, z: &[f64; 3], tau_d: f64) -> f64 {
-        let g = if self.sin_gravity { z[0].sin() } else { z[0] };
+        let g = if self.sin_gravity { sin(z[0]) } else { z[0] };
         self.kt * z[2] - self.b * z[1] - self.k * g + tau_d
     }
 

@@ -38,6 +38,10 @@ pub struct AeroPendulum {
     /// Discretisation for the last step size, keyed by its bits; derived, so not saved.
     #[serde(skip)]
     zoh: Option<(u64, Zoh)>,
+    /// The coefficients of the equations of motion, fixed once initialised (parameters
+    /// cannot change after initialisation); derived, so not saved.
+    #[serde(skip)]
+    coefficients: Option<Coefficients>,
 }
 
 impl AeroPendulum {
@@ -51,6 +55,7 @@ impl AeroPendulum {
         self.params.validate()?;
         self.z = self.initial_state();
         self.zoh = None;
+        self.coefficients = Some(self.params.coefficients());
         self.initialized = true;
         Ok(())
     }
@@ -75,7 +80,7 @@ impl AeroPendulum {
 
     /// Coefficients of the equations of motion.
     pub fn coefficients(&self) -> Coefficients {
-        self.params.coefficients()
+        self.coefficients.unwrap_or_else(|| self.params.coefficients())
     }
 
     /// Arm angle, rad.

@@ -3,6 +3,7 @@
 //! the number of instances, and the rig loop on the emulator; writes BENCHMARKS.md. Every
 //! ratio compares figures measured in this same run.
 
+mod c_host;
 mod python;
 mod rig;
 mod steps;
@@ -92,6 +93,33 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
             c.c_abi,
             c.direct,
             c.c_abi / c.direct.max(1e-9)
+        );
+    }
+    eprintln!("bench: per-step cost from a C host");
+    let host = c_host::costs(&opts.dist, steps)?;
+    let _ = writeln!(md, "\n### From a C host\n");
+    let _ = writeln!(
+        md,
+        "The packaged binary opened with dlopen and its functions called through plain function pointers, as a C\n\
+         master does: set the inputs, fmi2DoStep, then get the loop's outputs (the runner's Gauss-Seidel order) or\n\
+         every output (a Jacobi master recording every connector). Direct: the model's step called in Rust.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| FMU | loop outputs ns/step | every output ns/step | direct ns/step | ratio (loop / direct) | target |\n\
+         |---|---|---|---|---|---|"
+    );
+    for c in &host {
+        let limit = if c.name == "AeroPendulum" { 60.0 } else { 120.0 };
+        let _ = writeln!(
+            md,
+            "| {} | {:.0} | {:.0} | {:.0} | {:.1} | {} |",
+            c.name,
+            c.loop_outputs,
+            c.every_output,
+            c.direct,
+            c.loop_outputs / c.direct.max(1e-9),
+            verdict(c.loop_outputs <= limit, &format!("<= {limit:.0} ns"))
         );
     }
     let _ = writeln!(

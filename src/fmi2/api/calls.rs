@@ -80,11 +80,37 @@ pub unsafe fn instantiate<M: FmuModel>(
                 &format!("fmi2Instantiate: resource location {location:?} is not a local file URI"),
             );
         }
-        let c = Box::into_raw(Box::new(Instance::<M>::new(logger, env))) as Fmi2Component;
-        registry::register(c as usize, Kind::Instance);
+        let c = Box::into_raw(Box::new(Instance::<M>::new(logger, env, expected))) as Fmi2Component;
+        if !registry::register(c as usize, Kind::Instance) {
+            // SAFETY: just made by Box::into_raw above and never handed out.
+            let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
+            inst.logger.log(
+                Fmi2Status::Error,
+                &format!("fmi2Instantiate: {} instances and FMU states are live already", registry::MAX_LIVE),
+            );
+            return std::ptr::null_mut();
+        }
         c
     }));
-    result.unwrap_or(std::ptr::null_mut())
+    result.unwrap_or_else(|payload| {
+        // A contained panic still says why instantiation failed (when the master's logger
+        // and loggingOn allow it), then NULL.
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            if functions.is_null() {
+                return;
+            }
+            // SAFETY: non-null, the master's callback struct (as above).
+            let callbacks = unsafe { *functions };
+            if callbacks.logger.is_some() {
+                let name = unsafe { c_str(instance_name) }.unwrap_or("?");
+                Logger::new(callbacks, name, logging_on != 0).log(
+                    Fmi2Status::Error,
+                    &format!("fmi2Instantiate: internal error (contained panic: {})", panic_message(payload.as_ref())),
+                );
+            }
+        }));
+        std::ptr::null_mut()
+    })
 }
 
 /// fmi2FreeInstance: releases the instance; null is ignored.

@@ -95,17 +95,36 @@ pub(super) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
     unsafe { CStr::from_ptr(p) }.to_str().ok()
 }
 
-/// Checks an array argument pair and views it as slices.
+/// Checks an array argument pair and views it as slices (the values read-only).
+///
+/// # Safety
+/// Non-null pointers must point to `nvr` elements each (FMI 2.0 section 2.1.7).
 pub(super) unsafe fn arrays<'a, T>(
     vr: *const Fmi2ValueReference,
     values: *const T,
     nvr: usize,
-) -> Result<(&'a [Fmi2ValueReference], *const T), String> {
+) -> Result<(&'a [Fmi2ValueReference], &'a [T]), String> {
     if vr.is_null() || values.is_null() {
         return Err(format!("null vr or value array with nvr = {nvr}"));
     }
-    // SAFETY: the master passes nvr elements (FMI 2.0 section 2.1.7).
-    Ok((unsafe { slice::from_raw_parts(vr, nvr) }, values))
+    // SAFETY: the master passes nvr elements of each (FMI 2.0 section 2.1.7).
+    Ok(unsafe { (slice::from_raw_parts(vr, nvr), slice::from_raw_parts(values, nvr)) })
+}
+
+/// As `arrays`, the values writable (the getters' output arrays).
+///
+/// # Safety
+/// Non-null pointers must point to `nvr` elements each, the values writable.
+pub(super) unsafe fn arrays_mut<'a, T>(
+    vr: *const Fmi2ValueReference,
+    values: *mut T,
+    nvr: usize,
+) -> Result<(&'a [Fmi2ValueReference], &'a mut [T]), String> {
+    if vr.is_null() || values.is_null() {
+        return Err(format!("null vr or value array with nvr = {nvr}"));
+    }
+    // SAFETY: as above; the master gives the output array to this call alone.
+    Ok(unsafe { (slice::from_raw_parts(vr, nvr), slice::from_raw_parts_mut(values, nvr)) })
 }
 
 pub(super) fn lookup<M: FmuModel>(vr: Fmi2ValueReference) -> Result<&'static Variable<M>, String> {
@@ -122,10 +141,18 @@ pub(super) fn wrong_type<M>(v: &Variable<M>, vr: Fmi2ValueReference, wanted: &st
     format!("value reference {vr} is '{}', a {} variable, not {wanted}", v.name, v.type_tag())
 }
 
+#[inline]
 pub(super) fn check_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: LifeState) -> Result<(), String> {
     if v.settable_in(state) {
-        return Ok(());
+        Ok(())
+    } else {
+        Err(not_settable(v, vr, state))
     }
+}
+
+/// Why a value cannot be set (the slow path, kept out of the per-step code).
+#[cold]
+fn not_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: LifeState) -> String {
     let why = match v.causality {
         Causality::Output | Causality::Local | Causality::CalculatedParameter => {
             format!("is an {}, which the FMU computes", v.causality.as_str())
@@ -135,7 +162,7 @@ pub(super) fn check_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: 
         }
         Causality::Input => "is an input".to_string(),
     };
-    Err(format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name))
+    format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name)
 }
 
 /// Why a value was refused: most reasons are errors; a value outside the variable's
@@ -154,19 +181,28 @@ impl From<String> for Refusal {
     }
 }
 
+#[inline]
 pub(super) fn check_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Result<(), Refusal> {
+    let in_range = x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m);
+    if in_range {
+        Ok(())
+    } else {
+        Err(out_of_range(v, vr, x))
+    }
+}
+
+/// Why a value is refused (the slow path, kept out of the per-step code).
+#[cold]
+fn out_of_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Refusal {
     if !x.is_finite() {
-        return Err(Refusal::Error(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name)));
+        return Refusal::Error(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
     }
-    if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-        return Err(Refusal::Discard(format!(
-            "value {x} for '{}' (vr {vr}) is outside [{}, {}] and was not set",
-            v.name,
-            v.min.map_or("-inf".into(), |m| m.to_string()),
-            v.max.map_or("inf".into(), |m| m.to_string())
-        )));
-    }
-    Ok(())
+    Refusal::Discard(format!(
+        "value {x} for '{}' (vr {vr}) is outside [{}, {}] and was not set",
+        v.name,
+        v.min.map_or("-inf".into(), |m| m.to_string()),
+        v.max.map_or("inf".into(), |m| m.to_string())
+    ))
 }
 
 mod calls;

@@ -6,7 +6,6 @@ use super::*;
 use crate::fmi2::fmu_state::{self, StateBlob};
 use crate::fmi2::lifecycle::Call;
 use crate::fmi2::model::FmuModel;
-use crate::fmi2::model_description::guid;
 use crate::fmi2::registry::{self, Kind};
 
 fn require_state_support<M: FmuModel>() -> Result<(), String> {
@@ -37,10 +36,15 @@ unsafe fn blob<'a>(state: Fmi2FmuState) -> Result<&'a mut StateBlob, String> {
 }
 
 /// A new state object, registered as live.
-fn new_blob(bytes: Vec<u8>) -> Fmi2FmuState {
+fn new_blob(bytes: Vec<u8>) -> Result<Fmi2FmuState, String> {
     let p = Box::into_raw(Box::new(StateBlob::new(bytes))) as Fmi2FmuState;
-    registry::register(p as usize, Kind::State);
-    p
+    if registry::register(p as usize, Kind::State) {
+        Ok(p)
+    } else {
+        // SAFETY: just made by Box::into_raw above and never handed out.
+        drop(unsafe { Box::from_raw(p as *mut StateBlob) });
+        Err(format!("{} instances and FMU states are live already: free some FMU states", registry::MAX_LIVE))
+    }
 }
 
 /// fmi2GetFMUstate: a new state object, or the given one overwritten.
@@ -54,9 +58,9 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuSt
             if state.is_null() {
                 return Err("FMUstate pointer is null".into());
             }
-            let bytes = fmu_state::save(inst, &guid::<M>())?;
+            let bytes = fmu_state::save(inst, &inst.guid)?;
             if (*state).is_null() {
-                *state = new_blob(bytes);
+                *state = new_blob(bytes)?;
             } else {
                 blob(*state)?.bytes = bytes;
             }
@@ -74,7 +78,8 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState) 
         with_instance::<M>(c, Call::SetFmuState, |inst| {
             require_state_support::<M>()?;
             let b = blob(state)?;
-            fmu_state::restore(inst, &b.bytes, &guid::<M>())?;
+            let guid = inst.guid.clone();
+            fmu_state::restore(inst, &b.bytes, &guid)?;
             Ok(Fmi2Status::Ok)
         })
     }
@@ -158,15 +163,15 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     unsafe {
-        with_instance::<M>(c, Call::DeSerializeFmuState, |_| {
+        with_instance::<M>(c, Call::DeSerializeFmuState, |inst| {
             require_state_support::<M>()?;
             if bytes.is_null() || state.is_null() {
                 return Err("null serializedState or FMUstate pointer".into());
             }
             let data = slice::from_raw_parts(bytes as *const u8, size).to_vec();
-            fmu_state::check(&data, &guid::<M>())?;
+            fmu_state::check(&data, &inst.guid)?;
             if (*state).is_null() {
-                *state = new_blob(data);
+                *state = new_blob(data)?;
             } else {
                 blob(*state)?.bytes = data;
             }

@@ -38,9 +38,7 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_pri
                     return Err(format!("a step to {} goes past stopTime {stop}", t + h));
                 }
             }
-            let mut log = std::mem::take(&mut inst.log);
-            let result = inst.model.do_step(t, h, &mut log);
-            inst.log = log;
+            let result = inst.model.do_step(t, h, &mut inst.log);
             match result {
                 Ok(()) => {
                     inst.time = t + h;

@@ -1,7 +1,5 @@
 //! fmi2GetXxx and fmi2SetXxx (FMI 2.0 section 2.1.7).
 
-use std::slice;
-
 use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmi2::model::FmuModel;
@@ -24,8 +22,7 @@ macro_rules! getter {
                     if nvr == 0 {
                         return Ok(Fmi2Status::Ok);
                     }
-                    let (vrs, out) = arrays(vr, value as *const $t, nvr)?;
-                    let out = slice::from_raw_parts_mut(out as *mut $t, nvr);
+                    let (vrs, out) = arrays_mut(vr, value, nvr)?;
                     for (slot, &r) in out.iter_mut().zip(vrs) {
                         let v = lookup::<M>(r)?;
                         *slot = match &v.access {
@@ -61,8 +58,7 @@ pub unsafe fn get_string<M: FmuModel>(
             if nvr == 0 {
                 return Ok(Fmi2Status::Ok);
             }
-            let (vrs, out) = arrays(vr, value as *const Fmi2String, nvr)?;
-            let out = slice::from_raw_parts_mut(out as *mut Fmi2String, nvr);
+            let (vrs, out) = arrays_mut(vr, value, nvr)?;
             inst.strings.clear();
             for &r in vrs {
                 let v = lookup::<M>(r)?;
@@ -101,9 +97,15 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
                 return Ok(Fmi2Status::Ok);
             }
             let (vrs, vals) = arrays(vr, value, nvr)?;
-            let vals = slice::from_raw_parts(vals, nvr);
-            for (&r, &x) in vrs.iter().zip(vals) {
-                match validate(inst, lookup::<M>(r)?, r, x) {
+            // The variables found by the first pass, so the second does not look them up
+            // again (most calls set a handful of inputs; longer ones look up the rest).
+            let mut found: [Option<&'static Variable<M>>; 16] = [None; 16];
+            for (i, (&r, &x)) in vrs.iter().zip(vals).enumerate() {
+                let v = lookup::<M>(r)?;
+                if let Some(slot) = found.get_mut(i) {
+                    *slot = Some(v);
+                }
+                match validate(inst, v, r, x) {
                     Ok(()) => {}
                     Err(Refusal::Error(reason)) => return Err(reason),
                     Err(Refusal::Discard(reason)) => {
@@ -112,8 +114,8 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
                     }
                 }
             }
-            for (&r, &x) in vrs.iter().zip(vals) {
-                if let Ok(v) = lookup::<M>(r) {
+            for (i, (&r, &x)) in vrs.iter().zip(vals).enumerate() {
+                if let Some(v) = found.get(i).copied().flatten().or_else(|| lookup::<M>(r).ok()) {
                     apply(&mut inst.model, v, x);
                 }
             }

@@ -1,0 +1,211 @@
+//! Per-step cost as a C host sees it: the packaged binary opened with dlopen and its FMI
+//! functions called through plain function pointers (no importer library in between), in
+//! the two call orders FMI 2.0 allows after initialisation, beside the model's own
+//! arithmetic called directly in the same run.
+
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::path::Path;
+
+use libloading::Library;
+use vtol_fmi::controller::{ControllerInputs, LqRviController};
+use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION};
+use vtol_fmi::plant::params::PlantParams;
+use vtol_fmi::plant::AeroPendulum;
+
+use super::ns_per;
+use crate::master::Archive;
+
+type Vr = u32;
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const Fmi2CallbackFunctions,
+    c_int,
+    c_int,
+) -> Fmi2Component;
+type Simple = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
+type Setup = unsafe extern "C" fn(Fmi2Component, c_int, f64, f64, c_int, f64) -> Fmi2Status;
+type RealIo = unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut f64) -> Fmi2Status;
+type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, c_int) -> Fmi2Status;
+
+/// A logger that drops everything (the instances run with loggingOn = false, so it is
+/// never called). Stable Rust cannot define a C-variadic function: this one takes the fixed
+/// arguments and is cast to the variadic type, which is harmless for a function that never
+/// reads its arguments.
+unsafe extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: c_int, _: *const c_char, _: *const c_char) {}
+
+type Logger = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+
+/// One FMU's cost per step, ns.
+pub struct HostCost {
+    /// The FMU.
+    pub name: &'static str,
+    /// Set the loop's inputs, fmi2DoStep, get the loop's outputs (what the runner reads).
+    pub loop_outputs: f64,
+    /// Set the inputs, fmi2DoStep, get every output (what an SSP master records).
+    pub every_output: f64,
+    /// The same arithmetic called directly in Rust (the floor).
+    pub direct: f64,
+}
+
+struct Host {
+    _lib: Library,
+    c: Fmi2Component,
+    set: RealIo,
+    get: RealIo,
+    step: DoStep,
+    free: unsafe extern "C" fn(Fmi2Component),
+}
+
+impl Host {
+    fn open(archive: &Archive, dir: &Path, id: &str) -> Result<Host, String> {
+        let so = dir.join(format!("binaries/linux64/{id}.so"));
+        // SAFETY: our own FMU binary; loading it runs no initialiser with side effects.
+        let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
+        let sym = |name: &[u8]| -> Result<*const c_void, String> {
+            // SAFETY: the symbol is read as an opaque pointer and cast to its FMI 2.0 type below.
+            unsafe { lib.get::<*const c_void>(name) }.map(|s| *s).map_err(|e| format!("{id}: {e}"))
+        };
+        // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
+        let (instantiate, setup, enter, exit, set, get, step, free) = unsafe {
+            (
+                std::mem::transmute::<*const c_void, Instantiate>(sym(b"fmi2Instantiate")?),
+                std::mem::transmute::<*const c_void, Setup>(sym(b"fmi2SetupExperiment")?),
+                std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterInitializationMode")?),
+                std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2ExitInitializationMode")?),
+                std::mem::transmute::<*const c_void, RealIo>(sym(b"fmi2SetReal")?),
+                std::mem::transmute::<*const c_void, RealIo>(sym(b"fmi2GetReal")?),
+                std::mem::transmute::<*const c_void, DoStep>(sym(b"fmi2DoStep")?),
+                std::mem::transmute::<*const c_void, unsafe extern "C" fn(Fmi2Component)>(sym(b"fmi2FreeInstance")?),
+            )
+        };
+        let callbacks = Box::leak(Box::new(Fmi2CallbackFunctions {
+            // SAFETY: see `quiet`.
+            logger: Some(unsafe {
+                std::mem::transmute::<
+                    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
+                    Logger,
+                >(quiet)
+            }),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        }));
+        let name = CString::new(format!("bench-{id}")).map_err(|e| e.to_string())?;
+        let guid = CString::new(archive.guid()).map_err(|e| e.to_string())?;
+        // SAFETY: valid C strings and callbacks that outlive the instance (leaked above).
+        let c =
+            unsafe { instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), callbacks, 0, 0) };
+        if c.is_null() {
+            return Err(format!("{id}: fmi2Instantiate returned NULL"));
+        }
+        // SAFETY: a live instance of this library.
+        let ok = unsafe {
+            setup(c, 0, 0.0, 0.0, 0, 0.0) == Fmi2Status::Ok && enter(c) == Fmi2Status::Ok && exit(c) == Fmi2Status::Ok
+        };
+        if !ok {
+            return Err(format!("{id}: initialisation failed"));
+        }
+        Ok(Host { _lib: lib, c, set, get, step, free })
+    }
+
+    /// ns per set, step, get cycle (median of 5 runs of `n`).
+    fn cycle(&self, inputs: &[Vr], outputs: &[Vr], n: u64, t0: f64, h: f64) -> Result<(f64, f64), String> {
+        let vals = vec![0.01; inputs.len()];
+        let mut out = vec![0.0; outputs.len()];
+        let mut t = t0;
+        let mut failed = false;
+        let ns = ns_per(n, 5, || {
+            for _ in 0..n {
+                // SAFETY: a live instance; the arrays hold as many elements as passed.
+                let ok = unsafe {
+                    (self.set)(self.c, inputs.as_ptr(), inputs.len(), vals.as_ptr() as *mut f64) == Fmi2Status::Ok
+                        && (self.step)(self.c, t, h, 1) == Fmi2Status::Ok
+                        && (self.get)(self.c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()) == Fmi2Status::Ok
+                };
+                failed |= !ok;
+                t += h;
+            }
+        });
+        if failed {
+            return Err("a call in the benchmark loop failed".into());
+        }
+        Ok((ns, t))
+    }
+}
+
+impl Drop for Host {
+    fn drop(&mut self) {
+        // SAFETY: the instance was made by this library and is freed once.
+        unsafe { (self.free)(self.c) };
+    }
+}
+
+fn measure(
+    dist: &Path,
+    id: &'static str,
+    inputs: &[&str],
+    loop_outputs: &[&str],
+    n: u64,
+    direct: f64,
+) -> Result<HostCost, String> {
+    let archive = Archive::open(&dist.join(format!("{id}.fmu")))?;
+    let host = Host::open(&archive, archive.dir(), id)?;
+    let vrs = |names: &[&str]| -> Result<Vec<Vr>, String> {
+        names.iter().map(|v| archive.vr(v).ok_or(format!("{id}: no {v}"))).collect()
+    };
+    let (ins, outs): (Vec<Vr>, Vec<Vr>) = (vrs(inputs)?, vrs(loop_outputs)?);
+    let every: Vec<Vr> = archive.outputs();
+    let (loop_ns, t) = host.cycle(&ins, &outs, n, 0.0, 0.002)?;
+    let (every_ns, _) = host.cycle(&ins, &every, n, t, 0.002)?;
+    Ok(HostCost { name: id, loop_outputs: loop_ns, every_output: every_ns, direct })
+}
+
+/// The plant and the controller, from a C host's side.
+pub fn costs(dist: &Path, n: u64) -> Result<Vec<HostCost>, String> {
+    let mut acc = 0.0;
+    let mut p = AeroPendulum::new(PlantParams::default());
+    p.initialize()?;
+    let plant_direct = ns_per(n, 5, || {
+        for _ in 0..n {
+            p.inputs.u = 0.01;
+            p.inputs.u_dist = 0.01;
+            p.inputs.tau_d = 0.01;
+            let _ = p.step(0.002);
+            acc += p.theta() + p.thetadot() + p.thetaddot();
+        }
+    });
+    let mut c = LqRviController::default();
+    c.initialize(0.0)?;
+    let mut t = 0.0;
+    let controller_direct = ns_per(n, 5, || {
+        for _ in 0..n {
+            c.set_inputs(ControllerInputs {
+                theta_ref: 0.01,
+                theta: 0.01,
+                thetadot: 0.01,
+                thetaddot: 0.01,
+                e_noise: 0.01,
+                ..Default::default()
+            });
+            c.step(t, 0.002);
+            acc += c.output().u;
+            t += 0.002;
+        }
+    });
+    std::hint::black_box(acc);
+    Ok(vec![
+        measure(dist, "AeroPendulum", &["u", "u_dist", "tau_d"], &["theta", "thetadot", "thetaddot"], n, plant_direct)?,
+        measure(
+            dist,
+            "LqRviController",
+            &["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"],
+            &["u"],
+            n,
+            controller_direct,
+        )?,
+    ])
+}
