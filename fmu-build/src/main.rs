@@ -2,6 +2,7 @@
 
 mod bench;
 mod catalogue;
+mod closed_loop;
 mod icon;
 mod master;
 mod package;

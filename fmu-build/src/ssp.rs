@@ -6,107 +6,80 @@ use std::path::{Path, PathBuf};
 
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
+use rig_adapter::model::RigAdapter;
+use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::model_description::write_base_unit;
-use vtol_fmi::scenario::{Scenario, ScenarioId};
+use vtol_fmi::fmi2::variables::Access;
+use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::plant::AeroPendulum;
+use vtol_fmi::scenario::{Scenario, ScenarioId, ScenarioSignals};
 use vtol_fmi::units::UNITS;
 
+use crate::closed_loop::{connectors, declared, model_connectors, Connector, Role, CONNECTIONS};
 use crate::package::write_zip;
 use crate::run::presets::{self, Controller, Preset, RviForm};
 use crate::run::STEP;
 
-/// A component of the loop: name, FMU file, connectors (name, kind, unit).
+/// A component of the loop: its role, FMU file and connectors (from the loop's table and
+/// the model's declaration).
 struct Component {
-    name: &'static str,
+    role: Role,
     fmu: &'static str,
-    connectors: &'static [(&'static str, &'static str, &'static str)],
+    connectors: Vec<Connector>,
 }
 
-const SIGNALS: Component = Component {
-    name: "signals",
-    fmu: "ScenarioSignals.fmu",
-    connectors: &[
-        ("theta_ref", "output", "rad"),
-        ("u_dist", "output", "V"),
-        ("tau_d", "output", "N.m"),
-        ("e_noise", "output", "rad"),
-    ],
-};
+impl Component {
+    fn name(&self) -> &'static str {
+        self.role.name()
+    }
+}
 
-const CONTROLLER: Component = Component {
-    name: "controller",
-    fmu: "LqRviController.fmu",
-    connectors: &[
-        ("theta_ref", "input", "rad"),
-        ("theta", "input", "rad"),
-        ("thetadot", "input", "rad/s"),
-        ("thetaddot", "input", "rad/s2"),
-        ("e_noise", "input", "rad"),
-        ("u", "output", "V"),
-        ("e", "output", "rad"),
-        ("eps", "output", "rad.s"),
-        ("m", "output", ""),
-    ],
-};
+/// The signals, the controller and a plant (the model, or the rig in its place).
+fn components<P: FmuModel>(plant_fmu: &'static str) -> Result<[Component; 3], String> {
+    Ok([
+        Component { role: Role::Signals, fmu: "ScenarioSignals.fmu", connectors: model_connectors(Role::Signals)? },
+        Component {
+            role: Role::Controller,
+            fmu: "LqRviController.fmu",
+            connectors: model_connectors(Role::Controller)?,
+        },
+        Component { role: Role::Plant, fmu: plant_fmu, connectors: connectors::<P>(Role::Plant)? },
+    ])
+}
 
-/// The plant as the model; the rig's SSP differs only here.
-const MODEL_PLANT: Component = Component {
-    name: "plant",
-    fmu: "AeroPendulum.fmu",
-    connectors: &[
-        ("u", "input", "V"),
-        ("u_dist", "input", "V"),
-        ("tau_d", "input", "N.m"),
-        ("theta", "output", "rad"),
-        ("thetadot", "output", "rad/s"),
-        ("thetaddot", "output", "rad/s2"),
-    ],
-};
+/// A bound value: "component.variable", the value, and whether it is an Integer or
+/// Enumeration in the component's declaration.
+fn bound<M: FmuModel>(role: Role, params: Vec<(&'static str, f64)>) -> Vec<(String, f64, bool)> {
+    params
+        .into_iter()
+        .filter_map(|(n, v)| {
+            let var = declared::<M>(n)?;
+            let integer = matches!(var.access, Access::Integer { .. } | Access::Enumeration { .. });
+            Some((format!("{}.{n}", role.name()), v, integer))
+        })
+        .collect()
+}
 
-/// The plant as the rig: the same connectors, another FMU.
-const RIG_PLANT: Component = Component { name: "plant", fmu: "RigAdapter.fmu", connectors: MODEL_PLANT.connectors };
-
-/// startElement.startConnector -> endElement.endConnector.
-const CONNECTIONS: [(&str, &str, &str, &str); 8] = [
-    ("signals", "theta_ref", "controller", "theta_ref"),
-    ("signals", "e_noise", "controller", "e_noise"),
-    ("signals", "u_dist", "plant", "u_dist"),
-    ("signals", "tau_d", "plant", "tau_d"),
-    ("plant", "theta", "controller", "theta"),
-    ("plant", "thetadot", "controller", "thetadot"),
-    ("plant", "thetaddot", "controller", "thetaddot"),
-    ("controller", "u", "plant", "u"),
-];
-
-/// The parameter values bound in the SSD: the calibrated preset, LQ-RVI, scenario A.
-pub fn bound_parameters() -> Vec<(String, f64, bool)> {
+/// The parameter values bound in the SSD: the calibrated preset, LQ-RVI, scenario A, each
+/// for a variable the component's model has (the rig's loop binds none of the model's
+/// plant parameters, and its port is the user's to choose).
+pub fn bound_parameters<P: FmuModel>() -> Vec<(String, f64, bool)> {
     let scenario = Scenario::new(ScenarioId::A);
-    let mut out = Vec::new();
-    let integer = |n: &str| matches!(n, "scenario" | "controller" | "rvi_form" | "gain_source");
-    for (n, v) in presets::signal_params(&scenario) {
-        out.push((format!("signals.{n}"), v, integer(n)));
-    }
-    for (n, v) in presets::controller_params(Preset::Calibrated, Controller::LqRvi, RviForm::Recursive) {
-        out.push((format!("controller.{n}"), v, integer(n)));
-    }
-    // The model's parameters only: the rig's own (port, filters) are the user's to bind.
-    for (n, v) in presets::plant_params(Preset::Calibrated, &scenario) {
-        if matches!(n, "Kt" | "m_p" | "l_p") {
-            out.push((format!("plant.{n}"), v, false));
-        }
-    }
+    let mut out = bound::<ScenarioSignals>(Role::Signals, presets::signal_params(&scenario));
+    out.extend(bound::<LqRviController>(
+        Role::Controller,
+        presets::controller_params(Preset::Calibrated, Controller::LqRvi, RviForm::Recursive),
+    ));
+    // The plant's physical parameters only, not the runner's rig filter settings.
+    let mut plant = presets::plant_params(Preset::Calibrated, &scenario);
+    plant.retain(|(n, _)| matches!(*n, "Kt" | "m_p" | "l_p"));
+    out.extend(bound::<P>(Role::Plant, plant));
     out
 }
 
-fn ssd(name: &str, plant: &Component) -> String {
-    let components = [&SIGNALS, &CONTROLLER, plant];
-    let connections: Vec<_> = CONNECTIONS
-        .iter()
-        .filter(|(se, sc, ee, ec)| {
-            let has =
-                |e: &str, c: &str| components.iter().any(|k| k.name == e && k.connectors.iter().any(|x| x.0 == c));
-            has(se, sc) && has(ee, ec)
-        })
-        .collect();
+fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, String> {
+    let components = components::<P>(plant_fmu)?;
+    let bindings = bound_parameters::<P>();
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -128,21 +101,21 @@ fn ssd(name: &str, plant: &Component) -> String {
                     ("description", "Scenario signals, LQI / LQ-RVI controller and aero-pendulum in a loop"),
                 ])
                 .write_inner_content(|w| {
-                    write_bindings(w)?;
+                    write_bindings(w, &bindings)?;
                     w.create_element("ssd:Elements").write_inner_content(|w| {
-                        for c in components {
+                        for c in &components {
                             write_component(w, c)?;
                         }
                         Ok(())
                     })?;
                     w.create_element("ssd:Connections").write_inner_content(|w| {
-                        for (se, sc, ee, ec) in &connections {
+                        for c in &CONNECTIONS {
                             w.create_element("ssd:Connection")
                                 .with_attributes([
-                                    ("startElement", *se),
-                                    ("startConnector", *sc),
-                                    ("endElement", *ee),
-                                    ("endConnector", *ec),
+                                    ("startElement", c.from.name()),
+                                    ("startConnector", c.name),
+                                    ("endElement", c.to.name()),
+                                    ("endConnector", c.name),
                                 ])
                                 .write_empty()?;
                         }
@@ -151,7 +124,7 @@ fn ssd(name: &str, plant: &Component) -> String {
                     write_oms_annotation(w)
                 })?;
             w.create_element("ssd:Units").write_inner_content(|w| {
-                let used: Vec<&str> = components.iter().flat_map(|c| c.connectors.iter().map(|x| x.2)).collect();
+                let used: Vec<&str> = components.iter().flat_map(|c| c.connectors.iter().map(|x| x.unit)).collect();
                 for u in UNITS.iter().filter(|u| used.contains(&u.name)) {
                     w.create_element("ssc:Unit")
                         .with_attribute(("name", u.name))
@@ -159,31 +132,47 @@ fn ssd(name: &str, plant: &Component) -> String {
                 }
                 Ok(())
             })?;
-            w.create_element("ssd:DefaultExperiment")
-                .with_attributes([("startTime", "0"), ("stopTime", "60")])
-                .write_empty()?;
-            Ok(())
+            write_default_experiment(w, name)
         });
     let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
     xml.push('\n');
-    xml
+    Ok(xml)
+}
+
+/// The experiment's time span, with the result settings OMSimulator reads there (without
+/// this annotation it warns "Wrong/deprecated content detected").
+fn write_default_experiment(w: &mut Writer<Vec<u8>>, name: &str) -> std::io::Result<()> {
+    let (start, stop, _) = LqRviController::info().default_experiment;
+    let (start, stop) = (format!("{start}"), format!("{stop}"));
+    let result = format!("{name}_res.mat");
+    w.create_element("ssd:DefaultExperiment")
+        .with_attributes([("startTime", start.as_str()), ("stopTime", stop.as_str())])
+        .write_inner_content(|w| {
+            oms_annotation(w, |w| {
+                w.create_element("oms:SimulationInformation")
+                    .with_attributes([("resultFile", result.as_str()), ("loggingInterval", "0"), ("bufferSize", "10")])
+                    .write_empty()?;
+                Ok(())
+            })
+        })?;
+    Ok(())
 }
 
 fn write_component(w: &mut Writer<Vec<u8>>, c: &Component) -> std::io::Result<()> {
     let source = format!("resources/{}", c.fmu);
     w.create_element("ssd:Component")
-        .with_attributes([("name", c.name), ("type", "application/x-fmu-sharedlibrary"), ("source", source.as_str())])
+        .with_attributes([("name", c.name()), ("type", "application/x-fmu-sharedlibrary"), ("source", source.as_str())])
         .write_inner_content(|w| {
             w.create_element("ssd:Connectors").write_inner_content(|w| {
-                for (name, kind, unit) in c.connectors {
+                for c in &c.connectors {
                     w.create_element("ssd:Connector")
-                        .with_attributes([("name", *name), ("kind", *kind)])
+                        .with_attributes([("name", c.name), ("kind", c.kind)])
                         .write_inner_content(|w| {
                             let real = w.create_element("ssc:Real");
-                            if unit.is_empty() {
+                            if c.unit.is_empty() {
                                 real.write_empty()?;
                             } else {
-                                real.with_attribute(("unit", *unit)).write_empty()?;
+                                real.with_attribute(("unit", c.unit)).write_empty()?;
                             }
                             Ok(())
                         })?;
@@ -197,7 +186,7 @@ fn write_component(w: &mut Writer<Vec<u8>>, c: &Component) -> std::io::Result<()
 
 /// Inline parameter values (the preset); masters that ignore bindings, like fmpy's
 /// simulate_ssp, take the same set through their own argument.
-fn write_bindings(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+fn write_bindings(w: &mut Writer<Vec<u8>>, bindings: &[(String, f64, bool)]) -> std::io::Result<()> {
     w.create_element("ssd:ParameterBindings").write_inner_content(|w| {
         w.create_element("ssd:ParameterBinding").write_inner_content(|w| {
             w.create_element("ssd:ParameterValues").write_inner_content(|w| {
@@ -205,12 +194,12 @@ fn write_bindings(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
                     .with_attributes([("version", "1.0"), ("name", "calibrated_lqrvi_A")])
                     .write_inner_content(|w| {
                         w.create_element("ssv:Parameters").write_inner_content(|w| {
-                            for (name, value, integer) in bound_parameters() {
+                            for (name, value, integer) in bindings {
                                 w.create_element("ssv:Parameter")
                                     .with_attribute(("name", name.as_str()))
                                     .write_inner_content(|w| {
-                                        if integer {
-                                            let v = (value as i64).to_string();
+                                        if *integer {
+                                            let v = (*value as i64).to_string();
                                             w.create_element("ssv:Integer")
                                                 .with_attribute(("value", v.as_str()))
                                                 .write_empty()?;
@@ -236,25 +225,14 @@ fn write_bindings(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     Ok(())
 }
 
-/// OMSimulator's fixed-step master settings (SSP 1.0 has no standard step size).
-fn write_oms_annotation(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
-    let step = format!("{STEP}");
+/// `<ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations>` around `inner`.
+fn oms_annotation(
+    w: &mut Writer<Vec<u8>>,
+    inner: impl Fn(&mut Writer<Vec<u8>>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     w.create_element("ssd:Annotations").write_inner_content(|w| {
         w.create_element("ssc:Annotation").with_attribute(("type", "org.openmodelica")).write_inner_content(|w| {
-            w.create_element("oms:Annotations").write_inner_content(|w| {
-                w.create_element("oms:SimulationInformation").write_inner_content(|w| {
-                    w.create_element("oms:FixedStepMaster")
-                        .with_attributes([
-                            ("description", "oms-ma"),
-                            ("stepSize", step.as_str()),
-                            ("absoluteTolerance", "1e-6"),
-                            ("relativeTolerance", "1e-6"),
-                        ])
-                        .write_empty()?;
-                    Ok(())
-                })?;
-                Ok(())
-            })?;
+            w.create_element("oms:Annotations").write_inner_content(|w| inner(w))?;
             Ok(())
         })?;
         Ok(())
@@ -262,20 +240,39 @@ fn write_oms_annotation(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     Ok(())
 }
 
+/// OMSimulator's fixed-step master settings (SSP 1.0 has no standard step size).
+fn write_oms_annotation(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+    let step = format!("{STEP}");
+    oms_annotation(w, |w| {
+        w.create_element("oms:SimulationInformation").write_inner_content(|w| {
+            w.create_element("oms:FixedStepMaster")
+                .with_attributes([
+                    ("description", "oms-ma"),
+                    ("stepSize", step.as_str()),
+                    ("absoluteTolerance", "1e-6"),
+                    ("relativeTolerance", "1e-6"),
+                ])
+                .write_empty()?;
+            Ok(())
+        })?;
+        Ok(())
+    })
+}
+
 /// Packs `<dist>/AeroPendulumLoop.ssp` from the packaged FMUs.
 pub fn pack_model_loop(dist: &Path) -> Result<PathBuf, String> {
-    pack(dist, "AeroPendulumLoop", &MODEL_PLANT)
+    pack::<AeroPendulum>(dist, "AeroPendulumLoop", "AeroPendulum.fmu")
 }
 
 /// Packs `<dist>/AeroPendulumRigLoop.ssp`: AeroPendulumLoop with the rig as the plant.
 pub fn pack_rig_loop(dist: &Path) -> Result<PathBuf, String> {
-    pack(dist, "AeroPendulumRigLoop", &RIG_PLANT)
+    pack::<RigAdapter>(dist, "AeroPendulumRigLoop", "RigAdapter.fmu")
 }
 
-fn pack(dist: &Path, name: &str, plant: &Component) -> Result<PathBuf, String> {
-    let xml = ssd(name, plant);
+fn pack<P: FmuModel>(dist: &Path, name: &str, plant_fmu: &'static str) -> Result<PathBuf, String> {
+    let xml = ssd::<P>(name, plant_fmu)?;
     let mut files: Vec<(String, Vec<u8>)> = vec![("SystemStructure.ssd".into(), xml.into_bytes())];
-    for c in [&SIGNALS, &CONTROLLER, plant] {
+    for c in components::<P>(plant_fmu)? {
         let p = dist.join(c.fmu);
         let bytes = fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
         files.push((format!("resources/{}", c.fmu), bytes));

@@ -2,6 +2,7 @@
 differs from the model SSP only in the plant component, and `fmu-build run --plant rig`
 against the emulator on a pseudo-terminal stays near the model run."""
 
+import re
 import subprocess
 import time
 import zipfile
@@ -36,8 +37,17 @@ def test_rig_ssp_differs_only_in_the_plant_component():
             return z.read("SystemStructure.ssd").decode(), sorted(z.namelist())
     model, model_files = ssd("AeroPendulumLoop.ssp")
     rig, rig_files = ssd("AeroPendulumRigLoop.ssp")
-    assert rig.replace("AeroPendulumRigLoop", "AeroPendulumLoop").replace("RigAdapter.fmu", "AeroPendulum.fmu") == model
+    # The same system but for the plant's FMU and its bindings: the rig loop binds only what
+    # RigAdapter declares (none of the model's Kt, m_p, l_p; the port is the user's).
+    model_without_plant_bindings = re.sub(r' *<ssv:Parameter name="plant\.[^"]*">\s*<ssv:Real value="[^"]*"/>\s*'
+                                          r'</ssv:Parameter>\n', "", model)
+    assert model_without_plant_bindings != model
+    assert (rig.replace("AeroPendulumRigLoop", "AeroPendulumLoop").replace("RigAdapter.fmu", "AeroPendulum.fmu")
+            == model_without_plant_bindings)
     assert sorted(f.replace("RigAdapter", "AeroPendulum") for f in rig_files) == model_files
+    rig_vars = {v.name for v in read_model_description(str(DIST / "RigAdapter.fmu")).modelVariables}
+    bound = re.findall(r'<ssv:Parameter name="plant\.([^"]*)"', rig)
+    assert all(b in rig_vars for b in bound), bound
 
 
 def test_run_against_the_emulator_tracks_the_model_run(tmp_path):

@@ -1,6 +1,9 @@
 //! The closed loop signals -> controller -> plant through the packaged FMUs, stepped by a
 //! Gauss-Seidel or a Jacobi master (SPEC.md section 6).
 
+use std::cell::Cell;
+
+use crate::closed_loop::{Role, CONNECTIONS};
 use crate::master::Instance;
 
 /// How the master orders the exchange. Both obey FMI 2.0 section 4.2.4: after
@@ -60,21 +63,26 @@ impl Trace {
 }
 
 const SIG_OUT: [&str; 4] = ["theta_ref", "u_dist", "tau_d", "e_noise"];
-const CTRL_IN: [&str; 5] = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"];
 const CTRL_OUT: [&str; 9] = ["u", "e", "eps", "m", "alpha", "delta", "brk", "thref_dot", "thref_ddot"];
 
-/// The three instances with their value references resolved.
+/// One connection of `closed_loop::CONNECTIONS` between two of the three instances, its
+/// value references resolved, and the value it carries.
+struct Wire {
+    from: Role,
+    to: Role,
+    from_vr: u32,
+    to_vr: u32,
+    value: Cell<f64>,
+}
+
+/// The three instances with their connections resolved.
 pub struct Loop<'a> {
     signals: &'a Instance<'a>,
     controller: &'a Instance<'a>,
     plant: &'a Instance<'a>,
+    wires: Vec<Wire>,
     sig_out: Vec<u32>,
-    ctrl_in: Vec<u32>,
     ctrl_out: Vec<u32>,
-    plant_u: u32,
-    /// The plant's disturbance inputs, where it has them (the rig has only u).
-    plant_dist: Vec<u32>,
-    plant_dist_from: Vec<usize>,
     plant_out: Vec<u32>,
 }
 
@@ -83,51 +91,76 @@ fn vrs(inst: &Instance, names: &[&str]) -> Result<Vec<u32>, String> {
 }
 
 impl<'a> Loop<'a> {
-    /// Resolves every connection; a missing port is an error naming it.
+    /// Resolves every connection of the loop's table; a missing port is an error naming it.
     pub fn new(
         signals: &'a Instance<'a>,
         controller: &'a Instance<'a>,
         plant: &'a Instance<'a>,
     ) -> Result<Self, String> {
+        let by_role = |r: Role| match r {
+            Role::Signals => signals,
+            Role::Controller => controller,
+            Role::Plant => plant,
+        };
+        let wires = CONNECTIONS
+            .iter()
+            .map(|c| {
+                Ok(Wire {
+                    from: c.from,
+                    to: c.to,
+                    from_vr: by_role(c.from).vr(c.name)?,
+                    to_vr: by_role(c.to).vr(c.name)?,
+                    value: Cell::new(0.0),
+                })
+            })
+            .collect::<Result<_, String>>()?;
         let mut plant_out = vrs(plant, &["theta", "thetadot", "thetaddot"])?;
         if plant.has("I") {
             plant_out.push(plant.vr("I")?);
-        }
-        let (mut plant_dist, mut plant_dist_from) = (vec![], vec![]);
-        for (i, name) in [(1, "u_dist"), (2, "tau_d")] {
-            if plant.has(name) {
-                plant_dist.push(plant.vr(name)?);
-                plant_dist_from.push(i);
-            }
         }
         Ok(Loop {
             signals,
             controller,
             plant,
+            wires,
             sig_out: vrs(signals, &SIG_OUT)?,
-            ctrl_in: vrs(controller, &CTRL_IN)?,
             ctrl_out: vrs(controller, &CTRL_OUT)?,
-            plant_u: plant.vr("u")?,
-            plant_dist,
-            plant_dist_from,
             plant_out,
         })
     }
 
-    fn row(t: f64, s: &[f64; 4], p: &[f64; 4], c: &[f64; 9], has_current: bool) -> [f64; COLUMNS.len()] {
-        let current = if has_current { p[3] } else { f64::NAN };
-        [t, s[0], p[0], p[1], p[2], current, c[0], s[1], s[2], s[3], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]]
+    fn instance(&self, role: Role) -> &Instance<'a> {
+        match role {
+            Role::Signals => self.signals,
+            Role::Controller => self.controller,
+            Role::Plant => self.plant,
+        }
     }
 
-    fn set_plant_disturbances(&self, s: &[f64; 4]) -> Result<(), String> {
-        let values: Vec<f64> = self.plant_dist_from.iter().map(|&i| s[i]).collect();
-        self.plant.set(&self.plant_dist, &values)
+    /// Reads the connected outputs of `role` into their wires.
+    fn fetch(&self, role: Role) -> Result<(), String> {
+        let mut v = [0.0];
+        for w in self.wires.iter().filter(|w| w.from == role) {
+            self.instance(role).get(&[w.from_vr], &mut v)?;
+            w.value.set(v[0]);
+        }
+        Ok(())
     }
 
-    fn read(&self, s: &mut [f64; 4], p: &mut [f64; 4], c: &mut [f64; 9]) -> Result<(), String> {
-        self.signals.get(&self.sig_out, s)?;
+    /// Sets the connected inputs of `role` from their wires.
+    fn deliver(&self, role: Role) -> Result<(), String> {
+        for w in self.wires.iter().filter(|w| w.to == role) {
+            self.instance(role).set(&[w.to_vr], &[w.value.get()])?;
+        }
+        Ok(())
+    }
+
+    fn row(&self, t: f64) -> Result<[f64; COLUMNS.len()], String> {
+        let (mut s, mut p, mut c) = ([0.0; 4], [f64::NAN; 4], [0.0; 9]);
+        self.signals.get(&self.sig_out, &mut s)?;
         self.plant.get(&self.plant_out, &mut p[..self.plant_out.len()])?;
-        self.controller.get(&self.ctrl_out, c)
+        self.controller.get(&self.ctrl_out, &mut c)?;
+        Ok([t, s[0], p[0], p[1], p[2], p[3], c[0], s[1], s[2], s[3], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]])
     }
 
     /// Ends initialisation of the three instances (all in initialisation mode). Gauss-Seidel:
@@ -138,58 +171,51 @@ impl<'a> Loop<'a> {
         self.signals.exit_initialization()?;
         self.plant.exit_initialization()?;
         if master == Master::GaussSeidel {
-            let (mut s, mut p) = ([0.0; 4], [0.0; 4]);
-            self.signals.get(&self.sig_out, &mut s)?;
-            self.plant.get(&self.plant_out, &mut p[..self.plant_out.len()])?;
-            self.controller.set(&self.ctrl_in, &[s[0], p[0], p[1], p[2], s[3]])?;
+            self.fetch(Role::Signals)?;
+            self.fetch(Role::Plant)?;
+            self.deliver(Role::Controller)?;
         }
-        self.controller.exit_initialization()
+        self.controller.exit_initialization()?;
+        if master == Master::GaussSeidel {
+            self.fetch(Role::Controller)?;
+        }
+        Ok(())
     }
 
     /// Runs `n` steps of `h` from t = 0 (after `initialize`) and records n + 1 rows; `on_step`
     /// sees each k.
     pub fn run(&self, master: Master, h: f64, n: usize, mut on_step: impl FnMut(usize)) -> Result<Trace, String> {
-        let has_current = self.plant_out.len() == 4;
         let mut rows = Vec::with_capacity(n + 1);
-        let (mut s, mut p, mut c) = ([0.0; 4], [0.0; 4], [0.0; 9]);
-        self.read(&mut s, &mut p, &mut c)?;
-        rows.push(Self::row(0.0, &s, &p, &c, has_current));
-        match master {
-            Master::GaussSeidel => {
-                for k in 0..n {
-                    let t = k as f64 * h;
-                    // The plant holds u(t) and the disturbances at t over (t, t + h].
-                    self.plant.set(&[self.plant_u], &[c[0]])?;
-                    self.set_plant_disturbances(&s)?;
+        rows.push(self.row(0.0)?);
+        for k in 0..n {
+            let t = k as f64 * h;
+            match master {
+                Master::GaussSeidel => {
+                    // The plant holds u(t) and the disturbances at t over (t, t + h]; the
+                    // controller's tick at t + h then sees the plant and signals at t + h.
+                    self.deliver(Role::Plant)?;
                     self.signals.step(t, h)?;
                     self.plant.step(t, h)?;
-                    self.signals.get(&self.sig_out, &mut s)?;
-                    self.plant.get(&self.plant_out, &mut p[..self.plant_out.len()])?;
-                    // The controller's tick at t + h from the plant and signals at t + h.
-                    self.controller.set(&self.ctrl_in, &[s[0], p[0], p[1], p[2], s[3]])?;
+                    self.fetch(Role::Signals)?;
+                    self.fetch(Role::Plant)?;
+                    self.deliver(Role::Controller)?;
                     self.controller.step(t, h)?;
-                    self.controller.get(&self.ctrl_out, &mut c)?;
-                    rows.push(Self::row((k + 1) as f64 * h, &s, &p, &c, has_current));
-                    on_step(k);
+                    self.fetch(Role::Controller)?;
                 }
-            }
-            Master::Jacobi => {
-                // Every connection starts at 0 and then carries the previous point's value.
-                let (mut cs, mut cp, mut cc) = ([0.0; 4], [0.0; 4], [0.0; 9]);
-                for k in 0..n {
-                    let t = k as f64 * h;
+                Master::Jacobi => {
+                    // Every instance steps with the values of t; then all are read.
                     self.signals.step(t, h)?;
-                    self.controller.set(&self.ctrl_in, &[cs[0], cp[0], cp[1], cp[2], cs[3]])?;
+                    self.deliver(Role::Controller)?;
                     self.controller.step(t, h)?;
-                    self.plant.set(&[self.plant_u], &[cc[0]])?;
-                    self.set_plant_disturbances(&cs)?;
+                    self.deliver(Role::Plant)?;
                     self.plant.step(t, h)?;
-                    self.read(&mut s, &mut p, &mut c)?;
-                    (cs, cp, cc) = (s, p, c);
-                    rows.push(Self::row((k + 1) as f64 * h, &s, &p, &c, has_current));
-                    on_step(k);
+                    for role in [Role::Signals, Role::Plant, Role::Controller] {
+                        self.fetch(role)?;
+                    }
                 }
             }
+            rows.push(self.row((k + 1) as f64 * h)?);
+            on_step(k);
         }
         Ok(Trace { rows })
     }
