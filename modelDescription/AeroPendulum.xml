@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{738be954-719f-503c-a2c9-71469161a447}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{d01954e0-8602-588e-b83f-00ae6cb20877}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AeroPendulum" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -156,10 +156,10 @@
       <Unknown index="7" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
+      <Unknown index="4" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="5" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="6" dependencies="3 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="7" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

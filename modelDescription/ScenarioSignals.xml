@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ScenarioSignals" guid="{668e039c-fa1c-591f-8634-f01db1034b9d}" description="Reference and disturbance signals of the article&apos;s experiments A-F (SPEC.md section 4), chosen by the parameter `scenario`, with an optional second-order reference prefilter that also supplies the reference derivatives." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ScenarioSignals" guid="{e2f79be1-0392-567a-9d97-51a77f606bdd}" description="Reference and disturbance signals of the article&apos;s experiments A-F (SPEC.md section 4), chosen by the parameter `scenario`, with an optional second-order reference prefilter that also supplies the reference derivatives." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ScenarioSignals" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -116,12 +116,12 @@
       <Unknown index="6" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="1"/>
-      <Unknown index="2"/>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
+      <Unknown index="1" dependencies="7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="2" dependencies="7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="3" dependencies="7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="4" dependencies="7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="5" dependencies="7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="6" dependencies="7 8 9 10 11 12 13 14 15 16 17 18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

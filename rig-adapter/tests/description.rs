@@ -32,3 +32,16 @@ fn esc_mode_round_trips_every_item() {
         assert_eq!(rig_adapter::params::EscMode::from_item(i as i32 + 1), Some(*m));
     }
 }
+
+#[test]
+fn initial_outputs_depend_on_no_input_as_declared() {
+    // Before the port opens the outputs are the rig's last reading; no input moves them.
+    for (name, moved) in vtol_fmi::fmi2::dependencies::observed_initial_inputs::<RigAdapter>(|_| {}) {
+        assert!(moved.is_empty(), "{name} moves with {moved:?}");
+    }
+    let xml = model_description::<RigAdapter>();
+    for v in <RigAdapter as vtol_fmi::fmi2::FmuModel>::variables() {
+        assert!(vtol_fmi::fmi2::model_description::initial_inputs(v).is_empty(), "{}", v.name);
+    }
+    assert!(xml.contains("<InitialUnknowns>"));
+}

@@ -51,7 +51,8 @@ const MAX_TICKS_PER_STEP: f64 = 1e6;
 const ALL_INPUTS: &[&str] =
     &["theta_ref", "theta", "thetadot", "thetaddot", "e_noise", "theta_ref_dot", "theta_ref_ddot"];
 const REF_RATE: &[&str] = &["theta_ref", "theta_ref_dot"];
-const REF_ACC: &[&str] = &["theta_ref", "theta_ref_dot", "theta_ref_ddot"];
+/// The reference acceleration alone: from theta_ref (differences) or its own input.
+const REF_ACC_ONLY: &[&str] = &["theta_ref", "theta_ref_ddot"];
 
 /// The variables, in value-reference order: a static, so a binary holds no heap state.
 static VARS: &[Variable<LqRviController>] = &[
@@ -75,16 +76,20 @@ static VARS: &[Variable<LqRviController>] = &[
     tick_output!("e", e; &["theta_ref", "theta", "e_noise"])
         .unit_display("rad", "deg")
         .describe("Tracking error e = theta_ref - theta + e_noise"),
-    tick_output!("eps", state.eps; ALL_INPUTS).unit_display("rad.s", "deg.s").describe("Error integral that enters u"),
+    tick_output!("eps", state.eps; &["theta_ref", "theta", "thetadot", "e_noise", "theta_ref_dot", "theta_ref_ddot"])
+        .unit_display("rad.s", "deg.s")
+        .describe("Error integral that enters u"),
     tick_output!("m", m; &["theta_ref", "theta", "thetadot", "theta_ref_dot"])
         .describe("Integral modulator m = sech(alpha edot^2) (1 for LQI)"),
     tick_output!("alpha", alpha; REF_RATE).describe("Modulator gain alpha (Eq. 29)"),
-    tick_output!("delta", delta; REF_ACC).describe("Braking variance delta (Eq. 35)"),
-    tick_output!("brk", brk; REF_ACC)
+    tick_output!("delta", delta; REF_ACC_ONLY).describe("Braking variance delta (Eq. 35)"),
+    // At t0 the derivatives of theta_ref start from rest, so its rate and acceleration have
+    // the same sign and the brake is off: only the derivative inputs can move it there.
+    tick_output!("brk", brk; &["theta_ref_dot", "theta_ref_ddot"])
         .unit_display("rad/s2", "deg/s2")
         .describe("Braking acceleration (Eq. 34; 0 for LQI)"),
     tick_output!("thref_dot", r_dot; REF_RATE).unit_display("rad/s", "deg/s").describe("Reference rate in use"),
-    tick_output!("thref_ddot", r_ddot; REF_ACC)
+    tick_output!("thref_ddot", r_ddot; REF_ACC_ONLY)
         .unit_display("rad/s2", "deg/s2")
         .describe("Reference acceleration in use"),
     enum_var!(C, "controller", ControllerKind, params.law.kind).parameter().describe("Control law: lqi or lqrvi"),

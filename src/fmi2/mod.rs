@@ -1,6 +1,7 @@
 //! The FMI 2.0 Co-Simulation export layer, written once for every FMU of the project.
 
 pub mod api;
+pub mod dependencies;
 pub mod docs;
 pub mod enumeration;
 pub mod export;

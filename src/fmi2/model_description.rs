@@ -147,10 +147,21 @@ fn write<M: FmuModel>(guid: &str) -> String {
     xml
 }
 
+/// The inputs an initial unknown depends on in initialisation mode: an output's declared
+/// initial dependencies, or its dependencies after initialisation when it declares none;
+/// a calculated parameter depends on no input.
+pub fn initial_inputs<M>(v: &Variable<M>) -> &'static [&'static str] {
+    match v.causality {
+        Causality::Output => v.initial_depends_on.unwrap_or(v.depends_on),
+        _ => &[],
+    }
+}
+
 /// ModelStructure (FMI 2.0 section 2.2.8): every output with the inputs it depends on
 /// directly at a communication point, then the initial unknowns (outputs and calculated
-/// parameters): with the inputs and parameters they depend on in initialisation mode where
-/// the model declares them, otherwise without `dependencies` (may depend on every known).
+/// parameters) with the knowns they depend on in initialisation mode: the inputs the
+/// declaration names (`initial_inputs`) and the parameters (all initial="exact"; listed
+/// whole, a safe over-approximation), so a master sees no algebraic loop that is not there.
 fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
     let index_of = |name: &str| {
         vars.iter().position(|x| x.name == name).map(|p| (p + 1).to_string()).unwrap_or_else(|| format!("?{name}"))
@@ -177,21 +188,15 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io:
         w.create_element("InitialUnknowns").write_inner_content(|w| {
             for &i in &initial {
                 let index = (i + 1).to_string();
-                let element = w.create_element("Unknown").with_attribute(("index", index.as_str()));
-                match vars[i].initial_depends_on {
-                    // Knowns in initialisation mode: the inputs named, and every parameter
-                    // (all are initial="exact"), listed in index order.
-                    Some(inputs) => {
-                        let deps: Vec<String> = (0..vars.len())
-                            .filter(|&j| vars[j].causality == Causality::Parameter || inputs.contains(&vars[j].name))
-                            .map(|j| (j + 1).to_string())
-                            .collect();
-                        element.with_attribute(("dependencies", deps.join(" ").as_str())).write_empty()?;
-                    }
-                    None => {
-                        element.write_empty()?;
-                    }
-                }
+                let deps: Vec<String> = (0..vars.len())
+                    .filter(|&j| {
+                        vars[j].causality == Causality::Parameter || initial_inputs(&vars[i]).contains(&vars[j].name)
+                    })
+                    .map(|j| (j + 1).to_string())
+                    .collect();
+                w.create_element("Unknown")
+                    .with_attributes([("index", index.as_str()), ("dependencies", deps.join(" ").as_str())])
+                    .write_empty()?;
             }
             Ok(())
         })?;

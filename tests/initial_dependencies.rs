@@ -1,0 +1,71 @@
+//! The InitialUnknowns' declared input dependencies against what the models do: perturb
+//! each input in initialisation mode and see which outputs move. Every input that moves an
+//! output is declared (no hidden algebraic loop), and every declared one moves it in some
+//! configuration (no invented loop, which OMSimulator reported at initialisation).
+
+use std::collections::BTreeSet;
+
+use vtol_fmi::controller::law::ControllerKind;
+use vtol_fmi::controller::params::{MeasuredDerivative, ReferenceDerivative};
+use vtol_fmi::controller::LqRviController;
+use vtol_fmi::fmi2::dependencies::observed_initial_inputs;
+use vtol_fmi::fmi2::model_description::initial_inputs;
+use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::plant::AeroPendulum;
+use vtol_fmi::scenario::ScenarioSignals;
+
+/// Observed input dependencies of each output, united over `configs`, against the declared ones.
+fn check<M: FmuModel>(configs: &[&dyn Fn(&mut M)]) {
+    for v in M::variables().iter().filter(|v| v.causality == vtol_fmi::fmi2::Causality::Output) {
+        let declared: BTreeSet<&str> = initial_inputs(v).iter().copied().collect();
+        let mut seen = BTreeSet::new();
+        for configure in configs {
+            let observed = observed_initial_inputs::<M>(configure);
+            let (_, inputs) = observed.iter().find(|(n, _)| *n == v.name).expect("output observed");
+            for i in inputs {
+                assert!(
+                    declared.contains(i),
+                    "{}.{}: moves with {i}, which it does not declare",
+                    M::info().identifier,
+                    v.name
+                );
+                seen.insert(*i);
+            }
+        }
+        assert_eq!(seen, declared, "{}.{}: declared but never observed", M::info().identifier, v.name);
+    }
+}
+
+#[test]
+fn plant_initial_dependencies_are_the_true_ones() {
+    check::<AeroPendulum>(&[&|_| {}]);
+}
+
+#[test]
+fn signals_have_no_input() {
+    check::<ScenarioSignals>(&[&|_| {}]);
+}
+
+#[test]
+fn controller_initial_dependencies_are_the_true_ones() {
+    // LQI sees e directly; LQ-RVI with a gentle modulator (the published alpha_max makes
+    // m ~ 1e-17 at these rates, below u's rounding) sees the reference derivatives, which
+    // come from theta_ref (backward differences) or from their own inputs.
+    check::<LqRviController>(&[
+        &|_| {},
+        &|c: &mut LqRviController| c.params.law.kind = ControllerKind::Lqi,
+        &|c: &mut LqRviController| {
+            c.params.reference_derivative = ReferenceDerivative::Inputs;
+            c.params.measured_derivative = MeasuredDerivative::Inputs;
+            c.params.law.alpha_max = 0.01;
+        },
+        // thref_dot from theta_ref, thetadot from theta (backward differences: rates of
+        // the order of 1/T, so the scales of alpha and delta widen to match).
+        &|c: &mut LqRviController| {
+            c.params.measured_derivative = MeasuredDerivative::Backward;
+            c.params.law.alpha_max = 0.01;
+            c.params.law.thd_max = 200.0;
+            c.params.law.thdd_max = 1e5;
+        },
+    ]);
+}
