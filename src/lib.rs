@@ -1,6 +1,7 @@
 //! vtol-fmi: the FMI 2.0 co-simulation export layer and the models of the VTOL
 //! aero-pendulum article (plant; LQI / LQ-RVI controller).
 
+pub mod arm;
 pub mod fmi2;
 pub mod plant;
 pub mod units;
@@ -9,5 +10,6 @@ pub mod units;
 pub use postcard;
 pub mod controller;
 pub mod metrics;
+pub mod project;
 pub mod scenario;
 pub mod time;

@@ -12,7 +12,7 @@ fn params_for(reals: &[(&str, f64)], ints: &[(&str, i32)]) -> PlantParams {
     let mut p = PlantParams::default();
     for (name, v) in reals {
         match *name {
-            "Kt" => p.kt = *v,
+            "Kt" => p.arm.kt = *v,
             "rk4_max_substep" => p.rk4_max_substep = *v,
             other => panic!("unexpected parameter {other}"),
         }
@@ -58,7 +58,9 @@ fn golden_parameters_are_the_defaults() {
     // The files state the model they were made with; the FMU defaults must be Table 1.
     let g = Golden::load("plant_zoh_table1.csv");
     let p = PlantParams::default();
-    for (name, v) in [("Kt", p.kt), ("J", p.j), ("B", p.b), ("K", p.k), ("Rm", p.rm), ("Lm", p.lm)] {
+    for (name, v) in
+        [("Kt", p.arm.kt), ("J", p.arm.j), ("B", p.arm.b), ("K", p.arm.k), ("Rm", p.arm.rm), ("Lm", p.arm.lm)]
+    {
         assert_eq!(g.param(name), v, "{name}");
     }
 }
@@ -67,7 +69,7 @@ fn golden_parameters_are_the_defaults() {
 fn zoh_is_exact_for_any_step_size() {
     // One step of 10 T equals ten steps of T (to rounding): the ZOH is exact for any h.
     let mut p = PlantParams::default();
-    p.kt = 0.20706;
+    p.arm.kt = 0.20706;
     let mut a = AeroPendulum::new(p.clone());
     let mut b = AeroPendulum::new(p);
     a.initialize().unwrap();
@@ -88,14 +90,14 @@ fn added_mass_and_payload_follow_spec_section_2() {
     let mut p = PlantParams::default();
     p.m_p = 0.15;
     let c = p.coefficients();
-    assert!((c.j - (0.058 + 0.15 * 0.01)).abs() < 1e-15);
-    assert!((c.k - (0.320 + 0.15 * 9.81 * 0.10)).abs() < 1e-15);
+    assert!((c.arm.j - (0.058 + 0.15 * 0.01)).abs() < 1e-15);
+    assert!((c.arm.k - (0.320 + 0.15 * 9.81 * 0.10)).abs() < 1e-15);
 }
 
 #[test]
 fn stiction_holds_the_arm_and_dead_zone_blocks_small_voltages() {
     let mut p = PlantParams::default();
-    p.kt = 0.20706;
+    p.arm.kt = 0.20706;
     p.tau_s = 0.5;
     p.tau_c = 0.1;
     let mut plant = AeroPendulum::new(p);
@@ -137,7 +139,7 @@ fn coulomb_friction_stops_a_free_swing() {
 #[test]
 fn invalid_parameters_are_named() {
     let mut p = PlantParams::default();
-    p.j = 0.0;
+    p.arm.j = 0.0;
     let err = AeroPendulum::new(p).initialize().unwrap_err();
     assert!(err.contains("J"), "{err}");
     let mut p = PlantParams::default();

@@ -57,7 +57,7 @@ pub struct EmulatorConfig {
 
 impl Default for EmulatorConfig {
     fn default() -> Self {
-        let plant = PlantParams { kt: 0.20706, ..PlantParams::default() };
+        let plant = PlantParams { arm: vtol_fmi::arm::MotorArm::CALIBRATED, ..PlantParams::default() };
         EmulatorConfig {
             cpr: 2400,
             map: RigParams::default(),

@@ -13,8 +13,8 @@ static INFO: ModelInfo = ModelInfo {
     description: "The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU's \
                   interface backed by hardware, with wall-clock pacing, interlocks and the fault \
                   handling of RIG.md.",
-    interface_date: "2026-12-12T00:00:00Z",
-    default_experiment: (0.0, 60.0, 0.002),
+    interface_date: vtol_fmi::project::INTERFACE_DATE,
+    default_experiment: vtol_fmi::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[EscMode::TYPE],
     can_get_and_set_state: false,

@@ -13,8 +13,8 @@ static INFO: ModelInfo = ModelInfo {
     description: "LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), \
                   sampled at T with a zero-order-held, saturated output. Gains from the \
                   continuous Riccati equation of the augmented model or given explicitly.",
-    interface_date: "2026-12-12T00:00:00Z",
-    default_experiment: (0.0, 60.0, 0.002),
+    interface_date: crate::project::INTERFACE_DATE,
+    default_experiment: crate::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[
         ControllerKind::TYPE,

@@ -15,27 +15,10 @@ pub type Mat4 = SMatrix<f64, 4, 4>;
 /// The augmented input vector.
 pub type Vec4 = SVector<f64, 4>;
 
-/// The design model: Eq. 10 in companion form, augmented with eps' = r - theta.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct DesignModel {
-    /// Torque constant, N m/A.
-    pub kt: f64,
-    /// Inertia, kg m^2.
-    pub j: f64,
-    /// Viscous friction, N m s/rad.
-    pub b: f64,
-    /// Stiffness, N m/rad.
-    pub k: f64,
-    /// Resistance, ohm.
-    pub rm: f64,
-    /// Inductance, H.
-    pub lm: f64,
-}
+/// The model the design assumes: the motor-arm parameters the plant uses too.
+pub type DesignModel = crate::arm::MotorArm;
 
 impl DesignModel {
-    /// Table 1 of the article.
-    pub const TABLE1: DesignModel = DesignModel { kt: 0.029, j: 0.058, b: 0.041, k: 0.320, rm: 3.0, lm: 0.06 };
-
     /// (A, B) of x = [theta, thetadot, thetaddot, eps] (Eq. 14), or an error naming the
     /// parameter that makes them undefined.
     pub fn augmented(&self) -> Result<(Mat4, Vec4), String> {

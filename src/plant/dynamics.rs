@@ -1,21 +1,13 @@
 //! Equations of motion of the aero-pendulum in physical coordinates z = [theta, omega, I]
 //! (SPEC.md section 2), and classical RK4 over them.
 
+use crate::arm::MotorArm;
+
 /// Coefficients of J omega' = Kt I - B omega - K g(theta) - tau_f + tau_d, Lm I' = V - Rm I.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coefficients {
-    /// Torque constant, N m/A.
-    pub kt: f64,
-    /// Inertia including any added mass, kg m^2.
-    pub j: f64,
-    /// Viscous friction, N m s/rad.
-    pub b: f64,
-    /// Stiffness including any added mass, N m/rad.
-    pub k: f64,
-    /// Resistance, ohm.
-    pub rm: f64,
-    /// Inductance, H.
-    pub lm: f64,
+    /// The motor and arm, with J and K including any added mass.
+    pub arm: MotorArm,
     /// K sin(theta) instead of K theta.
     pub sin_gravity: bool,
     /// Coulomb friction, N m.
@@ -48,7 +40,8 @@ impl Coefficients {
     /// Every torque on the arm except friction, N m.
     pub fn drive_torque(&self, z: &[f64; 3], tau_d: f64) -> f64 {
         let g = if self.sin_gravity { sin(z[0]) } else { z[0] };
-        self.kt * z[2] - self.b * z[1] - self.k * g + tau_d
+        let a = &self.arm;
+        a.kt * z[2] - a.b * z[1] - a.k * g + tau_d
     }
 
     /// Coulomb friction with Karnopp stiction: at rest the arm stays stuck while the drive
@@ -66,12 +59,12 @@ impl Coefficients {
     /// Angular acceleration, rad/s^2.
     pub fn acceleration(&self, z: &[f64; 3], tau_d: f64) -> f64 {
         let drive = self.drive_torque(z, tau_d);
-        (drive - self.friction(z[1], drive)) / self.j
+        (drive - self.friction(z[1], drive)) / self.arm.j
     }
 
     /// dz/dt for voltage `v` and disturbance torque `tau_d`.
     pub fn derivative(&self, z: &[f64; 3], v: f64, tau_d: f64) -> [f64; 3] {
-        [z[1], self.acceleration(z, tau_d), (self.effective_voltage(v) - self.rm * z[2]) / self.lm]
+        [z[1], self.acceleration(z, tau_d), (self.effective_voltage(v) - self.arm.rm * z[2]) / self.arm.lm]
     }
 
     /// Whether a friction torque acts, so that a sign change of omega means a stop.

@@ -12,8 +12,8 @@ static INFO: ModelInfo = ModelInfo {
     description: "VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with \
                   optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass \
                   and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise.",
-    interface_date: "2026-12-12T00:00:00Z",
-    default_experiment: (0.0, 60.0, 0.002),
+    interface_date: crate::project::INTERFACE_DATE,
+    default_experiment: crate::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[GravityModel::TYPE, Integrator::TYPE],
     can_get_and_set_state: true,
@@ -43,15 +43,15 @@ static VARS: &[Variable<AeroPendulum>] = &[
         .unit_display("rad/s2", "deg/s2")
         .describe("Arm pitch acceleration (depends directly on tau_d)"),
     Variable::real("I", |m: &P| m.current(), None).output(&[]).unit("A").describe("Motor current"),
-    real_var!(P, "Kt", params.kt)
+    real_var!(P, "Kt", params.arm.kt)
         .parameter()
         .unit("N.m/A")
         .describe("Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)"),
-    real_var!(P, "J", params.j).parameter().unit("kg.m2").min(0.0).describe("Arm inertia"),
-    real_var!(P, "B", params.b).parameter().unit("N.m.s/rad").min(0.0).describe("Viscous friction coefficient"),
-    real_var!(P, "K", params.k).parameter().unit("N.m/rad").min(0.0).describe("Restoring (gravity) stiffness"),
-    real_var!(P, "Rm", params.rm).parameter().unit("Ohm").min(0.0).describe("Armature resistance"),
-    real_var!(P, "Lm", params.lm).parameter().unit("H").min(0.0).describe("Armature inductance"),
+    real_var!(P, "J", params.arm.j).parameter().unit("kg.m2").min(0.0).describe("Arm inertia"),
+    real_var!(P, "B", params.arm.b).parameter().unit("N.m.s/rad").min(0.0).describe("Viscous friction coefficient"),
+    real_var!(P, "K", params.arm.k).parameter().unit("N.m/rad").min(0.0).describe("Restoring (gravity) stiffness"),
+    real_var!(P, "Rm", params.arm.rm).parameter().unit("Ohm").min(0.0).describe("Armature resistance"),
+    real_var!(P, "Lm", params.arm.lm).parameter().unit("H").min(0.0).describe("Armature inductance"),
     real_var!(P, "theta_0", params.theta_0).parameter().unit_display("rad", "deg").describe("Initial arm angle"),
     real_var!(P, "omega_0", params.omega_0).parameter().unit_display("rad/s", "deg/s").describe("Initial arm rate"),
     real_var!(P, "I_0", params.i_0).parameter().unit("A").describe("Initial motor current"),

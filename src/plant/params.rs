@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::arm::MotorArm;
+
 /// Gravitational acceleration used for the added mass and the payload, m/s^2.
 pub const GRAVITY: f64 = 9.81;
 
@@ -32,18 +34,8 @@ crate::fmi_enum! {
 /// Every parameter of the plant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
-    /// Motor torque constant, N m/A.
-    pub kt: f64,
-    /// Arm inertia, kg m^2.
-    pub j: f64,
-    /// Viscous friction, N m s/rad.
-    pub b: f64,
-    /// Restoring stiffness, N m/rad.
-    pub k: f64,
-    /// Armature resistance, ohm.
-    pub rm: f64,
-    /// Armature inductance, H.
-    pub lm: f64,
+    /// The motor-arm parameters of Eq. 10 (Table 1 by default).
+    pub arm: MotorArm,
     /// Initial angle, rad.
     pub theta_0: f64,
     /// Initial rate, rad/s.
@@ -71,12 +63,7 @@ pub struct PlantParams {
 impl Default for PlantParams {
     fn default() -> Self {
         PlantParams {
-            kt: 0.029,
-            j: 0.058,
-            b: 0.041,
-            k: 0.320,
-            rm: 3.0,
-            lm: 0.06,
+            arm: MotorArm::TABLE1,
             theta_0: 0.0,
             omega_0: 0.0,
             i_0: 0.0,
@@ -110,7 +97,8 @@ impl PlantParams {
     /// Checks what the declared bounds cannot: strict positivity and consistent options.
     /// The error names the parameter.
     pub fn validate(&self) -> Result<(), String> {
-        let positive = [("J", self.j), ("Lm", self.lm), ("Rm", self.rm), ("rk4_max_substep", self.rk4_max_substep)];
+        let positive =
+            [("J", self.arm.j), ("Lm", self.arm.lm), ("Rm", self.arm.rm), ("rk4_max_substep", self.rk4_max_substep)];
         for (name, v) in positive {
             if v.is_nan() || v <= 0.0 {
                 return Err(format!("parameter {name} = {v} must be > 0"));
@@ -127,12 +115,11 @@ impl PlantParams {
     /// The coefficients of the equations of motion, with the added mass folded in.
     pub fn coefficients(&self) -> super::dynamics::Coefficients {
         super::dynamics::Coefficients {
-            kt: self.kt,
-            j: self.j + self.m_p * self.l_p * self.l_p,
-            b: self.b,
-            k: self.k + self.m_p * GRAVITY * self.l_p,
-            rm: self.rm,
-            lm: self.lm,
+            arm: MotorArm {
+                j: self.arm.j + self.m_p * self.l_p * self.l_p,
+                k: self.arm.k + self.m_p * GRAVITY * self.l_p,
+                ..self.arm
+            },
             sin_gravity: self.gravity == GravityModel::Sin,
             tau_c: self.tau_c,
             tau_s: self.tau_s,

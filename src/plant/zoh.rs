@@ -20,13 +20,13 @@ impl Zoh {
         // theta' = omega
         m[(0, 1)] = 1.0;
         // omega' = (Kt I - B omega - K theta + tau_d) / J
-        m[(1, 0)] = -c.k / c.j;
-        m[(1, 1)] = -c.b / c.j;
-        m[(1, 2)] = c.kt / c.j;
-        m[(1, 4)] = 1.0 / c.j;
+        m[(1, 0)] = -c.arm.k / c.arm.j;
+        m[(1, 1)] = -c.arm.b / c.arm.j;
+        m[(1, 2)] = c.arm.kt / c.arm.j;
+        m[(1, 4)] = 1.0 / c.arm.j;
         // I' = (V - Rm I) / Lm
-        m[(2, 2)] = -c.rm / c.lm;
-        m[(2, 3)] = 1.0 / c.lm;
+        m[(2, 2)] = -c.arm.rm / c.arm.lm;
+        m[(2, 3)] = 1.0 / c.arm.lm;
         let e = (m * h).exp();
         Zoh { ad: e.fixed_view::<3, 3>(0, 0).into_owned(), bd: e.fixed_view::<3, 2>(0, 3).into_owned() }
     }

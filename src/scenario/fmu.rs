@@ -11,8 +11,8 @@ static INFO: ModelInfo = ModelInfo {
     description: "Reference and disturbance signals of the article's experiments A-F (SPEC.md \
                   section 4), chosen by the parameter `scenario`, with an optional second-order \
                   reference prefilter that also supplies the reference derivatives.",
-    interface_date: "2026-12-12T00:00:00Z",
-    default_experiment: (0.0, 60.0, 0.002),
+    interface_date: crate::project::INTERFACE_DATE,
+    default_experiment: crate::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[ScenarioId::TYPE],
     can_get_and_set_state: true,

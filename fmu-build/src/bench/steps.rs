@@ -4,6 +4,7 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use vtol_fmi::arm::MotorArm;
 use vtol_fmi::controller::{ControllerInputs, LqRviController};
 use vtol_fmi::plant::params::PlantParams;
 use vtol_fmi::plant::AeroPendulum;
@@ -55,7 +56,7 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let ins = [i.vr("u")?];
     let outs = [i.vr("theta")?, i.vr("thetadot")?, i.vr("thetaddot")?];
     let c_abi = c_abi_step(&i, &ins, &outs, n, 0.0, 0.002)?;
-    let mut p = AeroPendulum::new(PlantParams { kt: 0.20706, ..Default::default() });
+    let mut p = AeroPendulum::new(PlantParams { arm: MotorArm::CALIBRATED, ..Default::default() });
     p.initialize()?;
     let mut acc = 0.0;
     let direct = ns_per(n, 5, || {

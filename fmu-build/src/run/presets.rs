@@ -6,7 +6,7 @@ use vtol_fmi::scenario::Scenario;
 /// The actuator-strength factor of the calibrated preset (SPEC.md section 2).
 pub const CALIBRATION: f64 = 7.14;
 /// The calibrated plant torque constant 7.14 * 0.029, as the golden files write it.
-pub const KT_CALIBRATED: f64 = 0.20706;
+pub const KT_CALIBRATED: f64 = vtol_fmi::arm::MotorArm::CALIBRATED.kt;
 
 /// Which plant strength and gains.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -27,7 +27,7 @@ impl Preset {
     pub fn kt(self) -> f64 {
         match self {
             Preset::Calibrated => KT_CALIBRATED,
-            Preset::Table1 => 0.029,
+            Preset::Table1 => vtol_fmi::arm::MotorArm::TABLE1.kt,
         }
     }
 

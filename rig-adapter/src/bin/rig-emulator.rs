@@ -50,7 +50,7 @@ fn main() -> std::process::ExitCode {
         Some((t.trim().parse().ok()?, d.trim().parse().ok()?))
     });
     let mut cfg = EmulatorConfig { cpr: a.cpr, ..Default::default() };
-    cfg.plant.kt = a.kt;
+    cfg.plant.arm.kt = a.kt;
     cfg.faults = FaultPlan {
         seed: a.seed,
         drop_every: a.drop_every,
