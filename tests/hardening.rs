@@ -20,12 +20,19 @@ fn serial() -> std::sync::MutexGuard<'static, ()> {
     SERIAL.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-const SIMULATION: [&str; 3] = ["AeroPendulum", "LqRviController", "ScenarioSignals"];
-const ALL: [&str; 4] = ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"];
+/// Every packed FMU (dist/catalogue.json).
+fn all() -> Vec<String> {
+    common::catalogue().into_iter().map(|(n, _)| n).collect()
+}
+
+/// The FMUs that run without hardware.
+fn simulation() -> Vec<String> {
+    common::catalogue().into_iter().filter(|(_, rig)| !rig).map(|(n, _)| n).collect()
+}
 
 /// The states each FMU can be brought to without hardware.
 fn reachable(name: &str) -> &'static [St] {
-    if name == "RigAdapter" {
+    if common::is_rig(name) {
         &[St::I, St::N, St::E] // initialisation without a rig fails into Error
     } else {
         &[St::I, St::N, St::C, St::T]
@@ -48,7 +55,7 @@ fn in_state<'a>(fmu: &'a Fmu, st: St) -> Inst<'a> {
                 assert_eq!((a.terminate)(i.c), Fmi2Status::Ok);
             }
             St::E => {
-                if fmu.name == "RigAdapter" {
+                if common::is_rig(&fmu.name) {
                     let port = CString::new("/dev/no-such-rig").unwrap();
                     let vr = fmu.vr("port");
                     assert_eq!((a.set_string)(i.c, &vr, 1, [port.as_ptr()].as_ptr()), Fmi2Status::Ok);
@@ -123,7 +130,7 @@ fn invoke(i: &Inst, call: Call) -> Fmi2Status {
 fn every_function_in_every_reachable_state_of_every_fmu() {
     let _serial = serial();
     let mut cases = 0;
-    for name in ALL {
+    for name in &all() {
         let fmu = Fmu::open(name);
         for call in Call::ALL.into_iter().filter(|c| *c != Call::FreeInstance) {
             for &st in reachable(name) {
@@ -146,7 +153,7 @@ fn every_function_in_every_reachable_state_of_every_fmu() {
 #[test]
 fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
     let _serial = serial();
-    for name in ALL {
+    for name in &all() {
         let fmu = Fmu::open(name);
         let sink = Sink::default();
         let cb = callbacks(&sink);
@@ -172,7 +179,7 @@ fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
 #[test]
 fn null_absurd_and_non_finite_arguments_are_refused_and_lose_nothing() {
     let _serial = serial();
-    for name in SIMULATION {
+    for name in &simulation() {
         let fmu = Fmu::open(name);
         let a = &fmu.api;
         let i = in_state(&fmu, St::C);
@@ -220,12 +227,12 @@ fn null_absurd_and_non_finite_arguments_are_refused_and_lose_nothing() {
 #[test]
 fn terminate_and_free_repeated_or_out_of_order() {
     let _serial = serial();
-    for name in ALL {
+    for name in &all() {
         let fmu = Fmu::open(name);
         let a = &fmu.api;
-        let mut i = in_state(&fmu, if name == "RigAdapter" { St::N } else { St::C });
+        let mut i = in_state(&fmu, if common::is_rig(name) { St::N } else { St::C });
         unsafe {
-            if name != "RigAdapter" {
+            if !common::is_rig(name) {
                 assert_eq!((a.terminate)(i.c), Fmi2Status::Ok);
                 assert_eq!((a.terminate)(i.c), Fmi2Status::Error, "{name}: a second terminate is illegal");
                 assert_eq!((a.reset)(i.c), Fmi2Status::Ok);
@@ -243,7 +250,7 @@ fn terminate_and_free_repeated_or_out_of_order() {
             assert_eq!((a.reset)(c), Fmi2Status::Error);
             (a.free)(dangling());
             // A state object freed twice, or one from nowhere, is refused.
-            if name != "RigAdapter" {
+            if !common::is_rig(name) {
                 let j = in_state(&fmu, St::C);
                 let mut s: Fmi2FmuState = null();
                 assert_eq!((a.get_state)(j.c, &mut s), Fmi2Status::Ok);
@@ -271,11 +278,11 @@ fn fds() -> usize {
 #[test]
 fn ten_thousand_cycles_leak_neither_memory_nor_descriptors() {
     let _serial = serial();
-    for name in ALL {
+    for name in &all() {
         let fmu = Fmu::open(name);
         let cycle = |k: usize| {
             let i = Inst::new(&fmu, "cycle");
-            if name == "RigAdapter" {
+            if common::is_rig(name) {
                 // Without a rig: the port fails to open at initialisation, every time.
                 let port = CString::new("/dev/no-such-rig").unwrap();
                 let vr = fmu.vr("port");

@@ -9,7 +9,6 @@ use common::dist_fmu;
 use fmi_rs::fmi2::builder::FMU2Builder;
 use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::model_description::{guid, model_description};
-use vtol_fmi::fmi2::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 
 fn committed(id: &str) -> String {
@@ -17,38 +16,27 @@ fn committed(id: &str) -> String {
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-fn check<M: FmuModel>() {
-    let id = M::info().identifier;
-    let generated = model_description::<M>();
-    assert!(
-        committed(id) == generated,
-        "modelDescription/{id}.xml drifted from the code: run `cargo run --release -p fmu-build -- xml --write`"
-    );
-    assert!(generated.contains(&format!("guid=\"{}\"", guid::<M>())));
-
-    let builder = FMU2Builder::new(&dist_fmu(id)).expect("unzip and parse");
-    let packed = std::fs::read_to_string(builder.unzipdir.path().join("modelDescription.xml")).unwrap();
-    assert_eq!(packed, generated, "dist/{id}.fmu packs a different modelDescription.xml");
-    assert!(builder.unzipdir.path().join(format!("binaries/linux64/{id}.so")).exists());
-
-    let problems = builder.model_description.validate();
-    let text: Vec<&str> = problems.iter().map(|p| p.message.as_str()).collect();
-    assert!(problems.is_empty(), "fmi-rs validator: {text:#?}");
+/// Every packed FMU carries the committed modelDescription.xml (which fmu-build's catalogue
+/// test holds to the code) and its binary, and the fmi-rs validator finds no problem.
+#[test]
+fn every_packed_description_is_the_committed_one_and_valid() {
+    let catalogue = common::catalogue();
+    assert!(catalogue.len() >= 4);
+    for (id, _) in catalogue {
+        let builder = FMU2Builder::new(&dist_fmu(&id)).expect("unzip and parse");
+        let packed = std::fs::read_to_string(builder.unzipdir.path().join("modelDescription.xml")).unwrap();
+        assert!(packed == committed(&id), "dist/{id}.fmu packs another modelDescription.xml than the committed one");
+        assert!(builder.unzipdir.path().join(format!("binaries/linux64/{id}.so")).exists());
+        let problems = builder.model_description.validate();
+        let text: Vec<&str> = problems.iter().map(|p| p.message.as_str()).collect();
+        assert!(problems.is_empty(), "{id}: fmi-rs validator: {text:#?}");
+    }
 }
 
 #[test]
-fn aero_pendulum_description_is_committed_packed_and_valid() {
-    check::<AeroPendulum>();
-}
-
-#[test]
-fn controller_description_is_committed_packed_and_valid() {
-    check::<LqRviController>();
-}
-
-#[test]
-fn signals_description_is_committed_packed_and_valid() {
-    check::<vtol_fmi::scenario::ScenarioSignals>();
+fn the_guid_is_the_one_the_code_computes() {
+    assert!(committed("AeroPendulum").contains(&format!("guid=\"{}\"", guid::<AeroPendulum>())));
+    assert!(committed("LqRviController").contains(&format!("guid=\"{}\"", guid::<LqRviController>())));
 }
 
 #[test]

@@ -1,4 +1,8 @@
-//! The FMUs this project ships: where each binary comes from and its modelDescription.
+//! The FMUs this project ships, listed once: where each binary comes from, its
+//! modelDescription, docs and icon, and whether it drives hardware. `fmu-build` iterates it,
+//! and `build` writes it to `dist/catalogue.json`, which the hardening tests, the drift
+//! tests and the Python tests read. Adding an FMU: the model, one `export_fmu!` line in its
+//! crate, one entry here.
 
 use vtol_fmi::fmi2::docs::{html_page, variable_table};
 use vtol_fmi::fmi2::model_description::model_description;
@@ -22,6 +26,17 @@ pub struct FmuSpec {
     pub html: fn() -> String,
     /// What its `model.png` shows.
     pub icon: Icon,
+    /// Whether it drives hardware (the tests cannot initialise it without a rig).
+    pub rig: bool,
+}
+
+/// `dist/catalogue.json`: identifier and rig flag of every FMU, for the tests.
+pub fn manifest(specs: &[FmuSpec]) -> String {
+    let entries: Vec<serde_json::Value> =
+        specs.iter().map(|s| serde_json::json!({"identifier": s.identifier, "rig": s.rig})).collect();
+    let mut text = serde_json::to_string_pretty(&entries).unwrap_or_else(|_| "[]".into());
+    text.push('\n');
+    text
 }
 
 fn xml_of<M: FmuModel>() -> String {
@@ -39,6 +54,7 @@ pub fn all() -> Vec<FmuSpec> {
             doc: variable_table::<vtol_fmi::plant::AeroPendulum>,
             html: html_page::<vtol_fmi::plant::AeroPendulum>,
             icon: Icon::Arm,
+            rig: false,
         },
         FmuSpec {
             identifier: "LqRviController",
@@ -48,6 +64,7 @@ pub fn all() -> Vec<FmuSpec> {
             doc: variable_table::<vtol_fmi::controller::LqRviController>,
             html: html_page::<vtol_fmi::controller::LqRviController>,
             icon: Icon::Controller,
+            rig: false,
         },
         FmuSpec {
             identifier: "ScenarioSignals",
@@ -57,6 +74,7 @@ pub fn all() -> Vec<FmuSpec> {
             doc: variable_table::<vtol_fmi::scenario::ScenarioSignals>,
             html: html_page::<vtol_fmi::scenario::ScenarioSignals>,
             icon: Icon::Signals,
+            rig: false,
         },
         FmuSpec {
             identifier: "RigAdapter",
@@ -66,6 +84,45 @@ pub fn all() -> Vec<FmuSpec> {
             doc: variable_table::<rig_adapter::model::RigAdapter>,
             html: html_page::<rig_adapter::model::RigAdapter>,
             icon: Icon::Rig,
+            rig: true,
         },
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn root_file(name: &str) -> String {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(name);
+        std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    }
+
+    /// The committed modelDescription/ and the README's tables are what the code generates.
+    #[test]
+    fn committed_descriptions_and_readme_tables_do_not_drift() {
+        let readme = root_file("README.md");
+        for s in all() {
+            let generated = (s.xml)();
+            assert!(
+                root_file(&format!("modelDescription/{}.xml", s.identifier)) == generated,
+                "modelDescription/{}.xml drifted: run `cargo run --release -p fmu-build -- xml --write`",
+                s.identifier
+            );
+            assert!(generated.contains(&format!("modelIdentifier=\"{}\"", s.identifier)), "{}", s.identifier);
+            let block = format!("<!-- variables:{} -->\n{}<!-- /variables -->", s.identifier, (s.doc)());
+            assert!(readme.contains(&block), "README.md's table of {} drifted: paste `fmu-build doc`", s.identifier);
+        }
+    }
+
+    #[test]
+    fn identifiers_are_unique_and_one_fmu_is_the_rig() {
+        let specs = all();
+        let mut ids: Vec<&str> = specs.iter().map(|s| s.identifier).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), specs.len());
+        assert_eq!(specs.iter().filter(|s| s.rig).map(|s| s.identifier).collect::<Vec<_>>(), ["RigAdapter"]);
+        assert!(manifest(&specs).contains("\"rig\": true"));
+    }
 }

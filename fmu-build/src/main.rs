@@ -250,6 +250,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 let path = package::pack(&layout, spec, xml, build)?;
                 println!("packaged {}", path.display());
             }
+            let manifest = layout.dist.join("catalogue.json");
+            std::fs::write(&manifest, catalogue::manifest(&specs))
+                .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;
             println!("packaged {}", ssp::pack_model_loop(&layout.dist)?.display());
             println!("packaged {}", ssp::pack_rig_loop(&layout.dist)?.display());
             Ok(())

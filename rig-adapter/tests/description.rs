@@ -1,29 +1,8 @@
-//! RigAdapter's committed modelDescription.xml and README table are what the code generates.
+//! RigAdapter's declaration: its enumeration and its initial dependencies (fmu-build's
+//! catalogue test holds the committed XML and the README table to the code).
 
 use rig_adapter::model::RigAdapter;
-use vtol_fmi::fmi2::docs::variable_table;
 use vtol_fmi::fmi2::model_description::model_description;
-
-fn root_file(name: &str) -> String {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(name);
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-#[test]
-fn committed_description_is_the_generated_one() {
-    assert!(
-        root_file("modelDescription/RigAdapter.xml") == model_description::<RigAdapter>(),
-        "modelDescription/RigAdapter.xml drifted: run `cargo run --release -p fmu-build -- xml --write`"
-    );
-    let xml = model_description::<RigAdapter>();
-    assert!(xml.contains("canGetAndSetFMUstate=\"false\"") && xml.contains("canSerializeFMUstate=\"false\""));
-}
-
-#[test]
-fn readme_table_is_the_generated_one() {
-    let block = format!("<!-- variables:RigAdapter -->\n{}<!-- /variables -->", variable_table::<RigAdapter>());
-    assert!(root_file("README.md").contains(&block), "README.md's RigAdapter table drifted");
-}
 
 #[test]
 fn esc_mode_round_trips_every_item() {
@@ -44,4 +23,10 @@ fn initial_outputs_depend_on_no_input_as_declared() {
         assert!(vtol_fmi::fmi2::model_description::initial_inputs(v).is_empty(), "{}", v.name);
     }
     assert!(xml.contains("<InitialUnknowns>"));
+}
+
+#[test]
+fn hardware_cannot_roll_back() {
+    let xml = model_description::<RigAdapter>();
+    assert!(xml.contains("canGetAndSetFMUstate=\"false\"") && xml.contains("canSerializeFMUstate=\"false\""));
 }

@@ -15,6 +15,24 @@ pub fn golden_dir() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/golden"))
 }
 
+/// The FMUs `fmu-build build` packed, from `dist/catalogue.json` (the catalogue in
+/// fmu-build is their one list): (identifier, drives hardware).
+pub fn catalogue() -> Vec<(String, bool)> {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist").join("catalogue.json");
+    let text = std::fs::read_to_string(&p)
+        .unwrap_or_else(|e| panic!("{}: {e}: run `cargo run --release -p fmu-build -- build` first", p.display()));
+    let entries: Vec<serde_json::Value> = serde_json::from_str(&text).expect("catalogue.json");
+    entries
+        .iter()
+        .map(|e| (e["identifier"].as_str().unwrap_or_default().to_string(), e["rig"].as_bool().unwrap_or(false)))
+        .collect()
+}
+
+/// Whether the packed FMU `name` drives hardware.
+pub fn is_rig(name: &str) -> bool {
+    catalogue().iter().any(|(n, rig)| n == name && *rig)
+}
+
 /// A packaged FMU in dist/ (built by `fmu-build build`, which tests/run.sh runs first).
 pub fn dist_fmu(name: &str) -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist").join(format!("{name}.fmu"));

@@ -1,6 +1,7 @@
 """Shared fixtures: where the packaged FMUs and the golden files are."""
 
 import functools
+import json
 import os
 import pathlib
 
@@ -11,6 +12,9 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
+# The FMUs `fmu-build build` packed, as its catalogue lists them (dist/catalogue.json).
+CATALOGUE = json.loads((DIST / "catalogue.json").read_text()) if (DIST / "catalogue.json").exists() else []
+FMUS = [e["identifier"] for e in CATALOGUE]
 # `fmu-build build --portable --out target/dist-portable` (tests/run.sh): glibc 2.17 binaries.
 PORTABLE = ROOT / "target" / "dist-portable"
 GOLDEN = pathlib.Path(os.environ.get("VTOL_GOLDEN_DIR", ROOT.parent / "shared" / "golden"))

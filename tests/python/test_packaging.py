@@ -13,10 +13,9 @@ import pytest
 from fmpy import read_model_description
 from lxml import etree
 
-from conftest import DIST, PORTABLE, ROOT, Golden, Slave, fmu_path
+from conftest import DIST, FMUS, PORTABLE, ROOT, Golden, Slave, fmu_path
 from test_plant_fmpy import CASES, GOLDEN_COLS
 
-FMUS = ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"]
 RUNNER = ROOT / "target" / "release" / "fmu-build"
 XHTML = "{http://www.w3.org/1999/xhtml}"
 

@@ -10,9 +10,8 @@ import fmpy
 import pytest
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT, fmu_path
+from conftest import FMUS, ROOT, fmu_path
 
-FMUS = ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"]
 BUILDS = ["host", "portable"]
 VENV_BIN = pathlib.Path(sys.executable).parent
 
@@ -79,5 +78,6 @@ def test_exports_exactly_the_34_functions(name, build, tmp_path):
 
 
 def test_committed_descriptions_exist_for_every_fmu():
+    assert len(FMUS) >= 4, "dist/catalogue.json lists the FMUs: run fmu-build build"
     for name in FMUS:
         assert (ROOT / "modelDescription" / f"{name}.xml").exists()
