@@ -1,6 +1,9 @@
 //! No heap allocation per co-simulation step: each model, through the FMI layer in-process,
 //! under a global allocator that counts, over 1,000 set-inputs / fmi2DoStep / get-outputs
 //! cycles after a warm-up (issue 7's target; the C ABI path is this same code).
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 
 mod common;
 

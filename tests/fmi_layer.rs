@@ -1,5 +1,8 @@
 //! The FMI 2.0 export layer in-process: every function in every reachable state, argument
 //! checks, instantiation checks, logging, panic containment, FMU state and reset.
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 
 mod common;
 

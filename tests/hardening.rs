@@ -2,6 +2,9 @@
 //! every function in every reachable state, null and absurd arguments, NaN and infinite
 //! values, wrong GUID and fmuType, Terminate and FreeInstance repeated or out of order,
 //! 10,000 instantiate/initialise/step/free cycles, 8 instances across 4 threads.
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 
 mod common;
 

@@ -4,6 +4,9 @@
 //! as a master that computes each communication point as t0 + k h. (Before issue 12 the
 //! controller's fixed 1e-6 T tolerance put u one sample late from t = 669 s on from 0, and
 //! from 0.58 s on from one day.)
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 
 mod common;
 

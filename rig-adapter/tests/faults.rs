@@ -2,6 +2,9 @@
 //! pseudo-terminal: the normal lifecycle and every row of RIG.md's fault table. Each case
 //! checks the status, that the emulator's last frames are STOP frames, and that no thread
 //! or file descriptor is left behind.
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 
 #[path = "../../tests/common/inproc.rs"]
 mod inproc;

@@ -1,5 +1,8 @@
 //! A packaged FMU's binary opened with dlopen, its C functions called directly: what a
 //! master does, without a importer library in between.
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 #![allow(dead_code)]
 
 use std::ffi::{c_char, c_int, c_void, CString};

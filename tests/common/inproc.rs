@@ -1,4 +1,7 @@
 //! Calls the generic FMI layer in-process, with a logger that records every message.
+// Tests call the FMI C functions directly, with arguments built to the FMI 2.0 contract (or
+// breaking it on purpose, which the layer must survive): that contract is every block's reason.
+#![allow(clippy::undocumented_unsafe_blocks)]
 #![allow(dead_code)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};

@@ -46,6 +46,7 @@ pub unsafe fn instantiate<M: FmuModel>(
         if callbacks.logger.is_none() {
             return std::ptr::null_mut();
         }
+        // SAFETY: the master passes a NUL-terminated string or null (FMI 2.0 section 2.1.2).
         let name = unsafe { c_str(instance_name) }.unwrap_or("");
         let logger = Logger::new(callbacks, if name.is_empty() { "?" } else { name }, logging_on != 0);
         let refuse = |why: String| {
@@ -62,6 +63,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             ));
         }
         let expected = guid::<M>();
+        // SAFETY: the master passes a NUL-terminated string or null (FMI 2.0 section 2.1.2).
         match unsafe { c_str(fmu_guid) } {
             Some(g) if g == expected => {}
             Some(g) => {
@@ -72,6 +74,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             }
             None => return refuse("fmuGUID is null".into()),
         }
+        // SAFETY: the master passes a NUL-terminated string or null (FMI 2.0 section 2.1.2).
         let location = unsafe { c_str(resource_location) };
         let env = ModelEnv { resource_dir: location.and_then(resource_path) };
         if env.resource_dir.is_none() && location.is_some_and(|l| !l.is_empty()) {
@@ -102,6 +105,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             // SAFETY: non-null, the master's callback struct (as above).
             let callbacks = unsafe { *functions };
             if callbacks.logger.is_some() {
+                // SAFETY: the master passes a NUL-terminated string or null (FMI 2.0 section 2.1.2).
                 let name = unsafe { c_str(instance_name) }.unwrap_or("?");
                 Logger::new(callbacks, name, logging_on != 0).log(
                     Fmi2Status::Error,
@@ -145,6 +149,8 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     n: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SetDebugLogging, |inst| {
             let mut names = Vec::with_capacity(n);
@@ -174,6 +180,8 @@ pub unsafe fn setup_experiment<M: FmuModel>(
     stop_time_defined: Fmi2Boolean,
     stop_time: f64,
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SetupExperiment, |inst| {
             if !start_time.is_finite() {
@@ -201,6 +209,8 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::EnterInitializationMode, |inst| {
             inst.model.set_start_time(inst.start_time);
@@ -215,6 +225,8 @@ pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2St
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::ExitInitializationMode, |inst| {
             let mut log = std::mem::take(&mut inst.log);
@@ -244,6 +256,8 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Sta
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn terminate<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::Terminate, |inst| {
             let mut log = std::mem::take(&mut inst.log);
@@ -260,6 +274,8 @@ pub unsafe fn terminate<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn reset<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::Reset, |inst| {
             inst.reset();

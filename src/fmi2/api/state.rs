@@ -52,6 +52,8 @@ fn new_blob(bytes: Vec<u8>) -> Result<Fmi2FmuState, String> {
 /// # Safety
 /// See `with_instance`; `state` must be null or point to a writable fmi2FMUstate.
 pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::GetFmuState, |inst| {
             require_state_support::<M>()?;
@@ -74,6 +76,8 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuSt
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SetFmuState, |inst| {
             require_state_support::<M>()?;
@@ -90,6 +94,8 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState) 
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::FreeFmuState, |_| {
             if state.is_null() || (*state).is_null() {
@@ -114,6 +120,8 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SerializedFmuStateSize, |_| {
             require_state_support::<M>()?;
@@ -136,6 +144,8 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SerializeFmuState, |_| {
             require_state_support::<M>()?;
@@ -162,6 +172,8 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::DeSerializeFmuState, |inst| {
             require_state_support::<M>()?;

@@ -12,6 +12,8 @@ use crate::time::time_tolerance;
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn unsupported<M: FmuModel>(c: Fmi2Component, call: Call, why: &'static str) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe { with_instance::<M>(c, call, |_| Err(format!("not supported: {why}"))) }
 }
 
@@ -21,6 +23,8 @@ pub unsafe fn unsupported<M: FmuModel>(c: Fmi2Component, call: Call, why: &'stat
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::DoStep, |inst| {
             if !h.is_finite() || h <= 0.0 {
@@ -61,6 +65,8 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_pri
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn status_unsupported<M: FmuModel>(c: Fmi2Component, call: Call, kind: c_int) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, call, |inst| {
             Ok(status_not_available(
@@ -86,6 +92,8 @@ fn status_not_available<M: FmuModel>(inst: &mut Instance<M>, call: Call, why: St
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::GetRealStatus, |inst| {
             if value.is_null() {
@@ -106,6 +114,8 @@ pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value:
 /// # Safety
 /// See `with_instance`.
 pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::GetBooleanStatus, |inst| {
             if value.is_null() {

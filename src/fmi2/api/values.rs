@@ -17,6 +17,8 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $t,
         ) -> Fmi2Status {
+            // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+            // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
             unsafe {
                 with_instance::<M>(c, $call, |inst| {
                     if nvr == 0 {
@@ -53,6 +55,8 @@ pub unsafe fn get_string<M: FmuModel>(
     nvr: usize,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::GetString, |inst| {
             if nvr == 0 {
@@ -91,6 +95,8 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
     validate: impl Fn(&mut Instance<M>, &'static Variable<M>, Fmi2ValueReference, T) -> Result<(), Refusal>,
     apply: impl Fn(&mut M, &'static Variable<M>, T),
 ) -> Fmi2Status {
+    // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
+    // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, call, |inst| {
             if nvr == 0 {
@@ -152,6 +158,7 @@ pub unsafe fn set_real<M: FmuModel>(
             set(m, x);
         }
     };
+    // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
     unsafe { set_values(c, Call::SetReal, vr, nvr, value, validate, apply) }
 }
 
@@ -191,6 +198,7 @@ pub unsafe fn set_integer<M: FmuModel>(
         Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
         _ => {}
     };
+    // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
     unsafe { set_values(c, Call::SetInteger, vr, nvr, value, validate, apply) }
 }
 
@@ -215,6 +223,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
             set(m, x != 0);
         }
     };
+    // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
     unsafe { set_values(c, Call::SetBoolean, vr, nvr, value, validate, apply) }
 }
 
@@ -244,5 +253,6 @@ pub unsafe fn set_string<M: FmuModel>(
             set(m, s);
         }
     };
+    // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
     unsafe { set_values(c, Call::SetString, vr, nvr, value, validate, apply) }
 }
