@@ -32,9 +32,28 @@ pub struct LinkState {
     pub last_rtt: Option<Duration>,
 }
 
+/// What a step needs of the link state, copied without allocating.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LinkSummary {
+    /// The latest telemetry and when it arrived.
+    pub latest: Option<(Tlm, Instant)>,
+    /// HELLO_ACKs received.
+    pub acks: usize,
+    /// Frames that failed COBS, CRC or the length check.
+    pub bad_frames: u64,
+    /// Bad frames since the last good one.
+    pub consecutive_bad: u32,
+    /// Whether the port failed (the text is in `state().broken`).
+    pub broken: bool,
+    /// The last command round trip.
+    pub last_rtt: Option<Duration>,
+}
+
 /// An open link to the rig.
 pub struct Link {
     writer: TTYPort,
+    /// The encoded frame being sent, reused so that a command allocates nothing.
+    out: Vec<u8>,
     state: Arc<Mutex<LinkState>>,
     sent: Arc<Mutex<Vec<(u16, Instant)>>>,
     stop: Arc<AtomicBool>,
@@ -54,9 +73,8 @@ pub fn open_error(path: &str, e: &serialport::Error) -> String {
     } else {
         serialport::available_ports().map(|v| v.into_iter().map(|p| p.port_name).collect()).unwrap_or_default()
     };
-    let errno = std::io::Error::last_os_error();
     format!(
-        "cannot open the rig port '{path}': {e} (last OS error: {errno}). Available ports: [{}]. Hints: \
+        "cannot open the rig port '{path}': {e}. Available ports: [{}]. Hints: \
          is the rig plugged in and the path right (a udev symlink keyed on the serial number is safest)? \
          Is your user in the 'dialout' group? Is ModemManager or another program holding the port?",
         ports.join(", ")
@@ -73,7 +91,7 @@ impl Link {
         port.set_exclusive(true).map_err(|e| open_error(path, &e))?;
         let reader_port = port.try_clone_native().map_err(|e| format!("cannot clone the port handle: {e}"))?;
         let state = Arc::new(Mutex::new(LinkState::default()));
-        let sent = Arc::new(Mutex::new(Vec::new()));
+        let sent = Arc::new(Mutex::new(Vec::with_capacity(65)));
         let stop = Arc::new(AtomicBool::new(false));
         let flush = Arc::new(AtomicBool::new(false));
         let reader = {
@@ -83,12 +101,28 @@ impl Link {
                 .spawn(move || read_loop(reader_port, shared))
                 .map_err(|e| format!("cannot start the reader thread: {e}"))?
         };
-        Ok(Link { writer: port, state, sent, stop, flush, reader: Some(reader), seq: 0, off_pulse: 1000 })
+        let out = Vec::with_capacity(crate::protocol::MAX_RAW + 4);
+        Ok(Link { writer: port, out, state, sent, stop, flush, reader: Some(reader), seq: 0, off_pulse: 1000 })
     }
 
     /// A copy of what the reader has seen.
     pub fn state(&self) -> LinkState {
         self.state.lock().map(|s| s.clone()).unwrap_or_default()
+    }
+
+    /// What a step checks, without copying the lists.
+    pub fn summary(&self) -> LinkSummary {
+        self.state
+            .lock()
+            .map(|s| LinkSummary {
+                latest: s.latest,
+                acks: s.acks.len(),
+                bad_frames: s.bad_frames,
+                consecutive_bad: s.consecutive_bad,
+                broken: s.broken.is_some(),
+                last_rtt: s.last_rtt,
+            })
+            .unwrap_or_default()
     }
 
     /// Forgets everything received so far and flushes the OS input buffer.
@@ -125,7 +159,8 @@ impl Link {
                 }
             }
         }
-        self.writer.write_all(&frame.encode()).map_err(|e| format!("write to the rig failed: {e}"))
+        frame.encode_into(&mut self.out);
+        self.writer.write_all(&self.out).map_err(|e| format!("write to the rig failed: {e}"))
     }
 
     /// Sends a command with the given flags and pulses.

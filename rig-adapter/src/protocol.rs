@@ -199,50 +199,61 @@ pub enum DecodeError {
     ReservedBits(u8),
 }
 
-/// Little-endian writer for a raw frame.
-struct Raw(Vec<u8>);
+/// Little-endian writer for a raw frame, on the stack (a command goes out every step and
+/// must not allocate).
+struct Raw {
+    bytes: [u8; MAX_RAW + 2],
+    len: usize,
+}
 
 impl Raw {
     fn new(kind: u8, seq: u16) -> Raw {
-        let mut v = Vec::with_capacity(MAX_RAW);
-        v.push(kind);
-        v.extend_from_slice(&seq.to_le_bytes());
-        Raw(v)
-    }
-    fn u8(mut self, x: u8) -> Self {
-        self.0.push(x);
-        self
-    }
-    fn u16(mut self, x: u16) -> Self {
-        self.0.extend_from_slice(&x.to_le_bytes());
-        self
-    }
-    fn u32(mut self, x: u32) -> Self {
-        self.0.extend_from_slice(&x.to_le_bytes());
-        self
-    }
-    fn i32(mut self, x: i32) -> Self {
-        self.0.extend_from_slice(&x.to_le_bytes());
-        self
+        let raw = Raw { bytes: [0; MAX_RAW + 2], len: 0 };
+        raw.u8(kind).u16(seq)
     }
     fn bytes(mut self, b: &[u8]) -> Self {
-        self.0.extend_from_slice(b);
+        // Frames are at most MAX_RAW bytes by construction; a longer payload is cut.
+        let n = b.len().min(MAX_RAW - self.len);
+        self.bytes[self.len..self.len + n].copy_from_slice(&b[..n]);
+        self.len += n;
         self
     }
-    /// Appends the CRC, COBS-encodes, terminates with 0x00.
-    fn wire(self) -> Vec<u8> {
-        let mut raw = self.0;
-        let c = crc16(&raw);
-        raw.extend_from_slice(&c.to_le_bytes());
-        let mut out = cobs::encode_vec(&raw);
+    fn u8(self, x: u8) -> Self {
+        self.bytes(&[x])
+    }
+    fn u16(self, x: u16) -> Self {
+        self.bytes(&x.to_le_bytes())
+    }
+    fn u32(self, x: u32) -> Self {
+        self.bytes(&x.to_le_bytes())
+    }
+    fn i32(self, x: i32) -> Self {
+        self.bytes(&x.to_le_bytes())
+    }
+    /// Appends the CRC, COBS-encodes into `out` (cleared first), terminates with 0x00.
+    fn wire(mut self, out: &mut Vec<u8>) {
+        let c = crc16(&self.bytes[..self.len]);
+        self.bytes[self.len..self.len + 2].copy_from_slice(&c.to_le_bytes());
+        self.len += 2;
+        // COBS adds one byte per 254 and one in front.
+        let mut encoded = [0u8; MAX_RAW + 2 + (MAX_RAW + 2) / 254 + 2];
+        let n = cobs::encode(&self.bytes[..self.len], &mut encoded);
+        out.clear();
+        out.extend_from_slice(&encoded[..n]);
         out.push(0);
-        out
     }
 }
 
 impl Frame {
     /// The bytes on the wire (COBS-encoded, 0x00-terminated).
     pub fn encode(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(MAX_RAW + 4);
+        self.encode_into(&mut out);
+        out
+    }
+
+    /// The bytes on the wire into `out` (cleared first): no allocation once `out` has room.
+    pub fn encode_into(&self, out: &mut Vec<u8>) {
         match self {
             Frame::Hello(h) => Raw::new(kind::HELLO, h.seq)
                 .u8(h.proto_major)
@@ -250,7 +261,7 @@ impl Frame {
                 .u16(h.watchdog_ms)
                 .u16(h.tlm_period_us)
                 .u32(h.angle_limit_counts)
-                .wire(),
+                .wire(out),
             Frame::HelloAck(a) => Raw::new(kind::HELLO_ACK, a.seq)
                 .u8(a.proto_major)
                 .u8(a.proto_minor)
@@ -265,17 +276,23 @@ impl Frame {
                 .u8(a.esc_mode)
                 .u32(a.board_uid)
                 .u32(a.angle_limit_counts)
-                .wire(),
-            Frame::Cmd(c) => Raw::new(kind::CMD, c.seq).u8(c.flags).u16(c.pulse_a_us).u16(c.pulse_b_us).wire(),
-            Frame::Tlm(t) => {
-                Raw::new(kind::TLM, t.seq).u32(t.t_us).i32(t.enc_count).u16(t.ack_seq).u8(t.status).u8(t.rx_err).wire()
-            }
-            Frame::Status { seq, payload } => Raw::new(kind::STATUS, *seq).bytes(payload).wire(),
+                .wire(out),
+            Frame::Cmd(c) => Raw::new(kind::CMD, c.seq).u8(c.flags).u16(c.pulse_a_us).u16(c.pulse_b_us).wire(out),
+            Frame::Tlm(t) => Raw::new(kind::TLM, t.seq)
+                .u32(t.t_us)
+                .i32(t.enc_count)
+                .u16(t.ack_seq)
+                .u8(t.status)
+                .u8(t.rx_err)
+                .wire(out),
+            Frame::Status { seq, payload } => Raw::new(kind::STATUS, *seq).bytes(payload).wire(out),
             Frame::Log { seq, text } => {
                 let b = text.as_bytes();
-                Raw::new(kind::LOG, *seq).bytes(&b[..b.len().min(48)]).wire()
+                Raw::new(kind::LOG, *seq).bytes(&b[..b.len().min(48)]).wire(out)
             }
-            Frame::Nak { seq, rejected_seq, reason } => Raw::new(kind::NAK, *seq).u16(*rejected_seq).u8(*reason).wire(),
+            Frame::Nak { seq, rejected_seq, reason } => {
+                Raw::new(kind::NAK, *seq).u16(*rejected_seq).u8(*reason).wire(out)
+            }
         }
     }
 

@@ -1,5 +1,10 @@
 //! The RigAdapter model: the plant's interface, backed by the rig over the serial link
-//! (RIG.md, lifecycle and fault table). No FMI type here.
+//! (RIG.md, lifecycle and fault table). No FMI type here. The fault table, the rate
+//! estimates and the pacing are in their own files.
+
+mod faults;
+mod pacing;
+mod rates;
 
 use std::io::Write;
 use std::time::{Duration, Instant};
@@ -9,6 +14,9 @@ use serialport::TTYPort;
 use crate::link::Link;
 use crate::params::{EscMode, RigParams};
 use crate::protocol::{self, status, Frame, Hello, HelloAck, Tlm};
+use faults::Fault;
+use pacing::Pacer;
+use rates::Rates;
 
 /// The inputs, as the plant FMU's.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -62,14 +70,6 @@ pub struct RigLog {
     pub events: Vec<String>,
 }
 
-/// Rate estimator over timestamped counts.
-#[derive(Debug, Clone, Copy, Default)]
-struct Rates {
-    last: Option<(u16, u32, f64)>,
-    thetadot: f64,
-    thetaddot: f64,
-}
-
 /// The adapter.
 #[derive(Default)]
 pub struct RigAdapter {
@@ -84,8 +84,7 @@ pub struct RigAdapter {
     cpr: u32,
     zero_count: i32,
     armed: bool,
-    wall_start: Option<Instant>,
-    t_start: f64,
+    pacer: Pacer,
     rates: Rates,
     warned_tau_d: bool,
     last_t_us: Option<u32>,
@@ -148,8 +147,7 @@ impl RigAdapter {
             self.arm(&p)?;
         }
         self.update_outputs(false)?;
-        self.wall_start = Some(Instant::now());
-        self.t_start = start_time;
+        self.pacer.start(start_time);
         Ok(())
     }
 
@@ -291,95 +289,42 @@ impl RigAdapter {
         Ok(())
     }
 
+    /// A fault the table says stops the motors: STOP first.
+    fn fail(&mut self, f: Fault) -> RigFault {
+        if f.stop {
+            self.stop_with(f.fault)
+        } else {
+            f.fault
+        }
+    }
+
     /// Reads the latest sample into the outputs and checks the faults of the table.
     fn update_outputs(&mut self, running: bool) -> Result<Option<String>, RigFault> {
-        let p = self.params.clone();
-        let state = self.link()?.state();
-        self.outputs.crc_errors = i32::try_from(state.bad_frames).unwrap_or(i32::MAX);
-        if let Some(rtt) = state.last_rtt {
+        let summary = self.link()?.summary();
+        self.outputs.crc_errors = i32::try_from(summary.bad_frames).unwrap_or(i32::MAX);
+        if let Some(rtt) = summary.last_rtt {
             self.outputs.rtt = rtt.as_secs_f64();
         }
-        if let Some(e) = state.broken {
-            return Err(RigFault::Error(format!(
-                "the rig link broke ({e}): unplugged? STOP could not be sent; the rig's watchdog or \
-                 signal-loss failsafe turns the motors off"
-            )));
-        }
-        if state.consecutive_bad >= u32::try_from(p.max_consecutive_bad.max(1)).unwrap_or(10) {
-            return Err(self.stop_with(RigFault::Error(format!(
-                "{} consecutive bad frames (max_consecutive_bad = {}): line noise, wrong baud?",
-                state.consecutive_bad, p.max_consecutive_bad
-            ))));
-        }
-        if running && self.ack.is_some() && state.acks.len() > 1 {
-            return Err(self.stop_with(RigFault::Error(
-                "unsolicited HELLO_ACK: the rig reset, the zero reference is lost".into(),
-            )));
-        }
-        let Some((tlm, at)) = state.latest else {
-            return Err(self.stop_with(RigFault::Error("no telemetry from the rig".into())));
-        };
-        let age = at.elapsed().as_secs_f64();
+        let link = &self.link;
+        let broken = || link.as_ref().and_then(|l| l.state().broken).unwrap_or_default();
+        let checked = faults::check_link(&self.params, &summary, running && self.ack.is_some(), broken);
+        let (tlm, age) = checked.map_err(|f| self.fail(f))?;
         self.outputs.sample_age = age;
         self.outputs.rig_status = i32::from(tlm.status);
-        if age > p.comm_timeout {
-            return Err(self.stop_with(RigFault::Error(format!(
-                "telemetry timeout: the newest sample is {:.1} ms old (comm_timeout = {} s)",
-                age * 1e3,
-                p.comm_timeout
-            ))));
-        }
         if running {
-            if tlm.status & status::JUST_BOOTED != 0 {
-                return Err(self
-                    .stop_with(RigFault::Error("the rig rebooted (JUST_BOOTED): the zero reference is lost".into())));
-            }
-            if let Some(last) = self.last_t_us {
-                if (tlm.t_us.wrapping_sub(last) as i32) < 0 {
-                    return Err(self.stop_with(RigFault::Error("the rig clock jumped back: the rig reset".into())));
-                }
-            }
-            if tlm.status & status::FAULT_WDT != 0 {
-                return Err(
-                    self.stop_with(RigFault::Error("the rig watchdog tripped (FAULT_WDT): motors are off".into()))
-                );
-            }
-            if tlm.status & status::FAULT_ANGLE != 0 {
-                return Err(self.stop_with(RigFault::Terminate("the rig's angle limit tripped (FAULT_ANGLE)".into())));
-            }
-            if self.armed && p.auto_arm && tlm.status & (status::ARMED | status::ARMING) == 0 {
-                return Err(self.stop_with(RigFault::Error("the rig disarmed unexpectedly: reset or fault".into())));
-            }
+            faults::check_status(&self.params, &tlm, self.last_t_us, self.armed).map_err(|f| self.fail(f))?;
         }
         self.last_t_us = Some(tlm.t_us);
+        let p = &self.params;
         let cpr = f64::from(self.cpr.max(1));
         let theta = p.theta_sign * f64::from(tlm.enc_count.wrapping_sub(self.zero_count)) * std::f64::consts::TAU / cpr
             - p.theta_offset;
-        match self.rates.last {
-            Some((seq, t_us, th)) if seq != tlm.seq => {
-                let dt = f64::from(tlm.t_us.wrapping_sub(t_us)) * 1e-6;
-                if dt > 0.0 {
-                    let a = dt / (p.velocity_filter_tau + dt);
-                    let raw = (theta - th) / dt;
-                    let new_rate = self.rates.thetadot + a * (raw - self.rates.thetadot);
-                    let raw_acc = (new_rate - self.rates.thetadot) / dt;
-                    self.rates.thetaddot += a * (raw_acc - self.rates.thetaddot);
-                    self.rates.thetadot = new_rate;
-                }
-                self.rates.last = Some((tlm.seq, tlm.t_us, theta));
-            }
-            None => self.rates.last = Some((tlm.seq, tlm.t_us, theta)),
-            _ => {}
-        }
+        self.rates.update(tlm.seq, tlm.t_us, theta, p.velocity_filter_tau);
         self.outputs.theta = theta;
         self.outputs.thetadot = self.rates.thetadot;
         self.outputs.thetaddot = self.rates.thetaddot;
-        if running && theta.abs() > p.theta_limit {
-            return Err(self.stop_with(RigFault::Terminate(format!(
-                "|theta| = {:.3} rad exceeds theta_limit = {} rad: motors stopped",
-                theta.abs(),
-                p.theta_limit
-            ))));
+        if running {
+            faults::check_angle(&self.params, theta).map_err(|f| self.fail(f))?;
         }
         let period = f64::from(self.ack.map_or(2000, |a| a.tlm_period_us)) * 1e-6;
         Ok((age > 3.0 * period)
@@ -388,7 +333,6 @@ impl RigAdapter {
 
     /// One step (RIG.md): clamp and send u, pace, read the latest sample, check faults.
     pub fn step(&mut self, t: f64, h: f64, log: &mut RigLog) -> Result<(), RigFault> {
-        let p = self.params.clone();
         let u = self.inputs.u + self.inputs.u_dist;
         if !u.is_finite() {
             return Err(self.stop_with(RigFault::Error(format!("u = {u} is not finite: motors stopped"))));
@@ -397,35 +341,28 @@ impl RigAdapter {
             self.warned_tau_d = true;
             log.warnings.push("tau_d is not zero, but the rig cannot apply a disturbance torque: ignored".into());
         }
-        let clamped = u.clamp(-p.v_max, p.v_max);
+        let v_max = self.params.v_max;
+        let clamped = u.clamp(-v_max, v_max);
         if clamped != u {
             log.warnings.push(format!("u = {u} V clamped to {clamped} V (V_max)"));
         }
-        let (a, b) = p.pulses(clamped);
+        let (a, b) = self.params.pulses(clamped);
         let flag = if self.armed { protocol::flags::ARM } else { 0 };
         self.link()?
             .command(flag, a, b)
             .map_err(|e| RigFault::Error(format!("{e}: unplugged? STOP was not possible")))?;
         self.outputs.u_applied = clamped;
-        if p.realtime {
-            if let Some(start) = self.wall_start {
-                let deadline = start + Duration::from_secs_f64(((t + h - self.t_start) / p.realtime_factor).max(0.0));
-                let now = Instant::now();
-                if deadline > now {
-                    std::thread::sleep(deadline - now);
-                } else {
-                    let late = (now - deadline).as_secs_f64();
-                    if late > 1e-3 {
-                        self.outputs.late_steps += 1;
-                    }
-                    if late > p.max_lateness {
-                        return Err(self.stop_with(RigFault::Error(format!(
-                            "the master is too slow: {:.1} ms behind real time (max_lateness = {} s); motors stopped",
-                            late * 1e3,
-                            p.max_lateness
-                        ))));
-                    }
-                }
+        if self.params.realtime {
+            let late = self.pacer.wait_until(t + h, self.params.realtime_factor);
+            if late > 1e-3 {
+                self.outputs.late_steps += 1;
+            }
+            if late > self.params.max_lateness {
+                let max = self.params.max_lateness;
+                return Err(self.stop_with(RigFault::Error(format!(
+                    "the master is too slow: {:.1} ms behind real time (max_lateness = {max} s); motors stopped",
+                    late * 1e3
+                ))));
             }
         }
         if let Some(w) = self.update_outputs(true)? {
