@@ -7,11 +7,9 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
+use common::counting::{allocations_in, Counting};
 use common::inproc::{vr, Inst};
 use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::api;
@@ -20,45 +18,11 @@ use vtol_fmi::fmi2::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::ScenarioSignals;
 
-/// Counts the allocations of the thread that set `COUNTING` (the harness's own threads
-/// allocate whenever they like and are not counted).
-struct Counting;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-static ALLOCS: AtomicU64 = AtomicU64::new(0);
-/// One measurement at a time: the total is process-wide.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn counting() -> bool {
-    COUNTING.try_with(Cell::get).unwrap_or(false)
-}
-
-fn set_counting(on: bool) {
-    COUNTING.with(|c| c.set(on));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if counting() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if counting() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
 static GLOBAL: Counting = Counting;
+
+/// One measurement at a time: the count is per thread, but the instances share the registry.
+static SERIAL: Mutex<()> = Mutex::new(());
 
 /// Allocations during 1,000 steps of `M` (after 100 warm-up steps), inputs varying per step.
 fn allocations_per_1000_steps<M: FmuModel>(params: &[(&str, f64)], inputs: &[&str], outputs: &[&str]) -> u64 {
@@ -88,13 +52,12 @@ fn allocations_per_1000_steps<M: FmuModel>(params: &[(&str, f64)], inputs: &[&st
     for k in 0..100 {
         cycle(k);
     }
-    ALLOCS.store(0, Ordering::SeqCst);
-    set_counting(true);
-    for k in 100..1100 {
-        cycle(k);
-    }
-    set_counting(false);
-    ALLOCS.load(Ordering::SeqCst)
+    allocations_in(|| {
+        for k in 100..1100 {
+            cycle(k);
+        }
+    })
+    .1
 }
 
 #[test]
@@ -122,10 +85,7 @@ fn the_signals_do_not_allocate_per_step() {
 fn the_counter_sees_an_allocation() {
     // The instrument itself: a boxed value inside the counting window is counted.
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    ALLOCS.store(0, Ordering::SeqCst);
-    set_counting(true);
-    let b = std::hint::black_box(Box::new(42u64));
-    set_counting(false);
+    let (b, n) = allocations_in(|| std::hint::black_box(Box::new(42u64)));
     drop(b);
-    assert!(ALLOCS.load(Ordering::SeqCst) >= 1);
+    assert!(n >= 1);
 }

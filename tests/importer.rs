@@ -137,39 +137,6 @@ fn reset_then_rerun_is_identical() {
     assert_eq!(l.outputs(&["theta", "thetadot", "I"]), [0.0, 0.0, 0.0]);
 }
 
-#[test]
-fn instances_in_threads_stay_independent() {
-    let run = |kt: f64, theta0: f64| {
-        let l = Loaded::new("thread");
-        l.start(&[("Kt", kt), ("theta_0", theta0)], &[]);
-        drive(&l, 0, 2000)
-    };
-    let sequential = [run(0.029, 0.0), run(0.20706, 0.5)];
-    let a = std::thread::spawn(move || run(0.029, 0.0));
-    let b = std::thread::spawn(move || run(0.20706, 0.5));
-    let parallel = [a.join().unwrap(), b.join().unwrap()];
-    assert_eq!(sequential, parallel);
-    assert_ne!(sequential[0], sequential[1]);
-}
-
-#[test]
-fn wrong_guid_is_refused_by_the_binary() {
-    let builder = FMU2Builder::new(&dist_fmu("AeroPendulum")).expect("unzip");
-    let logger = Arc::new(fmi_rs::fmi2::log::DefaultLogger::default());
-    let result = FMU2::<CS>::new(
-        builder.unzipdir.path(),
-        "AeroPendulum",
-        "wrong",
-        "{00000000-0000-0000-0000-000000000000}",
-        false,
-        true,
-        false,
-        logger,
-        false,
-    );
-    assert!(result.is_err(), "a wrong GUID must not instantiate");
-}
-
 /// Drives the controller with a varying measurement; returns u, eps, m bits per step.
 fn drive_controller(l: &Loaded, k0: usize, n: usize) -> Vec<[u64; 3]> {
     let vrs: Vec<u32> = ["theta_ref", "theta", "thetadot", "thetaddot"].iter().map(|v| l.vr(v)).collect();

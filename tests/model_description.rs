@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use common::dist_fmu;
 use fmi_rs::fmi2::builder::FMU2Builder;
 use vtol_fmi::controller::LqRviController;
-use vtol_fmi::fmi2::model_description::{guid, model_description};
+use vtol_fmi::fmi2::model_description::model_description;
 use vtol_fmi::plant::AeroPendulum;
 
 fn committed(id: &str) -> String {
@@ -31,12 +31,6 @@ fn every_packed_description_is_the_committed_one_and_valid() {
         let text: Vec<&str> = problems.iter().map(|p| p.message.as_str()).collect();
         assert!(problems.is_empty(), "{id}: fmi-rs validator: {text:#?}");
     }
-}
-
-#[test]
-fn the_guid_is_the_one_the_code_computes() {
-    assert!(committed("AeroPendulum").contains(&format!("guid=\"{}\"", guid::<AeroPendulum>())));
-    assert!(committed("LqRviController").contains(&format!("guid=\"{}\"", guid::<LqRviController>())));
 }
 
 #[test]

@@ -135,18 +135,7 @@ impl Instance<'_> {
 
     /// setupExperiment, start values by name, enter and exit initialisation mode.
     pub fn initialize(&self, start: f64, stop: Option<f64>, params: &[(&str, f64)]) -> Result<(), String> {
-        self.initialize_with(start, stop, params, &[])
-    }
-
-    /// As `initialize`, with String start values too (the rig's port).
-    pub fn initialize_with(
-        &self,
-        start: f64,
-        stop: Option<f64>,
-        params: &[(&str, f64)],
-        strings: &[(&str, &str)],
-    ) -> Result<(), String> {
-        self.enter(start, stop, params, strings)?;
+        self.enter(start, stop, params, &[])?;
         self.exit_initialization()
     }
 

@@ -184,45 +184,48 @@ fn write_component(w: &mut Writer<Vec<u8>>, c: &Component) -> std::io::Result<()
     Ok(())
 }
 
+/// Writes `path`'s elements nested one in the next, `inner` inside the last (the SSD's
+/// wrappers such as ParameterBindings/ParameterBinding/ParameterValues).
+fn nested(
+    w: &mut Writer<Vec<u8>>,
+    path: &[&str],
+    inner: &dyn Fn(&mut Writer<Vec<u8>>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    match path.split_first() {
+        None => inner(w),
+        Some((first, rest)) => {
+            w.create_element(*first).write_inner_content(|w| nested(w, rest, inner))?;
+            Ok(())
+        }
+    }
+}
+
 /// Inline parameter values (the preset); masters that ignore bindings, like fmpy's
 /// simulate_ssp, take the same set through their own argument.
 fn write_bindings(w: &mut Writer<Vec<u8>>, bindings: &[(String, f64, bool)]) -> std::io::Result<()> {
-    w.create_element("ssd:ParameterBindings").write_inner_content(|w| {
-        w.create_element("ssd:ParameterBinding").write_inner_content(|w| {
-            w.create_element("ssd:ParameterValues").write_inner_content(|w| {
-                w.create_element("ssv:ParameterSet")
-                    .with_attributes([("version", "1.0"), ("name", "calibrated_lqrvi_A")])
-                    .write_inner_content(|w| {
-                        w.create_element("ssv:Parameters").write_inner_content(|w| {
-                            for (name, value, integer) in bindings {
-                                w.create_element("ssv:Parameter")
-                                    .with_attribute(("name", name.as_str()))
-                                    .write_inner_content(|w| {
-                                        if *integer {
-                                            let v = (*value as i64).to_string();
-                                            w.create_element("ssv:Integer")
-                                                .with_attribute(("value", v.as_str()))
-                                                .write_empty()?;
-                                        } else {
-                                            let v = format!("{value}");
-                                            w.create_element("ssv:Real")
-                                                .with_attribute(("value", v.as_str()))
-                                                .write_empty()?;
-                                        }
-                                        Ok(())
-                                    })?;
-                            }
-                            Ok(())
-                        })?;
-                        Ok(())
-                    })?;
-                Ok(())
+    nested(w, &["ssd:ParameterBindings", "ssd:ParameterBinding", "ssd:ParameterValues"], &|w| {
+        w.create_element("ssv:ParameterSet")
+            .with_attributes([("version", "1.0"), ("name", "calibrated_lqrvi_A")])
+            .write_inner_content(|w| {
+                nested(w, &["ssv:Parameters"], &|w| {
+                    for (name, value, integer) in bindings {
+                        let (tag, v) = if *integer {
+                            ("ssv:Integer", (*value as i64).to_string())
+                        } else {
+                            ("ssv:Real", format!("{value}"))
+                        };
+                        w.create_element("ssv:Parameter").with_attribute(("name", name.as_str())).write_inner_content(
+                            |w| {
+                                w.create_element(tag).with_attribute(("value", v.as_str())).write_empty()?;
+                                Ok(())
+                            },
+                        )?;
+                    }
+                    Ok(())
+                })
             })?;
-            Ok(())
-        })?;
         Ok(())
-    })?;
-    Ok(())
+    })
 }
 
 /// `<ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations>` around `inner`.
@@ -230,14 +233,12 @@ fn oms_annotation(
     w: &mut Writer<Vec<u8>>,
     inner: impl Fn(&mut Writer<Vec<u8>>) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    w.create_element("ssd:Annotations").write_inner_content(|w| {
-        w.create_element("ssc:Annotation").with_attribute(("type", "org.openmodelica")).write_inner_content(|w| {
-            w.create_element("oms:Annotations").write_inner_content(|w| inner(w))?;
-            Ok(())
-        })?;
+    nested(w, &["ssd:Annotations"], &|w| {
+        w.create_element("ssc:Annotation")
+            .with_attribute(("type", "org.openmodelica"))
+            .write_inner_content(|w| nested(w, &["oms:Annotations"], &inner))?;
         Ok(())
-    })?;
-    Ok(())
+    })
 }
 
 /// OMSimulator's fixed-step master settings (SSP 1.0 has no standard step size).

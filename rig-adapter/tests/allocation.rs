@@ -9,45 +9,17 @@
 #[path = "../../tests/common/inproc.rs"]
 mod inproc;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::ffi::CString;
-use std::sync::atomic::{AtomicU64, Ordering};
+#[path = "../../tests/common/counting.rs"]
+mod counting;
 
+use std::ffi::CString;
+
+use counting::{allocations_in, Counting};
 use inproc::{vr, Inst};
 use rig_adapter::emulator::{spawn, EmulatorConfig};
 use rig_adapter::model::RigAdapter;
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::Fmi2Status;
-
-struct Counting;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-static ALLOCS: AtomicU64 = AtomicU64::new(0);
-
-fn counting() -> bool {
-    COUNTING.try_with(Cell::get).unwrap_or(false)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if counting() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if counting() {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -85,13 +57,10 @@ fn the_rig_adapter_does_not_allocate_per_step() {
     let mut clean_steps = 0;
     let mut allocs_in_clean_steps = 0;
     for k in 100..600 {
-        ALLOCS.store(0, Ordering::SeqCst);
-        COUNTING.with(|c| c.set(true));
-        let ok = cycle(k);
-        COUNTING.with(|c| c.set(false));
+        let (ok, n) = allocations_in(|| cycle(k));
         if ok {
             clean_steps += 1;
-            allocs_in_clean_steps += ALLOCS.load(Ordering::SeqCst);
+            allocs_in_clean_steps += n;
         }
     }
     assert!(clean_steps > 400, "only {clean_steps} of 500 steps without a warning");

@@ -48,20 +48,6 @@ pub enum Fmi2Status {
     Pending = 5,
 }
 
-impl Fmi2Status {
-    /// The name the standard gives this status, for log messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            Fmi2Status::Ok => "fmi2OK",
-            Fmi2Status::Warning => "fmi2Warning",
-            Fmi2Status::Discard => "fmi2Discard",
-            Fmi2Status::Error => "fmi2Error",
-            Fmi2Status::Fatal => "fmi2Fatal",
-            Fmi2Status::Pending => "fmi2Pending",
-        }
-    }
-}
-
 /// fmi2ModelExchange as passed to fmi2Instantiate.
 pub const FMI2_MODEL_EXCHANGE: c_int = 0;
 /// fmi2CoSimulation as passed to fmi2Instantiate.

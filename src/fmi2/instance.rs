@@ -57,7 +57,8 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2Reset: back to Instantiated with every start value (FMI 2.0 section 2.1.6).
     pub(crate) fn reset(&mut self) {
-        // Drop the old model first so that what it holds (a serial port) is released.
+        // The new model is made first and the old one dropped by the assignment, which
+        // releases what it holds (a serial port); M::new opens nothing, so they never overlap.
         self.model = M::new(&self.env);
         self.state = LifeState::Instantiated;
         self.time = 0.0;

@@ -87,11 +87,6 @@ impl Logger {
         self.emit(status, category, msg);
     }
 
-    /// Whether event messages would be sent (to skip formatting them otherwise).
-    pub fn events_enabled(&self) -> bool {
-        self.enabled & EVENTS != 0
-    }
-
     fn emit(&self, status: Fmi2Status, category: &str, msg: &str) {
         let Some(logger) = self.callbacks.logger else {
             return;

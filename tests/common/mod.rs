@@ -1,6 +1,7 @@
 //! Shared helpers of the integration tests: golden CSV files and packaged FMUs.
 #![allow(dead_code)]
 
+pub mod counting;
 pub mod dl;
 pub mod fsm;
 pub mod inproc;

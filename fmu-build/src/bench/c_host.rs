@@ -7,10 +7,8 @@ use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::Path;
 
 use libloading::Library;
-use vtol_fmi::controller::{ControllerInputs, LqRviController};
+use vtol_fmi::arm::MotorArm;
 use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION};
-use vtol_fmi::plant::params::PlantParams;
-use vtol_fmi::plant::AeroPendulum;
 
 use super::ns_per;
 use crate::master::Archive;
@@ -166,37 +164,8 @@ fn measure(
 
 /// The plant and the controller, from a C host's side.
 pub fn costs(dist: &Path, n: u64) -> Result<Vec<HostCost>, String> {
-    let mut acc = 0.0;
-    let mut p = AeroPendulum::new(PlantParams::default());
-    p.initialize()?;
-    let plant_direct = ns_per(n, 5, || {
-        for _ in 0..n {
-            p.inputs.u = 0.01;
-            p.inputs.u_dist = 0.01;
-            p.inputs.tau_d = 0.01;
-            let _ = p.step(0.002);
-            acc += p.theta() + p.thetadot() + p.thetaddot();
-        }
-    });
-    let mut c = LqRviController::default();
-    c.initialize(0.0)?;
-    let mut t = 0.0;
-    let controller_direct = ns_per(n, 5, || {
-        for _ in 0..n {
-            c.set_inputs(ControllerInputs {
-                theta_ref: 0.01,
-                theta: 0.01,
-                thetadot: 0.01,
-                thetaddot: 0.01,
-                e_noise: 0.01,
-                ..Default::default()
-            });
-            c.step(t, 0.002);
-            acc += c.output().u;
-            t += 0.002;
-        }
-    });
-    std::hint::black_box(acc);
+    let plant_direct = super::steps::plant_direct(n, MotorArm::TABLE1, 0.01)?;
+    let controller_direct = super::steps::controller_direct(n, 0.01)?;
     Ok(vec![
         measure(dist, "AeroPendulum", &["u", "u_dist", "tau_d"], &["theta", "thetadot", "thetaddot"], n, plant_direct)?,
         measure(

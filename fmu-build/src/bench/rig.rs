@@ -56,7 +56,8 @@ pub fn rig_loop(dist: &Path, steps: u64, telemetry_period_us: u32) -> Result<Rig
         ("comm_timeout", 1.0),
         ("rig_watchdog_ms", 1000.0),
     ];
-    rig.initialize_with(0.0, None, &params, &[("port", &emu.path)])?;
+    rig.enter(0.0, None, &params, &[("port", &emu.path)])?;
+    rig.exit_initialization()?;
     let rig_out: Vec<u32> =
         ["theta", "thetadot", "thetaddot", "rtt", "sample_age"].iter().map(|n| rig.vr(n)).collect::<Result<_, _>>()?;
     let ctl_in: Vec<u32> =

@@ -46,6 +46,46 @@ pub fn c_abi_step(inst: &Instance, inputs: &[u32], outputs: &[u32], n: u64, t0: 
     err.map(|_| ns)
 }
 
+/// ns per step of the plant model called directly (`arm`, every input at `x`): the floor.
+pub fn plant_direct(n: u64, arm: MotorArm, x: f64) -> Result<f64, String> {
+    let mut p = AeroPendulum::new(PlantParams { arm, ..Default::default() });
+    p.initialize()?;
+    let mut acc = 0.0;
+    let ns = ns_per(n, 5, || {
+        for _ in 0..n {
+            p.inputs = vtol_fmi::plant::PlantInputs { u: x, u_dist: x, tau_d: x };
+            let _ = p.step(0.002);
+            acc += p.theta() + p.thetadot() + p.thetaddot();
+        }
+    });
+    std::hint::black_box(acc);
+    Ok(ns)
+}
+
+/// ns per tick of the default controller called directly (every loop input at `x`).
+pub fn controller_direct(n: u64, x: f64) -> Result<f64, String> {
+    let mut c = LqRviController::default();
+    c.initialize(0.0)?;
+    let (mut t, mut acc) = (0.0, 0.0);
+    let ns = ns_per(n, 5, || {
+        for _ in 0..n {
+            c.set_inputs(ControllerInputs {
+                theta_ref: x,
+                theta: x,
+                thetadot: x,
+                thetaddot: x,
+                e_noise: x,
+                ..Default::default()
+            });
+            c.step(t, 0.002);
+            acc += c.output().u;
+            t += 0.002;
+        }
+    });
+    std::hint::black_box(acc);
+    Ok(ns)
+}
+
 /// The per-step cost of each FMU against its direct floor.
 pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let mut rows = Vec::new();
@@ -56,17 +96,7 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let ins = [i.vr("u")?];
     let outs = [i.vr("theta")?, i.vr("thetadot")?, i.vr("thetaddot")?];
     let c_abi = c_abi_step(&i, &ins, &outs, n, 0.0, 0.002)?;
-    let mut p = AeroPendulum::new(PlantParams { arm: MotorArm::CALIBRATED, ..Default::default() });
-    p.initialize()?;
-    let mut acc = 0.0;
-    let direct = ns_per(n, 5, || {
-        for _ in 0..n {
-            p.inputs.u = 0.5;
-            let _ = p.step(0.002);
-            acc += p.theta() + p.thetadot() + p.thetaddot();
-        }
-    });
-    std::hint::black_box(acc);
+    let direct = plant_direct(n, MotorArm::CALIBRATED, 0.5)?;
     rows.push(StepCost { name: "AeroPendulum", c_abi, direct });
     // Controller: five inputs in, u out.
     let a = Archive::open(&dist.join("LqRviController.fmu"))?;
@@ -76,25 +106,7 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
         ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let outs = [i.vr("u")?];
     let c_abi = c_abi_step(&i, &ins, &outs, n, 0.0, 0.002)?;
-    let mut c = LqRviController::default();
-    c.initialize(0.0)?;
-    let mut t = 0.0;
-    let direct = ns_per(n, 5, || {
-        for _ in 0..n {
-            c.set_inputs(ControllerInputs {
-                theta_ref: 0.5,
-                theta: 0.5,
-                thetadot: 0.5,
-                thetaddot: 0.5,
-                e_noise: 0.5,
-                ..Default::default()
-            });
-            c.step(t, 0.002);
-            acc += c.output().u;
-            t += 0.002;
-        }
-    });
-    std::hint::black_box(acc);
+    let direct = controller_direct(n, 0.5)?;
     rows.push(StepCost { name: "LqRviController", c_abi, direct });
     // Signals: no input, four outputs.
     let a = Archive::open(&dist.join("ScenarioSignals.fmu"))?;
@@ -106,7 +118,7 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let mut s = ScenarioSignals::default();
     s.scenario = Scenario::new(ScenarioId::D);
     s.initialize(0.0)?;
-    let mut t = 0.0;
+    let (mut t, mut acc) = (0.0, 0.0);
     let direct = ns_per(n, 5, || {
         for _ in 0..n {
             let v = s.values();
