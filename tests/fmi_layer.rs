@@ -535,3 +535,51 @@ fn reset_restores_every_start_value() {
     assert_eq!(v, vec![1.0, 0.0, 0.0]);
     let _ = vr::<Probe>("gain");
 }
+
+/// A model whose construction panics, to see fmi2Instantiate contain it.
+struct Fragile;
+
+static FRAGILE_INFO: ModelInfo = ModelInfo {
+    identifier: "Fragile",
+    description: "a model whose construction panics",
+    interface_date: "2026-12-12T00:00:00Z",
+    default_experiment: (0.0, 1.0, 0.1),
+    units: UNITS,
+    enumerations: &[],
+    can_get_and_set_state: false,
+    documentation: "",
+};
+
+impl FmuModel for Fragile {
+    fn info() -> &'static ModelInfo {
+        &FRAGILE_INFO
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        &[]
+    }
+
+    fn new(_env: &ModelEnv) -> Self {
+        panic!("the model could not be built")
+    }
+
+    fn initialize(&mut self, _start_time: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, _h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_panic_in_instantiate_is_contained_and_logged() {
+    // (Its GUID cannot even be computed: the description needs a model; instantiate panics there.)
+    let err = Inst::<Fragile>::try_new("f", "{any}", FMI2_CO_SIMULATION).err().expect("NULL");
+    assert!(
+        err.iter().any(|(s, _, m)| *s == Fmi2Status::Error as i32
+            && m.contains("contained panic")
+            && m.contains("the model could not be built")),
+        "{err:?}"
+    );
+}

@@ -167,3 +167,16 @@ def test_runner_outputs_and_metrics_json(gauss_seidel):
         assert (out / sc / "plot.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     report = (out / "report.md").read_text()
     assert "## Why rows differ from the article" in report and "| E_ss [deg] |" in report
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--duration", "nan"], "not a positive, finite number"),
+    (["--duration", "0"], "not a positive, finite number"),
+    (["--dist", "/nonexistent/dist"], "fmu-build -- build"),
+    (["--rvi-form", "sideways"], "possible values: recursive, output_modulation"),
+])
+def test_the_runner_refuses_what_it_cannot_run(tmp_path, args, says):
+    r = subprocess.run([str(RUNNER), "run", "--out", str(tmp_path), *args], capture_output=True, text=True)
+    assert r.returncode != 0
+    assert says in r.stderr, r.stderr
+    assert not (tmp_path / "metrics.json").exists()
