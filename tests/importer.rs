@@ -95,7 +95,7 @@ fn drive(l: &Loaded, k0: usize, n: usize) -> Vec<[u64; 3]> {
 fn fmu_state_get_set_and_serialize_are_bit_identical() {
     let reals = [("Kt", 0.20706), ("tau_c", 0.01)];
     let l = Loaded::new("state");
-    l.start(&reals, &[("gravity", 2)]);
+    l.start(&reals, &[("gravity", vtol_fmi::plant::params::GravityModel::Sin.item())]);
     drive(&l, 0, 300);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     l.ok(l.fmu.getFMUstate(&mut state), "getFMUstate");

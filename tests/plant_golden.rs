@@ -18,10 +18,10 @@ fn params_for(reals: &[(&str, f64)], ints: &[(&str, i32)]) -> PlantParams {
         }
     }
     for (name, v) in ints {
-        match (*name, *v) {
-            ("integrator", 3) => p.integrator = Integrator::Rk4,
-            ("gravity", 2) => p.gravity = GravityModel::Sin,
-            other => panic!("unexpected setting {other:?}"),
+        match *name {
+            "integrator" => p.integrator = Integrator::from_item(*v).expect("an Integrator item"),
+            "gravity" => p.gravity = GravityModel::from_item(*v).expect("a GravityModel item"),
+            other => panic!("unexpected setting {other}"),
         }
     }
     p

@@ -9,6 +9,8 @@ pub mod inproc;
 use std::collections::HashMap;
 use std::path::PathBuf;
 
+use vtol_fmi::plant::params::{GravityModel, Integrator};
+
 /// Where `../shared/golden` is (override with VTOL_GOLDEN_DIR).
 pub fn golden_dir() -> PathBuf {
     std::env::var_os("VTOL_GOLDEN_DIR")
@@ -126,14 +128,14 @@ pub const PLANT_CASES: [PlantCase; 4] = [
     PlantCase {
         file: "plant_rk4_cal.csv",
         reals: &[("Kt", 0.20706), ("rk4_max_substep", 0.0002)],
-        ints: &[("integrator", 3)],
+        ints: &[("integrator", Integrator::Rk4.item())],
         state_columns: ["theta", "thetadot", "thetaddot"],
         relative: false,
     },
     PlantCase {
         file: "plant_physical_sin_cal.csv",
         reals: &[("Kt", 0.20706), ("rk4_max_substep", 0.0001)],
-        ints: &[("gravity", 2)],
+        ints: &[("gravity", GravityModel::Sin.item())],
         state_columns: ["theta", "thetadot", "I"],
         relative: false,
     },

@@ -114,10 +114,10 @@ def test_the_controller_ticks_once_per_sample_over_long_accumulated_runs():
 
 
 @pytest.mark.parametrize("start,scenario,name,want", [
-    (35.0, 6, "theta_ref", math.radians(90.0)),   # F: the second step at 30 s
-    (-1.0, 6, "theta_ref", 0.0),                  # before the first step
-    (35.0, 5, "tau_d", None),                     # E: the payload torque from 30 s
-    (20.05, 4, "u_dist", 1.0),                    # D: the +1 V pulse on [20, 20.1)
+    (35.0, "F", "theta_ref", math.radians(90.0)),   # F: the second step at 30 s
+    (-1.0, "F", "theta_ref", 0.0),                  # before the first step
+    (35.0, "E", "tau_d", None),                     # E: the payload torque from 30 s
+    (20.05, "D", "u_dist", 1.0),                    # D: the +1 V pulse on [20, 20.1)
 ])
 def test_signals_initial_outputs_are_at_start_time(start, scenario, name, want):
     """ScenarioSignals computed its initial outputs at t = 0: with startTime = 35 s and F,
@@ -125,7 +125,7 @@ def test_signals_initial_outputs_are_at_start_time(start, scenario, name, want):
     s = Slave("ScenarioSignals", "start")
     s.fmu.setupExperiment(startTime=start)
     s.fmu.enterInitializationMode()
-    s.fmu.setInteger([s.vrs["scenario"]], [scenario])
+    s.set({"scenario": scenario})
     during = s.get([name])[0]
     s.fmu.exitInitializationMode()
     after = s.get([name])[0]
