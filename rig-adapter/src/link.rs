@@ -182,13 +182,16 @@ impl Link {
         result
     }
 
-    /// STOP, wait up to `wait` for telemetry that shows the motors disarmed.
+    /// STOP, wait up to `wait` for telemetry that shows the motors disarmed and acknowledges
+    /// a command sent with or after the STOP (older telemetry proves nothing).
     pub fn stop_and_verify(&mut self, wait: Duration) -> Result<bool, String> {
+        let first_stop = self.seq.wrapping_add(1);
         self.stop()?;
         let until = Instant::now() + wait;
         while Instant::now() < until {
-            if let Some((t, at)) = self.state().latest {
-                if t.status & crate::protocol::status::ARMED == 0 && at.elapsed() < wait {
+            if let Some((t, _)) = self.state().latest {
+                let acknowledges_stop = t.ack_seq.wrapping_sub(first_stop) as i16 >= 0;
+                if acknowledges_stop && t.status & crate::protocol::status::ARMED == 0 {
                     return Ok(true);
                 }
             }

@@ -264,6 +264,33 @@ fn nan_input_stops_and_out_of_range_clamps_with_a_warning() {
     });
 }
 
+/// A master that ignores the fmi2Error of a NaN input and keeps stepping never re-arms the
+/// rig: the stop is latched, the next step sends ESTOP and fails (issue 11's safety review).
+#[test]
+fn a_nan_stop_is_latched_and_never_re_armed() {
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok);
+        assert_eq!(run(&rig, 10, 0.0).0, Fmi2Status::Ok);
+        let before = emu.last_frames(1_000_000).len();
+        assert_eq!(rig.set_real(&[vr::<RigAdapter>("u")], &[f64::NAN]), Fmi2Status::Error);
+        assert_eq!(rig.step(10.0 * 0.002, 0.002), Fmi2Status::Error);
+        assert!(rig.log_text().contains("stay off"), "{}", rig.log_text());
+        for k in 11..20 {
+            assert_ne!(rig.step(k as f64 * 0.002, 0.002), Fmi2Status::Ok);
+        }
+        std::thread::sleep(Duration::from_millis(50));
+        let after = emu.last_frames(1_000_000);
+        let armed_after: Vec<_> = after[before..]
+            .iter()
+            .filter(|f| matches!(f, Frame::Cmd(Cmd { flags, .. }) if flags & rig_adapter::protocol::flags::ARM != 0))
+            .collect();
+        assert!(armed_after.is_empty(), "ARM sent after the NaN stop: {armed_after:?}");
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}
+
 #[test]
 fn master_too_slow_stops_the_motors() {
     with_emulator(FaultPlan::default(), |emu| {

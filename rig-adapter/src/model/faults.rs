@@ -76,8 +76,11 @@ pub fn check_status(p: &RigParams, tlm: &Tlm, last_t_us: Option<u32>, armed: boo
     if tlm.status & status::FAULT_ANGLE != 0 {
         return Err(stop(RigFault::Terminate("the rig's angle limit tripped (FAULT_ANGLE)".into())));
     }
-    if armed && p.auto_arm && tlm.status & (status::ARMED | status::ARMING) == 0 {
-        return Err(stop(RigFault::Error("the rig disarmed unexpectedly: reset or fault".into())));
+    // Armed is the only healthy state while running: ARMING means the rig is arming again
+    // (it reset or disarmed, and a command re-armed it), which must not pass silently.
+    if armed && p.auto_arm && tlm.status & status::ARMED == 0 {
+        let why = if tlm.status & status::ARMING != 0 { "is arming again" } else { "disarmed" };
+        return Err(stop(RigFault::Error(format!("the rig {why} unexpectedly: reset or fault; motors stopped"))));
     }
     Ok(())
 }

@@ -88,6 +88,10 @@ pub struct RigAdapter {
     rates: Rates,
     warned_tau_d: bool,
     last_t_us: Option<u32>,
+    /// Why the motors were stopped for good (a non-finite input, a contained panic, a step
+    /// that failed): every later step sends ESTOP and fails, so a master that ignores the
+    /// error can never re-arm the rig.
+    latched: Option<String>,
 }
 
 fn stop_frame(off: u16) -> Vec<u8> {
@@ -279,10 +283,18 @@ impl RigAdapter {
             }
             std::thread::sleep(Duration::from_millis(10));
         }
-        // ESC arming time, with heartbeats.
+        // ESC arming time, with heartbeats; a reset or a disarm meanwhile is a fault.
         let wait = Instant::now() + Duration::from_secs_f64(p.arm_delay.max(0.0));
         while Instant::now() < wait {
             self.link()?.command(protocol::flags::ARM, off, off).map_err(RigFault::Error)?;
+            if let Some((t, _)) = self.link()?.summary().latest {
+                if t.status & status::JUST_BOOTED != 0 || t.status & status::ARMED == 0 {
+                    return Err(self.stop_with(RigFault::Error(format!(
+                        "the rig reset or disarmed during arm_delay (status {:#04x}): not armed",
+                        t.status
+                    ))));
+                }
+            }
             std::thread::sleep(Duration::from_millis(10));
         }
         self.armed = true;
@@ -331,8 +343,38 @@ impl RigAdapter {
             .then(|| format!("stale telemetry: the sample is {:.1} ms old; outputs hold", age * 1e3)))
     }
 
-    /// One step (RIG.md): clamp and send u, pace, read the latest sample, check faults.
+    /// One step (RIG.md): check the latest sample, clamp and send u, pace, read the latest
+    /// sample, check faults. A failed step disarms and latches: later steps send ESTOP only.
     pub fn step(&mut self, t: f64, h: f64, log: &mut RigLog) -> Result<(), RigFault> {
+        if let Some(why) = &self.latched {
+            let why = why.clone();
+            let off = self.off();
+            if let Some(l) = self.link.as_mut() {
+                let _ = l.command(protocol::flags::ESTOP, off, off);
+            }
+            return Err(RigFault::Error(format!(
+                "the motors were stopped ({why}) and stay off: terminate, reset or free the instance"
+            )));
+        }
+        let result = self.step_checked(t, h, log);
+        if let Err(f) = &result {
+            self.armed = false;
+            let why = match f {
+                RigFault::Error(m) | RigFault::Terminate(m) => m.clone(),
+            };
+            self.latched = Some(why);
+        }
+        result
+    }
+
+    fn step_checked(&mut self, t: f64, h: f64, log: &mut RigLog) -> Result<(), RigFault> {
+        // The faults the last sample shows stop the motors before a new command goes out.
+        if self.armed {
+            let summary = self.link()?.summary();
+            if let Some((tlm, _)) = summary.latest {
+                faults::check_status(&self.params, &tlm, self.last_t_us, self.armed).map_err(|f| self.fail(f))?;
+            }
+        }
         let u = self.inputs.u + self.inputs.u_dist;
         if !u.is_finite() {
             return Err(self.stop_with(RigFault::Error(format!("u = {u} is not finite: motors stopped"))));
@@ -384,8 +426,13 @@ impl RigAdapter {
         self.armed = false;
     }
 
-    /// After a panic: write a pre-encoded STOP through the duplicated handle, no locks.
+    /// After a panic or a non-finite input: write a pre-encoded STOP through the duplicated
+    /// handle, no locks, and latch it (no later step arms the rig again).
     pub fn emergency_stop(&mut self) {
+        self.armed = false;
+        if self.latched.is_none() {
+            self.latched = Some("a non-finite input or an internal error stopped the motors".into());
+        }
         let frame = stop_frame(self.off());
         if let Some(w) = self.emergency.as_mut() {
             for _ in 0..3 {
