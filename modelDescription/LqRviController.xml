@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{c806cc81-8e16-5046-ac70-36d4bbdb17ff}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{a7c2b8b1-11d7-5781-9352-2461a6b12f06}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -69,6 +69,7 @@
       <Enumeration>
         <Item name="recursive" value="1" description="Eq. 37 as printed: eps = (eps + (e + Ka brk) T) m"/>
         <Item name="output_modulation" value="2" description="unmodulated integrator z, eps = z m enters u"/>
+        <Item name="increment" value="3" description="the rate is modulated: eps = eps + m (e + Ka brk) T"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="GainSource">
@@ -155,7 +156,7 @@
     <ScalarVariable name="controller" valueReference="17" description="Control law: lqi or lqrvi" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="ControllerKind" start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="rvi_form" valueReference="18" description="Reading of Eq. 37: recursive (as printed) or output modulation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rvi_form" valueReference="18" description="Reading of Eq. 37: recursive (as printed), output modulation or increment" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="RviForm" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="gain_source" valueReference="19" description="Where K comes from: riccati design or explicit gains" causality="parameter" variability="fixed" initial="exact">

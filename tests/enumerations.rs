@@ -11,7 +11,7 @@ use vtol_fmi::scenario::{ScenarioId, ScenarioSignals};
 
 #[test]
 fn every_enumeration_variable_round_trips_every_item() {
-    assert_eq!(check_round_trip::<LqRviController>(), Ok(2 + 2 + 2 + 3 + 3));
+    assert_eq!(check_round_trip::<LqRviController>(), Ok(2 + 3 + 2 + 3 + 3));
     assert_eq!(check_round_trip::<AeroPendulum>(), Ok(2 + 3));
     assert_eq!(check_round_trip::<ScenarioSignals>(), Ok(6));
 }

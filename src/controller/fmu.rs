@@ -95,7 +95,7 @@ static VARS: &[Variable<LqRviController>] = &[
     enum_var!(C, "controller", ControllerKind, params.law.kind).parameter().describe("Control law: lqi or lqrvi"),
     enum_var!(C, "rvi_form", RviForm, params.law.form)
         .parameter()
-        .describe("Reading of Eq. 37: recursive (as printed) or output modulation"),
+        .describe("Reading of Eq. 37: recursive (as printed), output modulation or increment"),
     enum_var!(C, "gain_source", GainSource, params.gain_source)
         .parameter()
         .describe("Where K comes from: riccati design or explicit gains"),

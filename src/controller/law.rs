@@ -32,6 +32,9 @@ crate::fmi_enum! {
         Recursive = "recursive": "Eq. 37 as printed: eps = (eps + (e + Ka brk) T) m",
         /// An unmodulated integrator z runs; only eps = z m enters u.
         OutputModulation = "output_modulation": "unmodulated integrator z, eps = z m enters u",
+        /// The modulator scales the integration rate: eps[k] = eps[k-1] + m (e + Ka brk) T
+        /// (what "rate-varying integral" says literally; SPEC.md section 3).
+        Increment = "increment": "the rate is modulated: eps = eps + m (e + Ka brk) T",
     }
 }
 
@@ -134,6 +137,10 @@ pub fn tick(p: &LawParams, k: &[f64; 4], prev: &LawState, x: &LawInputs) -> Tick
                 RviForm::OutputModulation => {
                     let z = prev.z + inc;
                     LawState { eps: z * m, z }
+                }
+                RviForm::Increment => {
+                    let eps = prev.eps + m * inc;
+                    LawState { eps, z: eps }
                 }
             };
             (state, m, brk)
@@ -262,5 +269,29 @@ mod tests {
         // The recursive form would have multiplied the running integral instead.
         let rec = tick(&params(ControllerKind::LqRvi, RviForm::Recursive), &K, &LawState { eps: 2.0, z: 2.0 }, &x);
         assert_eq!(rec.state.eps, (2.0 + 0.5 * 0.002) * rec.m);
+    }
+
+    /// The increment reading, by hand: e = 0.5, edot = 0 - (-0.2) = 0.2, no reference rate
+    /// (alpha = 36.8 (0.01 + 1) = 37.168), no brake; m = sech(37.168 * 0.04) = sech(1.48672).
+    #[test]
+    fn increment_modulates_the_rate_of_the_integral() {
+        let p = params(ControllerKind::LqRvi, RviForm::Increment);
+        let x = LawInputs { r: 1.0, theta: 0.5, thetadot: -0.2, ..Default::default() };
+        let m = 2.0 * (-1.48672f64).exp() / (1.0 + (-2.0 * 1.48672f64).exp());
+        let mut state = LawState { eps: 2.0, z: 2.0 };
+        for k in 1..=3 {
+            let out = tick(&p, &K, &state, &x);
+            assert!((out.m - m).abs() < 1e-15, "{} vs {m}", out.m);
+            // The held integral is kept and grows by m e T per tick.
+            let want = 2.0 + k as f64 * m * 0.5 * 0.002;
+            assert!((out.state.eps - want).abs() < 1e-15, "tick {k}: {} vs {want}", out.state.eps);
+            state = out.state;
+        }
+        // The three readings differ on the same tick (z, the unmodulated integral of the
+        // output-modulation form, has run ahead of eps).
+        let prev = LawState { eps: 2.0, z: 3.0 };
+        let forms = [RviForm::Recursive, RviForm::OutputModulation, RviForm::Increment];
+        let eps: Vec<f64> = forms.map(|f| tick(&params(ControllerKind::LqRvi, f), &K, &prev, &x).state.eps).to_vec();
+        assert!(eps[0] != eps[1] && eps[1] != eps[2] && eps[0] != eps[2], "{eps:?}");
     }
 }

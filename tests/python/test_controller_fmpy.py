@@ -122,3 +122,39 @@ def test_simulate_fmu_with_its_default_step_size():
     # integrates e at 500 Hz: the ticks at 2 ms .. 4 s (at t0 the reference's impulse rate
     # gives m = 0).
     assert eps == pytest.approx(np.radians(60) * 0.002 * 2000 * 1.0, rel=1e-3)
+
+
+def sech(x):
+    e = np.exp(-abs(x))
+    return 2.0 * e / (1.0 + e * e)
+
+
+def test_increment_reading_integrates_at_the_modulated_rate():
+    """rvi_form = increment (SPEC.md section 3): eps[k] = eps[k-1] + m (e + Ka brk) T, checked
+    against the law written out here, with the reference derivatives as inputs and a braking
+    reference (rate and acceleration of opposite signs)."""
+    T, ka, amax, dmax, thd_max, thdd_max = 0.002, 8.18, 0.5, 25.6, 1.0, 10.0
+    r, th, thd, rd, rdd = 1.0, 0.4, 0.1, 0.3, -2.0
+    s = Slave("LqRviController", "increment")
+    s.start({"controller": "lqrvi", "rvi_form": "increment", "reference_derivative": "inputs",
+             "Ka": ka, "alpha_max": amax, "delta_max": dmax, "thd_max": thd_max, "thdd_max": thdd_max,
+             "T": T}, exit=False)
+    s.fmu.setReal([s.vrs[n] for n in ["theta_ref", "theta", "thetadot", "theta_ref_dot", "theta_ref_ddot"]],
+                  [r, th, thd, rd, rdd])
+    s.fmu.exitInitializationMode()
+    eps = [s.get(["eps"])[0]]
+    for k in range(9):
+        s.fmu.doStep(k * T, T)
+        eps.append(s.get(["eps"])[0])
+    m_fmu = s.get(["m"])[0]
+    s.close()
+    alpha = amax * (0.01 + sech(abs(rd) / thd_max))
+    delta = dmax * (0.01 + sech(abs(rdd) / thdd_max))
+    q = rdd * rd
+    brk = rdd * np.tanh(delta * q) ** 2 if q < 0 else 0.0
+    m = sech(alpha * (rd - thd) ** 2)
+    assert 0.0 < m < 1.0 and brk != 0.0
+    assert m_fmu == pytest.approx(m, rel=1e-14)
+    inc = m * ((r - th) + ka * brk) * T
+    want = [(k + 1) * inc for k in range(10)]
+    assert np.allclose(eps, want, rtol=1e-12, atol=0), (eps, want)

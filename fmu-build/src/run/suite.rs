@@ -38,9 +38,9 @@ fn header(opts: &RunOptions) -> String {
         Master::Jacobi => "jacobi",
     };
     format!(
-        "preset {}, master {master}, rvi form {:?}, plant {}",
+        "preset {}, master {master}, rvi form {}, plant {}",
         opts.preset.name(),
-        opts.rvi_form,
+        opts.rvi_form.name(),
         opts.plant_fmu.file_name().map_or("?".into(), |f| f.to_string_lossy().into_owned())
     )
 }
