@@ -4,7 +4,7 @@
 //! from the models' own variable declarations.
 
 use vtol_fmi::controller::LqRviController;
-use vtol_fmi::fmi2::{Causality, FmuModel, Variable};
+use vtol_fmi::fmi2::{Causality, FmuModel};
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::ScenarioSignals;
 
@@ -86,7 +86,7 @@ pub fn connectors<M: FmuModel>(role: Role) -> Result<Vec<Connector>, String> {
         if out.iter().any(|c| c.name == name) {
             continue;
         }
-        let v = declared::<M>(name)
+        let v = M::variable(name)
             .ok_or_else(|| format!("{} declares no '{name}', which the loop connects", M::info().identifier))?;
         let kind = match v.causality {
             Causality::Input => "input",
@@ -96,11 +96,6 @@ pub fn connectors<M: FmuModel>(role: Role) -> Result<Vec<Connector>, String> {
         out.push(Connector { name, kind, unit: v.unit.unwrap_or("") });
     }
     Ok(out)
-}
-
-/// The declared variable `name` of `M`.
-pub fn declared<M: FmuModel>(name: &str) -> Option<&'static Variable<M>> {
-    M::variables().iter().find(|v| v.name == name)
 }
 
 /// The three models of the simulated loop, by role (the rig's loop swaps the plant).
@@ -135,7 +130,7 @@ mod tests {
         assert_eq!(model, rig);
         assert_eq!(model.len(), 6);
         for c in &model {
-            let (a, b) = (declared::<AeroPendulum>(c.name).unwrap(), declared::<RigAdapter>(c.name).unwrap());
+            let (a, b) = (AeroPendulum::variable(c.name).unwrap(), RigAdapter::variable(c.name).unwrap());
             assert_eq!((a.causality, a.unit, a.display_unit), (b.causality, b.unit, b.display_unit), "{}", c.name);
         }
     }

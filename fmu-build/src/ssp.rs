@@ -15,7 +15,7 @@ use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::{Scenario, ScenarioId, ScenarioSignals};
 use vtol_fmi::units::UNITS;
 
-use crate::closed_loop::{connectors, declared, model_connectors, Connector, Role, CONNECTIONS};
+use crate::closed_loop::{connectors, model_connectors, Connector, Role, CONNECTIONS};
 use crate::package::write_zip;
 use crate::run::presets::{self, Controller, Preset, RviForm};
 use crate::run::STEP;
@@ -53,7 +53,7 @@ fn bound<M: FmuModel>(role: Role, params: Vec<(&'static str, f64)>) -> Vec<(Stri
     params
         .into_iter()
         .filter_map(|(n, v)| {
-            let var = declared::<M>(n)?;
+            let var = M::variable(n)?;
             let integer = matches!(var.access, Access::Integer { .. } | Access::Enumeration { .. });
             Some((format!("{}.{n}", role.name()), v, integer))
         })

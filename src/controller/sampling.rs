@@ -27,7 +27,7 @@ impl SampleClock {
     }
 
     /// The next instant not yet committed (computed from k, never accumulated).
-    pub fn next_instant(&self) -> f64 {
+    fn next_instant(&self) -> f64 {
         self.t0 + self.next as f64 * self.period
     }
 

@@ -24,7 +24,7 @@ pub struct VariableRow {
 /// Every variable of `M`, in value-reference order.
 pub fn variable_rows<M: FmuModel>() -> Vec<VariableRow> {
     let template = M::new(&Default::default());
-    let items = |type_name: &str| M::info().enumerations.iter().find(|e| e.name == type_name).map(|e| e.items);
+    let items = |type_name: &str| M::info().enumeration(type_name).map(|e| e.items);
     M::variables()
         .iter()
         .map(|v| {

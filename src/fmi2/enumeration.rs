@@ -122,11 +122,8 @@ pub fn check_round_trip<M: FmuModel>() -> Result<usize, String> {
     let mut checked = 0;
     for v in M::variables() {
         let Access::Enumeration { type_name, get, set } = &v.access else { continue };
-        let ty = M::info()
-            .enumerations
-            .iter()
-            .find(|e| e.name == *type_name)
-            .ok_or_else(|| format!("{}: type {type_name} is not declared", v.name))?;
+        let ty =
+            M::info().enumeration(type_name).ok_or_else(|| format!("{}: type {type_name} is not declared", v.name))?;
         let set = set.ok_or_else(|| format!("{}: an enumeration parameter without a setter", v.name))?;
         // Items in reverse, so that a setter that ignores its value is caught too.
         for item in (1..=ty.items.len() as i32).rev() {
@@ -148,13 +145,10 @@ pub fn check_round_trip<M: FmuModel>() -> Result<usize, String> {
 /// A start value given as text for the variable `name` of `M`: a number, or for an
 /// Enumeration variable one of its item names (as the command line's NAME=VALUE takes them).
 pub fn start_value<M: FmuModel>(name: &str, text: &str) -> Result<f64, String> {
-    let v = M::variables()
-        .iter()
-        .find(|v| v.name == name)
-        .ok_or_else(|| format!("{} has no variable '{name}'", M::info().identifier))?;
+    let v = M::variable(name).ok_or_else(|| format!("{} has no variable '{name}'", M::info().identifier))?;
     let text = text.trim();
     if let Access::Enumeration { type_name, .. } = &v.access {
-        if let Some(ty) = M::info().enumerations.iter().find(|e| e.name == *type_name) {
+        if let Some(ty) = M::info().enumeration(type_name) {
             if let Some(i) = ty.items.iter().position(|it| it.name == text) {
                 return Ok(i as f64 + 1.0);
             }

@@ -27,6 +27,13 @@ pub struct ModelInfo {
     pub documentation: &'static str,
 }
 
+impl ModelInfo {
+    /// The declared Enumeration type `name`.
+    pub fn enumeration(&self, name: &str) -> Option<&'static EnumType> {
+        self.enumerations.iter().find(|e| e.name == name)
+    }
+}
+
 /// Where the instance runs: what fmi2Instantiate was told.
 #[derive(Debug, Clone, Default)]
 pub struct ModelEnv {
@@ -105,6 +112,11 @@ pub trait FmuModel: Sized + Send + 'static {
 
     /// The variables; a variable's value reference is its position in this list.
     fn variables() -> &'static [Variable<Self>];
+
+    /// The declared variable `name`.
+    fn variable(name: &str) -> Option<&'static Variable<Self>> {
+        Self::variables().iter().find(|v| v.name == name)
+    }
 
     /// A model with every start value (also what fmi2Reset returns to).
     fn new(env: &ModelEnv) -> Self;

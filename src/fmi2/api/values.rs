@@ -176,7 +176,7 @@ pub unsafe fn set_integer<M: FmuModel>(
         match &v.access {
             Access::Integer { .. } => check_range(v, r, f64::from(x))?,
             Access::Enumeration { type_name, .. } => {
-                let ty = M::info().enumerations.iter().find(|e| e.name == *type_name);
+                let ty = M::info().enumeration(type_name);
                 let n = ty.map_or(0, |t| t.items.len()) as i32;
                 if !(1..=n).contains(&x) {
                     let names: Vec<String> = ty
