@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigAdapter" guid="{6b3e0393-e7be-5837-a473-c6a4f574635e}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigAdapter" guid="{08728ccf-c223-5620-b4c0-bf1046c171e5}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigAdapter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -75,82 +75,88 @@
     <ScalarVariable name="late_steps" valueReference="10" description="Steps that ended late" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="u_applied" valueReference="11" description="Voltage commanded in the last step (after the clamp)" causality="output" variability="continuous">
+    <ScalarVariable name="lost_telemetry" valueReference="11" description="Telemetry frames missing from the sequence (lost on the line, or dropped by a full rig buffer)" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="rig_rx_errors" valueReference="12" description="The rig&apos;s count of bad frames and lost bytes it received (wraps at 256)" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="u_applied" valueReference="13" description="Voltage commanded in the last step (after the clamp)" causality="output" variability="continuous">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="port" valueReference="12" description="Serial device (a udev symlink keyed on the serial number is safest)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="port" valueReference="14" description="Serial device (a udev symlink keyed on the serial number is safest)" causality="parameter" variability="fixed" initial="exact">
       <String start="/dev/ttyACM0"/>
     </ScalarVariable>
-    <ScalarVariable name="baud" valueReference="13" description="Baud rate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="baud" valueReference="15" description="Baud rate" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" start="250000"/>
     </ScalarVariable>
-    <ScalarVariable name="hello_timeout" valueReference="14" description="Handshake timeout (covers the DTR reset)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="hello_timeout" valueReference="16" description="Handshake timeout (covers the DTR reset)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="comm_timeout" valueReference="15" description="No valid telemetry for this long is a fault" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="comm_timeout" valueReference="17" description="No valid telemetry for this long is a fault" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="rig_watchdog_ms" valueReference="16" description="Requested rig watchdog, ms (the rig clamps to 20-500)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rig_watchdog_ms" valueReference="18" description="Requested rig watchdog, ms (the rig clamps to 20-500)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="100"/>
     </ScalarVariable>
-    <ScalarVariable name="telemetry_period_us" valueReference="17" description="Requested telemetry period, us" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" start="2000"/>
+    <ScalarVariable name="telemetry_period_us" valueReference="19" description="Requested telemetry period, us (the rig rounds to its 2 ms tick, 1-32 ticks)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="64000" start="2000"/>
     </ScalarVariable>
-    <ScalarVariable name="encoder_cpr" valueReference="18" description="Expected counts per revolution (0 = the rig&apos;s)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="encoder_cpr" valueReference="20" description="Expected counts per revolution (0 = the rig&apos;s)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="zero_capture" valueReference="19" description="Capture the zero at initialisation (pendulum at rest)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="zero_capture" valueReference="21" description="Capture the zero at initialisation (pendulum at rest)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_offset" valueReference="20" description="Offset subtracted from the angle" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="theta_offset" valueReference="22" description="Offset subtracted from the angle" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_sign" valueReference="21" description="+1 or -1: sign convention of the plant model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="theta_sign" valueReference="23" description="+1 or -1: sign convention of the plant model" causality="parameter" variability="fixed" initial="exact">
       <Real min="-1" max="1" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="V_max" valueReference="22" description="Input clamp" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="V_max" valueReference="24" description="Input clamp" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V" min="0" start="12"/>
     </ScalarVariable>
-    <ScalarVariable name="esc_mode" valueReference="23" description="Voltage-to-pulse mapping" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="esc_mode" valueReference="25" description="Voltage-to-pulse mapping" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="EscMode" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pulse_min_us" valueReference="24" description="Lowest pulse, us" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pulse_min_us" valueReference="26" description="Lowest pulse, us" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1000"/>
     </ScalarVariable>
-    <ScalarVariable name="pulse_max_us" valueReference="25" description="Highest pulse, us" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pulse_max_us" valueReference="27" description="Highest pulse, us" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="2000"/>
     </ScalarVariable>
-    <ScalarVariable name="pulse_neutral_us" valueReference="26" description="Neutral pulse of 3D ESCs, us" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pulse_neutral_us" valueReference="28" description="Neutral pulse of 3D ESCs, us" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1500"/>
     </ScalarVariable>
-    <ScalarVariable name="pulse_idle_us" valueReference="27" description="Idle (off) pulse of unidirectional ESCs, us" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pulse_idle_us" valueReference="29" description="Idle (off) pulse of unidirectional ESCs, us" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1000"/>
     </ScalarVariable>
-    <ScalarVariable name="deadband_V" valueReference="28" description="|u| below this gives the off pulse" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="deadband_V" valueReference="30" description="|u| below this gives the off pulse" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V" min="0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_limit" valueReference="29" description="Host-side angle trip" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="theta_limit" valueReference="31" description="Host-side angle trip" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" start="1.4"/>
     </ScalarVariable>
-    <ScalarVariable name="realtime" valueReference="30" description="Pace each step to the wall clock (absolute deadlines)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="realtime" valueReference="32" description="Pace each step to the wall clock (absolute deadlines)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="realtime_factor" valueReference="31" description="Simulated seconds per wall second" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="realtime_factor" valueReference="33" description="Simulated seconds per wall second" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="max_lateness" valueReference="32" description="Lateness beyond which the motors stop" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_lateness" valueReference="34" description="Lateness beyond which the motors stop" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.02"/>
     </ScalarVariable>
-    <ScalarVariable name="velocity_filter_tau" valueReference="33" description="Low-pass of the rate estimates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="velocity_filter_tau" valueReference="35" description="Low-pass of the rate estimates" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.005"/>
     </ScalarVariable>
-    <ScalarVariable name="auto_arm" valueReference="34" description="Arm the motors at initialisation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="auto_arm" valueReference="36" description="Arm the motors at initialisation" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_delay" valueReference="35" description="ESC arming time after ARMED" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_delay" valueReference="37" description="ESC arming time after ARMED" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="max_consecutive_bad" valueReference="36" description="Consecutive bad frames before a fault" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_consecutive_bad" valueReference="38" description="Consecutive bad frames before a fault" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" start="10"/>
     </ScalarVariable>
   </ModelVariables>
@@ -165,17 +171,21 @@
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="5" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="6" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="7" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="8" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="9" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="10" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="11" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="12" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="4" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="5" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="6" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="7" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="8" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="9" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="10" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="11" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="12" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="13" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
+      <Unknown index="14" dependencies="15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

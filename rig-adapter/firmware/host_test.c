@@ -36,11 +36,20 @@ int main(int argc, char **argv) {
     size_t wn, gn;
     check(rig_crc16((const uint8_t *)"123456789", 9) == 0x6F91, "crc check value");
 
-    rig_hello_t h = {1, 1, 0, 100, 2000, 0}, hd;
+    rig_hello_t h = {1, 1, 0, 100, 2000, 0, 0, 0}, hd;
     wn = golden(argv[1], "hello", want);
     gn = rig_encode_hello(&h, got);
     check(wn == 17 && gn == wn && memcmp(want, got, wn) == 0, "hello encodes to the golden bytes");
-    check(rig_decode(want, wn - 1, &hd, NULL, NULL) == RIG_HELLO && memcmp(&h, &hd, sizeof h) == 0, "hello decodes");
+    check(rig_decode(want, wn - 1, &hd, NULL, NULL) == RIG_HELLO && hd.seq == 1 && hd.proto_major == 1 && hd.proto_minor == 0
+              && hd.watchdog_ms == 100 && hd.tlm_period_us == 2000 && hd.angle_limit_counts == 0 && !hd.has_zero,
+          "hello decodes");
+
+    rig_hello_t hz = {2, 1, 1, 100, 2000, 467, 1, -37};
+    wn = golden(argv[1], "hello_zero", want);
+    gn = rig_encode_hello(&hz, got);
+    check(wn == 21 && gn == wn && memcmp(want, got, wn) == 0, "hello with a zero (1.1) encodes to the golden bytes");
+    check(rig_decode(want, wn - 1, &hd, NULL, NULL) == RIG_HELLO && hd.has_zero && hd.zero_count == -37
+              && hd.angle_limit_counts == 467, "hello with a zero decodes");
 
     rig_cmd_t c = {0x0203, RIG_FLAG_ARM, 1500, 1000}, cd;
     wn = golden(argv[1], "cmd", want);

@@ -1,6 +1,10 @@
 //! The rig emulator: the firmware's state machine (HELLO, arming, watchdog, angle limit,
 //! telemetry) around the AeroPendulum model with encoder quantisation, on a pseudo-terminal,
-//! with seeded fault injection.
+//! with seeded fault injection. It follows `firmware/rig_firmware/rig_firmware.ino` rule for
+//! rule (the conformance test in `rig-adapter/sim` plays one script against both): no ARM
+//! before a HELLO after boot, the watchdog while arming too, telemetry on the 2 ms tick, RX_ERR
+//! since the last telemetry, every HELLO sets the angle limit (only tighter than the maximum)
+//! and its zero, and a reset forgets everything.
 
 use std::io::{ErrorKind, Read, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -49,7 +53,7 @@ pub struct EmulatorConfig {
     pub map: RigParams,
     /// The plant behind the motors.
     pub plant: PlantParams,
-    /// Firmware angle limit, counts.
+    /// Firmware angle limit, counts (the maximum a HELLO can only tighten).
     pub angle_limit_counts: u32,
     /// Faults.
     pub faults: FaultPlan,
@@ -152,6 +156,9 @@ struct Firmware {
     seq: u16,
     pulses: (u16, u16),
     rx_err: u8,
+    rx_err_since_tlm: bool,
+    angle_limit: u32,
+    angle_zero: i32,
     tlm_count: u32,
     rng: u64,
     events: Arc<Mutex<EmulatorEvents>>,
@@ -164,6 +171,7 @@ impl Firmware {
         let _ = plant.initialize();
         let off = cfg.map.off_pulse().round() as u16;
         let rng = cfg.faults.seed | 1;
+        let angle_limit = cfg.angle_limit_counts;
         Firmware {
             cfg,
             plant,
@@ -180,6 +188,9 @@ impl Firmware {
             seq: 0,
             pulses: (off, off),
             rx_err: 0,
+            rx_err_since_tlm: false,
+            angle_limit,
+            angle_zero: 0,
             tlm_count: 0,
             rng,
             events: Arc::default(),
@@ -232,7 +243,13 @@ impl Firmware {
                 self.disarm();
                 self.faults = 0;
                 self.watchdog = Duration::from_millis(u64::from(h.watchdog_ms.clamp(20, 500)));
-                self.period = Duration::from_micros(u64::from(h.tlm_period_us.max(1000) / 8 * 8));
+                // The firmware's tick is 2 ms: the period is a whole number of ticks, 1 to 32.
+                let ticks = ((u32::from(h.tlm_period_us.max(1000)) + 1000) / 2000).clamp(1, 32);
+                self.period = Duration::from_micros(u64::from(ticks * 2000));
+                let max = self.cfg.angle_limit_counts;
+                self.angle_limit =
+                    if h.angle_limit_counts != 0 && h.angle_limit_counts < max { h.angle_limit_counts } else { max };
+                self.angle_zero = h.zero_count.unwrap_or(0);
                 let map = &self.cfg.map;
                 out.push(
                     Frame::HelloAck(HelloAck {
@@ -249,7 +266,7 @@ impl Firmware {
                         enc_cpr: self.cfg.cpr,
                         esc_mode: u8::from(map.esc_mode == crate::params::EscMode::Bidirectional),
                         board_uid: 0x5EED_0001,
-                        angle_limit_counts: self.cfg.angle_limit_counts,
+                        angle_limit_counts: self.angle_limit,
                     })
                     .encode(),
                 );
@@ -265,7 +282,8 @@ impl Firmware {
                     self.disarm();
                 } else if c.flags & flags::ARM == 0 {
                     self.disarm();
-                } else if self.faults == 0 {
+                } else if self.faults == 0 && !self.just_booted {
+                    // No ARM before a HELLO after boot.
                     let off = self.off();
                     if self.armed {
                         let clamp =
@@ -282,8 +300,30 @@ impl Firmware {
                     }
                 }
             }
-            _ => {}
+            // The firmware decodes only HELLO and CMD: any other type is a bad frame.
+            _ => self.bad_frame(),
         }
+    }
+
+    fn bad_frame(&mut self) {
+        self.rx_err = self.rx_err.wrapping_add(1);
+        self.rx_err_since_tlm = true;
+    }
+
+    /// A reset (watchdog, DTR): the boot state, nothing kept.
+    fn reboot(&mut self) {
+        self.disarm();
+        self.boot = Instant::now();
+        self.just_booted = true;
+        self.faults = 0;
+        self.watchdog = Duration::from_millis(100);
+        self.period = Duration::from_micros(2000);
+        self.angle_limit = self.cfg.angle_limit_counts;
+        self.angle_zero = 0;
+        self.rx_err = 0;
+        self.rx_err_since_tlm = false;
+        self.ack_seq = 0;
+        self.seq = 0;
     }
 
     fn next_rng(&mut self) -> u64 {
@@ -311,9 +351,13 @@ impl Firmware {
         if self.just_booted {
             st |= status::JUST_BOOTED;
         }
+        if self.rx_err_since_tlm {
+            st |= status::RX_ERR;
+        }
         let t = Tlm {
             seq: self.seq,
-            t_us: self.boot.elapsed().as_micros() as u32,
+            // The firmware's micros() on its tick: a multiple of 8 us.
+            t_us: (self.boot.elapsed().as_micros() as u32) / 8 * 8,
             enc_count: self.count(),
             ack_seq: self.ack_seq,
             status: st,
@@ -323,6 +367,7 @@ impl Firmware {
         if f.drop_every > 0 && self.tlm_count.is_multiple_of(f.drop_every) {
             return None;
         }
+        self.rx_err_since_tlm = false;
         let mut wire = Frame::Tlm(t).encode();
         let corrupt =
             (f.corrupt_every > 0 && self.tlm_count.is_multiple_of(f.corrupt_every)) || self.after(f.corrupt_all_from);
@@ -352,9 +397,7 @@ impl Firmware {
             if !reset_done && self.after(self.cfg.faults.reset_at) {
                 reset_done = true;
                 silent_until = Some(Instant::now() + Duration::from_millis(1500));
-                self.disarm();
-                self.boot = Instant::now();
-                self.just_booted = true;
+                self.reboot();
             }
             let silent = silent_until.is_some_and(|t| Instant::now() < t);
             let mut out = Vec::new();
@@ -377,7 +420,11 @@ impl Firmware {
                                 }
                                 self.handle(f, &mut out);
                             }
-                            Err(_) => self.rx_err = self.rx_err.wrapping_add(1),
+                            Err(_) => {
+                                if !silent {
+                                    self.bad_frame();
+                                }
+                            }
                         }
                     }
                 }
@@ -387,11 +434,12 @@ impl Firmware {
             }
             self.note_motors(false);
             let now = Instant::now();
-            if self.armed && now.duration_since(self.last_cmd) > self.watchdog {
+            let arming = self.arming_since.is_some();
+            if (self.armed || arming) && now.duration_since(self.last_cmd) > self.watchdog {
                 self.faults |= status::FAULT_WDT;
                 self.disarm();
             }
-            if self.count().unsigned_abs() > self.cfg.angle_limit_counts {
+            if self.count().wrapping_sub(self.angle_zero).unsigned_abs() > self.angle_limit {
                 self.faults |= status::FAULT_ANGLE;
                 self.disarm();
             }

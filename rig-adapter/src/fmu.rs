@@ -60,6 +60,12 @@ static VARS: &[Variable<RigAdapter>] = &[
     Variable::integer("rig_status", |m: &R| m.outputs().rig_status, None).output(&[]).describe("The rig's status bits"),
     Variable::integer("crc_errors", |m: &R| m.outputs().crc_errors, None).output(&[]).describe("Bad frames received"),
     Variable::integer("late_steps", |m: &R| m.outputs().late_steps, None).output(&[]).describe("Steps that ended late"),
+    Variable::integer("lost_telemetry", |m: &R| m.outputs().lost_telemetry, None)
+        .output(&[])
+        .describe("Telemetry frames missing from the sequence (lost on the line, or dropped by a full rig buffer)"),
+    Variable::integer("rig_rx_errors", |m: &R| m.outputs().rig_rx_errors, None)
+        .output(&[])
+        .describe("The rig's count of bad frames and lost bytes it received (wraps at 256)"),
     out!("u_applied", u_applied).unit("V").describe("Voltage commanded in the last step (after the clamp)"),
     Variable::string("port", |m: &R| m.params.port.clone(), Some(|m: &mut R, v: &str| m.params.port = v.to_string()))
         .parameter()
@@ -78,7 +84,10 @@ static VARS: &[Variable<RigAdapter>] = &[
     int_param!("rig_watchdog_ms", rig_watchdog_ms)
         .min(0.0)
         .describe("Requested rig watchdog, ms (the rig clamps to 20-500)"),
-    int_param!("telemetry_period_us", telemetry_period_us).min(0.0).describe("Requested telemetry period, us"),
+    int_param!("telemetry_period_us", telemetry_period_us)
+        .min(0.0)
+        .max(64000.0)
+        .describe("Requested telemetry period, us (the rig rounds to its 2 ms tick, 1-32 ticks)"),
     int_param!("encoder_cpr", encoder_cpr).min(0.0).describe("Expected counts per revolution (0 = the rig's)"),
     bool_param!("zero_capture", zero_capture).describe("Capture the zero at initialisation (pendulum at rest)"),
     real_var!(R, "theta_offset", params.theta_offset)

@@ -47,6 +47,8 @@ pub struct LinkSummary {
     pub broken: bool,
     /// The last command round trip.
     pub last_rtt: Option<Duration>,
+    /// Telemetry frames missing from the seq sequence (lost on the line or dropped by the rig).
+    pub lost_frames: u64,
 }
 
 /// An open link to the rig.
@@ -121,6 +123,7 @@ impl Link {
                 consecutive_bad: s.consecutive_bad,
                 broken: s.broken.is_some(),
                 last_rtt: s.last_rtt,
+                lost_frames: s.lost_frames,
             })
             .unwrap_or_default()
     }

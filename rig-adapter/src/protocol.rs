@@ -6,7 +6,7 @@ use crc::{Crc, CRC_16_MCRF4XX};
 /// Protocol version spoken here.
 pub const PROTO_MAJOR: u8 = 1;
 /// Minor version.
-pub const PROTO_MINOR: u8 = 0;
+pub const PROTO_MINOR: u8 = 1;
 /// Longest raw frame.
 pub const MAX_RAW: usize = 64;
 
@@ -78,6 +78,9 @@ pub struct Hello {
     pub tlm_period_us: u16,
     /// Requested angle limit in counts (0 = firmware default).
     pub angle_limit_counts: u32,
+    /// The count the angle limit is measured from (protocol 1.1, 19 raw bytes); `None` is the
+    /// 1.0 form (15 raw bytes), whose limit counts from the count at boot.
+    pub zero_count: Option<i32>,
 }
 
 /// HELLO_ACK (rig -> host).
@@ -230,6 +233,12 @@ impl Raw {
     fn i32(self, x: i32) -> Self {
         self.bytes(&x.to_le_bytes())
     }
+    fn opt_i32(self, x: Option<i32>) -> Self {
+        match x {
+            Some(x) => self.i32(x),
+            None => self,
+        }
+    }
     /// Appends the CRC, COBS-encodes into `out` (cleared first), terminates with 0x00.
     fn wire(mut self, out: &mut Vec<u8>) {
         let c = crc16(&self.bytes[..self.len]);
@@ -261,6 +270,7 @@ impl Frame {
                 .u16(h.watchdog_ms)
                 .u16(h.tlm_period_us)
                 .u32(h.angle_limit_counts)
+                .opt_i32(h.zero_count)
                 .wire(out),
             Frame::HelloAck(a) => Raw::new(kind::HELLO_ACK, a.seq)
                 .u8(a.proto_major)
@@ -316,7 +326,10 @@ impl Frame {
         let need = |n: usize| if body.len() == n { Ok(()) } else { Err(DecodeError::Length(raw.len())) };
         match body[0] {
             kind::HELLO => {
-                need(13)?;
+                let with_zero = body.len() == 17;
+                if !with_zero {
+                    need(13)?;
+                }
                 let mut r = r;
                 Ok(Frame::Hello(Hello {
                     seq,
@@ -325,6 +338,7 @@ impl Frame {
                     watchdog_ms: r.u16(),
                     tlm_period_us: r.u16(),
                     angle_limit_counts: r.u32(),
+                    zero_count: with_zero.then(|| r.i32()),
                 }))
             }
             kind::HELLO_ACK => {
@@ -401,6 +415,9 @@ impl Reader<'_> {
     }
     fn u32(&mut self) -> u32 {
         u32::from_le_bytes(self.take())
+    }
+    fn i32(&mut self) -> i32 {
+        i32::from_le_bytes(self.take())
     }
 }
 

@@ -17,6 +17,19 @@ fn hello() -> Frame {
         watchdog_ms: 100,
         tlm_period_us: 2000,
         angle_limit_counts: 0,
+        zero_count: None,
+    })
+}
+
+fn hello_zero() -> Frame {
+    Frame::Hello(Hello {
+        seq: 2,
+        proto_major: 1,
+        proto_minor: 1,
+        watchdog_ms: 100,
+        tlm_period_us: 2000,
+        angle_limit_counts: 467,
+        zero_count: Some(-37),
     })
 }
 
@@ -35,7 +48,7 @@ fn crc_check_value() {
 
 #[test]
 fn encodes_and_decodes_the_golden_frames() {
-    for (name, frame) in [("hello", hello()), ("cmd", cmd()), ("tlm", tlm())] {
+    for (name, frame) in [("hello", hello()), ("hello_zero", hello_zero()), ("cmd", cmd()), ("tlm", tlm())] {
         let wire = golden(name);
         assert_eq!(frame.encode(), wire, "{name}");
         assert_eq!(Frame::decode(&wire[..wire.len() - 1]), Ok(frame), "{name}");

@@ -24,5 +24,5 @@ fn c_protocol_matches_the_golden_frames() {
     let _ = std::fs::remove_file(&exe);
     let out = String::from_utf8_lossy(&run.stdout);
     assert!(run.status.success(), "{out}{}", String::from_utf8_lossy(&run.stderr));
-    assert_eq!(out.trim(), "10 passed, 0 failed");
+    assert_eq!(out.trim(), "12 passed, 0 failed");
 }

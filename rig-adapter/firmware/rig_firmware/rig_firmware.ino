@@ -5,9 +5,11 @@
  * Arduino IDE (which supplies main() calling setup() and loop()) and with plain avr-gcc
  * (avr_main.c supplies main()). Timer0 is left to the Arduino core.
  *
- * Safety: boots DISARMED with the off pulse; arms only after ARM with both pulses at the off
- * value for 200 ms; disarms and latches a fault on watchdog timeout, angle limit, ESTOP;
- * a new HELLO disarms and clears the faults. */
+ * Safety: boots DISARMED with the off pulse; refuses ARM until a HELLO after boot; arms only
+ * after ARM with both pulses at the off value for 200 ms; disarms and latches a fault on
+ * watchdog timeout (armed or arming), angle limit, ESTOP; a new HELLO disarms and clears the
+ * faults. The angle limit counts from the host's zero when its HELLO carries one (protocol
+ * 1.1), else from the count at boot. */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/wdt.h>
@@ -89,12 +91,17 @@ static uint8_t send(const uint8_t *wire, uint8_t n) {
     return 1;
 }
 
+/* micros() on the 500 Hz tick. With interrupts off, a compare match that already cleared
+ * TCNT2 has not counted its tick yet (OCF2A still pending): count it, as Arduino's micros()
+ * does with TOV0; otherwise time jumps back by one tick. */
 static uint32_t now_us(void) {
     uint8_t s = SREG;
     cli();
-    uint32_t t = ticks * TICK_US + (uint32_t)TCNT2 * 8UL;
+    uint32_t n = ticks;
+    uint8_t c = TCNT2;
+    if ((TIFR2 & (1 << OCF2A)) && c < OCR2A) n++;
     SREG = s;
-    return t;
+    return n * TICK_US + (uint32_t)c * 8UL;
 }
 
 static int32_t count_snapshot(void) {
@@ -105,17 +112,19 @@ static int32_t count_snapshot(void) {
     return c;
 }
 
+/* Fast PWM holds the pin high for OCR1x + 1 ticks of 0.5 us: 2 us - 1 gives exactly us. */
 static void set_pulses(uint16_t a_us, uint16_t b_us) {
-    OCR1A = (uint16_t)(2 * a_us); /* double-buffered by the timer: glitch-free */
-    OCR1B = (uint16_t)(2 * b_us);
+    OCR1A = (uint16_t)(2 * a_us - 1); /* double-buffered by the timer: glitch-free */
+    OCR1B = (uint16_t)(2 * b_us - 1);
 }
 
 /* State. */
-static uint8_t armed, faults, just_booted = 1, rx_err;
+static uint8_t armed, faults, just_booted = 1, rx_err, rx_err_since_tlm;
 static uint32_t arming_since_us, last_cmd_us;
 static uint8_t arming;
 static uint16_t watchdog_ms = 100, tlm_every = 1, ack_seq, tlm_seq;
 static uint32_t angle_limit = ANGLE_LIMIT_MAX;
+static int32_t angle_zero; /* the host's zero (protocol 1.1), else the count at boot: 0 */
 
 static void disarm(void) {
     armed = 0;
@@ -134,7 +143,11 @@ static void on_hello(const rig_hello_t *h) {
     uint16_t period = h->tlm_period_us < 1000 ? 1000 : h->tlm_period_us;
     tlm_every = (uint16_t)((period + TICK_US / 2) / TICK_US);
     if (tlm_every == 0) tlm_every = 1;
-    if (h->angle_limit_counts != 0 && h->angle_limit_counts < ANGLE_LIMIT_MAX) angle_limit = h->angle_limit_counts;
+    if (tlm_every > 32) tlm_every = 32; /* 64 ms: the period must fit HELLO_ACK's u16 */
+    /* Each HELLO sets the limit: 0 = the firmware maximum, which a request can only tighten. */
+    angle_limit = (h->angle_limit_counts != 0 && h->angle_limit_counts < ANGLE_LIMIT_MAX) ? h->angle_limit_counts
+                                                                                         : ANGLE_LIMIT_MAX;
+    angle_zero = h->has_zero ? h->zero_count : 0;
     rig_hello_ack_t a = {h->seq, RIG_PROTO_MAJOR, RIG_PROTO_MINOR, FW_VERSION, watchdog_ms,
                          (uint16_t)(tlm_every * TICK_US), PULSE_MIN_US, PULSE_MAX_US, PULSE_OFF_US, 400,
                          ENC_CPR, ESC_3D, 0x5EED0001UL, angle_limit};
@@ -151,7 +164,7 @@ static void on_cmd(const rig_cmd_t *c) {
         disarm();
     } else if (!(c->flags & RIG_FLAG_ARM)) {
         disarm();
-    } else if (faults == 0) {
+    } else if (faults == 0 && !just_booted) { /* no ARM before a HELLO after boot */
         if (armed) {
             set_pulses(clamp_pulse(c->pulse_a_us), clamp_pulse(c->pulse_b_us));
         } else if (c->pulse_a_us == PULSE_OFF_US && c->pulse_b_us == PULSE_OFF_US) {
@@ -185,7 +198,10 @@ static void receive(void) {
             uint8_t type = frame_overflow ? 0 : rig_decode(frame, frame_len, &h, &c, 0);
             if (type == RIG_HELLO) on_hello(&h);
             else if (type == RIG_CMD) on_cmd(&c);
-            else rx_err++;
+            else {
+                rx_err++;
+                rx_err_since_tlm = 1;
+            }
         }
         frame_len = 0;
         frame_overflow = 0;
@@ -194,12 +210,14 @@ static void receive(void) {
 
 void setup(void) {
     wdt_enable(WDTO_60MS);
-    /* ESC outputs first: the off pulse from the start (BLHeli arms on zero throttle). */
-    DDRB |= (1 << PB1) | (1 << PB2);
+    /* ESC outputs first: the off pulse from the start (BLHeli arms on zero throttle). TOP and
+     * the compare values are written before the clock starts and the pins become outputs, so
+     * the first period is already the off pulse (with TOP = 0 the pins would glitch high). */
+    ICR1 = 4999; /* 400 Hz */
+    set_pulses(PULSE_OFF_US, PULSE_OFF_US);
     TCCR1A = (1 << COM1A1) | (1 << COM1B1) | (1 << WGM11);
     TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11); /* mode 14, prescaler 8: 0.5 us */
-    ICR1 = 4999;                                        /* 400 Hz */
-    set_pulses(PULSE_OFF_US, PULSE_OFF_US);
+    DDRB |= (1 << PB1) | (1 << PB2);
     /* Encoder: inputs with pull-ups, any change on INT0 and INT1. */
     DDRD &= (uint8_t)~((1 << PD2) | (1 << PD3));
     PORTD |= (1 << PD2) | (1 << PD3);
@@ -232,7 +250,8 @@ void loop(void) {
         faults |= RIG_ST_FAULT_WDT;
         disarm();
     }
-    uint32_t magnitude = count < 0 ? (uint32_t)(-count) : (uint32_t)count;
+    int32_t from_zero = count - angle_zero;
+    uint32_t magnitude = from_zero < 0 ? (uint32_t)(-from_zero) : (uint32_t)from_zero;
     if (magnitude > angle_limit) {
         faults |= RIG_ST_FAULT_ANGLE;
         disarm();
@@ -240,8 +259,19 @@ void loop(void) {
     if (++tick_div < tlm_every) return;
     tick_div = 0;
     uint8_t status = faults | (armed ? RIG_ST_ARMED : 0) | (arming ? RIG_ST_ARMING : 0) | (just_booted ? RIG_ST_JUST_BOOTED : 0);
-    if (rx_err) status |= RIG_ST_RX_ERR;
+    /* RX_ERR: a bad frame or a lost byte since the last telemetry frame (RIG.md). */
+    uint8_t sreg = SREG;
+    cli();
+    uint8_t overflow = rx_overflow; /* written by the RX interrupt */
+    rx_overflow = 0;
+    SREG = sreg;
+    if (overflow) {
+        rx_err = (uint8_t)(rx_err + overflow);
+        rx_err_since_tlm = 1;
+    }
+    if (rx_err_since_tlm) status |= RIG_ST_RX_ERR;
     rig_tlm_t tlm = {++tlm_seq, t, count, ack_seq, status, rx_err};
     uint8_t wire[RIG_MAX_WIRE + 1];
-    send(wire, (uint8_t)rig_encode_tlm(&tlm, wire)); /* dropped if the line is full */
+    /* Dropped if the line is full: the seq gap tells the host. RX_ERR is reported once. */
+    if (send(wire, (uint8_t)rig_encode_tlm(&tlm, wire))) rx_err_since_tlm = 0;
 }

@@ -67,6 +67,7 @@ size_t rig_encode_hello(const rig_hello_t *h, uint8_t *wire) {
     start(&r, RIG_HELLO, h->seq);
     put8(&r, h->proto_major); put8(&r, h->proto_minor);
     put16(&r, h->watchdog_ms); put16(&r, h->tlm_period_us); put32(&r, h->angle_limit_counts);
+    if (h->has_zero) put32(&r, (uint32_t)h->zero_count);
     return finish(&r, wire);
 }
 
@@ -108,9 +109,11 @@ uint8_t rig_decode(const uint8_t *wire, size_t len, rig_hello_t *hello, rig_cmd_
     const uint8_t *p = raw + 3;
     switch (raw[0]) {
     case RIG_HELLO:
-        if (n != 15 || !hello) return 0;
+        if ((n != 15 && n != 19) || !hello) return 0;
         hello->seq = seq; hello->proto_major = p[0]; hello->proto_minor = p[1];
         hello->watchdog_ms = get16(p + 2); hello->tlm_period_us = get16(p + 4); hello->angle_limit_counts = get32(p + 6);
+        hello->has_zero = n == 19;
+        hello->zero_count = n == 19 ? (int32_t)get32(p + 10) : 0;
         return RIG_HELLO;
     case RIG_CMD:
         if (n != 10 || !cmd || (p[0] & (uint8_t)~(RIG_FLAG_ARM | RIG_FLAG_ESTOP))) return 0;

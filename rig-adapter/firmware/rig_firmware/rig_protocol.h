@@ -12,7 +12,7 @@ extern "C" { /* the sketch is compiled as C++, this file's .c as C */
 #endif
 
 #define RIG_PROTO_MAJOR 1
-#define RIG_PROTO_MINOR 0
+#define RIG_PROTO_MINOR 1 /* 1.1: HELLO may carry the host's zero count */
 #define RIG_MAX_RAW 64
 #define RIG_MAX_WIRE (RIG_MAX_RAW + 2)
 
@@ -34,7 +34,12 @@ extern "C" { /* the sketch is compiled as C++, this file's .c as C */
 #define RIG_ST_JUST_BOOTED 0x40
 #define RIG_ST_ARMING 0x80
 
-typedef struct { uint16_t seq; uint8_t proto_major, proto_minor; uint16_t watchdog_ms, tlm_period_us; uint32_t angle_limit_counts; } rig_hello_t;
+/* has_zero: the 1.1 form (19 raw bytes), whose angle limit counts from zero_count; the 1.0
+ * form (15 raw bytes) counts from the count at boot. */
+typedef struct {
+    uint16_t seq; uint8_t proto_major, proto_minor; uint16_t watchdog_ms, tlm_period_us; uint32_t angle_limit_counts;
+    uint8_t has_zero; int32_t zero_count;
+} rig_hello_t;
 typedef struct {
     uint16_t seq; uint8_t proto_major, proto_minor; uint16_t fw_version, watchdog_ms, tlm_period_us;
     uint16_t pulse_min_us, pulse_max_us, pulse_off_us, pwm_hz; uint32_t enc_cpr; uint8_t esc_mode;

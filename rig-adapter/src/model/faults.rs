@@ -25,6 +25,7 @@ pub fn check_link(
     p: &RigParams,
     s: &LinkSummary,
     running: bool,
+    solicited_acks: usize,
     broken: impl Fn() -> String,
 ) -> Result<(Tlm, f64), Fault> {
     if s.broken {
@@ -43,7 +44,7 @@ pub fn check_link(
             s.consecutive_bad, p.max_consecutive_bad
         ))));
     }
-    if running && s.acks > 1 {
+    if running && s.acks > solicited_acks {
         return Err(stop(RigFault::Error("unsolicited HELLO_ACK: the rig reset, the zero reference is lost".into())));
     }
     let Some((tlm, at)) = s.latest else {

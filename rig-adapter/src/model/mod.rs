@@ -50,6 +50,10 @@ pub struct RigOutputs {
     pub late_steps: i32,
     /// The voltage commanded in the last step, V.
     pub u_applied: f64,
+    /// Telemetry frames missing from the seq sequence.
+    pub lost_telemetry: i32,
+    /// The rig's rolling count of bad frames and lost bytes.
+    pub rig_rx_errors: i32,
 }
 
 /// A fault with the severity the fault table gives.
@@ -88,6 +92,8 @@ pub struct RigAdapter {
     rates: Rates,
     warned_tau_d: bool,
     last_t_us: Option<u32>,
+    /// HELLO_ACKs this adapter asked for; one more is a rig that reset.
+    solicited_acks: usize,
     /// Why the motors were stopped for good (a non-finite input, a contained panic, a step
     /// that failed): every later step sends ESTOP and fails, so a master that ignores the
     /// error can never re-arm the rig.
@@ -127,7 +133,7 @@ impl RigAdapter {
         link.off_pulse = p.off_pulse().round() as u16;
         self.emergency = link.emergency_writer();
         self.link = Some(link);
-        let ack = self.handshake(&p)?;
+        let ack = self.hello(&p, None, p.hello_timeout)?;
         self.check_rig(&p, &ack)?;
         log.events.push(format!(
             "rig on {}: firmware {}, protocol {}.{}, {} counts/rev, watchdog {} ms, telemetry every {} us, board {:08x}",
@@ -147,16 +153,51 @@ impl RigAdapter {
         }
         let zero = self.capture_zero()?;
         self.zero_count = if p.zero_capture { zero.enc_count } else { 0 };
+        self.limit_rig_angle(&p, log)?;
         if p.auto_arm {
             self.arm(&p)?;
         }
         self.update_outputs(false)?;
+        // The final update must still see the rig armed and not rebooted (a reset during
+        // initialisation moved the encoder zero).
+        if let Some((tlm, _)) = self.link()?.summary().latest {
+            faults::check_status(&p, &tlm, None, p.auto_arm).map_err(|f| self.fail(f))?;
+        }
         self.pacer.start(start_time);
         Ok(())
     }
 
-    fn handshake(&mut self, p: &RigParams) -> Result<HelloAck, RigFault> {
-        let until = Instant::now() + Duration::from_secs_f64(p.hello_timeout);
+    /// Gives the rig its angle limit around the captured zero (protocol 1.1): the rig's own
+    /// limit then trips slightly beyond theta_limit wherever the arm was when the board booted.
+    /// A 1.0 rig counts its limit from the boot position, which is said in the log.
+    fn limit_rig_angle(&mut self, p: &RigParams, log: &mut RigLog) -> Result<(), RigFault> {
+        let Some(ack) = self.ack else { return Ok(()) };
+        let cpr = f64::from(self.cpr.max(1));
+        if ack.proto_minor < 1 {
+            log.warnings.push(format!(
+                "the rig's firmware speaks protocol 1.{}: its own angle limit ({} counts) counts from where the                  arm was at boot, not from the captured zero; update the firmware",
+                ack.proto_minor, ack.angle_limit_counts
+            ));
+            return Ok(());
+        }
+        // 5 % and two counts beyond the host's trip, so that the host trips first.
+        let limit = ((p.theta_limit + p.theta_offset.abs()) * 1.05 / std::f64::consts::TAU * cpr).ceil() + 2.0;
+        let limit = limit.clamp(1.0, f64::from(u32::MAX)) as u32;
+        let got = self.hello(p, Some((limit, self.zero_count)), 1.0)?;
+        log.events.push(format!(
+            "rig angle limit: {} counts ({:.3} rad) from the captured zero {}",
+            got.angle_limit_counts,
+            f64::from(got.angle_limit_counts) * std::f64::consts::TAU / cpr,
+            self.zero_count
+        ));
+        self.ack = Some(got);
+        Ok(())
+    }
+
+    /// Sends HELLO every 100 ms until its HELLO_ACK arrives; `zero` = (angle limit, zero count)
+    /// sends the protocol 1.1 form.
+    fn hello(&mut self, p: &RigParams, zero: Option<(u32, i32)>, timeout: f64) -> Result<HelloAck, RigFault> {
+        let until = Instant::now() + Duration::from_secs_f64(timeout);
         let watchdog_ms = u16::try_from(p.rig_watchdog_ms.clamp(0, 65535)).unwrap_or(100);
         let tlm_period_us = u16::try_from(p.telemetry_period_us.clamp(0, 65535)).unwrap_or(2000);
         while Instant::now() < until {
@@ -168,13 +209,15 @@ impl RigAdapter {
                 proto_minor: protocol::PROTO_MINOR,
                 watchdog_ms,
                 tlm_period_us,
-                angle_limit_counts: 0,
+                angle_limit_counts: zero.map_or(0, |z| z.0),
+                zero_count: zero.map(|z| z.1),
             }))
             .map_err(RigFault::Error)?;
             let wait = Instant::now() + Duration::from_millis(100);
             while Instant::now() < wait.min(until) {
                 let state = self.link()?.state();
                 if let Some(a) = state.acks.iter().rev().find(|a| a.seq == seq) {
+                    self.solicited_acks = state.acks.len();
                     return Ok(*a);
                 }
                 if let Some(e) = state.broken {
@@ -314,15 +357,18 @@ impl RigAdapter {
     fn update_outputs(&mut self, running: bool) -> Result<Option<String>, RigFault> {
         let summary = self.link()?.summary();
         self.outputs.crc_errors = i32::try_from(summary.bad_frames).unwrap_or(i32::MAX);
+        self.outputs.lost_telemetry = i32::try_from(summary.lost_frames).unwrap_or(i32::MAX);
         if let Some(rtt) = summary.last_rtt {
             self.outputs.rtt = rtt.as_secs_f64();
         }
         let link = &self.link;
         let broken = || link.as_ref().and_then(|l| l.state().broken).unwrap_or_default();
-        let checked = faults::check_link(&self.params, &summary, running && self.ack.is_some(), broken);
+        let checked =
+            faults::check_link(&self.params, &summary, running && self.ack.is_some(), self.solicited_acks, broken);
         let (tlm, age) = checked.map_err(|f| self.fail(f))?;
         self.outputs.sample_age = age;
         self.outputs.rig_status = i32::from(tlm.status);
+        self.outputs.rig_rx_errors = i32::from(tlm.rx_err);
         if running {
             faults::check_status(&self.params, &tlm, self.last_t_us, self.armed).map_err(|f| self.fail(f))?;
         }
