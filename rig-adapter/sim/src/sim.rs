@@ -110,7 +110,7 @@ impl Sim {
             .into_iter()
             .map(|(f, c)| (start + ((f * SLICE as f64) as u64).min(SLICE - 1), c))
             .collect();
-        let mut delivered = Vec::new();
+        let mut delivered = 0u64;
         for k in 1..=10 {
             let end = start + k * SUB;
             // The UART takes a byte every 40 us at most, and only while its FIFO has room.
@@ -120,7 +120,8 @@ impl Sim {
                     break;
                 }
                 self.pending.pop_front();
-                delivered.push(b);
+                delivered += 1;
+                self.trace.host_bytes(self.avr.cycle(), &[b]);
                 self.line_free_at = self.line_free_at.max(self.avr.cycle()) + BYTE_CYCLES;
             }
             while let Some(&(at, count)) = transitions.front() {
@@ -134,10 +135,11 @@ impl Sim {
             }
             self.avr.run(end)?;
         }
-        if !delivered.is_empty() {
-            self.counters.rx_bytes += delivered.len() as u64;
-            self.trace.host_bytes(self.avr.cycle(), &delivered);
+        // The trace reaches the disk every 50 ms: a test that kills rig-sim loses little.
+        if (start / SLICE).is_multiple_of(50) {
+            self.trace.flush();
         }
+        self.counters.rx_bytes += delivered;
         self.drain_events()
     }
 
