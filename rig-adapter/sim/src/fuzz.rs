@@ -70,7 +70,7 @@ pub fn run(sim: &mut Sim, secs: f64, seed: u64) -> Result<String, String> {
                     angle_limit_counts: 0,
                     zero_count: None,
                 };
-                sim.from_host(&Frame::Hello(h).encode());
+                sim.host_sends(&Frame::Hello(h).encode());
             }
         }
         let noise = if drive_start.is_some() { 0.02 } else { 0.3 };
@@ -78,7 +78,7 @@ pub fn run(sim: &mut Sim, secs: f64, seed: u64) -> Result<String, String> {
             let n = 1 + rng.next_u64() % 24;
             let bytes: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
             random_bytes += n;
-            sim.from_host(&bytes);
+            sim.host_sends(&bytes);
         }
         frames += 1;
         let w = match drive_start {
@@ -99,7 +99,7 @@ pub fn run(sim: &mut Sim, secs: f64, seed: u64) -> Result<String, String> {
             }
             None => frame(&mut rng, &mut seq),
         };
-        sim.from_host(&w);
+        sim.host_sends(&w);
         sim.slice()?;
     }
     let c = &sim.counters;

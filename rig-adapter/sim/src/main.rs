@@ -127,7 +127,7 @@ fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
             loop {
                 match master.read(&mut buf) {
                     Ok(0) => break,
-                    Ok(n) => sim.from_host(&buf[..n]),
+                    Ok(n) => sim.host_sends(&buf[..n]),
                     Err(e) if matches!(e.kind(), ErrorKind::TimedOut | ErrorKind::WouldBlock) => break,
                     Err(_) => break,
                 }

@@ -94,7 +94,7 @@ impl Sim {
     }
 
     /// Queues bytes from the host (the line's faults apply here).
-    pub fn from_host(&mut self, bytes: &[u8]) {
+    pub fn host_sends(&mut self, bytes: &[u8]) {
         let mut kept = Vec::with_capacity(bytes.len());
         self.to_rig.apply(&mut self.rng, bytes, &mut kept);
         self.pending.extend(kept);
