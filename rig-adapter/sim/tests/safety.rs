@@ -19,7 +19,7 @@ fn host_cmds(ev: &[Event]) -> impl Iterator<Item = &Event> {
     ev.iter().filter(|e| e.kind == "host" && e.detail.starts_with("cmd "))
 }
 
-fn first<'a>(ev: &'a [Event], after: f64, f: impl Fn(&Event) -> bool) -> Option<&'a Event> {
+fn first(ev: &[Event], after: f64, f: impl Fn(&Event) -> bool) -> Option<&Event> {
     ev.iter().find(|e| e.t > after && f(e))
 }
 
@@ -177,7 +177,7 @@ fn time_never_jumps_back_and_arming_takes_200_ms_at_any_command_phase() {
         assert!(h.hello_ack(100, 2000, None, Duration::from_secs(1)).is_some());
         // Bursts of ARM commands at random phases of the 2 ms tick (50-1950 us apart).
         let since = std::time::Instant::now();
-        while !h.latest().is_some_and(|t| t.status & status::ARMED != 0) && since.elapsed() < Duration::from_secs(1) {
+        while h.latest().is_none_or(|t| t.status & status::ARMED == 0) && since.elapsed() < Duration::from_secs(1) {
             h.cmd(ARM, 1000, 1000);
             std::thread::sleep(Duration::from_micros(50 + next() % 1900));
         }
