@@ -48,6 +48,10 @@ command -v avr-gcc >/dev/null || missing+=(gcc-avr binutils-avr)
 command -v valgrind >/dev/null || missing+=(valgrind)
 command -v g++ >/dev/null || missing+=(g++) # libFuzzer for cargo fuzz
 [ -f /usr/lib/avr/include/avr/io.h ] || missing+=(avr-libc)
+# The firmware in the loop (rig-sim): simavr's library and headers, libelf; clang's libFuzzer.
+[ -f /usr/include/simavr/sim_avr.h ] || missing+=(simavr libsimavr-dev libsimavrparts1)
+[ -f /usr/include/libelf.h ] || missing+=(libelf-dev)
+command -v clang >/dev/null || missing+=(clang)
 if ((${#missing[@]})); then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
@@ -69,6 +73,9 @@ cargo run --release --locked -q -p fmu-build -- build
 step "portable FMUs (glibc 2.17 with cargo-zigbuild and zig from the venv) into target/dist-portable"
 PATH="$ROOT/.venv/bin:$PATH" timeout -k 30 1200 cargo run --release --locked -q -p fmu-build -- \
   build --portable --out target/dist-portable
+
+step "firmware: the sketch for the ATmega328P with avr-gcc (target/firmware, the ELF rig-sim runs)"
+bash rig-adapter/firmware/build_avr.sh "$ROOT/target/firmware"
 
 step "Rust tests (models, FMI layer, packaged FMUs through the fmi-rs importer)"
 # cargo-nextest (on the machine with the toolchain) runs each test in its own process, kills
@@ -95,8 +102,8 @@ else
   rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-test.log" | awk '{s+=$4} END {print s+0}')
 fi
 
-step "firmware: the sketch for the ATmega328P with avr-gcc"
-bash rig-adapter/firmware/build_avr.sh "$(mktemp -d)"
+step "firmware: the protocol decoder under libFuzzer (clang, ASan, UBSan), 60 s"
+timeout -k 30 300 bash rig-adapter/firmware/fuzz/run.sh 60
 
 step "hardening: valgrind over full runs, fuzzing (tests/hardening.sh prints the summary)"
 timeout -k 30 2400 bash tests/hardening.sh

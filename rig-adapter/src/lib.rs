@@ -6,4 +6,5 @@ mod fmu;
 pub mod link;
 pub mod model;
 pub mod params;
+pub mod port_choice;
 pub mod protocol;

@@ -15,6 +15,7 @@ use std::time::{Duration, Instant};
 use inproc::{vr, Inst};
 use rig_adapter::emulator::{spawn, EmulatorConfig, EmulatorHandle, FaultPlan};
 use rig_adapter::model::RigAdapter;
+use rig_adapter::params::RigParams;
 use rig_adapter::protocol::{Cmd, Frame};
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::{status_kind, Fmi2Status};
@@ -134,6 +135,39 @@ fn normal_run_moves_the_arm_and_terminate_stops_the_motors() {
 }
 
 #[test]
+fn a_port_left_at_its_default_comes_from_rig_adapter_port_and_the_log_says_so() {
+    with_emulator(FaultPlan::default(), |emu| {
+        // A master that cannot set the String parameter leaves it at its default.
+        std::env::set_var("RIG_ADAPTER_PORT", &emu.path);
+        let rig = Rig::new("rig");
+        configure(&rig, &RigParams::default().port);
+        let s = start(&rig);
+        std::env::remove_var("RIG_ADAPTER_PORT");
+        assert_eq!(s, Fmi2Status::Ok, "{}", rig.log_text());
+        let log = rig.log_text();
+        assert!(
+            log.contains(&format!("using port {} from the environment variable RIG_ADAPTER_PORT", emu.path)),
+            "{log}"
+        );
+        // After the zero capture the rig gets its own limit around that zero (protocol 1.1):
+        // theta_limit 1.4 rad is 535 counts, 5 % and two counts more is 564.
+        assert!(log.contains("rig angle limit: 564 counts"), "{log}");
+        let hellos: Vec<_> = emu
+            .last_frames(10_000)
+            .into_iter()
+            .filter_map(|f| match f {
+                Frame::Hello(h) => Some(h),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(hellos.first().map(|h| h.zero_count), Some(None), "the first HELLO is the 1.0 form");
+        assert!(hellos.last().is_some_and(|h| h.zero_count.is_some() && h.angle_limit_counts == 564), "{hellos:?}");
+        assert_eq!(rig.terminate(), Fmi2Status::Ok);
+        drop(rig);
+    });
+}
+
+#[test]
 fn port_missing_fails_initialisation_with_hints() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let rig = rig_for("/dev/does-not-exist-rig");
@@ -159,7 +193,7 @@ fn protocol_mismatch_fails_initialisation() {
     with_emulator(FaultPlan { wrong_version: Some(2), ..Default::default() }, |emu| {
         let rig = rig_for(&emu.path);
         assert_eq!(start(&rig), Fmi2Status::Error);
-        assert!(rig.log_text().contains("protocol 2.0"), "{}", rig.log_text());
+        assert!(rig.log_text().contains("protocol 2.1"), "{}", rig.log_text());
         assert_last_frames_stop(emu);
     });
     with_emulator(FaultPlan::default(), |emu| {

@@ -50,9 +50,10 @@ def test_rig_ssp_differs_only_in_the_plant_component():
     assert all(b in rig_vars for b in bound), bound
 
 
-def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
-    emu = subprocess.Popen([str(ROOT / "target/release/rig-emulator"), "--duration", "40"],
-                           stdout=subprocess.PIPE, text=True)
+def swap_run(tmp_path, server):
+    """Starts `server` (a command that prints the device path first), runs scenario A through
+    RigAdapter on it and through the model, and returns both trajectories and the wall time."""
+    emu = subprocess.Popen(server, stdout=subprocess.PIPE, text=True)
     try:
         port = emu.stdout.readline().strip()
         assert port.startswith("/dev/")
@@ -69,11 +70,15 @@ def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
                                 *common], capture_output=True, text=True)
         assert model.returncode == 0, model.stderr
     finally:
-        emu.kill()
+        emu.terminate()
         emu.wait()
     assert wall >= 20.0, f"the rig run is paced to real time ({wall:.2f} s for 20 s)"
     a = np.genfromtxt(tmp_path / "rig/A/lqi.csv", delimiter=",", names=True)
     b = np.genfromtxt(tmp_path / "model/A/lqi.csv", delimiter=",", names=True)
+    return a, b, rig.stdout
+
+
+def assert_tracks_the_model(a, b):
     # Bound: encoder resolution plus latency. The quantum is 2 pi / 2400 = 0.0026 rad. The
     # latency: the rig's rates are filtered count differences (20 ms low-pass, set by the
     # runner), the link adds two samples (4 ms), and this VM deschedules a process for up to
@@ -88,3 +93,41 @@ def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
     # equilibrium, so what is left is encoder resolution, within 4 counts. (At 5 s, still
     # moving, one stall near the end put 0.016 rad between them.) Measured: 0.0008-0.0018 rad.
     assert abs(a["theta"][-1] - b["theta"][-1]) <= 0.01
+
+
+def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
+    a, b, out = swap_run(tmp_path, [str(ROOT / "target/release/rig-emulator"), "--duration", "40"])
+    assert_tracks_the_model(a, b)
+    # The runner's table names the plant it ran: the rig, not a simulation.
+    assert "LQI rig" in out and "LQI sim" not in out, out
+
+
+def test_run_against_the_firmware_in_simavr_tracks_the_model_run(tmp_path):
+    """The same swap, against the unmodified firmware ELF in simavr (rig-sim): the whole chain
+    controller FMU -> RigAdapter FMU -> pty -> UART -> firmware -> Timer1 pulses -> ESCs ->
+    plant -> encoder lines -> firmware -> telemetry."""
+    elf = ROOT / "target/firmware/rig_firmware.elf"
+    assert elf.exists(), "tests/run.sh builds the firmware ELF into target/firmware"
+    trace = tmp_path / "trace.txt"
+    a, b, _ = swap_run(tmp_path, [str(ROOT / "target/release/rig-sim"), "--elf", str(elf), "--duration", "40",
+                                  "--trace", str(trace)])
+    assert_tracks_the_model(a, b)
+    # The adapter's lifecycle, as the firmware received it: HELLO (1.0 form), the 1.1 HELLO
+    # with the captured zero and the limit, ARM, commands, then STOP x3 and the pulses off.
+    time.sleep(0.2)
+    lines = trace.read_text().splitlines()
+    host = [l.split(" ", 2) for l in lines if " host " in l]
+    hellos = [h[2] for h in host if h[2].startswith("hello ")]
+    assert len(hellos) >= 2 and "zero=none" in hellos[0], hellos
+    assert re.search(r"angle_limit=5\d\d zero=-?\d+$", hellos[-1]), hellos[-1]
+    acks = [l for l in lines if " rig ack " in l]
+    assert "proto=1.1" in acks[-1] and "cpr=2400" in acks[-1] and "angle_limit=5" in acks[-1], acks[-1]
+    cmds = [h[2] for h in host if h[2].startswith("cmd ")]
+    assert any("flags=1 a=1000 b=1000" in c for c in cmds), "armed with the off pulse"
+    assert any("flags=1" in c and "a=1000 b=1000" not in c for c in cmds), "driven"
+    assert all("flags=0 a=1000 b=1000" in c for c in cmds[-3:]), cmds[-3:]
+    pulses = [l for l in lines if " pulse " in l]
+    assert pulses[-1].endswith("pulse a=1000 b=1000"), pulses[-1]
+    last_tlm = [l for l in lines if " rig tlm " in l][-1]
+    status = int(re.search(r"status=(\d+)", last_tlm).group(1))
+    assert status & 1 == 0, f"still armed after terminate: {last_tlm}"

@@ -50,6 +50,19 @@ pub struct RunOptions {
     pub duration: f64,
 }
 
+impl RunOptions {
+    /// What the measured columns come from: "rig" when the plant is RigAdapter (the rig, its
+    /// emulator or the firmware in simavr), else "sim".
+    pub fn source(&self) -> &'static str {
+        let stem = self.plant_fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        if stem == "RigAdapter" {
+            "rig"
+        } else {
+            "sim"
+        }
+    }
+}
+
 /// One scenario and controller.
 pub struct RunResult {
     /// Which scenario.

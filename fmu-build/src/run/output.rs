@@ -71,13 +71,20 @@ pub fn rows(results: &[RunResult], id: ScenarioId) -> Vec<Row> {
         .collect()
 }
 
-/// The table of one scenario as text ("n/s": not settled, "-": not run).
-pub fn table(results: &[RunResult], id: ScenarioId, header: &str) -> String {
+/// The table of one scenario as text ("n/s": not settled, "-": not run); `source` ("sim" or
+/// "rig") labels the measured columns.
+pub fn table(results: &[RunResult], id: ScenarioId, header: &str, source: &str) -> String {
     let ran = |c| find(results, id, c).is_some();
     let mut out = format!("Scenario {}: {}  [{header}]\n", id.letter(), id.what());
     out.push_str(&format!(
         "{:<14}{:>10}{:>12}{:>9}  |{:>11}{:>14}{:>9}\n",
-        "metric", "LQI sim", "LQ-RVI sim", "impr.%", "LQI paper", "LQ-RVI paper", "impr.%"
+        "metric",
+        format!("LQI {source}"),
+        format!("LQ-RVI {source}"),
+        "impr.%",
+        "LQI paper",
+        "LQ-RVI paper",
+        "impr.%"
     ));
     for row in rows(results, id) {
         let sim = |c: Controller, v: Option<f64>| if ran(c) { cell(v) } else { "-".into() };

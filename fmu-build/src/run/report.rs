@@ -36,17 +36,24 @@ fn fmt(v: Option<f64>) -> String {
 }
 
 /// The markdown report.
-pub fn report(results: &[RunResult], header: &str, scenarios: &[ScenarioId], known_reasons: &str) -> String {
+pub fn report(
+    results: &[RunResult],
+    header: &str,
+    scenarios: &[ScenarioId],
+    known_reasons: &str,
+    source: &str,
+) -> String {
     let mut md = String::new();
-    let _ = writeln!(md, "# Reproduction of Table 2 in simulation\n");
+    let on = if source == "rig" { "on the rig (RigAdapter)" } else { "in simulation" };
+    let _ = writeln!(md, "# Reproduction of Table 2 {on}\n");
     let _ = writeln!(md, "Run: {header}. Every number comes from the packaged FMUs (ScenarioSignals, LqRviController,");
-    let _ = writeln!(md, "the plant) stepped at 500 Hz for 60 s; the article's numbers are hardware measurements.\n");
+    let _ = writeln!(md, "the plant) stepped at 500 Hz; the article's numbers are hardware measurements.\n");
     let (mut agree, mut total, mut both_close, mut lqi_close) = (0, 0, 0, 0);
     for &id in scenarios {
         let _ = writeln!(md, "## Scenario {}: {}\n", id.letter(), id.what());
         let _ = writeln!(
             md,
-            "| metric | LQI sim | LQ-RVI sim | improvement sim % | LQI paper | LQ-RVI paper | improvement paper % | LQI within 25 % | verdict |"
+            "| metric | LQI {source} | LQ-RVI {source} | improvement {source} % | LQI paper | LQ-RVI paper | improvement paper % | LQI within 25 % | verdict |"
         );
         let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
         for row in rows(results, id) {

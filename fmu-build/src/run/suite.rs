@@ -68,7 +68,7 @@ pub fn run_suite(opts: &RunOptions, out: &Path) -> Result<(), String> {
     let header = header(opts);
     fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for &id in &opts.scenarios {
-        println!("{}", output::table(&results, id, &header));
+        println!("{}", output::table(&results, id, &header, opts.source()));
         let dir = out.join(id.letter());
         let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id).collect();
         for r in &runs {
@@ -82,7 +82,7 @@ pub fn run_suite(opts: &RunOptions, out: &Path) -> Result<(), String> {
         fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
     };
     write("metrics.json", output::metrics_json(&results))?;
-    write("report.md", report::report(&results, &header, &opts.scenarios, KNOWN_REASONS))?;
+    write("report.md", report::report(&results, &header, &opts.scenarios, KNOWN_REASONS, opts.source()))?;
     println!(
         "{} runs of {} s at 500 Hz simulated in {:.2} s (all outputs written in {:.2} s) -> {}",
         results.len(),

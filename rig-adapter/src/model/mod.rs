@@ -92,6 +92,8 @@ pub struct RigAdapter {
     rates: Rates,
     warned_tau_d: bool,
     last_t_us: Option<u32>,
+    /// The device opened (the parameter, RIG_ADAPTER_PORT, or the Uno found on USB).
+    port: String,
     /// HELLO_ACKs this adapter asked for; one more is a rig that reset.
     solicited_acks: usize,
     /// Why the motors were stopped for good (a non-finite input, a contained panic, a step
@@ -129,7 +131,12 @@ impl RigAdapter {
         let p = self.params.clone();
         let baud =
             u32::try_from(p.baud).map_err(|_| RigFault::Error(format!("parameter baud = {} is invalid", p.baud)))?;
-        let mut link = Link::open(&p.port, baud).map_err(RigFault::Error)?;
+        let default_port = RigParams::default().port;
+        let env = std::env::var(crate::port_choice::PORT_ENV).ok();
+        let (port, why) = crate::port_choice::choose(&p.port, &default_port, env, &crate::port_choice::system_ports());
+        log.events.push(format!("using port {port} from {why}"));
+        let mut link = Link::open(&port, baud).map_err(RigFault::Error)?;
+        self.port = port.clone();
         link.off_pulse = p.off_pulse().round() as u16;
         self.emergency = link.emergency_writer();
         self.link = Some(link);
@@ -137,7 +144,7 @@ impl RigAdapter {
         self.check_rig(&p, &ack)?;
         log.events.push(format!(
             "rig on {}: firmware {}, protocol {}.{}, {} counts/rev, watchdog {} ms, telemetry every {} us, board {:08x}",
-            p.port, ack.fw_version, ack.proto_major, ack.proto_minor, ack.enc_cpr, ack.watchdog_ms, ack.tlm_period_us, ack.board_uid
+            port, ack.fw_version, ack.proto_major, ack.proto_minor, ack.enc_cpr, ack.watchdog_ms, ack.tlm_period_us, ack.board_uid
         ));
         self.cpr = ack.enc_cpr;
         self.ack = Some(ack);
@@ -228,7 +235,7 @@ impl RigAdapter {
         }
         Err(RigFault::Error(format!(
             "no valid HELLO_ACK from '{}' within hello_timeout = {} s: wrong device, baud ({}) or firmware?",
-            p.port, p.hello_timeout, p.baud
+            self.port, p.hello_timeout, p.baud
         )))
     }
 
