@@ -333,8 +333,14 @@ fn master_too_slow_stops_the_motors() {
         assert_eq!(start(&rig), Fmi2Status::Ok);
         assert_eq!(run(&rig, 10, 1.0).0, Fmi2Status::Ok);
         std::thread::sleep(Duration::from_millis(150));
+        std::thread::sleep(Duration::from_millis(50)); // the emulator has read what was sent
+        let before = emu.received.lock().map(|r| r.len()).unwrap_or(0);
         assert_eq!(rig.step(10.0 * 0.002, 0.002), Fmi2Status::Error);
-        assert!(rig.log_text().contains("too slow"), "{}", rig.log_text());
+        assert!(rig.log_text().contains("this step starts"), "{}", rig.log_text());
+        // The late step sent STOP, not one more command with the (stale) voltage.
+        std::thread::sleep(Duration::from_millis(50));
+        let after: Vec<Frame> = emu.received.lock().map(|r| r[before..].to_vec()).unwrap_or_default();
+        assert!(!after.is_empty() && after.iter().all(is_stop), "{after:?}");
         drop(rig);
         assert_last_frames_stop(emu);
     });

@@ -10,7 +10,7 @@ import zipfile
 import numpy as np
 from fmpy import read_model_description
 
-from conftest import DIST, ROOT, fmu_path
+from conftest import DIST, ROOT, fmu_path, item
 
 LOOP_PORTS = ["u", "u_dist", "tau_d", "theta", "thetadot", "thetaddot"]
 
@@ -131,3 +131,39 @@ def test_run_against_the_firmware_in_simavr_tracks_the_model_run(tmp_path):
     last_tlm = [l for l in lines if " rig tlm " in l][-1]
     status = int(re.search(r"status=(\d+)", last_tlm).group(1))
     assert status & 1 == 0, f"still armed after terminate: {last_tlm}"
+
+
+def test_rig_ssp_in_fmpy_takes_the_port_from_rig_adapter_port(tmp_path, monkeypatch):
+    """fmpy's simulate_ssp cannot set a String (nor does the SSP bind the port): RigAdapter,
+    with port left at its default, takes it from RIG_ADAPTER_PORT. Against the firmware in
+    simavr, for 4 s of the rig loop SSP, paced in real time by the adapter."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, read_ssd
+    ssp = DIST / "AeroPendulumRigLoop.ssp"
+    elf = ROOT / "target/firmware/rig_firmware.elf"
+    sim = subprocess.Popen([str(ROOT / "target/release/rig-sim"), "--elf", str(elf), "--duration", "30"],
+                           stdout=subprocess.PIPE, text=True)
+    try:
+        port = sim.stdout.readline().strip()
+        assert port.startswith("/dev/")
+        monkeypatch.setenv("RIG_ADAPTER_PORT", port)
+        ps = read_ssd(str(ssp)).system.parameterBindings[0].parameterValues[0]
+        # LQI (the SSP's default controller is LQ-RVI, which simulate_ssp's Jacobi delay slows).
+        for p in ps.parameters:
+            if p.name == "controller.controller":
+                p.value = str(item("LqRviController", "controller", "lqi"))
+        # The test machine's timing allowances (as in the runner tests above).
+        for name, value in [("arm_delay", 0.05), ("comm_timeout", 0.5), ("max_lateness", 0.5),
+                            ("rig_watchdog_ms", 400)]:
+            ps.parameters.append(Parameter(name=f"plant.{name}", type="Real", value=str(value)))
+        t0 = time.monotonic()
+        res = simulate_ssp(str(ssp), stop_time=4.0, step_size=0.002, parameter_set=ps)
+        wall = time.monotonic() - t0
+    finally:
+        sim.terminate()
+        sim.wait()
+    assert wall >= 4.0, f"paced to real time ({wall:.2f} s for 4 s)"
+    theta = res["plant.theta"]
+    assert len(theta) >= 1999
+    # Scenario A's +60 deg step: the arm has risen well off its rest position.
+    assert theta[-1] > 0.3, theta[-1]

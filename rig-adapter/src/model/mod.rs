@@ -428,6 +428,19 @@ impl RigAdapter {
                 faults::check_status(&self.params, &tlm, self.last_t_us, self.armed).map_err(|f| self.fail(f))?;
             }
         }
+        // A master that comes back late (the start of this step is already past max_lateness)
+        // gets STOP, not one more command computed from a stale state.
+        if self.params.realtime {
+            let late = self.pacer.lateness(t, self.params.realtime_factor);
+            if late > self.params.max_lateness {
+                let max = self.params.max_lateness;
+                return Err(self.stop_with(RigFault::Error(format!(
+                    "the master is too slow: this step starts {:.1} ms behind real time (max_lateness = {max} s); \
+                     motors stopped",
+                    late * 1e3
+                ))));
+            }
+        }
         let u = self.inputs.u + self.inputs.u_dist;
         if !u.is_finite() {
             return Err(self.stop_with(RigFault::Error(format!("u = {u} is not finite: motors stopped"))));
