@@ -8,6 +8,7 @@ mod master;
 mod package;
 mod run;
 mod ssp;
+mod study;
 mod tune;
 
 use std::path::PathBuf;
@@ -80,6 +81,19 @@ enum Cmd {
     Tune(TuneArgs),
     /// Table 3: Ka, alpha_max and delta_max at +-10 %, experiment A, beside the article.
     Sensitivity(SensitivityArgs),
+    /// Does the rate-varying integral help? Tuned LQI against tuned LQ-RVI on the linear and
+    /// the rig-like plant under each reading of Eq. 37 (out/study: study.md, study.json, study.png).
+    Study {
+        /// The small variant (the test suite's): a few trials per search, A and D, two friction levels.
+        #[arg(long)]
+        quick: bool,
+        /// Folder of the packaged FMUs.
+        #[arg(long, default_value = "dist")]
+        dist: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/study")]
+        out: PathBuf,
+    },
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
     Xml {
         /// Overwrite modelDescription/<Name>.xml with the generated XML.
@@ -109,6 +123,11 @@ struct RunArgs {
     /// The plant: the AeroPendulum model, or the rig through RigAdapter.
     #[arg(long, value_enum, default_value = "model")]
     plant: PlantChoice,
+    /// The model's options: linear (Eq. 10), or rig-like (SPEC.md section 3: sin gravity,
+    /// friction and stiction, dead zone, 2400-count encoder with a dirty derivative, and one
+    /// sample of delay, so the Jacobi master).
+    #[arg(long, value_enum, default_value = "linear")]
+    plant_model: run::presets::PlantModel,
     /// The rig's serial device (with --plant rig), e.g. the path rig-emulator prints.
     #[arg(long)]
     port: Option<String>,
@@ -135,6 +154,9 @@ struct ModelArgs {
     /// Reading of Eq. 37 (the controller's rvi_form items).
     #[arg(long, default_value = "recursive", value_parser = item_parser(run::presets::RviForm::names()))]
     rvi_form: String,
+    /// The plant model's options (see `run --help`).
+    #[arg(long, value_enum, default_value = "linear")]
+    plant_model: run::presets::PlantModel,
     /// Folder of the packaged FMUs.
     #[arg(long, default_value = "dist")]
     dist: PathBuf,
@@ -166,6 +188,10 @@ struct TuneArgs {
     /// Skip the A-F comparison of the tuned LQ-RVI against LQI.
     #[arg(long)]
     no_compare: bool,
+    /// Compare against an LQI tuned by the same search with the same budget (Q and R only),
+    /// instead of the preset's untuned LQI.
+    #[arg(long)]
+    fair: bool,
     /// Output folder.
     #[arg(long, default_value = "out/tune")]
     out: PathBuf,
@@ -200,9 +226,11 @@ fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOption
         rvi_form: item(&m.rvi_form)?,
         master: run::cosim::Master::GaussSeidel,
         plant_fmu: dist.join("AeroPendulum.fmu"),
+        plant_model: m.plant_model,
         plant_extra: vec![],
         plant_strings: vec![],
         lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&m.controller_set)?,
+        lqi_extra: vec![],
         dist,
         duration: run::DURATION,
     })
@@ -268,7 +296,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 threshold: a.threshold,
             };
             let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
-            tune::tune(&base, limits, &out, !a.no_compare)
+            tune::tune(&base, limits, &out, !a.no_compare, a.fair)
+        }
+        Cmd::Study { quick, dist, out } => {
+            let dist = if dist.is_absolute() { dist } else { root.join(dist) };
+            let out = if out.is_absolute() { out } else { root.join(out) };
+            study::study(&study::StudyOptions { quick, dist }, &out)
         }
         Cmd::Sensitivity(a) => {
             let base = model_options(&root, &a.model)?;
@@ -285,9 +318,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 rvi_form: run::presets::RviForm::Recursive,
                 master: run::cosim::Master::GaussSeidel,
                 plant_fmu: dist.join("AeroPendulum.fmu"),
+                plant_model: run::presets::PlantModel::Linear,
                 plant_extra: vec![],
                 plant_strings: vec![],
                 lqrvi_extra: vec![],
+                lqi_extra: vec![],
                 dist,
                 duration: run::DURATION,
             };
@@ -367,12 +402,14 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         rvi_form: item(&args.rvi_form)?,
         master: args.master,
         plant_fmu,
+        plant_model: args.plant_model,
         plant_extra: match args.plant {
             PlantChoice::Model => start_values::<vtol_fmi::plant::AeroPendulum>(&args.plant_set)?,
             PlantChoice::Rig => start_values::<rig_adapter::model::RigAdapter>(&args.plant_set)?,
         },
         plant_strings,
         lqrvi_extra: vec![],
+        lqi_extra: vec![],
         dist,
         duration: args.duration,
     };

@@ -2,8 +2,11 @@
 # Compiles the sketch for the ATmega328P with avr-gcc and avr-libc (Debian gcc-avr,
 # avr-libc), as the Arduino IDE would: the .ino as C++, the protocol as C, plus a main().
 set -euo pipefail
-cd "$(dirname "$0")"
 out=${1:-$(mktemp -d)}
+# The output folder may be relative to the caller and may not exist yet.
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+cd "$(dirname "$0")"
 flags=(-mmcu=atmega328p -DF_CPU=16000000UL -Os -Wall -Wextra -Werror -Irig_firmware)
 avr-gcc "${flags[@]}" -std=c99 -c rig_firmware/rig_protocol.c -o "$out/rig_protocol.o"
 avr-g++ "${flags[@]}" -x c++ -c avr_main.c -o "$out/avr_main.o"

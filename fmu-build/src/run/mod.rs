@@ -37,6 +37,9 @@ pub struct RunOptions {
     pub master: Master,
     /// The plant FMU (AeroPendulum, or RigAdapter).
     pub plant_fmu: PathBuf,
+    /// The plant model's options (and, for the rig-like plant, the controller's sensor path
+    /// and the master's delay).
+    pub plant_model: presets::PlantModel,
     /// Start values for the plant beyond the preset.
     pub plant_extra: Vec<(String, f64)>,
     /// String start values for the plant (the rig's port).
@@ -44,6 +47,8 @@ pub struct RunOptions {
     /// Start values for the LQ-RVI controller after the preset's (tuned or perturbed
     /// parameters; the LQI baseline keeps the preset).
     pub lqrvi_extra: Vec<(String, f64)>,
+    /// Start values for the LQI controller after the preset's (a tuned LQI).
+    pub lqi_extra: Vec<(String, f64)>,
     /// Folder of the packaged FMUs.
     pub dist: PathBuf,
     /// Length of each run, s.
@@ -112,19 +117,21 @@ pub fn run_one(
     // resolves the initial values and ends initialisation (Loop::initialize).
     signals.enter(0.0, stop, &presets::signal_params(&scenario), &[])?;
     let mut ctrl_params = presets::controller_params(opts.preset, controller, opts.rvi_form);
-    if controller == Controller::LqRvi {
-        ctrl_params.extend(opts.lqrvi_extra.iter().map(|(k, v)| (k.as_str(), *v)));
-    }
+    ctrl_params.extend(opts.plant_model.controller_params());
+    let extra = if controller == Controller::LqRvi { &opts.lqrvi_extra } else { &opts.lqi_extra };
+    ctrl_params.extend(extra.iter().map(|(k, v)| (k.as_str(), *v)));
     ctrl.enter(0.0, stop, &ctrl_params, &[])?;
     let mut plant_params = presets::plant_params(opts.preset, &scenario);
+    plant_params.extend(opts.plant_model.plant_params());
     plant_params.retain(|(name, _)| plant.has(name));
     let extra: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();
     plant_params.extend(extra);
     let strings: Vec<(&str, &str)> = opts.plant_strings.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
     plant.enter(0.0, stop, &plant_params, &strings)?;
     let closed_loop = Loop::new(&signals, &ctrl, &plant)?;
-    closed_loop.initialize(opts.master)?;
-    let trace = closed_loop.run(opts.master, STEP, n, on_step)?;
+    let master = opts.plant_model.master(opts.master);
+    closed_loop.initialize(master)?;
+    let trace = closed_loop.run(master, STEP, n, on_step)?;
     for inst in [&signals, &ctrl, &plant] {
         inst.terminate();
     }

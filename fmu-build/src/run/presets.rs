@@ -17,6 +17,74 @@ pub enum Preset {
     Table1,
 }
 
+/// Which plant the loop closes around (SPEC.md section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum PlantModel {
+    /// The linear model of Eq. 10, exact sensor, no delay (the reproduction's plant).
+    #[default]
+    Linear,
+    /// SPEC.md's rig-like plant: sin gravity, Coulomb friction tau_c = 0.03 N m and Karnopp
+    /// stiction tau_s = 0.05 N m, a 0.5 V motor dead zone, the controller reading a 2400
+    /// counts/rev encoder through a dirty derivative (tau = 20 ms, twice), and one sample of
+    /// computation and transport delay, which is what the Jacobi master gives (u computed at
+    /// t_k from the outputs at t_k reaches the plant's input for the step after t_k + T).
+    RigLike,
+}
+
+/// The rig-like plant's friction (N m), dead zone (V), counts per revolution, filter (s).
+pub const RIG_LIKE_TAU_C: f64 = 0.03;
+/// See RIG_LIKE_TAU_C.
+pub const RIG_LIKE_TAU_S: f64 = 0.05;
+/// See RIG_LIKE_TAU_C.
+pub const RIG_LIKE_V_DB: f64 = 0.5;
+/// See RIG_LIKE_TAU_C.
+pub const RIG_LIKE_CPR: f64 = 2400.0;
+/// See RIG_LIKE_TAU_C.
+pub const RIG_LIKE_TAU: f64 = 0.02;
+
+impl PlantModel {
+    /// The word the command line and the reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantModel::Linear => "linear",
+            PlantModel::RigLike => "rig-like",
+        }
+    }
+
+    /// The plant's start values for this model (after the preset's).
+    pub fn plant_params(self) -> Vec<(&'static str, f64)> {
+        match self {
+            PlantModel::Linear => vec![],
+            PlantModel::RigLike => vec![
+                ("gravity", f64::from(vtol_fmi::plant::params::GravityModel::Sin.item())),
+                ("tau_c", RIG_LIKE_TAU_C),
+                ("tau_s", RIG_LIKE_TAU_S),
+                ("v_db", RIG_LIKE_V_DB),
+            ],
+        }
+    }
+
+    /// The controller's start values for this model (its sensor path), for both laws.
+    pub fn controller_params(self) -> Vec<(&'static str, f64)> {
+        match self {
+            PlantModel::Linear => vec![],
+            PlantModel::RigLike => vec![
+                ("encoder_cpr", RIG_LIKE_CPR),
+                ("derivative_source", f64::from(vtol_fmi::controller::params::MeasuredDerivative::Dirty.item())),
+                ("tau", RIG_LIKE_TAU),
+            ],
+        }
+    }
+
+    /// The master that gives this model's delay: the rig-like plant's one sample is Jacobi's.
+    pub fn master(self, chosen: super::cosim::Master) -> super::cosim::Master {
+        match self {
+            PlantModel::Linear => chosen,
+            PlantModel::RigLike => super::cosim::Master::Jacobi,
+        }
+    }
+}
+
 /// Which law: the model's own enumeration (its item names are the command line's words).
 pub use vtol_fmi::controller::law::ControllerKind as Controller;
 /// Which reading of Eq. 37: the model's own enumeration.

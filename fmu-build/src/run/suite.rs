@@ -33,15 +33,35 @@ pub const KNOWN_REASONS: &str = "## Why rows differ from the article\n\n\
   define its band. U_ms excludes the D pulses (they are added after the controller).\n";
 
 fn header(opts: &RunOptions) -> String {
-    let master = match opts.master {
+    let master = match opts.plant_model.master(opts.master) {
         Master::GaussSeidel => "gauss-seidel",
         Master::Jacobi => "jacobi",
     };
     format!(
-        "preset {}, master {master}, rvi form {}, plant {}",
+        "preset {}, plant model {}, master {master}, rvi form {}, plant {}",
         opts.preset.name(),
+        opts.plant_model.name(),
         opts.rvi_form.name(),
         opts.plant_fmu.file_name().map_or("?".into(), |f| f.to_string_lossy().into_owned())
+    )
+}
+
+/// The fair study's verdict and a link to it, when `fmu-build study` has written one beside
+/// this report (out/study/study.json); else nothing.
+fn study_link(out: &Path) -> String {
+    let Ok(text) = fs::read_to_string(out.join("study").join("study.json")) else { return String::new() };
+    let Ok(doc) = serde_json::from_str::<serde_json::Value>(&text) else { return String::new() };
+    let lines = doc["conclusion"].as_array().cloned().unwrap_or_default();
+    let verdict = lines
+        .iter()
+        .filter_map(|l| l["text"].as_str())
+        .find(|t| t.starts_with("Verdict"))
+        .unwrap_or("(the study has no verdict)");
+    let quick =
+        if doc["quick"].as_bool() == Some(true) { " (the quick variant: too few trials to conclude)" } else { "" };
+    format!(
+        "\n## Does the rate-varying integral help? The fair study{quick}\n\nThe tables above compare the preset \
+         gains, as printed. Tuned against tuned ([study/study.md](study/study.md)): {verdict}\n"
     )
 }
 
@@ -82,7 +102,9 @@ pub fn run_suite(opts: &RunOptions, out: &Path) -> Result<(), String> {
         fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
     };
     write("metrics.json", output::metrics_json(&results))?;
-    write("report.md", report::report(&results, &header, &opts.scenarios, KNOWN_REASONS, opts.source()))?;
+    let mut md = report::report(&results, &header, &opts.scenarios, KNOWN_REASONS, opts.source());
+    md.push_str(&study_link(out));
+    write("report.md", md)?;
     println!(
         "{} runs of {} s at 500 Hz simulated in {:.2} s (all outputs written in {:.2} s) -> {}",
         results.len(),

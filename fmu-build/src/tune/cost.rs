@@ -23,12 +23,79 @@ pub fn lqrvi_values(kt: f64, p: &[f64; 8]) -> Vec<(String, f64)> {
     v
 }
 
-/// The run options of a trial with parameters `p` (`trial` names the scenario and controller).
-pub fn trial_options(base: &RunOptions, p: &[f64; 8]) -> RunOptions {
+/// What a trial costs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CostKind {
+    /// Eq. 40, J_e (deg^2 s + V^2 s): the article's.
+    Eq40,
+    /// Settling and overshoot: J_so = t_s + OS / 6 deg (s; 6 deg of overshoot weighs as 1 s of
+    /// settling), with t_s the 2 % settling time of the trial's step, or the trial's length
+    /// plus the final error in degrees when it never settles.
+    SettleOvershoot,
+}
+
+impl CostKind {
+    /// The name reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            CostKind::Eq40 => "J_e (Eq. 40)",
+            CostKind::SettleOvershoot => "J_so (settling + overshoot)",
+        }
+    }
+
+    /// The cost of a trial's result.
+    pub fn of(self, r: &crate::run::RunResult) -> f64 {
+        match self {
+            CostKind::Eq40 => cost(&r.trace),
+            CostKind::SettleOvershoot => {
+                let os = r.metrics.os.unwrap_or(0.0);
+                let ts = r.metrics.t_s.unwrap_or_else(|| {
+                    let (th, re) = (r.trace.column("theta"), r.trace.column("theta_ref"));
+                    let last = th.len().min(re.len()).saturating_sub(1);
+                    let e = th.get(last).zip(re.get(last)).map_or(0.0, |(t, r)| (r - t).to_degrees().abs());
+                    TRIAL_SECONDS + e
+                });
+                ts + os / 6.0
+            }
+        }
+    }
+}
+
+/// What one search tunes: which controller, which parameters over which ranges, which cost.
+#[derive(Debug, Clone)]
+pub struct Tuning {
+    /// The law the trials run (the LQI ignores Ka, alpha_max, delta_max).
+    pub controller: Controller,
+    /// The searched parameters and the fixed ones.
+    pub space: super::space::Space,
+    /// The cost.
+    pub cost: CostKind,
+    /// The start point (evaluated first; the threshold is relative to its cost).
+    pub start: [f64; 8],
+    /// Points evaluated after the start, before the coarse sample (e.g. "no RVI").
+    pub given: Vec<[f64; 8]>,
+}
+
+impl Tuning {
+    /// Section 4's: LQ-RVI, all eight parameters, J_e, from the article's start.
+    pub fn article() -> Tuning {
+        Tuning {
+            controller: Controller::LqRvi,
+            space: super::space::Space::article(),
+            cost: CostKind::Eq40,
+            start: super::space::START,
+            given: vec![],
+        }
+    }
+}
+
+/// The run options of a trial of `controller` with parameters `p`.
+pub fn trial_options_for(base: &RunOptions, controller: Controller, p: &[f64; 8]) -> RunOptions {
     let mut o = base.clone();
     o.duration = TRIAL_SECONDS;
     // After the user's --controller-set values: the trial's own take precedence.
-    o.lqrvi_extra.extend(lqrvi_values(base.preset.kt(), p));
+    let extra = if controller == Controller::LqRvi { &mut o.lqrvi_extra } else { &mut o.lqi_extra };
+    extra.extend(lqrvi_values(base.preset.kt(), p));
     o
 }
 
@@ -41,11 +108,13 @@ pub fn cost(trace: &Trace) -> f64 {
     (0..n).map(|k| ((r[k] - th[k]).to_degrees().powi(2) + u[k].powi(2)) * STEP).sum()
 }
 
-/// The cost of parameters `p` (FAILED if the co-simulation fails).
-pub fn trial(archives: &Archives, base: &RunOptions, p: &[f64; 8]) -> f64 {
-    match run_one(archives, &trial_options(base, p), ScenarioId::A, Controller::LqRvi, |_| {}) {
+/// The cost of a trial of `tuning`'s controller with parameters `p` (FAILED if the
+/// co-simulation fails).
+pub fn trial_for(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> f64 {
+    let opts = trial_options_for(base, tuning.controller, p);
+    match run_one(archives, &opts, ScenarioId::A, tuning.controller, |_| {}) {
         Ok(r) => {
-            let j = cost(&r.trace);
+            let j = tuning.cost.of(&r);
             if j.is_finite() {
                 j
             } else {

@@ -57,9 +57,23 @@ fn summary(o: &Outcome, header: &str, seconds: f64) -> String {
     s
 }
 
+/// The warning for an optimum that switched the modulator off: with alpha_max near 0, m = 1
+/// and the "tuned LQ-RVI" is an LQI with other gains (Ka then only adds the braking term).
+pub fn modulator_off_warning(p: &[f64; 8]) -> Option<String> {
+    (p[6] < 0.01).then(|| {
+        format!(
+            "warning: the optimum switched the modulator off (alpha_max = {:.4}, so m = 1 for every error rate): \
+             this tuned LQ-RVI is an LQI with retuned Q and R{}; compare it with a tuned LQI (--fair, or `fmu-build study`)",
+            p[6],
+            if p[5] < 0.01 { " and no braking term (Ka = 0)" } else { "" }
+        )
+    })
+}
+
 /// Runs the search, writes the history and the best parameters, then (if `compare`) runs
-/// A-F with the tuned LQ-RVI against the preset's LQI in the Table 2 format.
-pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool) -> Result<(), String> {
+/// A-F with the tuned LQ-RVI against the preset's LQI, or (with `fair`) against an LQI tuned
+/// by the same search with the same budget, in the Table 2 format, and says which.
+pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: bool) -> Result<(), String> {
     fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let header = format!("preset {}, {:?}", base.preset.name(), base.rvi_form);
     let started = Instant::now();
@@ -67,10 +81,14 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool) -> Res
     let seconds = started.elapsed().as_secs_f64();
     history::write_csv(&out.join("history.csv"), &outcome.trials)?;
     history::plot(&out.join("history.png"), &outcome.trials, outcome.threshold)?;
-    let text = summary(&outcome, &header, seconds);
+    let mut text = summary(&outcome, &header, seconds);
+    let best = outcome.best().ok_or("no trial ran")?;
+    if let Some(w) = modulator_off_warning(&best.params) {
+        eprintln!("{w}");
+        let _ = writeln!(text, "\n**{w}**");
+    }
     print!("{text}");
     write(&out.join("tune.md"), &text)?;
-    let best = outcome.best().ok_or("no trial ran")?;
     let params: serde_json::Map<String, serde_json::Value> =
         NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), serde_json::json!(v))).collect();
     let json = serde_json::json!({
@@ -86,7 +104,28 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool) -> Res
         opts.controllers = vec![Controller::Lqi, Controller::LqRvi];
         opts.duration = crate::run::DURATION;
         opts.lqrvi_extra.extend(cost::lqrvi_values(base.preset.kt(), &best.params));
-        println!("\nThe tuned LQ-RVI against the preset's LQI, A-F (60 s each):\n");
+        let label = if fair {
+            let lqi = cost::Tuning {
+                controller: Controller::Lqi,
+                space: space::Space { free: space::QR.to_vec(), ..space::Space::article() },
+                ..cost::Tuning::article()
+            };
+            let o = search::search_with(base, limits, &lqi, None)?;
+            let b = o.best().ok_or("no LQI trial ran")?;
+            println!(
+                "LQI tuned by the same search ({} trials): J_e {:.4e} (the tuned LQ-RVI: {:.4e}, {:.1} % lower)",
+                o.trials.len(),
+                b.cost,
+                best.cost,
+                100.0 * (1.0 - best.cost / b.cost)
+            );
+            opts.lqi_extra.extend(cost::lqrvi_values(base.preset.kt(), &b.params));
+            "LQI and LQ-RVI both tuned (same search, same budget, same cost)".to_string()
+        } else {
+            "the tuned LQ-RVI against the preset's LQI (not tuned: use --fair to tune it too)".to_string()
+        };
+        println!("\nA-F (60 s each), the LQI column and the LQ-RVI column: {label}\n");
+        write(&out.join("compare.md"), &format!("Columns: {label}.\n"))?;
         crate::run::suite::run_suite(&opts, &out.join("compare"))?;
     }
     Ok(())

@@ -10,8 +10,8 @@ use argmin::solver::neldermead::NelderMead;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use super::cost::{trial, FAILED};
-use super::space::{from_unit, halton, to_unit, START};
+use super::cost::{trial_for, Tuning, FAILED};
+use super::space::halton;
 use crate::run::{Archives, RunOptions};
 
 /// One co-simulation of the search.
@@ -62,6 +62,9 @@ impl Outcome {
 /// The shared record and budget of every search thread.
 struct Recorder<'a> {
     base: &'a RunOptions,
+    tuning: &'a Tuning,
+    /// A bar shared with other searches (the study's): advanced by one per trial.
+    shared: bool,
     trials: Mutex<Vec<Trial>>,
     k_max: usize,
     threshold: Mutex<f64>,
@@ -78,8 +81,8 @@ impl Recorder<'_> {
                 return None;
             }
         }
-        let params = from_unit(x);
-        let cost = trial(archives, self.base, &params);
+        let params = self.tuning.space.params(x);
+        let cost = trial_for(archives, self.base, self.tuning, &params);
         let mut t = self.trials.lock().ok()?;
         if t.len() >= self.k_max {
             return None;
@@ -90,8 +93,12 @@ impl Recorder<'_> {
         if best <= self.threshold.lock().map(|v| *v).unwrap_or(0.0) {
             self.done.store(true, Ordering::SeqCst);
         }
-        self.bar.set_position(t.len() as u64);
-        self.bar.set_message(format!("best J_e {best:.4e}"));
+        if self.shared {
+            self.bar.inc(1);
+        } else {
+            self.bar.set_position(t.len() as u64);
+            self.bar.set_message(format!("best J_e {best:.4e}"));
+        }
         Some(cost)
     }
 }
@@ -129,15 +136,34 @@ fn simplex(x0: &[f64]) -> Vec<Vec<f64>> {
     s
 }
 
-/// Runs the search over `base`'s preset and RVI form.
+/// Runs Section 4's search (LQ-RVI, all eight parameters, J_e) over `base`'s preset and RVI form.
 pub fn search(base: &RunOptions, limits: Limits) -> Result<Outcome, String> {
-    let bar = ProgressBar::new(limits.k_max as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} trials {elapsed} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    search_with(base, limits, &Tuning::article(), None)
+}
+
+/// Runs the search `tuning` describes; `bar`, when given, is shared with other searches and
+/// advanced by one per trial (else the search shows its own).
+pub fn search_with(
+    base: &RunOptions,
+    limits: Limits,
+    tuning: &Tuning,
+    bar: Option<&ProgressBar>,
+) -> Result<Outcome, String> {
+    let shared = bar.is_some();
+    let bar = bar.cloned().unwrap_or_else(|| {
+        let b = ProgressBar::new(limits.k_max as u64);
+        b.set_style(
+            ProgressStyle::with_template("{bar:30} {pos}/{len} trials {elapsed} {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let space = &tuning.space;
+    let dims = space.free.len();
     let rec = Recorder {
         base,
+        tuning,
+        shared,
         trials: Mutex::new(Vec::new()),
         k_max: limits.k_max.max(1),
         threshold: Mutex::new(f64::NEG_INFINITY),
@@ -145,7 +171,10 @@ pub fn search(base: &RunOptions, limits: Limits) -> Result<Outcome, String> {
         bar,
     };
     let archives = Archives::open(base)?;
-    let j0 = rec.evaluate(&archives, &to_unit(&START), "start").unwrap_or(FAILED);
+    let j0 = rec.evaluate(&archives, &space.unit(&tuning.start), "start").unwrap_or(FAILED);
+    for p in &tuning.given {
+        rec.evaluate(&archives, &space.unit(p), "given");
+    }
     let threshold = limits.threshold.unwrap_or(0.01 * j0);
     if let Ok(mut t) = rec.threshold.lock() {
         *t = threshold;
@@ -155,7 +184,7 @@ pub fn search(base: &RunOptions, limits: Limits) -> Result<Outcome, String> {
         || Archives::open(base),
         |a, k| match a {
             Ok(a) => {
-                rec.evaluate(a, &halton(k), "coarse");
+                rec.evaluate(a, &halton(k)[..dims], "coarse");
                 Ok(())
             }
             Err(e) => Err(e.clone()),
@@ -164,7 +193,7 @@ pub fn search(base: &RunOptions, limits: Limits) -> Result<Outcome, String> {
     // Nelder-Mead from the best distinct points, side by side.
     let mut ranked: Vec<Trial> = rec.trials.lock().map(|t| t.clone()).unwrap_or_default();
     ranked.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-    let starts: Vec<Vec<f64>> = ranked.iter().take(limits.starts.max(1)).map(|t| to_unit(&t.params)).collect();
+    let starts: Vec<Vec<f64>> = ranked.iter().take(limits.starts.max(1)).map(|t| space.unit(&t.params)).collect();
     let results: Vec<Result<(), String>> = starts
         .into_par_iter()
         .enumerate()
@@ -177,7 +206,9 @@ pub fn search(base: &RunOptions, limits: Limits) -> Result<Outcome, String> {
         })
         .collect();
     results.into_iter().collect::<Result<Vec<()>, String>>()?;
-    rec.bar.finish_and_clear();
+    if !shared {
+        rec.bar.finish_and_clear();
+    }
     let trials = rec.trials.into_inner().unwrap_or_default();
     let stopped = if trials.iter().any(|t| t.cost <= threshold) {
         format!("J_e reached the threshold {threshold:.4e}")

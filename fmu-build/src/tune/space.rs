@@ -16,25 +16,74 @@ pub const LOG_HI: f64 = 2.0;
 /// Upper end of Ka, alpha_max and delta_max.
 pub const RVI_HI: f64 = 10.0;
 
-/// Parameters from a point of the unit box (clamped into it).
-pub fn from_unit(x: &[f64]) -> [f64; 8] {
-    let mut p = [0.0; 8];
-    for (i, v) in p.iter_mut().enumerate() {
-        let u = x.get(i).copied().unwrap_or(0.0).clamp(0.0, 1.0);
-        *v = if i < 5 { 10f64.powf(LOG_LO + u * (LOG_HI - LOG_LO)) } else { u * RVI_HI };
-    }
-    p
+/// The indices of Q and R (log scale) and of the RVI terms (linear) in NAMES.
+pub const QR: [usize; 5] = [0, 1, 2, 3, 4];
+/// See QR.
+pub const RVI: [usize; 3] = [5, 6, 7];
+
+/// What a search varies: some of the eight parameters, each over its range (q and R on a log
+/// scale, the RVI terms linear), the others held at `fixed`. The optimiser sees the unit box
+/// of the free ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Space {
+    /// The varied parameters (indices into NAMES), in the order of the unit box's axes.
+    pub free: Vec<usize>,
+    /// The values of the others (and the defaults of the free ones).
+    pub fixed: [f64; 8],
+    /// Upper ends of Ka, alpha_max, delta_max (q and R: 1e-3..100 always).
+    pub rvi_hi: [f64; 3],
 }
 
-/// The point of the unit box for parameters.
-pub fn to_unit(p: &[f64; 8]) -> Vec<f64> {
-    p.iter()
-        .enumerate()
-        .map(|(i, &v)| {
-            let u = if i < 5 { (v.max(1e-300).log10() - LOG_LO) / (LOG_HI - LOG_LO) } else { v / RVI_HI };
-            u.clamp(0.0, 1.0)
-        })
-        .collect()
+/// The study's RVI ranges: Ka 0..20, alpha_max 0..50, delta_max 0..50, so that the article's
+/// published 8.18, 36.8 and 25.6 (outside its own stated 0..10) are inside.
+pub const STUDY_RVI_HI: [f64; 3] = [20.0, 50.0, 50.0];
+
+impl Space {
+    /// Section 4's search: all eight, RVI terms on 0..10, from the article's start.
+    pub fn article() -> Space {
+        Space { free: (0..8).collect(), fixed: START, rvi_hi: [RVI_HI; 3] }
+    }
+
+    /// The free parameters `free` over the study's ranges, the others at `fixed`.
+    pub fn study(free: &[usize], fixed: [f64; 8]) -> Space {
+        Space { free: free.to_vec(), fixed, rvi_hi: STUDY_RVI_HI }
+    }
+
+    fn hi(&self, i: usize) -> f64 {
+        if i < 5 {
+            LOG_HI
+        } else {
+            self.rvi_hi[i - 5]
+        }
+    }
+
+    /// Parameters from a point of the free parameters' unit box (clamped into it).
+    pub fn params(&self, x: &[f64]) -> [f64; 8] {
+        let mut p = self.fixed;
+        for (axis, &i) in self.free.iter().enumerate() {
+            let u = x.get(axis).copied().unwrap_or(0.0).clamp(0.0, 1.0);
+            p[i] = if i < 5 { 10f64.powf(LOG_LO + u * (LOG_HI - LOG_LO)) } else { u * self.hi(i) };
+        }
+        p
+    }
+
+    /// The point of the free parameters' unit box for parameters.
+    pub fn unit(&self, p: &[f64; 8]) -> Vec<f64> {
+        self.free
+            .iter()
+            .map(|&i| {
+                let v = p[i];
+                let u = if i < 5 { (v.max(1e-300).log10() - LOG_LO) / (LOG_HI - LOG_LO) } else { v / self.hi(i) };
+                u.clamp(0.0, 1.0)
+            })
+            .collect()
+    }
+
+    /// The free parameters that sit within 1 % of the box's edge at `p` (an optimum there
+    /// may lie outside the range).
+    pub fn on_bound(&self, p: &[f64; 8]) -> Vec<&'static str> {
+        self.free.iter().zip(self.unit(p)).filter(|(_, u)| *u <= 0.01 || *u >= 0.99).map(|(&i, _)| NAMES[i]).collect()
+    }
 }
 
 /// The `k`-th point of the 8-dimensional Halton sequence: a deterministic, evenly spread
@@ -61,6 +110,7 @@ mod tests {
 
     #[test]
     fn the_unit_map_round_trips_and_stays_in_range() {
+        let (from_unit, to_unit) = (|x: &[f64]| Space::article().params(x), |p: &[f64; 8]| Space::article().unit(p));
         let back = from_unit(&to_unit(&START));
         for (a, b) in back.iter().zip(START) {
             assert!((a - b).abs() <= 1e-12 * b.max(1.0), "{a} vs {b}");
@@ -69,6 +119,19 @@ mod tests {
         let hi = from_unit(&[1.0; 8]);
         assert!((lo[0] - 1e-3).abs() < 1e-15 && (hi[4] - 100.0).abs() < 1e-9 && hi[7] == 10.0 && lo[5] == 0.0);
         assert!(from_unit(&[2.0; 8])[0] <= 100.0 + 1e-9);
+    }
+
+    #[test]
+    fn a_subspace_varies_only_its_parameters_and_reports_bounds() {
+        let fixed = [2.0, 3.0, 4.0, 5.0, 0.5, 0.0, 0.0, 0.0];
+        let s = Space::study(&RVI, fixed);
+        let p = s.params(&[0.409, 0.736, 0.512]);
+        assert_eq!(p[..5], fixed[..5]);
+        assert!((p[5] - 8.18).abs() < 1e-12 && (p[6] - 36.8).abs() < 1e-12 && (p[7] - 25.6).abs() < 1e-12);
+        let back = s.unit(&p);
+        assert!((back[0] - 0.409).abs() < 1e-12 && (back[2] - 0.512).abs() < 1e-12);
+        assert_eq!(s.on_bound(&s.params(&[0.0, 0.5, 1.0])), vec!["Ka", "delta_max"]);
+        assert!(s.on_bound(&p).is_empty());
     }
 
     #[test]

@@ -1,0 +1,172 @@
+//! The conclusion, generated from study.json: each sentence carries the JSON pointers of the
+//! numbers it states, so a reader (and the test) can check every one.
+
+use serde_json::Value;
+
+/// One sentence of the conclusion and the study.json keys behind it.
+#[derive(Debug, Clone)]
+pub struct Sentence {
+    /// The text.
+    pub text: String,
+    /// JSON pointers into study.json.
+    pub keys: Vec<String>,
+}
+
+const FORMS: [&str; 3] = ["recursive", "output_modulation", "increment"];
+
+fn num(doc: &Value, key: &str) -> f64 {
+    doc.pointer(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
+}
+
+/// "12.3 % lower" or "4.5 % higher".
+fn lower(x: f64) -> String {
+    if x >= 0.0 {
+        format!("{x:.1} % lower")
+    } else {
+        format!("{:.1} % higher", -x)
+    }
+}
+
+fn reading(f: &str) -> &str {
+    match f {
+        "output_modulation" => "output modulation",
+        other => other,
+    }
+}
+
+/// The sentences, in reading order.
+pub fn sentences(doc: &Value) -> Vec<Sentence> {
+    let mut out = Vec::new();
+    let trials = doc.pointer("/budget/main/k_max").and_then(Value::as_u64).unwrap_or(0);
+    let mut best: Option<(f64, String, String)> = None;
+    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    for plant in &plants {
+        let p = format!("/plants/{plant}/readings");
+        let keys: Vec<String> = FORMS.iter().map(|f| format!("{p}/{f}/improvement_eq40_pct")).collect();
+        let parts: Vec<String> = FORMS
+            .iter()
+            .zip(&keys)
+            .map(|(f, k)| format!("{} under the {} reading", lower(num(doc, k)), reading(f)))
+            .collect();
+        out.push(Sentence {
+            text: format!(
+                "On the {plant} plant, tuned against tuned (J_e of Eq. 40, {trials} trials each, the same search): \
+                 the tuned LQ-RVI's J_e is {}, than the tuned LQI's.",
+                parts.join(", ")
+            ),
+            keys: keys.clone(),
+        });
+        let only: Vec<String> = FORMS.iter().map(|f| format!("{p}/{f}/rvi_only_removed_pct")).collect();
+        let parts: Vec<String> =
+            FORMS.iter().zip(&only).map(|(f, k)| format!("{:.1} % under {}", num(doc, k), reading(f))).collect();
+        out.push(Sentence {
+            text: format!(
+                "With the tuned LQI's Q and R fixed, the RVI terms alone (Ka, alpha_max, delta_max) remove {} of its \
+                 J_e on the {plant} plant (0 % means the best RVI is no RVI).",
+                parts.join(", ")
+            ),
+            keys: only.clone(),
+        });
+        let off: Vec<&str> = FORMS
+            .iter()
+            .copied()
+            .filter(|f| {
+                doc.pointer(&format!("{p}/{f}/lqrvi_eq40/modulator_off")).and_then(Value::as_bool) == Some(true)
+            })
+            .collect();
+        if !off.is_empty() {
+            out.push(Sentence {
+                text: format!(
+                    "On the {plant} plant the tuned LQ-RVI switched its modulator off (alpha_max at 0, m = 1) under {}: \
+                     what it gains over LQI there comes from other gains, not from a rate-varying integral.",
+                    off.iter().map(|f| reading(f)).collect::<Vec<_>>().join(" and ")
+                ),
+                keys: off.iter().map(|f| format!("{p}/{f}/lqrvi_eq40/modulator_off")).collect(),
+            });
+        }
+        let so: Vec<String> = FORMS.iter().map(|f| format!("{p}/{f}/improvement_so_pct")).collect();
+        let parts: Vec<String> =
+            FORMS.iter().zip(&so).map(|(f, k)| format!("{} under {}", lower(num(doc, k)), reading(f))).collect();
+        out.push(Sentence {
+            text: format!(
+                "With the second cost (settling time plus overshoot, each controller tuned for it), LQ-RVI's is {} on the \
+                 {plant} plant.",
+                parts.join(", ")
+            ),
+            keys: so,
+        });
+        for (f, k) in FORMS.iter().zip(&keys) {
+            let x = num(doc, k);
+            let modulated = !off.contains(f);
+            if modulated && best.as_ref().is_none_or(|b| x > b.0) {
+                best = Some((x, plant.clone(), (*f).to_string()));
+            }
+            let rows = doc.pointer(&format!("{p}/{f}/table2")).and_then(Value::as_array).cloned().unwrap_or_default();
+            let agree = rows.iter().filter(|r| r["same_direction"].as_bool() == Some(true)).count();
+            let judged = rows.iter().filter(|r| r["same_direction"].is_boolean()).count();
+            out.push(Sentence {
+                text: format!(
+                    "Table 2's direction (LQ-RVI better, as the article reports) holds in {agree} of {judged} rows for \
+                     the tuned pair on the {plant} plant under {}.",
+                    reading(f)
+                ),
+                keys: vec![format!("{p}/{f}/table2")],
+            });
+        }
+    }
+    if let Some(levels) = doc.pointer("/sweep/tau_s").and_then(Value::as_array) {
+        let n = levels.len();
+        if n >= 2 {
+            let top = levels.last().and_then(Value::as_f64).unwrap_or(f64::NAN);
+            for f in FORMS {
+                let k = format!("/sweep/improvement_eq40_pct/{f}");
+                let v: Vec<f64> = doc
+                    .pointer(&k)
+                    .and_then(Value::as_array)
+                    .map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
+                    .unwrap_or_default();
+                if v.len() == n {
+                    let (i, m) = v
+                        .iter()
+                        .enumerate()
+                        .fold((0, f64::NEG_INFINITY), |a, (i, &x)| if x > a.1 { (i, x) } else { a });
+                    let at = levels[i].as_f64().unwrap_or(f64::NAN);
+                    out.push(Sentence {
+                        text: format!(
+                            "Against friction on the rig-like plant (stiction 0 to {top} N m, Coulomb 0.6 of it), tuned \
+                             against tuned under {}: the improvement in J_e goes from {:.1} % to {:.1} % (largest {m:.1} % \
+                             at {at} N m).",
+                            reading(f),
+                            v[0],
+                            v[n - 1]
+                        ),
+                        keys: vec![k],
+                    });
+                }
+            }
+        }
+    }
+    if let Some((x, plant, f)) = best {
+        let key = format!("/plants/{plant}/readings/{f}/improvement_eq40_pct");
+        let only = format!("/plants/{plant}/readings/{f}/rvi_only_removed_pct");
+        let text = if x > 5.0 && num(doc, &only) > 1.0 {
+            format!(
+                "Verdict: the rate-varying integral helps where it is tuned as carefully as the LQI: under the {} reading \
+                 on the {plant} plant the tuned LQ-RVI lowers J_e by {x:.1} %, and the RVI terms alone remove {:.1} %.",
+                reading(&f),
+                num(doc, &only)
+            )
+        } else {
+            format!(
+                "Verdict: tuned against tuned, no reading on either plant lets LQ-RVI (with its modulator on) beat the \
+                 LQI by more than 5 % in J_e (the best: {} under the {} reading on the {plant} plant, the RVI terms alone \
+                 removing {:.1} %); the article's large improvements do not reproduce in a fair comparison.",
+                lower(x),
+                reading(&f),
+                num(doc, &only)
+            )
+        };
+        out.push(Sentence { text, keys: vec![key, only] });
+    }
+    out
+}

@@ -1,0 +1,285 @@
+//! `fmu-build study`: does the rate-varying integral help? Tuned LQI against tuned LQ-RVI
+//! (same search, same budget, same cost) on the linear and the rig-like plant under each
+//! reading of Eq. 37, the RVI terms alone on top of the tuned LQI, a second cost that weighs
+//! settling and overshoot, Table 2 rows of both tuned controllers, and the improvement against
+//! friction. Writes out/study/{study.md, study.json, study.png}; the conclusion is generated
+//! from the numbers, each sentence with the study.json keys behind it.
+
+mod conclusion;
+mod figure;
+mod report;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::{json, Value};
+use vtol_fmi::scenario::ScenarioId;
+
+use crate::run::output::rows;
+use crate::run::presets::{Controller, PlantModel, Preset, RviForm};
+use crate::run::{run_one, Archives, RunOptions};
+use crate::tune::cost::{lqrvi_values, CostKind, Tuning};
+use crate::tune::search::{search_with, Limits};
+use crate::tune::space::{Space, NAMES, QR, RVI, START};
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct StudyOptions {
+    /// The small variant for the test suite.
+    pub quick: bool,
+    /// Folder of the packaged FMUs.
+    pub dist: PathBuf,
+}
+
+/// Trials and coverage of one study.
+#[derive(Debug, Clone)]
+pub struct Budget {
+    /// Each main search: limits.
+    pub main: Limits,
+    /// Each search of the friction sweep.
+    pub sweep: Limits,
+    /// Friction levels of the sweep: stiction tau_s, N m (Coulomb tau_c = 0.6 tau_s, the
+    /// rig-like plant's ratio 0.03 / 0.05).
+    pub levels: Vec<f64>,
+    /// Scenarios of the Table 2 rows.
+    pub scenarios: Vec<ScenarioId>,
+}
+
+impl Budget {
+    /// The full study or the quick one.
+    pub fn new(quick: bool) -> Budget {
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        if quick {
+            Budget {
+                main: Limits { k_max: 10, coarse: 4, starts: 1, threshold: Some(0.0) },
+                sweep: Limits { k_max: 6, coarse: 3, starts: 1, threshold: Some(0.0) },
+                levels: vec![0.0, 0.1],
+                scenarios: vec![ScenarioId::A, ScenarioId::D],
+            }
+        } else {
+            Budget {
+                main: Limits { k_max: 200, coarse: 48, starts: cores, threshold: Some(0.0) },
+                sweep: Limits { k_max: 80, coarse: 24, starts: cores, threshold: Some(0.0) },
+                levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
+                scenarios: ScenarioId::ALL.to_vec(),
+            }
+        }
+    }
+}
+
+/// The run options of a case: calibrated preset, Gauss-Seidel (Jacobi for the rig-like
+/// plant, its delay), the AeroPendulum FMU.
+fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) -> RunOptions {
+    RunOptions {
+        scenarios: vec![ScenarioId::A],
+        controllers: vec![Controller::LqRvi],
+        preset: Preset::Calibrated,
+        rvi_form: form,
+        master: crate::run::cosim::Master::GaussSeidel,
+        plant_fmu: dist.join("AeroPendulum.fmu"),
+        plant_model: plant,
+        plant_extra: stiction.map_or_else(Vec::new, |s| vec![("tau_s".into(), s), ("tau_c".into(), 0.6 * s)]),
+        plant_strings: vec![],
+        lqrvi_extra: vec![],
+        lqi_extra: vec![],
+        dist: dist.to_path_buf(),
+        duration: crate::tune::cost::TRIAL_SECONDS,
+    }
+}
+
+/// The outcome of one search, as study.json records it.
+fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBar) -> Result<Value, String> {
+    let o = search_with(base, limits, tuning, Some(bar))?;
+    let best = o.best().ok_or("a search ran no trial")?;
+    let params: serde_json::Map<String, Value> =
+        NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), json!(v))).collect();
+    let given: Vec<Value> =
+        o.trials.iter().filter(|t| t.phase == "given").map(|t| json!({"params": t.params, "cost": t.cost})).collect();
+    Ok(json!({
+        "cost": best.cost,
+        "params": params,
+        "vector": best.params,
+        "start_cost": o.j0,
+        "trials": o.trials.len(),
+        "on_bound": tuning.space.on_bound(&best.params),
+        "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
+        "given": given,
+    }))
+}
+
+fn vector(v: &Value) -> [f64; 8] {
+    let mut p = [0.0; 8];
+    if let Some(a) = v["vector"].as_array() {
+        for (x, y) in p.iter_mut().zip(a) {
+            *x = y.as_f64().unwrap_or(0.0);
+        }
+    }
+    p
+}
+
+fn lqi_tuning(cost: CostKind) -> Tuning {
+    Tuning { controller: Controller::Lqi, space: Space::study(&QR, START), cost, start: START, given: vec![] }
+}
+
+fn lqrvi_tuning(cost: CostKind) -> Tuning {
+    Tuning {
+        controller: Controller::LqRvi,
+        space: Space::study(&(0..8).collect::<Vec<_>>(), START),
+        cost,
+        start: START,
+        given: vec![],
+    }
+}
+
+/// The RVI terms alone on the tuned LQI's Q and R: starts at the article's start values of
+/// the three, and also tries no RVI at all (Ka = alpha_max = 0: exactly the LQI) and the
+/// article's published values.
+fn rvi_only_tuning(lqi: &[f64; 8]) -> Tuning {
+    let mut off = *lqi;
+    off[5..].copy_from_slice(&[0.0, 0.0, 0.0]);
+    let mut article = *lqi;
+    article[5..].copy_from_slice(&[8.18, 36.8, 25.6]);
+    let mut start = *lqi;
+    start[5..].copy_from_slice(&START[5..]);
+    Tuning {
+        controller: Controller::LqRvi,
+        space: Space::study(&RVI, start),
+        cost: CostKind::Eq40,
+        start,
+        given: vec![off, article],
+    }
+}
+
+/// Table 2 rows of the tuned LQI against the tuned LQ-RVI.
+fn table2(base: &RunOptions, lqi: &[f64; 8], lqrvi: &[f64; 8], scenarios: &[ScenarioId]) -> Result<Value, String> {
+    let mut opts = base.clone();
+    opts.duration = crate::run::DURATION;
+    opts.lqi_extra = lqrvi_values(base.preset.kt(), lqi);
+    opts.lqrvi_extra = lqrvi_values(base.preset.kt(), lqrvi);
+    let archives = Archives::open(&opts)?;
+    let mut results = Vec::new();
+    for &id in scenarios {
+        for c in [Controller::Lqi, Controller::LqRvi] {
+            results.push(run_one(&archives, &opts, id, c, |_| {})?);
+        }
+    }
+    let mut out = Vec::new();
+    for &id in scenarios {
+        for row in rows(&results, id) {
+            let (sim, paper) = (row.sim_improvement(), row.paper_improvement());
+            out.push(json!({
+                "scenario": id.letter().to_string(),
+                "metric": row.metric.key(),
+                "unit": row.metric.unit(),
+                "lqi": row.lqi,
+                "lqrvi": row.lqrvi,
+                "improvement_pct": sim,
+                "paper_improvement_pct": paper,
+                "same_direction": sim.zip(paper).map(|(s, p)| s.signum() == p.signum() && s.abs() > 1e-9),
+            }));
+        }
+    }
+    Ok(Value::Array(out))
+}
+
+fn improvement(lqi: f64, rvi: f64) -> f64 {
+    100.0 * (lqi - rvi) / lqi
+}
+
+/// Runs the study and writes `out/{study.md, study.json, study.png}`.
+pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let budget = Budget::new(opts.quick);
+    let started = Instant::now();
+    let plants = [PlantModel::Linear, PlantModel::RigLike];
+    let forms = RviForm::ALL;
+    // Searches: per plant 2 LQI and per reading 2 LQ-RVI and 1 RVI-only; the sweep 1 LQI and
+    // one LQ-RVI per reading at each level.
+    let main_searches = plants.len() * (2 + 3 * forms.len());
+    let sweep_searches = budget.levels.len() * (1 + forms.len());
+    let total = main_searches * budget.main.k_max + sweep_searches * budget.sweep.k_max;
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} trials {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut plants_json = serde_json::Map::new();
+    for plant in plants {
+        bar.set_message(format!("{} plant", plant.name()));
+        let lqi_base = base(&opts.dist, plant, RviForm::Recursive, None);
+        let lqi = searched(&lqi_base, budget.main, &lqi_tuning(CostKind::Eq40), &bar)?;
+        let lqi_so = searched(&lqi_base, budget.main, &lqi_tuning(CostKind::SettleOvershoot), &bar)?;
+        let lqi_p = vector(&lqi);
+        let mut readings = serde_json::Map::new();
+        for &form in forms {
+            bar.set_message(format!("{} plant, {}", plant.name(), form.name()));
+            let b = base(&opts.dist, plant, form, None);
+            let rvi = searched(&b, budget.main, &lqrvi_tuning(CostKind::Eq40), &bar)?;
+            let rvi_so = searched(&b, budget.main, &lqrvi_tuning(CostKind::SettleOvershoot), &bar)?;
+            let only = searched(&b, budget.main, &rvi_only_tuning(&lqi_p), &bar)?;
+            let (j_lqi, j_rvi) = (lqi["cost"].as_f64().unwrap_or(f64::NAN), rvi["cost"].as_f64().unwrap_or(f64::NAN));
+            let (s_lqi, s_rvi) =
+                (lqi_so["cost"].as_f64().unwrap_or(f64::NAN), rvi_so["cost"].as_f64().unwrap_or(f64::NAN));
+            let j_only = only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi);
+            let table = table2(&b, &lqi_p, &vector(&rvi), &budget.scenarios)?;
+            readings.insert(
+                form.name().to_string(),
+                json!({
+                    "lqrvi_eq40": rvi,
+                    "lqrvi_so": rvi_so,
+                    "rvi_only": only,
+                    "improvement_eq40_pct": improvement(j_lqi, j_rvi),
+                    "improvement_so_pct": improvement(s_lqi, s_rvi),
+                    "rvi_only_removed_pct": improvement(j_lqi, j_only),
+                    "table2": table,
+                }),
+            );
+        }
+        plants_json.insert(plant.name().to_string(), json!({"lqi_eq40": lqi, "lqi_so": lqi_so, "readings": readings}));
+    }
+    let mut sweep = serde_json::Map::new();
+    let mut lqi_costs = Vec::new();
+    let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
+    for &level in &budget.levels {
+        bar.set_message(format!("friction sweep, tau_s = {level} N m"));
+        let b = base(&opts.dist, PlantModel::RigLike, RviForm::Recursive, Some(level));
+        let lqi = searched(&b, budget.sweep, &lqi_tuning(CostKind::Eq40), &bar)?;
+        let j_lqi = lqi["cost"].as_f64().unwrap_or(f64::NAN);
+        lqi_costs.push(j_lqi);
+        for (i, form) in forms.iter().enumerate() {
+            let bf = base(&opts.dist, PlantModel::RigLike, *form, Some(level));
+            let rvi = searched(&bf, budget.sweep, &lqrvi_tuning(CostKind::Eq40), &bar)?;
+            per_form[i].push(improvement(j_lqi, rvi["cost"].as_f64().unwrap_or(f64::NAN)));
+        }
+    }
+    bar.finish_and_clear();
+    sweep.insert("tau_s".into(), json!(budget.levels));
+    sweep.insert("tau_c".into(), json!(budget.levels.iter().map(|s| 0.6 * s).collect::<Vec<_>>()));
+    sweep.insert("lqi_cost".into(), json!(lqi_costs));
+    let improvements: serde_json::Map<String, Value> =
+        forms.iter().zip(&per_form).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
+    sweep.insert("improvement_eq40_pct".into(), Value::Object(improvements));
+    let mut doc = json!({
+        "quick": opts.quick,
+        "seconds": started.elapsed().as_secs_f64(),
+        "budget": {
+            "main": {"k_max": budget.main.k_max, "coarse": budget.main.coarse, "starts": budget.main.starts},
+            "sweep": {"k_max": budget.sweep.k_max, "coarse": budget.sweep.coarse, "starts": budget.sweep.starts},
+            "trial": "experiment A, +60 deg, 40 s, calibrated preset, Riccati gains on the calibrated Kt",
+        },
+        "ranges": {"q_and_R": [1e-3, 100.0], "Ka": [0.0, 20.0], "alpha_max": [0.0, 50.0], "delta_max": [0.0, 50.0]},
+        "costs": {"eq40": CostKind::Eq40.name(), "so": CostKind::SettleOvershoot.name()},
+        "plants": plants_json,
+        "sweep": sweep,
+    });
+    let conclusion = conclusion::sentences(&doc);
+    doc["conclusion"] = json!(conclusion.iter().map(|s| json!({"text": s.text, "keys": s.keys})).collect::<Vec<_>>());
+    figure::plot(&out.join("study.png"), &doc)?;
+    let md = report::markdown(&doc, &conclusion);
+    std::fs::write(out.join("study.md"), &md).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;
+    print!("{md}");
+    println!("wrote {}/{{study.md, study.json, study.png}} in {:.1} s", out.display(), started.elapsed().as_secs_f64());
+    Ok(())
+}

@@ -1,0 +1,141 @@
+//! study.md from study.json: what was compared, the tuned-against-tuned tables, the Table 2
+//! rows, the sweep, the figure and the generated conclusion.
+
+use std::fmt::Write as _;
+
+use serde_json::Value;
+
+use super::conclusion::Sentence;
+
+const FORMS: [&str; 3] = ["recursive", "output_modulation", "increment"];
+
+fn f(v: &Value) -> String {
+    v.as_f64().map_or("-".into(), |x| {
+        if x.abs() >= 1e4 || (x != 0.0 && x.abs() < 1e-2) {
+            format!("{x:.3e}")
+        } else {
+            format!("{x:.3}")
+        }
+    })
+}
+
+fn pct(v: &Value) -> String {
+    v.as_f64().map_or("-".into(), |x| format!("{x:.1}"))
+}
+
+fn params(v: &Value, names: &[&str]) -> String {
+    names.iter().map(|n| format!("{n} {}", f(&v["params"][*n]))).collect::<Vec<_>>().join(", ")
+}
+
+fn bounds(v: &Value) -> String {
+    let b: Vec<&str> =
+        v["on_bound"].as_array().map(|a| a.iter().filter_map(Value::as_str).collect()).unwrap_or_default();
+    if b.is_empty() {
+        "none".into()
+    } else {
+        b.join(", ")
+    }
+}
+
+/// The markdown of the study.
+pub fn markdown(doc: &Value, conclusion: &[Sentence]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Does the rate-varying integral help? Tuned LQI against tuned LQ-RVI\n");
+    let _ = writeln!(
+        s,
+        "Every controller below is tuned by the same search (Halton coarse sample, then Nelder-Mead) with the same \
+         budget ({} trials per search{}) and the same cost on the same trial ({}). LQI tunes Q and R; LQ-RVI tunes Q, R, Ka, \
+         alpha_max and delta_max; ranges: q and R 1e-3..100 (log), Ka 0..20, alpha_max 0..50, delta_max 0..50 (the \
+         article's published 8.18, 36.8, 25.6 inside). The tables use the article's cost, J_e of Eq. 40 (deg^2 s + V^2 s); \
+         the J_so columns are the second cost (settling time plus overshoot / 6 deg, s), each controller tuned for it \
+         separately. The linear plant is Eq. 10 with the calibrated Kt; the rig-like plant is SPEC.md section 3's (sin \
+         gravity, tau_c 0.03 and tau_s 0.05 N m, dead zone 0.5 V, 2400-count encoder with a 20 ms dirty derivative, one \
+         sample of delay).{}\n",
+        doc.pointer("/budget/main/k_max").map_or("-".into(), |v| v.to_string()),
+        if doc["quick"].as_bool() == Some(true) { ", the quick variant: far too few to conclude anything" } else { "" },
+        doc.pointer("/budget/trial").and_then(Value::as_str).unwrap_or(""),
+        doc["seconds"].as_f64().map_or(String::new(), |t| format!(" The study took {t:.0} s."))
+    );
+    let _ = writeln!(s, "## Conclusion (generated from study.json)\n");
+    for c in conclusion {
+        let _ = writeln!(s, "- {} <sub>[{}]</sub>", c.text, c.keys.join(", "));
+    }
+    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    for plant in &plants {
+        let p = &doc["plants"][plant];
+        let _ = writeln!(s, "\n## {plant} plant: tuned LQI against tuned LQ-RVI (experiment A, 40 s)\n");
+        let _ = writeln!(
+            s,
+            "Tuned LQI: J_e {} ({}; on a range bound: {}); J_so {}.\n",
+            f(&p["lqi_eq40"]["cost"]),
+            params(&p["lqi_eq40"], &["q_th", "q_thd", "q_thdd", "q_eps", "R"]),
+            bounds(&p["lqi_eq40"]),
+            f(&p["lqi_so"]["cost"])
+        );
+        let _ = writeln!(
+            s,
+            "| reading | J_e LQ-RVI | J_e improvement % | J_so LQ-RVI | J_so improvement % | RVI terms alone remove % | tuned Ka, alpha_max, delta_max | on a range bound | modulator off |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+        for form in FORMS {
+            let r = &p["readings"][form];
+            let _ = writeln!(
+                s,
+                "| {form} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                f(&r["lqrvi_eq40"]["cost"]),
+                pct(&r["improvement_eq40_pct"]),
+                f(&r["lqrvi_so"]["cost"]),
+                pct(&r["improvement_so_pct"]),
+                pct(&r["rvi_only_removed_pct"]),
+                params(&r["lqrvi_eq40"], &["Ka", "alpha_max", "delta_max"]),
+                bounds(&r["lqrvi_eq40"]),
+                if r["lqrvi_eq40"]["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
+            );
+        }
+        for form in FORMS {
+            let rows = p["readings"][form]["table2"].as_array().cloned().unwrap_or_default();
+            let _ =
+                writeln!(s, "\nTable 2 rows, {plant} plant, {form} reading (60 s runs; tuned LQI and tuned LQ-RVI):\n");
+            let _ = writeln!(s, "| scenario | metric | tuned LQI | tuned LQ-RVI | improvement % | article's improvement % | same direction |");
+            let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+            for r in rows {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} [{}] | {} | {} | {} | {} | {} |",
+                    r["scenario"].as_str().unwrap_or(""),
+                    r["metric"].as_str().unwrap_or(""),
+                    r["unit"].as_str().unwrap_or(""),
+                    f(&r["lqi"]),
+                    f(&r["lqrvi"]),
+                    pct(&r["improvement_pct"]),
+                    pct(&r["paper_improvement_pct"]),
+                    match r["same_direction"].as_bool() {
+                        Some(true) => "yes",
+                        Some(false) => "no",
+                        None => "-",
+                    }
+                );
+            }
+        }
+    }
+    let _ = writeln!(s, "\n## Against friction (rig-like plant, tuned against tuned, J_e)\n");
+    let _ = writeln!(s, "![improvement against friction](study.png)\n");
+    let _ =
+        writeln!(s, "| tau_s [N m] | tau_c [N m] | tuned LQI J_e | recursive % | output_modulation % | increment % |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let levels = doc.pointer("/sweep/tau_s").and_then(Value::as_array).cloned().unwrap_or_default();
+    for (i, l) in levels.iter().enumerate() {
+        let at = |k: &str| doc.pointer(&format!("{k}/{i}")).cloned().unwrap_or(Value::Null);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            f(l),
+            f(&at("/sweep/tau_c")),
+            f(&at("/sweep/lqi_cost")),
+            pct(&at("/sweep/improvement_eq40_pct/recursive")),
+            pct(&at("/sweep/improvement_eq40_pct/output_modulation")),
+            pct(&at("/sweep/improvement_eq40_pct/increment")),
+        );
+    }
+    s
+}
