@@ -167,6 +167,47 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
             )
         };
         out.push(Sentence { text, keys: vec![key, only] });
+    } else if !plants.is_empty() {
+        out.push(Sentence {
+            text: "Verdict: in every case the tuned LQ-RVI switched its modulator off: the best rate-varying integral \
+                   found is none, and the article's improvements do not reproduce in a fair comparison."
+                .into(),
+            keys: plants
+                .iter()
+                .flat_map(|p| FORMS.iter().map(move |f| format!("/plants/{p}/readings/{f}/lqrvi_eq40/modulator_off")))
+                .collect(),
+        });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn doc(imp: [f64; 3], removed: f64, off: bool) -> Value {
+        let r = |i: usize| {
+            json!({"improvement_eq40_pct": imp[i], "improvement_so_pct": 1.0, "rvi_only_removed_pct": removed,
+                   "lqrvi_eq40": {"modulator_off": off}, "table2": [{"same_direction": true}, {"same_direction": false}]})
+        };
+        json!({"budget": {"main": {"k_max": 7}},
+               "plants": {"linear": {"readings": {"recursive": r(0), "output_modulation": r(1), "increment": r(2)}}}})
+    }
+
+    #[test]
+    fn the_verdict_follows_the_numbers() {
+        let helps = sentences(&doc([-3.0, 12.5, 2.0], 8.0, false));
+        let v = &helps.last().expect("verdict").text;
+        assert!(v.contains("helps") && v.contains("output modulation") && v.contains("12.5 %"), "{v}");
+        let fails = sentences(&doc([-3.0, 4.0, 2.0], 8.0, false));
+        assert!(fails.last().expect("verdict").text.contains("do not reproduce"));
+        // A gain with the modulator off is not the RVI's: no verdict counts it.
+        let off = sentences(&doc([20.0, 20.0, 20.0], 8.0, true));
+        assert!(off.iter().any(|s| s.text.contains("switched its modulator off")));
+        let v = &off.last().expect("verdict").text;
+        assert!(v.starts_with("Verdict") && v.contains("switched its modulator off"), "{v}");
+        let rows = &helps.iter().find(|s| s.text.contains("Table 2")).expect("table 2 sentence").text;
+        assert!(rows.contains("1 of 2 rows"), "{rows}");
+    }
 }

@@ -1,0 +1,99 @@
+"""`fmu-build study --quick` (issue 14): the files, the structure of study.json, every key the
+conclusion cites, and numbers checked independently: one tuned trial's J_e recomputed by a
+hand-written fmpy loop, and LQ-RVI with its RVI terms off giving exactly the LQI's J_e."""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import DIST, ROOT, Slave, strict_gauss_seidel
+
+FORMS = ["recursive", "output_modulation", "increment"]
+KT_CALIBRATED = 7.14 * 0.029
+T = 0.002
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    r = subprocess.run([str(ROOT / "target/release/fmu-build"), "study", "--quick", "--dist", str(DIST),
+                        "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out, json.loads((out / "study.json").read_text())
+
+
+def pointer(doc, key):
+    for part in key.strip("/").split("/"):
+        doc = doc[int(part)] if isinstance(doc, list) else doc[part]
+    return doc
+
+
+def test_the_study_writes_its_files_and_every_case(study):
+    out, doc = study
+    assert (out / "study.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    md = (out / "study.md").read_text()
+    assert "Tuned LQI against tuned LQ-RVI" in md and "J_e of Eq. 40" in md and "study.png" in md
+    assert set(doc["plants"]) == {"linear", "rig-like"}
+    for plant in doc["plants"].values():
+        assert plant["lqi_eq40"]["trials"] == doc["budget"]["main"]["k_max"]
+        assert set(plant["readings"]) == set(FORMS)
+        for r in plant["readings"].values():
+            # The same budget for both controllers and for the RVI-only search (+2 given points).
+            assert r["lqrvi_eq40"]["trials"] == r["lqrvi_so"]["trials"] == doc["budget"]["main"]["k_max"]
+            assert r["rvi_only_removed_pct"] >= 0.0
+            assert {row["scenario"] for row in r["table2"]} == {"A", "D"}
+            lqi = plant["lqi_eq40"]["cost"]
+            assert r["improvement_eq40_pct"] == pytest.approx(100 * (lqi - r["lqrvi_eq40"]["cost"]) / lqi)
+    assert len(doc["sweep"]["tau_s"]) == 2
+    for f in FORMS:
+        assert len(doc["sweep"]["improvement_eq40_pct"][f]) == 2
+
+
+def test_every_number_the_conclusion_states_is_in_study_json(study):
+    out, doc = study
+    lines = doc["conclusion"]
+    assert lines and lines[-1]["text"].startswith("Verdict")
+    for line in lines:
+        assert line["keys"], line
+        for key in line["keys"]:
+            value = pointer(doc, key)
+            assert value is not None, key
+            # A percentage the sentence states is the key's value, to one decimal.
+            if isinstance(value, float):
+                assert f"{abs(value):.1f} %" in line["text"], (key, value, line["text"])
+    md = (out / "study.md").read_text()
+    assert all(line["text"] in md for line in lines)
+
+
+def test_lq_rvi_with_its_rvi_terms_off_is_exactly_the_tuned_lqi(study):
+    _, doc = study
+    for plant in doc["plants"].values():
+        for r in plant["readings"].values():
+            off, article = r["rvi_only"]["given"]
+            assert off["params"][5:] == [0.0, 0.0, 0.0]
+            assert off["cost"] == plant["lqi_eq40"]["cost"]
+            assert article["params"][5:] == [8.18, 36.8, 25.6]
+
+
+def test_one_tuned_trial_recomputed_by_a_hand_written_fmpy_loop(study):
+    """The tuned LQI of the linear plant: experiment A for 40 s through the packaged FMUs in
+    fmpy (zero-delay loop), J_e = sum over the samples before the last of ((r - theta) in deg)^2
+    + u^2, times T (Eq. 40, the rectangle rule)."""
+    _, doc = study
+    best = doc["plants"]["linear"]["lqi_eq40"]
+    p = best["params"]
+    sig = Slave("ScenarioSignals", "signals")
+    ctl = Slave("LqRviController", "controller")
+    plant = Slave("AeroPendulum", "plant")
+    sig.start({"scenario": "A"}, exit=False)
+    ctl.start({"controller": "lqi", "gain_source": "riccati", "Kt": KT_CALIBRATED,
+               **{k: p[k] for k in ["q_th", "q_thd", "q_thdd", "q_eps", "R"]}}, exit=False)
+    plant.start({"Kt": KT_CALIBRATED}, exit=False)
+    rows = np.array(list(strict_gauss_seidel(sig, ctl, plant, 20000, T)))
+    for s in (sig, ctl, plant):
+        s.close()
+    r, theta, u = rows[:-1, 1], rows[:-1, 5], rows[:-1, 8]
+    j_e = float(np.sum((np.degrees(r - theta)) ** 2 + u ** 2) * T)
+    assert j_e == pytest.approx(best["cost"], rel=1e-9)
