@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.ssp.simulation import simulate_ssp
-from fmpy.ssp.ssd import read_ssd
+from fmpy.ssp.ssd import Parameter, read_ssd
 
 from conftest import DIST, ROOT, Slave, item, strict_gauss_seidel
 
@@ -180,3 +180,33 @@ def test_the_runner_refuses_what_it_cannot_run(tmp_path, args, says):
     assert r.returncode != 0
     assert says in r.stderr, r.stderr
     assert not (tmp_path / "metrics.json").exists()
+
+
+@pytest.fixture(scope="module")
+def rig_like(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rig_like")
+    stdout = run_runner(out, "--scenario", "A", "--controller", "both", "--plant-model", "rig-like")
+    return out, stdout
+
+
+@pytest.mark.parametrize("controller", ["lqi", "lqrvi"])
+def test_the_rig_like_plant_is_the_stated_options_under_jacobi(rig_like, controller):
+    """Issue 14.2: `--plant-model rig-like` is exactly SPEC.md section 3's options, set by name
+    in fmpy's simulate_ssp (a Jacobi master: the one sample of delay) on the model SSP."""
+    out, stdout = rig_like
+    assert "plant model rig-like, master jacobi" in stdout
+    ours = load(out, "A", controller)
+    ps = parameters_for("A", controller)
+    extra = {"plant.gravity": item("AeroPendulum", "gravity", "sin"), "plant.tau_c": 0.03, "plant.tau_s": 0.05,
+             "plant.v_db": 0.5, "controller.encoder_cpr": 2400,
+             "controller.derivative_source": item("LqRviController", "derivative_source", "dirty"),
+             "controller.tau": 0.02}
+    for name, value in extra.items():
+        ps.parameters.append(Parameter(name=name, type="Real", value=str(value)))
+    res = simulate_ssp(str(SSP), stop_time=60.0, step_size=T, parameter_set=ps)
+    for fmpy_col, ours_col in [("plant.theta", "theta"), ("controller.u", "u")]:
+        err = np.abs(res[fmpy_col] - ours[ours_col][1:]).max()
+        assert err <= 1e-12, f"{fmpy_col}: {err:.3e}"
+    # And it is not the linear plant.
+    linear = simulate_ssp(str(SSP), stop_time=60.0, step_size=T, parameter_set=parameters_for("A", controller))
+    assert np.abs(linear["plant.theta"] - res["plant.theta"]).max() > 1e-3

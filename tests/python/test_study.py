@@ -17,7 +17,7 @@ T = 0.002
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
-    out = tmp_path_factory.mktemp("study")
+    out = tmp_path_factory.mktemp("out") / "study"
     r = subprocess.run([str(ROOT / "target/release/fmu-build"), "study", "--quick", "--dist", str(DIST),
                         "--out", str(out)], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
@@ -97,3 +97,15 @@ def test_one_tuned_trial_recomputed_by_a_hand_written_fmpy_loop(study):
     r, theta, u = rows[:-1, 1], rows[:-1, 5], rows[:-1, 8]
     j_e = float(np.sum((np.degrees(r - theta)) ** 2 + u ** 2) * T)
     assert j_e == pytest.approx(best["cost"], rel=1e-9)
+
+
+def test_the_main_commands_report_quotes_the_studys_verdict(study):
+    """Issue 14.5: out/report.md links the study's conclusion when out/study has one."""
+    out, doc = study
+    r = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--scenario", "A", "--controller", "lqi",
+                        "--duration", "5", "--dist", str(DIST), "--out", str(out.parent)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    report = (out.parent / "report.md").read_text()
+    assert "[study/study.md](study/study.md)" in report
+    assert doc["conclusion"][-1]["text"] in report

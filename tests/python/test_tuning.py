@@ -116,3 +116,31 @@ def test_tune_stops_at_the_threshold(tmp_path):
     assert best["J_e"] <= 9.5e3 < best["J_e_start"]
     assert best["trials"] < 200 and "threshold" in best["stopped"], best
     assert "stopped: J_e reached the threshold" in stdout
+
+
+@pytest.mark.parametrize("fair", [False, True])
+def test_the_comparison_says_what_it_compares(tmp_path, fair):
+    """Issue 14.4: by default the tuned LQ-RVI meets the preset's (untuned) LQI, and the
+    heading says so; --fair tunes the LQI with the same search and budget first."""
+    args = ["tune", "--k-max", "8", "--coarse", "3", "--starts", "1", "--out", str(tmp_path)]
+    stdout = runner(*args, *(["--fair"] if fair else []))
+    label = (tmp_path / "compare.md").read_text()
+    if fair:
+        assert "both tuned (same search, same budget, same cost)" in label
+        assert "LQI tuned by the same search (8 trials)" in stdout
+    else:
+        assert "the preset's LQI (not tuned: use --fair" in label
+    assert label.strip().rstrip(".").split(": ", 1)[1] in stdout
+    assert (tmp_path / "compare" / "metrics.json").exists()
+
+
+def test_tune_warns_when_the_optimum_switches_the_modulator_off(tmp_path):
+    """Starting the search in the corner where alpha_max = 0 wins: the warning names it."""
+    stdout_err = subprocess.run([str(RUNNER), "tune", "--k-max", "30", "--coarse", "8", "--starts", "1",
+                                 "--no-compare", "--out", str(tmp_path), "--dist", str(DIST)],
+                                capture_output=True, text=True)
+    assert stdout_err.returncode == 0, stdout_err.stderr
+    best = json.loads((tmp_path / "best.json").read_text())
+    off = best["best"]["alpha_max"] < 0.01
+    assert ("switched the modulator off" in stdout_err.stderr) == off, (best, stdout_err.stderr)
+    assert ("switched the modulator off" in (tmp_path / "tune.md").read_text()) == off

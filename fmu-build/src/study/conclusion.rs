@@ -78,7 +78,9 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
             out.push(Sentence {
                 text: format!(
                     "On the {plant} plant the tuned LQ-RVI switched its modulator off (alpha_max at 0, m = 1) under {}: \
-                     what it gains over LQI there comes from other gains, not from a rate-varying integral.",
+                     whatever separates it from the tuned LQI there comes from its Q and R (and the braking term, which \
+                     experiment A's step never excites with backward-difference reference derivatives), not from a \
+                     rate-varying integral.",
                     off.iter().map(|f| reading(f)).collect::<Vec<_>>().join(" and ")
                 ),
                 keys: off.iter().map(|f| format!("{p}/{f}/lqrvi_eq40/modulator_off")).collect(),
@@ -125,6 +127,25 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
                     .and_then(Value::as_array)
                     .map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
                     .unwrap_or_default();
+                let rk = format!("/sweep/rvi_only_removed_pct/{f}");
+                let removed: Vec<f64> = doc
+                    .pointer(&rk)
+                    .and_then(Value::as_array)
+                    .map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
+                    .unwrap_or_default();
+                if removed.len() == n {
+                    let m = removed.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    out.push(Sentence {
+                        text: format!(
+                            "On top of the tuned LQI at each friction level, the RVI terms alone remove at most {m:.1} % \
+                             of J_e under {} ({:.1} % at no friction, {:.1} % at {top} N m).",
+                            reading(f),
+                            removed[0],
+                            removed[n - 1]
+                        ),
+                        keys: vec![rk],
+                    });
+                }
                 if v.len() == n {
                     let (i, m) = v
                         .iter()

@@ -59,8 +59,8 @@ impl Budget {
             }
         } else {
             Budget {
-                main: Limits { k_max: 200, coarse: 48, starts: cores, threshold: Some(0.0) },
-                sweep: Limits { k_max: 80, coarse: 24, starts: cores, threshold: Some(0.0) },
+                main: Limits { k_max: 300, coarse: 64, starts: cores, threshold: Some(0.0) },
+                sweep: Limits { k_max: 120, coarse: 32, starts: cores, threshold: Some(0.0) },
                 levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
                 scenarios: ScenarioId::ALL.to_vec(),
             }
@@ -195,9 +195,9 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     let plants = [PlantModel::Linear, PlantModel::RigLike];
     let forms = RviForm::ALL;
     // Searches: per plant 2 LQI and per reading 2 LQ-RVI and 1 RVI-only; the sweep 1 LQI and
-    // one LQ-RVI per reading at each level.
+    // per reading one LQ-RVI and one RVI-only at each level.
     let main_searches = plants.len() * (2 + 3 * forms.len());
-    let sweep_searches = budget.levels.len() * (1 + forms.len());
+    let sweep_searches = budget.levels.len() * (1 + 2 * forms.len());
     let total = main_searches * budget.main.k_max + sweep_searches * budget.sweep.k_max;
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
@@ -241,6 +241,7 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     let mut sweep = serde_json::Map::new();
     let mut lqi_costs = Vec::new();
     let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
+    let mut removed: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
     for &level in &budget.levels {
         bar.set_message(format!("friction sweep, tau_s = {level} N m"));
         let b = base(&opts.dist, PlantModel::RigLike, RviForm::Recursive, Some(level));
@@ -251,6 +252,8 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
             let bf = base(&opts.dist, PlantModel::RigLike, *form, Some(level));
             let rvi = searched(&bf, budget.sweep, &lqrvi_tuning(CostKind::Eq40), &bar)?;
             per_form[i].push(improvement(j_lqi, rvi["cost"].as_f64().unwrap_or(f64::NAN)));
+            let only = searched(&bf, budget.sweep, &rvi_only_tuning(&vector(&lqi)), &bar)?;
+            removed[i].push(improvement(j_lqi, only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi)));
         }
     }
     bar.finish_and_clear();
@@ -260,6 +263,9 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     let improvements: serde_json::Map<String, Value> =
         forms.iter().zip(&per_form).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
     sweep.insert("improvement_eq40_pct".into(), Value::Object(improvements));
+    let removed: serde_json::Map<String, Value> =
+        forms.iter().zip(&removed).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
+    sweep.insert("rvi_only_removed_pct".into(), Value::Object(removed));
     let mut doc = json!({
         "quick": opts.quick,
         "seconds": started.elapsed().as_secs_f64(),
@@ -278,8 +284,15 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     figure::plot(&out.join("study.png"), &doc)?;
     let md = report::markdown(&doc, &conclusion);
     std::fs::write(out.join("study.md"), &md).map_err(|e| format!("{}: {e}", out.display()))?;
+    // The summary as README carries it (the figure copied to docs/study.png).
+    let readme = report::summary(&doc, &conclusion, "docs/study.png");
+    std::fs::write(out.join("study-readme.md"), readme).map_err(|e| format!("{}: {e}", out.display()))?;
     std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;
     print!("{md}");
-    println!("wrote {}/{{study.md, study.json, study.png}} in {:.1} s", out.display(), started.elapsed().as_secs_f64());
+    println!(
+        "wrote {}/{{study.md, study-readme.md, study.json, study.png}} in {:.1} s",
+        out.display(),
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }

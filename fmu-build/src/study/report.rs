@@ -37,8 +37,9 @@ fn bounds(v: &Value) -> String {
     }
 }
 
-/// The markdown of the study.
-pub fn markdown(doc: &Value, conclusion: &[Sentence]) -> String {
+/// The study's summary (what was compared, the conclusion, the tuned-against-tuned tables, the
+/// friction sweep), with the figure at `figure`; README carries it.
+pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Does the rate-varying integral help? Tuned LQI against tuned LQ-RVI\n");
     let _ = writeln!(
@@ -92,6 +93,45 @@ pub fn markdown(doc: &Value, conclusion: &[Sentence]) -> String {
                 if r["lqrvi_eq40"]["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
             );
         }
+    }
+    let _ = writeln!(s, "\n## Against friction (rig-like plant, tuned against tuned, J_e)\n");
+    let _ = writeln!(s, "![improvement against friction]({figure})\n");
+    let _ = writeln!(
+        s,
+        "Improvement of J_e in %: tuned LQ-RVI over tuned LQI, and (RVI alone) what the RVI terms on the tuned LQI's \
+         Q and R remove.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| tau_s [N m] | tau_c [N m] | tuned LQI J_e | recursive % | output_modulation % | increment % | RVI alone: recursive % | output_modulation % | increment % |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    let levels = doc.pointer("/sweep/tau_s").and_then(Value::as_array).cloned().unwrap_or_default();
+    for (i, l) in levels.iter().enumerate() {
+        let at = |k: &str| doc.pointer(&format!("{k}/{i}")).cloned().unwrap_or(Value::Null);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            f(l),
+            f(&at("/sweep/tau_c")),
+            f(&at("/sweep/lqi_cost")),
+            pct(&at("/sweep/improvement_eq40_pct/recursive")),
+            pct(&at("/sweep/improvement_eq40_pct/output_modulation")),
+            pct(&at("/sweep/improvement_eq40_pct/increment")),
+            pct(&at("/sweep/rvi_only_removed_pct/recursive")),
+            pct(&at("/sweep/rvi_only_removed_pct/output_modulation")),
+            pct(&at("/sweep/rvi_only_removed_pct/increment")),
+        );
+    }
+    s
+}
+
+/// The Table 2 rows of every plant and reading.
+pub fn details(doc: &Value) -> String {
+    let mut s = String::new();
+    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    for plant in &plants {
+        let p = &doc["plants"][plant];
         for form in FORMS {
             let rows = p["readings"][form]["table2"].as_array().cloned().unwrap_or_default();
             let _ =
@@ -118,24 +158,10 @@ pub fn markdown(doc: &Value, conclusion: &[Sentence]) -> String {
             }
         }
     }
-    let _ = writeln!(s, "\n## Against friction (rig-like plant, tuned against tuned, J_e)\n");
-    let _ = writeln!(s, "![improvement against friction](study.png)\n");
-    let _ =
-        writeln!(s, "| tau_s [N m] | tau_c [N m] | tuned LQI J_e | recursive % | output_modulation % | increment % |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
-    let levels = doc.pointer("/sweep/tau_s").and_then(Value::as_array).cloned().unwrap_or_default();
-    for (i, l) in levels.iter().enumerate() {
-        let at = |k: &str| doc.pointer(&format!("{k}/{i}")).cloned().unwrap_or(Value::Null);
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} |",
-            f(l),
-            f(&at("/sweep/tau_c")),
-            f(&at("/sweep/lqi_cost")),
-            pct(&at("/sweep/improvement_eq40_pct/recursive")),
-            pct(&at("/sweep/improvement_eq40_pct/output_modulation")),
-            pct(&at("/sweep/improvement_eq40_pct/increment")),
-        );
-    }
     s
+}
+
+/// study.md: the summary, then the Table 2 rows.
+pub fn markdown(doc: &Value, conclusion: &[Sentence]) -> String {
+    format!("{}{}", summary(doc, conclusion, "study.png"), details(doc))
 }

@@ -151,3 +151,19 @@ pub fn sensitivity(base: &RunOptions, nominal: [f64; 3], out: &Path) -> Result<(
     println!("wrote {}/{{sensitivity.md, sensitivity.json}}", out.display());
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_warning_names_a_switched_off_modulator_only() {
+        let mut p = START;
+        assert!(modulator_off_warning(&p).is_none());
+        p[6] = 0.0;
+        let w = modulator_off_warning(&p).expect("a warning");
+        assert!(w.contains("switched the modulator off") && w.contains("alpha_max = 0.0000"), "{w}");
+        p[5] = 0.0;
+        assert!(modulator_off_warning(&p).is_some_and(|w| w.contains("Ka = 0")));
+    }
+}
