@@ -86,13 +86,27 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
                 keys: off.iter().map(|f| format!("{p}/{f}/lqrvi_eq40/modulator_off")).collect(),
             });
         }
-        let so: Vec<String> = FORMS.iter().map(|f| format!("{p}/{f}/improvement_so_pct")).collect();
+        let mut so: Vec<String> = FORMS.iter().map(|f| format!("{p}/{f}/improvement_so_pct")).collect();
         let parts: Vec<String> =
             FORMS.iter().zip(&so).map(|(f, k)| format!("{} under {}", lower(num(doc, k)), reading(f))).collect();
+        let off_so: Vec<&str> = FORMS
+            .iter()
+            .copied()
+            .filter(|f| doc.pointer(&format!("{p}/{f}/lqrvi_so/modulator_off")).and_then(Value::as_bool) == Some(true))
+            .collect();
+        let note = if off_so.is_empty() {
+            String::new()
+        } else {
+            so.extend(off_so.iter().map(|f| format!("{p}/{f}/lqrvi_so/modulator_off")));
+            format!(
+                " (its modulator switched off under {})",
+                off_so.iter().map(|f| reading(f)).collect::<Vec<_>>().join(" and ")
+            )
+        };
         out.push(Sentence {
             text: format!(
                 "With the second cost (settling time plus overshoot, each controller tuned for it), LQ-RVI's is {} on the \
-                 {plant} plant.",
+                 {plant} plant{note}.",
                 parts.join(", ")
             ),
             keys: so,

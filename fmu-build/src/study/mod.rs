@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 use serde_json::{json, Value};
 use vtol_fmi::scenario::ScenarioId;
 
@@ -49,7 +50,9 @@ pub struct Budget {
 impl Budget {
     /// The full study or the quick one.
     pub fn new(quick: bool) -> Budget {
-        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        // One Nelder-Mead search per tuning (starts = 1) makes every search reproducible (with
+        // several side by side on one budget, which spends the last trials depends on
+        // scheduling); the parallelism is across the searches instead.
         if quick {
             Budget {
                 main: Limits { k_max: 10, coarse: 4, starts: 1, threshold: Some(0.0) },
@@ -59,8 +62,8 @@ impl Budget {
             }
         } else {
             Budget {
-                main: Limits { k_max: 300, coarse: 64, starts: cores, threshold: Some(0.0) },
-                sweep: Limits { k_max: 120, coarse: 32, starts: cores, threshold: Some(0.0) },
+                main: Limits { k_max: 300, coarse: 64, starts: 1, threshold: Some(0.0) },
+                sweep: Limits { k_max: 120, coarse: 32, starts: 1, threshold: Some(0.0) },
                 levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
                 scenarios: ScenarioId::ALL.to_vec(),
             }
@@ -208,52 +211,77 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     for plant in plants {
         bar.set_message(format!("{} plant", plant.name()));
         let lqi_base = base(&opts.dist, plant, RviForm::Recursive, None);
-        let lqi = searched(&lqi_base, budget.main, &lqi_tuning(CostKind::Eq40), &bar)?;
-        let lqi_so = searched(&lqi_base, budget.main, &lqi_tuning(CostKind::SettleOvershoot), &bar)?;
+        let (lqi, lqi_so) = rayon::join(
+            || searched(&lqi_base, budget.main, &lqi_tuning(CostKind::Eq40), &bar),
+            || searched(&lqi_base, budget.main, &lqi_tuning(CostKind::SettleOvershoot), &bar),
+        );
+        let (lqi, lqi_so) = (lqi?, lqi_so?);
         let lqi_p = vector(&lqi);
+        let (j_lqi, s_lqi) = (lqi["cost"].as_f64().unwrap_or(f64::NAN), lqi_so["cost"].as_f64().unwrap_or(f64::NAN));
+        let per_reading: Vec<Result<(String, Value), String>> = forms
+            .par_iter()
+            .map(|&form| {
+                let b = base(&opts.dist, plant, form, None);
+                let rvi = searched(&b, budget.main, &lqrvi_tuning(CostKind::Eq40), &bar)?;
+                let rvi_so = searched(&b, budget.main, &lqrvi_tuning(CostKind::SettleOvershoot), &bar)?;
+                let only = searched(&b, budget.main, &rvi_only_tuning(&lqi_p), &bar)?;
+                let j_rvi = rvi["cost"].as_f64().unwrap_or(f64::NAN);
+                let s_rvi = rvi_so["cost"].as_f64().unwrap_or(f64::NAN);
+                let j_only = only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi);
+                let table = table2(&b, &lqi_p, &vector(&rvi), &budget.scenarios)?;
+                Ok((
+                    form.name().to_string(),
+                    json!({
+                        "lqrvi_eq40": rvi,
+                        "lqrvi_so": rvi_so,
+                        "rvi_only": only,
+                        "improvement_eq40_pct": improvement(j_lqi, j_rvi),
+                        "improvement_so_pct": improvement(s_lqi, s_rvi),
+                        "rvi_only_removed_pct": improvement(j_lqi, j_only),
+                        "table2": table,
+                    }),
+                ))
+            })
+            .collect();
         let mut readings = serde_json::Map::new();
-        for &form in forms {
-            bar.set_message(format!("{} plant, {}", plant.name(), form.name()));
-            let b = base(&opts.dist, plant, form, None);
-            let rvi = searched(&b, budget.main, &lqrvi_tuning(CostKind::Eq40), &bar)?;
-            let rvi_so = searched(&b, budget.main, &lqrvi_tuning(CostKind::SettleOvershoot), &bar)?;
-            let only = searched(&b, budget.main, &rvi_only_tuning(&lqi_p), &bar)?;
-            let (j_lqi, j_rvi) = (lqi["cost"].as_f64().unwrap_or(f64::NAN), rvi["cost"].as_f64().unwrap_or(f64::NAN));
-            let (s_lqi, s_rvi) =
-                (lqi_so["cost"].as_f64().unwrap_or(f64::NAN), rvi_so["cost"].as_f64().unwrap_or(f64::NAN));
-            let j_only = only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi);
-            let table = table2(&b, &lqi_p, &vector(&rvi), &budget.scenarios)?;
-            readings.insert(
-                form.name().to_string(),
-                json!({
-                    "lqrvi_eq40": rvi,
-                    "lqrvi_so": rvi_so,
-                    "rvi_only": only,
-                    "improvement_eq40_pct": improvement(j_lqi, j_rvi),
-                    "improvement_so_pct": improvement(s_lqi, s_rvi),
-                    "rvi_only_removed_pct": improvement(j_lqi, j_only),
-                    "table2": table,
-                }),
-            );
+        for r in per_reading {
+            let (k, v) = r?;
+            readings.insert(k, v);
         }
         plants_json.insert(plant.name().to_string(), json!({"lqi_eq40": lqi, "lqi_so": lqi_so, "readings": readings}));
     }
+    bar.set_message("friction sweep");
+    // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
+    // the share the RVI terms alone remove.
+    type Level = (f64, Vec<f64>, Vec<f64>);
+    let levels: Vec<Result<Level, String>> = budget
+        .levels
+        .par_iter()
+        .map(|&level| {
+            let b = base(&opts.dist, PlantModel::RigLike, RviForm::Recursive, Some(level));
+            let lqi = searched(&b, budget.sweep, &lqi_tuning(CostKind::Eq40), &bar)?;
+            let j_lqi = lqi["cost"].as_f64().unwrap_or(f64::NAN);
+            let (mut imp, mut rem) = (Vec::new(), Vec::new());
+            for &form in forms {
+                let bf = base(&opts.dist, PlantModel::RigLike, form, Some(level));
+                let rvi = searched(&bf, budget.sweep, &lqrvi_tuning(CostKind::Eq40), &bar)?;
+                imp.push(improvement(j_lqi, rvi["cost"].as_f64().unwrap_or(f64::NAN)));
+                let only = searched(&bf, budget.sweep, &rvi_only_tuning(&vector(&lqi)), &bar)?;
+                rem.push(improvement(j_lqi, only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi)));
+            }
+            Ok((j_lqi, imp, rem))
+        })
+        .collect();
     let mut sweep = serde_json::Map::new();
     let mut lqi_costs = Vec::new();
     let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
     let mut removed: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
-    for &level in &budget.levels {
-        bar.set_message(format!("friction sweep, tau_s = {level} N m"));
-        let b = base(&opts.dist, PlantModel::RigLike, RviForm::Recursive, Some(level));
-        let lqi = searched(&b, budget.sweep, &lqi_tuning(CostKind::Eq40), &bar)?;
-        let j_lqi = lqi["cost"].as_f64().unwrap_or(f64::NAN);
-        lqi_costs.push(j_lqi);
-        for (i, form) in forms.iter().enumerate() {
-            let bf = base(&opts.dist, PlantModel::RigLike, *form, Some(level));
-            let rvi = searched(&bf, budget.sweep, &lqrvi_tuning(CostKind::Eq40), &bar)?;
-            per_form[i].push(improvement(j_lqi, rvi["cost"].as_f64().unwrap_or(f64::NAN)));
-            let only = searched(&bf, budget.sweep, &rvi_only_tuning(&vector(&lqi)), &bar)?;
-            removed[i].push(improvement(j_lqi, only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi)));
+    for l in levels {
+        let (j, imp, rem) = l?;
+        lqi_costs.push(j);
+        for i in 0..forms.len() {
+            per_form[i].push(imp[i]);
+            removed[i].push(rem[i]);
         }
     }
     bar.finish_and_clear();
