@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{d01954e0-8602-588e-b83f-00ae6cb20877}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="AeroPendulum" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{08392598-f685-5aa9-b5d3-fc771ee1aee3}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="2">
+  <ModelExchange modelIdentifier="AeroPendulum" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="AeroPendulum" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -22,6 +23,9 @@
     </Unit>
     <Unit name="A">
       <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit A="1" s="-1"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -88,10 +92,10 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="thetadot" valueReference="4" description="Arm pitch rate" causality="output" variability="continuous">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" derivative="4"/>
     </ScalarVariable>
     <ScalarVariable name="thetaddot" valueReference="5" description="Arm pitch acceleration (depends directly on tau_d)" causality="output" variability="continuous">
-      <Real unit="rad/s2" displayUnit="deg/s2"/>
+      <Real unit="rad/s2" displayUnit="deg/s2" derivative="5"/>
     </ScalarVariable>
     <ScalarVariable name="I" valueReference="6" description="Motor current" causality="output" variability="continuous">
       <Real unit="A"/>
@@ -147,19 +151,28 @@
     <ScalarVariable name="rk4_max_substep" valueReference="23" description="Longest RK4 substep (T/10 by default)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.0002"/>
     </ScalarVariable>
+    <ScalarVariable name="der(I)" valueReference="24" description="Rate of change of the motor current (Model Exchange&apos;s third state derivative)" causality="local" variability="continuous">
+      <Real unit="A/s" derivative="7"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies="3"/>
-      <Unknown index="7" dependencies=""/>
+      <Unknown index="4" dependencies="4"/>
+      <Unknown index="5" dependencies="5"/>
+      <Unknown index="6" dependencies="3 4 5 7"/>
+      <Unknown index="7" dependencies="7"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="5" dependencies="5"/>
+      <Unknown index="6" dependencies="3 4 5 7"/>
+      <Unknown index="25" dependencies="1 2 7"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="4" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="5" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="6" dependencies="3 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="7" dependencies="8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="25" dependencies="1 2 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -14,6 +14,7 @@ pub const UNITS: &[UnitDef] = &[
     UnitDef { name: "s", base: &[("s", 1)], display: &[] },
     UnitDef { name: "V", base: &[("kg", 1), ("m", 2), ("s", -3), ("A", -1)], display: &[] },
     UnitDef { name: "A", base: &[("A", 1)], display: &[] },
+    UnitDef { name: "A/s", base: &[("A", 1), ("s", -1)], display: &[] },
     UnitDef { name: "N.m", base: &[("kg", 1), ("m", 2), ("s", -2)], display: &[] },
     UnitDef { name: "N.m/A", base: &[("kg", 1), ("m", 2), ("s", -2), ("A", -1)], display: &[] },
     UnitDef { name: "N.m/rad", base: &[("kg", 1), ("m", 2), ("s", -2), ("rad", -1)], display: &[] },

@@ -214,6 +214,22 @@ fn invoke(p: &Inst<Probe>, call: Call, state: Fmi2FmuState, bytes: &[u8]) -> Fmi
             Call::GetIntegerStatus => api::status_unsupported::<Probe>(c, call, status_kind::DO_STEP_STATUS),
             Call::GetBooleanStatus => api::get_boolean_status::<Probe>(c, status_kind::TERMINATED, i.as_mut_ptr()),
             Call::GetStringStatus => api::status_unsupported::<Probe>(c, call, status_kind::PENDING_STATUS),
+            Call::EnterEventMode => api::enter_event_mode::<Probe>(c),
+            Call::NewDiscreteStates => {
+                let mut info = api::Fmi2EventInfo::default();
+                api::new_discrete_states::<Probe>(c, &mut info)
+            }
+            Call::EnterContinuousTimeMode => api::enter_continuous_time_mode::<Probe>(c),
+            Call::CompletedIntegratorStep => {
+                let (mut a, mut b) = (0, 0);
+                api::completed_integrator_step::<Probe>(c, 1, &mut a, &mut b)
+            }
+            Call::SetTime => api::set_time::<Probe>(c, 0.5),
+            Call::SetContinuousStates => api::set_continuous_states::<Probe>(c, r.as_ptr(), 0),
+            Call::GetDerivatives => api::get_derivatives::<Probe>(c, r.as_mut_ptr(), 0),
+            Call::GetEventIndicators => api::get_event_indicators::<Probe>(c, r.as_mut_ptr(), 0),
+            Call::GetContinuousStates => api::get_continuous_states::<Probe>(c, r.as_mut_ptr(), 0),
+            Call::GetNominalsOfContinuousStates => api::get_nominals::<Probe>(c, r.as_mut_ptr(), 0),
         }
     }
 }
@@ -222,7 +238,8 @@ fn invoke(p: &Inst<Probe>, call: Call, state: Fmi2FmuState, bytes: &[u8]) -> Fmi
 fn every_function_in_every_state() {
     let (owner, state, bytes) = sample_state();
     let mut checked = 0;
-    for call in Call::ALL {
+    // The Model Exchange functions too: a Co-Simulation instance refuses them in every state.
+    for call in Call::ALL.into_iter().chain(Call::MODEL_EXCHANGE) {
         if call == Call::FreeInstance {
             continue;
         }
@@ -240,7 +257,7 @@ fn every_function_in_every_state() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 30 * 7);
+    assert_eq!(checked, (30 + 10) * 7);
     drop(owner);
 }
 

@@ -90,6 +90,17 @@ fn invoke(i: &Inst, call: Call) -> Fmi2Status {
         match call {
             Call::SetDebugLogging => (a.set_debug_logging)(c, 1, 0, null()),
             Call::FreeInstance => unreachable!(),
+            // The Model Exchange functions have their own table test (tests/model_exchange.rs).
+            Call::EnterEventMode
+            | Call::NewDiscreteStates
+            | Call::EnterContinuousTimeMode
+            | Call::CompletedIntegratorStep
+            | Call::SetTime
+            | Call::SetContinuousStates
+            | Call::GetDerivatives
+            | Call::GetEventIndicators
+            | Call::GetContinuousStates
+            | Call::GetNominalsOfContinuousStates => unreachable!(),
             Call::SetupExperiment => (a.setup)(c, 0, 0.0, 0.0, 1, 10.0),
             Call::EnterInitializationMode => (a.enter)(c),
             Call::ExitInitializationMode => (a.exit)(c),
@@ -164,7 +175,12 @@ fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
         let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
         unsafe {
             assert!((a.instantiate)(c"x".as_ptr(), FMI2_CO_SIMULATION, wrong.as_ptr(), null(), &cb, 0, 1).is_null());
-            assert!((a.instantiate)(c"x".as_ptr(), FMI2_MODEL_EXCHANGE, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
+            // Model Exchange: the FMUs that declare it (continuous states) instantiate, the others refuse.
+            let me = (a.instantiate)(c"x".as_ptr(), FMI2_MODEL_EXCHANGE, fmu.guid.as_ptr(), null(), &cb, 0, 1);
+            assert_eq!(me.is_null(), !fmu.model_exchange, "{name}: fmi2ModelExchange");
+            if !me.is_null() {
+                (a.free)(me);
+            }
             assert!((a.instantiate)(c"".as_ptr(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
             assert!((a.instantiate)(null(), FMI2_CO_SIMULATION, fmu.guid.as_ptr(), null(), &cb, 0, 1).is_null());
             assert!(
@@ -174,7 +190,9 @@ fn instantiate_refuses_wrong_guid_type_name_and_callbacks() {
         }
         let log: Vec<String> = sink.lock().unwrap().iter().map(|m| m.2.clone()).collect();
         assert!(log.iter().any(|m| m.contains("GUID mismatch")), "{name}: {log:?}");
-        assert!(log.iter().filter(|m| m.contains("Co-Simulation")).count() == 2, "{name}: {log:?}");
+        let refused_me = log.iter().filter(|m| m.contains("no <ModelExchange>")).count();
+        assert_eq!(refused_me, usize::from(!fmu.model_exchange), "{name}: {log:?}");
+        assert!(log.iter().any(|m| m.contains("fmuType 7 is neither")), "{name}: {log:?}");
         assert!(log.iter().filter(|m| m.contains("instanceName")).count() == 2, "{name}: {log:?}");
     }
 }

@@ -52,9 +52,22 @@ fn controller_declares_its_sampled_outputs_and_calculated_gains() {
 #[test]
 fn every_output_declares_its_dependencies_and_every_input_a_start() {
     let xml = model_description::<AeroPendulum>();
-    // theta, thetadot, I depend on no input within a step; thetaddot on tau_d (index 3).
-    assert_eq!(xml.matches("dependencies=\"\"").count(), 3, "{xml}");
-    assert!(xml.contains("<Unknown index=\"6\" dependencies=\"3\"/>"), "{xml}");
+    // With continuous states (Model Exchange) the states are knowns: theta, thetadot and I
+    // (indices 4, 5, 7) are states and depend on themselves only, on no input; thetaddot on
+    // the three states and tau_d (index 3).
+    assert!(xml.contains("<Outputs>\n      <Unknown index=\"4\" dependencies=\"4\"/>"), "{xml}");
+    assert!(xml.contains("<Unknown index=\"5\" dependencies=\"5\"/>"), "{xml}");
+    assert!(xml.contains("<Unknown index=\"6\" dependencies=\"3 4 5 7\"/>"), "{xml}");
+    assert!(xml.contains("<Unknown index=\"7\" dependencies=\"7\"/>"), "{xml}");
+    // Derivatives: der(theta) = thetadot, der(thetadot) = thetaddot, der(I) of I, u, u_dist.
+    assert!(
+        xml.contains(
+            "<Derivatives>\n      <Unknown index=\"5\" dependencies=\"5\"/>\n      <Unknown index=\"6\" \
+             dependencies=\"3 4 5 7\"/>\n      <Unknown index=\"25\" dependencies=\"1 2 7\"/>\n    </Derivatives>"
+        ),
+        "{xml}"
+    );
+    assert!(xml.contains("derivative=\"4\"") && xml.contains("derivative=\"5\"") && xml.contains("derivative=\"7\""));
     let inputs = xml.matches("causality=\"input\"").count();
     assert_eq!(inputs, 3);
 }

@@ -4,6 +4,7 @@ mod bench;
 mod catalogue;
 mod closed_loop;
 mod icon;
+mod linearize;
 mod master;
 mod package;
 mod run;
@@ -81,6 +82,23 @@ enum Cmd {
     Tune(TuneArgs),
     /// Table 3: Ka, alpha_max and delta_max at +-10 %, experiment A, beside the article.
     Sensitivity(SensitivityArgs),
+    /// A, B, C, D of a Model Exchange FMU with directional derivatives at an operating point,
+    /// trimmed with --free (for AeroPendulum also the controller's design model).
+    Linearize {
+        /// The FMU.
+        fmu: PathBuf,
+        /// Start values, inputs and states, NAME=VALUE, repeatable ("60deg" is radians; an
+        /// enumeration takes its item name), e.g. --at theta=60deg --at gravity=sin.
+        #[arg(long = "at", value_parser = parse_assignment)]
+        at: Vec<(String, String)>,
+        /// Inputs the trim may move (with the states not given: every state derivative goes
+        /// to zero), e.g. --free u.
+        #[arg(long)]
+        free: Vec<String>,
+        /// The JSON [default: out/linearize.json].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Does the rate-varying integral help? Tuned LQI against tuned LQ-RVI on the linear and
     /// the rig-like plant under each reading of Eq. 37 (out/study: study.md, study.json, study.png).
     Study {
@@ -134,6 +152,10 @@ struct RunArgs {
     /// Extra plant start values, NAME=VALUE, repeatable (e.g. arm_delay=0.05 for the emulator).
     #[arg(long = "plant-set", value_parser = parse_assignment)]
     plant_set: Vec<(String, String)>,
+    /// Extra start values of both controllers, NAME=VALUE, repeatable (e.g. the design model
+    /// `fmu-build linearize` prints, with gain_source=riccati).
+    #[arg(long = "controller-set", value_parser = parse_assignment)]
+    controller_set: Vec<(String, String)>,
     /// Output folder.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -298,6 +320,10 @@ fn run(cli: Cli) -> Result<(), String> {
             let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
             tune::tune(&base, limits, &out, !a.no_compare, a.fair)
         }
+        Cmd::Linearize { fmu, at, free, out } => {
+            let out = out.map_or_else(|| linearize::default_out(&root), |o| rel_to(&root, o));
+            linearize::linearize(&linearize::LinearizeOptions { fmu, at, free, out })
+        }
         Cmd::Study { quick, dist, out } => {
             let dist = if dist.is_absolute() { dist } else { root.join(dist) };
             let out = if out.is_absolute() { out } else { root.join(out) };
@@ -408,8 +434,8 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
             PlantChoice::Rig => start_values::<rig_adapter::model::RigAdapter>(&args.plant_set)?,
         },
         plant_strings,
-        lqrvi_extra: vec![],
-        lqi_extra: vec![],
+        lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
+        lqi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
         dist,
         duration: args.duration,
     };
@@ -423,5 +449,14 @@ fn main() -> ExitCode {
             eprintln!("fmu-build: error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// A path relative to the workspace root unless absolute.
+fn rel_to(root: &std::path::Path, p: PathBuf) -> PathBuf {
+    if p.is_absolute() {
+        p
+    } else {
+        root.join(p)
     }
 }

@@ -76,6 +76,11 @@ impl Archive {
         Ok(Instance { archive: self, fmu, name: name.to_string() })
     }
 
+    /// The modelDescription as fmi-rs read it.
+    pub fn model_description(&self) -> &fmi_rs::model_description::fmi2::ModelDescription {
+        &self.builder.model_description
+    }
+
     /// The value reference of a variable, if the FMU has it.
     pub fn vr(&self, name: &str) -> Option<u32> {
         self.vrs.get(name).map(|(vr, _)| *vr)

@@ -1,5 +1,7 @@
 //! `export_fmu!`: the one line that turns a model into the 34 FMI 2.0 co-simulation symbols
-//! (FMI 2.0 sections 2.1 and 4.2), each a thin `extern "C"` shim over `api`.
+//! (FMI 2.0 sections 2.1 and 4.2), each a thin `extern "C"` shim over `api`;
+//! `export_fmu_me!` adds the 10 Model Exchange symbols (section 3.2) for a model with
+//! continuous states: one binary for both interfaces.
 
 /// Exports the FMI 2.0 Co-Simulation C API for a model type implementing `FmuModel`.
 #[macro_export]
@@ -228,15 +230,27 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
-                _unknown: *const Fmi2ValueReference,
-                _n_unknown: usize,
-                _known: *const Fmi2ValueReference,
-                _n_known: usize,
-                _dv_known: *const f64,
-                _dv_unknown: *mut f64,
+                unknown: *const Fmi2ValueReference,
+                n_unknown: usize,
+                known: *const Fmi2ValueReference,
+                n_known: usize,
+                dv_known: *const f64,
+                dv_unknown: *mut f64,
             ) -> Fmi2Status {
-                unsafe {
-                    api::unsupported::<M>(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative=\"false\"")
+                if <M as $crate::fmi2::FmuModel>::provides_directional_derivative() {
+                    unsafe {
+                        api::get_directional_derivative::<M>(
+                            c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
+                        )
+                    }
+                } else {
+                    unsafe {
+                        api::unsupported::<M>(
+                            c,
+                            Call::GetDirectionalDerivative,
+                            "providesDirectionalDerivative=\"false\"",
+                        )
+                    }
                 }
             }
 
@@ -318,6 +332,82 @@ macro_rules! export_fmu {
                 _value: *mut Fmi2String,
             ) -> Fmi2Status {
                 unsafe { api::status_unsupported::<M>(c, Call::GetStringStatus, kind) }
+            }
+        };
+    };
+}
+
+/// Exports the FMI 2.0 Co-Simulation and Model Exchange C APIs (44 symbols) for a model with
+/// continuous states (`FmuModel::continuous_states` not empty).
+#[macro_export]
+macro_rules! export_fmu_me {
+    ($model:ty) => {
+        $crate::export_fmu!($model);
+        const _: () = {
+            use $crate::fmi2::api;
+            use $crate::fmi2::ffi::*;
+            type M = $model;
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
+                unsafe { api::enter_event_mode::<M>(c) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: Fmi2Component,
+                info: *mut api::Fmi2EventInfo,
+            ) -> Fmi2Status {
+                unsafe { api::new_discrete_states::<M>(c, info) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
+                unsafe { api::enter_continuous_time_mode::<M>(c) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Fmi2Component,
+                no_set_prior: Fmi2Boolean,
+                enter_event_mode: *mut Fmi2Boolean,
+                terminate_simulation: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                unsafe { api::completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate_simulation) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, t: f64) -> Fmi2Status {
+                unsafe { api::set_time::<M>(c, t) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(c: Fmi2Component, x: *const f64, n: usize) -> Fmi2Status {
+                unsafe { api::set_continuous_states::<M>(c, x, n) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut f64, n: usize) -> Fmi2Status {
+                unsafe { api::get_derivatives::<M>(c, dx, n) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, z: *mut f64, n: usize) -> Fmi2Status {
+                unsafe { api::get_event_indicators::<M>(c, z, n) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(c: Fmi2Component, x: *mut f64, n: usize) -> Fmi2Status {
+                unsafe { api::get_continuous_states::<M>(c, x, n) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Fmi2Component,
+                x: *mut f64,
+                n: usize,
+            ) -> Fmi2Status {
+                unsafe { api::get_nominals::<M>(c, x, n) }
             }
         };
     };

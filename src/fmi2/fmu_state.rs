@@ -101,6 +101,17 @@ pub(crate) fn check(bytes: &[u8], guid: &str) -> Result<(), String> {
 /// Restores the instance from `bytes`; on error nothing changes.
 pub(crate) fn restore<M: FmuModel>(inst: &mut Instance<M>, bytes: &[u8], guid: &str) -> Result<(), String> {
     let snap = decode(bytes, guid)?;
+    // A state of the other interface's machine cannot be entered (FMI 2.0 sections 3.2.3 and
+    // 4.2.4): a Model Exchange instance never steps, a Co-Simulation one has no Event Mode.
+    if let Some(st) = LifeState::from_code(snap.life_state) {
+        let me = inst.interface == crate::fmi2::instance::Interface::ModelExchange;
+        if (me && st.is_co_simulation()) || (!me && st.is_model_exchange()) {
+            return Err(format!(
+                "the FMU state was saved in {st:?}, which this {:?} instance cannot enter",
+                inst.interface
+            ));
+        }
+    }
     inst.model.restore_state(&snap.model)?;
     inst.state = LifeState::from_code(snap.life_state).unwrap_or(inst.state);
     inst.time = snap.time;

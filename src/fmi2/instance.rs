@@ -10,6 +10,15 @@ use super::model::{FmuModel, ModelEnv, ModelError, ModelLog, Severity};
 /// Marks a live instance; cleared on free so a stale handle is refused, not trusted.
 pub(crate) const INSTANCE_MAGIC: u64 = 0x5654_4f4c_2d46_4d55; // "VTOL-FMU"
 
+/// Which interface an instance runs (fmi2Instantiate's fmuType).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Co-Simulation: the FMU integrates itself (fmi2DoStep).
+    CoSimulation,
+    /// Model Exchange: the master integrates the continuous states.
+    ModelExchange,
+}
+
 /// Everything behind an fmi2Component.
 pub struct Instance<M: FmuModel> {
     pub(crate) magic: u64,
@@ -20,6 +29,8 @@ pub struct Instance<M: FmuModel> {
     pub(crate) env: ModelEnv,
     /// Lifecycle state.
     pub state: LifeState,
+    /// The interface fmi2Instantiate asked for.
+    pub interface: Interface,
     /// The model with its parameters, inputs and state.
     pub model: M,
     /// The current communication point.
@@ -36,7 +47,7 @@ pub struct Instance<M: FmuModel> {
 
 impl<M: FmuModel> Instance<M> {
     /// A new instance with every start value.
-    pub(crate) fn new(logger: Logger, env: ModelEnv, guid: String) -> Self {
+    pub(crate) fn new(logger: Logger, env: ModelEnv, guid: String, interface: Interface) -> Self {
         let model = M::new(&env);
         Instance {
             magic: INSTANCE_MAGIC,
@@ -44,6 +55,7 @@ impl<M: FmuModel> Instance<M> {
             guid,
             env,
             state: LifeState::Instantiated,
+            interface,
             model,
             time: 0.0,
             start_time: 0.0,

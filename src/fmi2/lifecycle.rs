@@ -1,5 +1,7 @@
-//! The co-simulation instance state machine (FMI 2.0 section 4.2.4, figure 10) as one bit
-//! mask per function, after the Modelica Reference-FMUs.
+//! The instance state machines of FMI 2.0 as one bit mask per function, after the Modelica
+//! Reference-FMUs: Co-Simulation (section 4.2.4, figure 10) and Model Exchange (section 3.2.3,
+//! figure 6). An instance runs one interface; the states of the other are never reached, so
+//! one mask per function holds both tables.
 
 /// The state an instance is in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,11 +22,15 @@ pub enum LifeState {
     Error = 1 << 6,
     /// A call returned fmi2Fatal: only fmi2FreeInstance remains.
     Fatal = 1 << 7,
+    /// Model Exchange: after fmi2ExitInitializationMode or fmi2EnterEventMode.
+    EventMode = 1 << 8,
+    /// Model Exchange: after fmi2EnterContinuousTimeMode (the master integrates).
+    ContinuousTimeMode = 1 << 9,
 }
 
 impl LifeState {
     /// Every state, for table-driven tests.
-    pub const ALL: [LifeState; 8] = [
+    pub const ALL: [LifeState; 10] = [
         LifeState::Instantiated,
         LifeState::InitializationMode,
         LifeState::StepComplete,
@@ -33,7 +39,19 @@ impl LifeState {
         LifeState::Terminated,
         LifeState::Error,
         LifeState::Fatal,
+        LifeState::EventMode,
+        LifeState::ContinuousTimeMode,
     ];
+
+    /// Whether this is a state of the Model Exchange machine only.
+    pub fn is_model_exchange(self) -> bool {
+        matches!(self, LifeState::EventMode | LifeState::ContinuousTimeMode)
+    }
+
+    /// Whether this is a state of the Co-Simulation machine only.
+    pub fn is_co_simulation(self) -> bool {
+        matches!(self, LifeState::StepComplete | LifeState::StepFailed | LifeState::StepCanceled)
+    }
 
     /// This state's bit.
     pub const fn bit(self) -> u16 {
@@ -59,6 +77,8 @@ const STEP_CANCELED: u16 = LifeState::StepCanceled.bit();
 const TERMINATED: u16 = LifeState::Terminated.bit();
 const ERROR: u16 = LifeState::Error.bit();
 const FATAL: u16 = LifeState::Fatal.bit();
+const EVENT: u16 = LifeState::EventMode.bit();
+const CONT: u16 = LifeState::ContinuousTimeMode.bit();
 
 /// Every function that takes an instance, named as in the standard.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -95,10 +115,48 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
-    /// Every instance function, for table-driven tests.
+    /// The Model Exchange functions (FMI 2.0 section 3.2), for table-driven tests.
+    pub const MODEL_EXCHANGE: [Call; 10] = [
+        Call::EnterEventMode,
+        Call::NewDiscreteStates,
+        Call::EnterContinuousTimeMode,
+        Call::CompletedIntegratorStep,
+        Call::SetTime,
+        Call::SetContinuousStates,
+        Call::GetDerivatives,
+        Call::GetEventIndicators,
+        Call::GetContinuousStates,
+        Call::GetNominalsOfContinuousStates,
+    ];
+
+    /// The functions of section 4 (Co-Simulation) that a Model Exchange instance refuses.
+    pub const CO_SIMULATION_ONLY: [Call; 9] = [
+        Call::SetRealInputDerivatives,
+        Call::GetRealOutputDerivatives,
+        Call::DoStep,
+        Call::CancelStep,
+        Call::GetStatus,
+        Call::GetRealStatus,
+        Call::GetIntegerStatus,
+        Call::GetBooleanStatus,
+        Call::GetStringStatus,
+    ];
+
+    /// Every instance function of a Co-Simulation FMU (the common ones and section 4's),
+    /// for table-driven tests.
     pub const ALL: [Call; 31] = [
         Call::SetDebugLogging,
         Call::FreeInstance,
@@ -167,26 +225,53 @@ impl Call {
             Call::GetIntegerStatus => "fmi2GetIntegerStatus",
             Call::GetBooleanStatus => "fmi2GetBooleanStatus",
             Call::GetStringStatus => "fmi2GetStringStatus",
+            Call::EnterEventMode => "fmi2EnterEventMode",
+            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Call::SetTime => "fmi2SetTime",
+            Call::SetContinuousStates => "fmi2SetContinuousStates",
+            Call::GetDerivatives => "fmi2GetDerivatives",
+            Call::GetEventIndicators => "fmi2GetEventIndicators",
+            Call::GetContinuousStates => "fmi2GetContinuousStates",
+            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
     /// The states in which the function may be called (FMI 2.0 section 4.2.4, the table
-    /// below figure 10). Setters are further restricted per variable, see
-    /// `variables::Variable::settable_in`.
+    /// below figure 10, and section 3.2.3, the table below figure 6). Setters are further
+    /// restricted per variable, see `variables::Variable::settable_in`.
     pub fn allowed_states(self) -> u16 {
-        let any = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR | FATAL;
-        let getters = INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-        let fmu_state = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+        let any = INSTANTIATED
+            | INIT
+            | STEP_COMPLETE
+            | STEP_FAILED
+            | STEP_CANCELED
+            | TERMINATED
+            | ERROR
+            | FATAL
+            | EVENT
+            | CONT;
+        let getters = INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR | EVENT | CONT;
+        let fmu_state = any & !FATAL;
         match self {
             Call::FreeInstance => any,
             Call::SetDebugLogging | Call::Reset => any & !FATAL,
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
             Call::ExitInitializationMode => INIT,
-            Call::Terminate => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED,
+            Call::Terminate => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | EVENT | CONT,
             Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => getters,
             Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                INSTANTIATED | INIT | STEP_COMPLETE
+                INSTANTIATED | INIT | STEP_COMPLETE | EVENT | CONT
             }
+            Call::EnterEventMode => EVENT | CONT,
+            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
+            Call::CompletedIntegratorStep | Call::SetContinuousStates => CONT,
+            Call::SetTime => EVENT | CONT,
+            Call::GetDerivatives | Call::GetEventIndicators | Call::GetContinuousStates => {
+                INIT | EVENT | CONT | TERMINATED | ERROR
+            }
+            Call::GetNominalsOfContinuousStates => INSTANTIATED | INIT | EVENT | CONT | TERMINATED | ERROR,
             Call::GetFmuState
             | Call::SetFmuState
             | Call::FreeFmuState

@@ -17,5 +17,5 @@ pub mod uri;
 pub mod variables;
 
 pub use lifecycle::{Call, LifeState};
-pub use model::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Severity};
+pub use model::{EventUpdate, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Severity};
 pub use variables::{Causality, EnumItem, EnumType, UnitDef, Variability, Variable};

@@ -105,7 +105,22 @@ impl ModelLog {
     }
 }
 
-/// A co-simulation model behind the FMI 2.0 export layer.
+/// What an event update (fmi2NewDiscreteStates) reports (FMI 2.0 section 3.2.2's
+/// fmi2EventInfo, in plain Rust).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventUpdate {
+    /// Another event iteration is needed at this time instant.
+    pub new_discrete_states_needed: bool,
+    /// The model asks the master to stop.
+    pub terminate_simulation: bool,
+    /// The continuous states were re-initialised (the master reads them again).
+    pub values_of_continuous_states_changed: bool,
+    /// The next time event, absolute time; None: none scheduled.
+    pub next_event_time: Option<f64>,
+}
+
+/// A co-simulation model behind the FMI 2.0 export layer; a model with continuous states
+/// (`continuous_states` not empty) also runs under Model Exchange.
 pub trait FmuModel: Sized + Send + 'static {
     /// Static facts for modelDescription.xml.
     fn info() -> &'static ModelInfo;
@@ -137,6 +152,57 @@ pub trait FmuModel: Sized + Send + 'static {
 
     /// After a contained panic: make hardware safe without taking locks (motors off).
     fn emergency_stop(&mut self) {}
+
+    /// Model Exchange: the continuous states' variable names, in the order of x (each has a
+    /// variable declared `.derivative(state, ..)` for its derivative). Empty: Co-Simulation only.
+    fn continuous_states() -> &'static [&'static str] {
+        &[]
+    }
+
+    /// Model Exchange: the number of event indicators.
+    fn number_of_event_indicators() -> usize {
+        0
+    }
+
+    /// Whether `partial_derivative` gives the exact Jacobian (providesDirectionalDerivative).
+    fn provides_directional_derivative() -> bool {
+        false
+    }
+
+    /// Model Exchange: called after `initialize` when the instance runs Model Exchange.
+    fn start_model_exchange(&mut self) {}
+
+    /// Model Exchange: the independent variable's value (fmi2SetTime).
+    fn set_time(&mut self, _t: f64) {}
+
+    /// Model Exchange: x, in the order of `continuous_states`.
+    fn get_continuous_states(&self, _x: &mut [f64]) {}
+
+    /// Model Exchange: sets x.
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    /// Model Exchange: dx/dt at the current time, states and inputs.
+    fn get_derivatives(&self, _dx: &mut [f64]) {}
+
+    /// Model Exchange: the event indicators (a sign change is a state event).
+    fn get_event_indicators(&self, _z: &mut [f64]) {}
+
+    /// Model Exchange: the nominal magnitudes of x (1 where unknown).
+    fn get_nominals(&self, nominals: &mut [f64]) {
+        nominals.fill(1.0);
+    }
+
+    /// Model Exchange: an event iteration at the current time (fmi2NewDiscreteStates).
+    fn event_update(&mut self, _log: &mut ModelLog) -> Result<EventUpdate, ModelError> {
+        Ok(EventUpdate::default())
+    }
+
+    /// The partial derivative d unknown / d known, both value references, at the current
+    /// time, states and inputs (fmi2GetDirectionalDerivative); None: not a pair the model
+    /// provides (the call then fails naming it).
+    fn partial_derivative(&self, _unknown: usize, _known: usize) -> Option<f64> {
+        None
+    }
 
     /// The model's state as plain bytes, for fmi2GetFMUstate and fmi2SerializeFMUstate.
     /// Only called when `info().can_get_and_set_state`.

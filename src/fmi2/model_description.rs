@@ -59,9 +59,25 @@ fn write<M: FmuModel>(guid: &str) -> String {
             ("generationTool", GENERATION_TOOL),
             ("generationDateAndTime", info.interface_date),
             ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", "0"),
+            ("numberOfEventIndicators", M::number_of_event_indicators().to_string().as_str()),
         ])
         .write_inner_content(|w| {
+            let directional = if M::provides_directional_derivative() { "true" } else { "false" };
+            // XSD order: ModelExchange before CoSimulation (one binary, one modelIdentifier).
+            if !M::continuous_states().is_empty() {
+                w.create_element("ModelExchange")
+                    .with_attributes([
+                        ("modelIdentifier", info.identifier),
+                        ("needsExecutionTool", "false"),
+                        ("completedIntegratorStepNotNeeded", "true"),
+                        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                        ("canNotUseMemoryManagementFunctions", "true"),
+                        ("canGetAndSetFMUstate", can_state),
+                        ("canSerializeFMUstate", can_state),
+                        ("providesDirectionalDerivative", directional),
+                    ])
+                    .write_empty()?;
+            }
             w.create_element("CoSimulation")
                 .with_attributes([
                     ("modelIdentifier", info.identifier),
@@ -74,7 +90,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
                     ("canNotUseMemoryManagementFunctions", "true"),
                     ("canGetAndSetFMUstate", can_state),
                     ("canSerializeFMUstate", can_state),
-                    ("providesDirectionalDerivative", "false"),
+                    ("providesDirectionalDerivative", directional),
                 ])
                 .write_empty()?;
             // Only the units some variable uses, so that validators see no dangling ones.
@@ -135,11 +151,12 @@ fn write<M: FmuModel>(guid: &str) -> String {
             w.create_element("ModelVariables").write_inner_content(|w| {
                 let template = M::new(&Default::default());
                 for (vr, v) in vars.iter().enumerate() {
-                    write_variable(w, vr, v, &template)?;
+                    write_variable(w, vr, v, &template, vars)?;
                 }
                 Ok(())
             })?;
-            w.create_element("ModelStructure").write_inner_content(|w| write_structure(w, vars))?;
+            w.create_element("ModelStructure")
+                .write_inner_content(|w| write_structure(w, vars, M::continuous_states()))?;
             Ok(())
         });
     let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
@@ -153,6 +170,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
 pub fn initial_inputs<M>(v: &Variable<M>) -> &'static [&'static str] {
     match v.causality {
         Causality::Output => v.initial_depends_on.unwrap_or(v.depends_on),
+        _ if v.derivative_of.is_some() => v.derivative_depends_on,
         _ => &[],
     }
 }
@@ -162,15 +180,25 @@ pub fn initial_inputs<M>(v: &Variable<M>) -> &'static [&'static str] {
 /// parameters) with the knowns they depend on in initialisation mode: the inputs the
 /// declaration names (`initial_inputs`) and the parameters (all initial="exact"; listed
 /// whole, a safe over-approximation), so a master sees no algebraic loop that is not there.
-fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
-    let index_of = |name: &str| {
-        vars.iter().position(|x| x.name == name).map(|p| (p + 1).to_string()).unwrap_or_else(|| format!("?{name}"))
+///
+/// With continuous states (Model Exchange) the states are knowns too: an output lists the
+/// states and inputs it depends on (`state_depends_on`, `depends_on`), the Derivatives list
+/// each state's derivative with its knowns, and the derivatives that are not outputs join
+/// the initial unknowns (FMI 2.0 section 2.2.8).
+fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>], states: &[&str]) -> std::io::Result<()> {
+    // Knowns in index order, without duplicates.
+    let known_list = |names: &mut dyn Iterator<Item = &str>| {
+        let mut idx: Vec<usize> = names.filter_map(|n| vars.iter().position(|x| x.name == n)).collect();
+        idx.sort_unstable();
+        idx.dedup();
+        idx.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(" ")
     };
     let outputs: Vec<usize> = (0..vars.len()).filter(|&i| vars[i].causality == Causality::Output).collect();
     if !outputs.is_empty() {
         w.create_element("Outputs").write_inner_content(|w| {
             for &i in &outputs {
-                let deps: Vec<String> = vars[i].depends_on.iter().map(|n| index_of(n)).collect();
+                let deps = known_list(&mut vars[i].state_depends_on.iter().chain(vars[i].depends_on).copied());
+                let deps: Vec<String> = if deps.is_empty() { vec![] } else { vec![deps] };
                 w.create_element("Unknown")
                     .with_attributes([
                         ("index", (i + 1).to_string().as_str()),
@@ -181,16 +209,36 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io:
             Ok(())
         })?;
     }
+    if !states.is_empty() {
+        w.create_element("Derivatives").write_inner_content(|w| {
+            for s in states {
+                if let Some(i) = vars.iter().position(|v| v.derivative_of == Some(*s)) {
+                    let deps = known_list(&mut vars[i].derivative_depends_on.iter().copied());
+                    w.create_element("Unknown")
+                        .with_attributes([("index", (i + 1).to_string().as_str()), ("dependencies", deps.as_str())])
+                        .write_empty()?;
+                }
+            }
+            Ok(())
+        })?;
+    }
     let initial: Vec<usize> = (0..vars.len())
-        .filter(|&i| matches!(vars[i].causality, Causality::Output | Causality::CalculatedParameter))
+        .filter(|&i| {
+            matches!(vars[i].causality, Causality::Output | Causality::CalculatedParameter)
+                || (vars[i].derivative_of.is_some() && !states.is_empty())
+        })
         .collect();
     if !initial.is_empty() {
         w.create_element("InitialUnknowns").write_inner_content(|w| {
             for &i in &initial {
                 let index = (i + 1).to_string();
+                // In initialisation mode the states are computed from parameters (theta_0, ..),
+                // so they are not knowns there: parameters and inputs only.
                 let deps: Vec<String> = (0..vars.len())
                     .filter(|&j| {
-                        vars[j].causality == Causality::Parameter || initial_inputs(&vars[i]).contains(&vars[j].name)
+                        vars[j].causality == Causality::Parameter
+                            || (vars[j].causality == Causality::Input
+                                && initial_inputs(&vars[i]).contains(&vars[j].name))
                     })
                     .map(|j| (j + 1).to_string())
                     .collect();
@@ -204,7 +252,14 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io:
     Ok(())
 }
 
-fn write_variable<M>(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable<M>, template: &M) -> std::io::Result<()> {
+fn write_variable<M>(
+    w: &mut Writer<Vec<u8>>,
+    vr: usize,
+    v: &Variable<M>,
+    template: &M,
+    vars: &[Variable<M>],
+) -> std::io::Result<()> {
+    let vars_index = |name: &str| vars.iter().position(|x| x.name == name);
     let vr_text = vr.to_string();
     let mut attrs: Vec<(&str, &str)> = vec![("name", v.name), ("valueReference", &vr_text)];
     if !v.description.is_empty() {
@@ -241,6 +296,11 @@ fn write_variable<M>(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable<M>, templa
         }
         if has_start {
             inner.push(("start", start));
+        }
+        if let Some(state) = v.derivative_of {
+            if let Some(k) = vars_index(state) {
+                inner.push(("derivative", (k + 1).to_string()));
+            }
         }
         w.create_element(v.type_tag())
             .with_attributes(inner.iter().map(|(k, val)| (*k, val.as_str())))

@@ -122,6 +122,14 @@ pub struct Variable<M> {
     /// `depends_on` (ModelStructure/InitialUnknowns, which then also list every parameter);
     /// `None` writes no `dependencies`, which says "may depend on every known".
     pub initial_depends_on: Option<&'static [&'static str]>,
+    /// For an output of a model with continuous states: the states it depends on (knowns of
+    /// its row of the Jacobian besides the inputs in `depends_on`).
+    pub state_depends_on: &'static [&'static str],
+    /// For a state derivative: the continuous state it is the derivative of (the `derivative`
+    /// attribute, FMI 2.0 section 2.2.7; ModelStructure/Derivatives).
+    pub derivative_of: Option<&'static str>,
+    /// For a state derivative: the states and inputs it depends on (its Derivatives entry).
+    pub derivative_depends_on: &'static [&'static str],
 }
 
 impl<M> Variable<M> {
@@ -138,6 +146,9 @@ impl<M> Variable<M> {
             max: None,
             depends_on: &[],
             initial_depends_on: None,
+            state_depends_on: &[],
+            derivative_of: None,
+            derivative_depends_on: &[],
         }
     }
 
@@ -195,6 +206,20 @@ impl<M> Variable<M> {
     /// get after set is allowed there, so a master resolves the initial loop with them).
     pub const fn initial_dependencies(mut self, depends_on: &'static [&'static str]) -> Self {
         self.initial_depends_on = Some(depends_on);
+        self
+    }
+
+    /// The continuous states an output depends on (Model Exchange's knowns besides inputs).
+    pub const fn state_dependencies(mut self, states: &'static [&'static str]) -> Self {
+        self.state_depends_on = states;
+        self
+    }
+
+    /// The derivative of the continuous state `state`, depending on the states and inputs
+    /// `depends_on` (the knowns of its row of the Jacobian).
+    pub const fn derivative(mut self, state: &'static str, depends_on: &'static [&'static str]) -> Self {
+        self.derivative_of = Some(state);
+        self.derivative_depends_on = depends_on;
         self
     }
 
@@ -269,8 +294,14 @@ impl<M> Variable<M> {
             return false;
         }
         match (self.causality, self.variability) {
+            // Model Exchange (FMI 2.0 section 3.2.3): inputs and tunable parameters in Event
+            // Mode, continuous (Real) inputs in Continuous-Time Mode.
+            (Causality::Input, Variability::Continuous) => matches!(
+                state,
+                S::Instantiated | S::InitializationMode | S::StepComplete | S::EventMode | S::ContinuousTimeMode
+            ),
             (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => {
-                matches!(state, S::Instantiated | S::InitializationMode | S::StepComplete)
+                matches!(state, S::Instantiated | S::InitializationMode | S::StepComplete | S::EventMode)
             }
             (Causality::Parameter, _) => matches!(state, S::Instantiated | S::InitializationMode),
             _ => false,

@@ -3,7 +3,7 @@
 
 use super::params::{GravityModel, Integrator};
 use super::AeroPendulum;
-use crate::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use crate::fmi2::{self, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
 use crate::{enum_var, real_var};
 
@@ -32,17 +32,26 @@ static VARS: &[Variable<AeroPendulum>] = &[
     real_var!(P, "tau_d", inputs.tau_d).input().unit("N.m").describe("Disturbance torque on the arm (scenario E)"),
     Variable::real("theta", |m: &P| m.theta(), None)
         .output(&[])
+        .state_dependencies(&["theta"])
         .unit_display("rad", "deg")
         .describe("Arm pitch angle from the hanging vertical"),
     Variable::real("thetadot", |m: &P| m.thetadot(), None)
         .output(&[])
+        .state_dependencies(&["thetadot"])
+        .derivative("theta", &["thetadot"])
         .unit_display("rad/s", "deg/s")
         .describe("Arm pitch rate"),
     Variable::real("thetaddot", |m: &P| m.thetaddot(), None)
         .output(&["tau_d"])
+        .state_dependencies(&["theta", "thetadot", "I"])
+        .derivative("thetadot", &["theta", "thetadot", "I", "tau_d"])
         .unit_display("rad/s2", "deg/s2")
         .describe("Arm pitch acceleration (depends directly on tau_d)"),
-    Variable::real("I", |m: &P| m.current(), None).output(&[]).unit("A").describe("Motor current"),
+    Variable::real("I", |m: &P| m.current(), None)
+        .output(&[])
+        .state_dependencies(&["I"])
+        .unit("A")
+        .describe("Motor current"),
     real_var!(P, "Kt", params.arm.kt)
         .parameter()
         .unit("N.m/A")
@@ -73,7 +82,21 @@ static VARS: &[Variable<AeroPendulum>] = &[
         .unit("s")
         .min(0.0)
         .describe("Longest RK4 substep (T/10 by default)"),
+    // Appended last so that every other value reference stays what it was.
+    Variable::real("der(I)", |m: &P| m.derivatives()[2], None)
+        .derivative("I", &["I", "u", "u_dist"])
+        .unit("A/s")
+        .describe("Rate of change of the motor current (Model Exchange's third state derivative)"),
 ];
+
+/// The continuous states under Model Exchange, in the order of x.
+const STATES: [&str; 3] = ["theta", "thetadot", "I"];
+/// The knowns of the Jacobian (exchange::jacobian's columns), by variable name.
+const KNOWNS: [&str; 6] = ["theta", "thetadot", "I", "u", "u_dist", "tau_d"];
+
+fn index(name: &str) -> Option<usize> {
+    VARS.iter().position(|v| v.name == name)
+}
 
 impl FmuModel for AeroPendulum {
     fn info() -> &'static ModelInfo {
@@ -97,6 +120,68 @@ impl FmuModel for AeroPendulum {
 
     fn do_step(&mut self, _t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
         self.step(h).map_err(ModelError::error)
+    }
+
+    fn continuous_states() -> &'static [&'static str] {
+        &STATES
+    }
+
+    fn number_of_event_indicators() -> usize {
+        super::exchange::EVENT_INDICATORS
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    fn start_model_exchange(&mut self) {
+        self.start_exchange();
+    }
+
+    fn get_continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.state());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.set_state([x[0], x[1], x[2]]);
+    }
+
+    fn get_derivatives(&self, dx: &mut [f64]) {
+        dx.copy_from_slice(&self.derivatives());
+    }
+
+    fn get_event_indicators(&self, z: &mut [f64]) {
+        z.copy_from_slice(&self.event_indicators());
+    }
+
+    fn event_update(&mut self, log: &mut ModelLog) -> Result<fmi2::EventUpdate, ModelError> {
+        let before = self.friction_mode_name();
+        let (changed, again) = self.friction_event();
+        let after = self.friction_mode_name();
+        if before != after {
+            log.event(format!("friction mode {before} -> {after}"));
+        }
+        Ok(fmi2::EventUpdate {
+            new_discrete_states_needed: again,
+            values_of_continuous_states_changed: changed,
+            ..Default::default()
+        })
+    }
+
+    /// Outputs and state derivatives against states and inputs: the rows of the Jacobian
+    /// (theta and I are states: their rows are unit vectors).
+    fn partial_derivative(&self, unknown: usize, known: usize) -> Option<f64> {
+        let k = KNOWNS.iter().position(|n| index(n) == Some(known))?;
+        let row = |i: usize| Some(self.jacobian()[i][k]);
+        let unit = |state: usize| Some(if k == state { 1.0 } else { 0.0 });
+        match VARS.get(unknown)?.name {
+            "theta" => unit(0),
+            "thetadot" => row(0),
+            "thetaddot" => row(1),
+            "I" => unit(2),
+            "der(I)" => row(2),
+            _ => None,
+        }
     }
 
     crate::serde_fmu_state!();

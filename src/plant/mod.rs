@@ -1,6 +1,7 @@
 //! The aero-pendulum plant (SPEC.md section 2), free of any FMI type.
 
 pub mod dynamics;
+pub mod exchange;
 mod fmu;
 pub mod params;
 pub mod zoh;
@@ -42,6 +43,10 @@ pub struct AeroPendulum {
     /// cannot change after initialisation); derived, so not saved.
     #[serde(skip)]
     coefficients: Option<Coefficients>,
+    /// Run by a master that integrates (Model Exchange): the friction mode is frozen.
+    exchange: bool,
+    /// The friction mode under Model Exchange (changed only at events).
+    friction_mode: exchange::FrictionMode,
 }
 
 impl AeroPendulum {
@@ -95,6 +100,9 @@ impl AeroPendulum {
 
     /// Arm acceleration at the current state and inputs, rad/s^2 (depends on tau_d).
     pub fn thetaddot(&self) -> f64 {
+        if self.exchange {
+            return self.exchange_acceleration();
+        }
         self.coefficients().acceleration(&self.state(), self.inputs.tau_d)
     }
 

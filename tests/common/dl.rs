@@ -70,6 +70,8 @@ pub struct Fmu {
     pub guid: CString,
     pub resources: CString,
     pub name: String,
+    /// Whether the modelDescription declares <ModelExchange> too.
+    pub model_exchange: bool,
 }
 
 macro_rules! sym {
@@ -121,7 +123,8 @@ impl Fmu {
         };
         let guid = CString::new(builder.model_description.guid.clone()).unwrap();
         let resources = CString::new(format!("file://{}/resources", builder.unzipdir.path().display())).unwrap();
-        Fmu { builder, api, _lib: lib, guid, resources, name: name.to_string() }
+        let model_exchange = builder.model_description.modelExchange.is_some();
+        Fmu { builder, api, _lib: lib, guid, resources, name: name.to_string(), model_exchange }
     }
 
     pub fn vr(&self, name: &str) -> Vr {

@@ -8,6 +8,7 @@ import zipfile
 
 import fmpy
 import pytest
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from conftest import FMUS, ROOT, fmu_path
@@ -24,6 +25,11 @@ fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate
 fmi2GetDirectionalDerivative fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
 fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
 fmi2GetBooleanStatus fmi2GetStringStatus
+""".split())
+FMI2_ME_FUNCTIONS = sorted("""
+fmi2EnterEventMode fmi2NewDiscreteStates fmi2EnterContinuousTimeMode fmi2CompletedIntegratorStep
+fmi2SetTime fmi2SetContinuousStates fmi2GetDerivatives fmi2GetEventIndicators
+fmi2GetContinuousStates fmi2GetNominalsOfContinuousStates
 """.split())
 
 
@@ -64,7 +70,9 @@ def test_xsd_schema_with_xmllint(name, tmp_path):
 
 @pytest.mark.parametrize("build", BUILDS)
 @pytest.mark.parametrize("name", FMUS)
-def test_exports_exactly_the_34_functions(name, build, tmp_path):
+def test_exports_exactly_the_fmi_functions_of_its_interfaces(name, build, tmp_path):
+    """34 for a Co-Simulation FMU; 44 (the 10 Model Exchange functions too) for one whose
+    modelDescription also declares <ModelExchange>."""
     with zipfile.ZipFile(fmu_path(name, build)) as z:
         names = z.namelist()
         assert names[0] == "modelDescription.xml"
@@ -73,8 +81,10 @@ def test_exports_exactly_the_34_functions(name, build, tmp_path):
     r = subprocess.run(["nm", "-D", "--defined-only", str(tmp_path / "binaries/linux64" / f"{name}.so")],
                        capture_output=True, text=True, check=True)
     symbols = sorted(line.split()[-1] for line in r.stdout.splitlines() if line.strip())
-    assert len(FMI2_CS_FUNCTIONS) == 34
-    assert symbols == FMI2_CS_FUNCTIONS
+    assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_FUNCTIONS) == 10
+    me = read_model_description(fmu_path(name, build)).modelExchange is not None
+    assert symbols == sorted(FMI2_CS_FUNCTIONS + (FMI2_ME_FUNCTIONS if me else []))
+    assert me == (name == "AeroPendulum")
 
 
 def test_committed_descriptions_exist_for_every_fmu():

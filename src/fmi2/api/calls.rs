@@ -5,7 +5,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::slice;
 
 use super::*;
-use crate::fmi2::instance::Instance;
+use crate::fmi2::instance::{Instance, Interface};
 use crate::fmi2::lifecycle::{Call, LifeState};
 use crate::fmi2::logging::Logger;
 use crate::fmi2::model::{FmuModel, ModelEnv, Severity};
@@ -56,12 +56,20 @@ pub unsafe fn instantiate<M: FmuModel>(
         if name.is_empty() {
             return refuse("instanceName is null or empty".into());
         }
-        if fmu_type != FMI2_CO_SIMULATION {
-            return refuse(format!(
-                "{} is a Co-Simulation FMU; fmuType {fmu_type} was requested",
-                M::info().identifier
-            ));
-        }
+        let interface = match fmu_type {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE if !M::continuous_states().is_empty() => Interface::ModelExchange,
+            FMI2_MODEL_EXCHANGE => {
+                return refuse(format!(
+                    "{} is a Co-Simulation FMU (no <ModelExchange> in its modelDescription); fmuType \
+                     fmi2ModelExchange was requested",
+                    M::info().identifier
+                ))
+            }
+            other => {
+                return refuse(format!("fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))
+            }
+        };
         let expected = guid::<M>();
         // SAFETY: the master passes a NUL-terminated string or null (FMI 2.0 section 2.1.2).
         match unsafe { c_str(fmu_guid) } {
@@ -83,7 +91,7 @@ pub unsafe fn instantiate<M: FmuModel>(
                 &format!("fmi2Instantiate: resource location {location:?} is not a local file URI"),
             );
         }
-        let c = Box::into_raw(Box::new(Instance::<M>::new(logger, env, expected))) as Fmi2Component;
+        let c = Box::into_raw(Box::new(Instance::<M>::new(logger, env, expected, interface))) as Fmi2Component;
         if !registry::register(c as usize, Kind::Instance) {
             // SAFETY: just made by Box::into_raw above and never handed out.
             let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
@@ -234,7 +242,15 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Sta
             inst.log = log;
             match result {
                 Ok(()) => {
-                    inst.state = LifeState::StepComplete;
+                    // Model Exchange continues in Event Mode (FMI 2.0 section 3.2.3).
+                    inst.state = match inst.interface {
+                        Interface::CoSimulation => LifeState::StepComplete,
+                        Interface::ModelExchange => LifeState::EventMode,
+                    };
+                    if inst.interface == Interface::ModelExchange {
+                        inst.model.start_model_exchange();
+                        inst.model.set_time(inst.start_time);
+                    }
                     inst.time = inst.start_time;
                     inst.last_successful_time = inst.start_time;
                     Ok(inst.flush_model_log())

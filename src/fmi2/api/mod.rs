@@ -50,6 +50,19 @@ pub(super) unsafe fn with_instance<M: FmuModel>(
     if inst.magic != INSTANCE_MAGIC {
         return Fmi2Status::Error;
     }
+    // A Model Exchange function on a Co-Simulation instance, or a Co-Simulation-only one on a
+    // Model Exchange instance, is refused whatever the state (FMI 2.0 sections 3.2.3, 4.2.4).
+    let wrong_interface = match inst.interface {
+        super::instance::Interface::CoSimulation => Call::MODEL_EXCHANGE.contains(&call),
+        super::instance::Interface::ModelExchange => Call::CO_SIMULATION_ONLY.contains(&call),
+    };
+    if wrong_interface {
+        inst.logger.log(
+            Fmi2Status::Error,
+            &format!("{}: Illegal call sequence. (a {:?} instance)", call.name(), inst.interface),
+        );
+        return Fmi2Status::Error;
+    }
     if !call.allowed_in(inst.state) {
         let why = if call == Call::CancelStep {
             " (fmi2DoStep is synchronous here: there is never a step in progress to cancel)"
@@ -206,11 +219,13 @@ fn out_of_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Refusal {
 }
 
 mod calls;
+mod model_exchange;
 mod state;
 mod step;
 mod values;
 
 pub use calls::*;
+pub use model_exchange::*;
 pub use state::*;
 pub use step::*;
 pub use values::*;
