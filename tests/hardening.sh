@@ -43,6 +43,14 @@ else
   cat "$tmp/vgrig.log"; row "valgrind: RigAdapter" FAIL "see log"; fail=1
 fi
 pkill -f "rig-emulator --duration" 2>/dev/null || true
+# The Model Exchange interface: instantiate, initialise, event iteration, Continuous-Time
+# Mode, states, derivatives, a trim and every directional derivative, free.
+if "${vg[@]}" target/release/fmu-build linearize "$ROOT/dist/AeroPendulum.fmu" --at theta=60deg --at gravity=sin \
+   --at v_db=0.5 --free u --out "$tmp/lin.json" > "$tmp/vglin.log" 2>&1; then
+  row "valgrind: AeroPendulum as Model Exchange" pass "0 errors, 0 bytes definitely lost"
+else
+  cat "$tmp/vglin.log"; row "valgrind: Model Exchange" FAIL "see log"; fail=1
+fi
 
 # 3. cargo fuzz (libFuzzer + ASan) on the stable toolchain: RUSTC_BOOTSTRAP lets it use the
 #    sanitizer flags. The committed corpus is under fuzz/corpus/.

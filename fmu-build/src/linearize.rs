@@ -72,6 +72,8 @@ pub struct LinearizeOptions {
 
 struct Me {
     _lib: Library,
+    /// The callbacks outlive the instance (freed after it, in Drop order).
+    _callbacks: Box<Fmi2CallbackFunctions>,
     c: Fmi2Component,
     set_real: RealIo,
     get_real: RealIo,
@@ -167,7 +169,7 @@ impl Me {
         // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
         let m = unsafe {
             let instantiate = std::mem::transmute::<*const c_void, Instantiate>(sym(b"fmi2Instantiate")?);
-            let callbacks = Box::leak(Box::new(Fmi2CallbackFunctions {
+            let callbacks = Box::new(Fmi2CallbackFunctions {
                 logger: Some(std::mem::transmute::<
                     unsafe extern "C" fn(
                         *mut c_void,
@@ -183,10 +185,10 @@ impl Me {
                 free_memory: None,
                 step_finished: None,
                 component_environment: std::ptr::null_mut(),
-            }));
+            });
             let name = CString::new("linearize").map_err(|e| e.to_string())?;
             let guid = CString::new(archive.guid()).map_err(|e| e.to_string())?;
-            let c = instantiate(name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), std::ptr::null(), callbacks, 0, 1);
+            let c = instantiate(name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), std::ptr::null(), &*callbacks, 0, 1);
             if c.is_null() {
                 return Err(format!("{id}: fmi2Instantiate(fmi2ModelExchange) returned NULL"));
             }
@@ -206,6 +208,7 @@ impl Me {
                     b"fmi2FreeInstance",
                 )?),
                 _lib: lib,
+                _callbacks: callbacks,
             }
         };
         Ok(m)
@@ -310,6 +313,8 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
     }
     // SAFETY: as above.
     ok(unsafe { (me.set_x)(me.c, x.as_ptr(), n) }, "fmi2SetContinuousStates")?;
+    // An event iteration at the new state, so that discrete modes (a friction mode) follow it.
+    reevaluate(&me)?;
     let der_vrs: Vec<Vr> = l.derivatives.iter().map(|d| d.1).collect();
     let mut residual = f64::NAN;
     if !opts.free.is_empty() {
@@ -334,6 +339,7 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
             ));
         }
         let known_vrs: Vec<Vr> = unknowns.iter().map(|u| u.1).collect();
+        let mut nudges = 0;
         for _ in 0..50 {
             let mut f = vec![0.0; n];
             // SAFETY: a live instance; f holds n elements.
@@ -343,8 +349,23 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
                 break;
             }
             let j = me.jacobian(&der_vrs, &known_vrs)?;
-            let step = solve(j, f.iter().map(|v| -v).collect())?;
             let inputs_now = me.get(&known_vrs)?;
+            // A singular Jacobian at a kink (a dead zone around u = 0 has slope 0): move the
+            // free inputs off it by 1 and try again, a few times.
+            let step = match solve(j, f.iter().map(|v| -v).collect()) {
+                Ok(step) => step,
+                Err(e) if nudges < 3 => {
+                    nudges += 1;
+                    for (k, u) in unknowns.iter().enumerate() {
+                        if u.2.is_none() {
+                            me.set(u.1, false, inputs_now[k] + 1.0)?;
+                        }
+                    }
+                    let _ = e;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
             for (k, u) in unknowns.iter().enumerate() {
                 match u.2 {
                     Some(i) => x[i] += step[k],
@@ -357,6 +378,7 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
         if residual >= 1e-9 {
             return Err(format!("the trim did not converge (largest derivative {residual:.3e})"));
         }
+        reevaluate(&me)?;
     }
     let x_vrs: Vec<Vr> = l.states.iter().map(|s| s.1).collect();
     let u_vrs: Vec<Vr> = l.inputs.iter().map(|s| s.1).collect();
@@ -431,6 +453,13 @@ fn call_simple(me: &Me, name: &[u8]) -> Result<(), String> {
     let f = sym_of(me, name)?;
     // SAFETY: these symbols have the fmi2 (fmi2Component) -> fmi2Status signature; a live instance.
     ok(unsafe { std::mem::transmute::<*const c_void, Simple>(f)(me.c) }, &String::from_utf8_lossy(name))
+}
+
+/// Event Mode, the event iteration, back to Continuous-Time Mode.
+fn reevaluate(me: &Me) -> Result<(), String> {
+    call_simple(me, b"fmi2EnterEventMode")?;
+    event_iteration(me)?;
+    call_simple(me, b"fmi2EnterContinuousTimeMode")
 }
 
 /// The event iteration after initialisation (FMI 2.0 section 3.2.2), at most 100 rounds.
