@@ -329,3 +329,42 @@ fn directional_derivatives_match_central_differences() {
     assert_eq!(st, Fmi2Status::Error);
     assert!(p.log_text().contains("d thetaddot / d J is not provided"), "{}", p.log_text());
 }
+
+/// LqRviController as Model Exchange: no continuous states, a time event at every sample
+/// instant, its tick in fmi2NewDiscreteStates from the inputs set in Event Mode (so u answers
+/// them at once), and no second tick at the same instant.
+#[test]
+fn the_controller_ticks_at_its_time_events_from_the_inputs_of_that_instant() {
+    use vtol_fmi::controller::LqRviController as C;
+    let c = Inst::<C>::try_new("ctl", &guid::<C>(), FMI2_MODEL_EXCHANGE).expect("ME controller");
+    assert_eq!(c.setup(None), Fmi2Status::Ok);
+    assert_eq!(c.enter_init(), Fmi2Status::Ok);
+    assert_eq!(c.set_real(&[vr::<C>("theta_ref")], &[1.0]), Fmi2Status::Ok);
+    assert_eq!(c.exit_init(), Fmi2Status::Ok);
+    let mut info = api::Fmi2EventInfo::default();
+    let u = |c: &Inst<C>| c.get_real(&[vr::<C>("u")]).1[0];
+    unsafe {
+        assert_eq!(api::new_discrete_states::<C>(c.c, &mut info), Fmi2Status::Ok);
+        assert_eq!((info.next_event_time_defined, info.next_event_time), (1, 0.002));
+        let u0 = u(&c);
+        assert_eq!(api::enter_continuous_time_mode::<C>(c.c), Fmi2Status::Ok);
+        // Between instants nothing ticks, whatever the inputs.
+        assert_eq!(api::set_time::<C>(c.c, 0.001), Fmi2Status::Ok);
+        assert_eq!(c.set_real(&[vr::<C>("theta")], &[0.5]), Fmi2Status::Ok);
+        assert_eq!(u(&c), u0);
+        // At the time event the tick takes the inputs of that instant.
+        assert_eq!(api::set_time::<C>(c.c, 0.002), Fmi2Status::Ok);
+        assert_eq!(api::enter_event_mode::<C>(c.c), Fmi2Status::Ok);
+        assert_eq!(c.set_real(&[vr::<C>("theta")], &[0.25]), Fmi2Status::Ok);
+        assert_eq!(api::new_discrete_states::<C>(c.c, &mut info), Fmi2Status::Ok);
+        assert!((info.next_event_time - 0.004).abs() < 1e-15);
+        let u1 = u(&c);
+        assert_ne!(u1, u0);
+        let (_, e) = c.get_real(&[vr::<C>("e")]);
+        assert_eq!(e[0], 0.75, "e = theta_ref - theta at the instant, from the input set in Event Mode");
+        // A second iteration at the same instant does not tick again.
+        assert_eq!(api::new_discrete_states::<C>(c.c, &mut info), Fmi2Status::Ok);
+        assert_eq!(u(&c), u1);
+        assert_eq!(info.new_discrete_states_needed, 0);
+    }
+}

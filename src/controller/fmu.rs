@@ -219,5 +219,21 @@ impl FmuModel for LqRviController {
         }
     }
 
+    fn model_exchange() -> bool {
+        true
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.exchange_time = t;
+    }
+
+    fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmi2::EventUpdate, ModelError> {
+        let next = self.event_at(self.exchange_time);
+        if !self.with_output(|o| o.u).is_finite() {
+            return Err(ModelError::error("the control output is not finite; check gains and inputs"));
+        }
+        Ok(crate::fmi2::EventUpdate { next_event_time: Some(next), ..Default::default() })
+    }
+
     crate::serde_fmu_state!();
 }

@@ -62,6 +62,8 @@ pub struct LqRviController {
     clock: SampleClock,
     held: TickOutput,
     initialized: bool,
+    /// Model Exchange: the time the master last set (fmi2SetTime).
+    pub exchange_time: f64,
 }
 
 impl LqRviController {
@@ -190,6 +192,16 @@ impl LqRviController {
         while self.clock.due_by(t + h) {
             self.commit_tick();
         }
+    }
+
+    /// Model Exchange's event update at time `t`: commits the tick of every instant due by `t`
+    /// from the inputs set now (the master set them in Event Mode, so u answers them at once:
+    /// the zero-delay sampled loop); returns the next instant, the next time event.
+    pub fn event_at(&mut self, t: f64) -> f64 {
+        while self.initialized && self.clock.due_by(t) {
+            self.commit_tick();
+        }
+        self.clock.upcoming()
     }
 
     /// Number of ticks committed so far.

@@ -37,6 +37,11 @@ impl SampleClock {
         self.next_instant() <= end + self.tolerance(end)
     }
 
+    /// The next instant not yet committed: under Model Exchange, the next time event.
+    pub fn upcoming(&self) -> f64 {
+        self.next_instant()
+    }
+
     /// Marks the next instant as committed.
     pub fn advance(&mut self) {
         self.next += 1;

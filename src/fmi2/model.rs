@@ -159,6 +159,12 @@ pub trait FmuModel: Sized + Send + 'static {
         &[]
     }
 
+    /// Whether the model also runs under Model Exchange: a model with continuous states, or a
+    /// sampled one whose ticks are time events (override to say so).
+    fn model_exchange() -> bool {
+        !Self::continuous_states().is_empty()
+    }
+
     /// Model Exchange: the number of event indicators.
     fn number_of_event_indicators() -> usize {
         0

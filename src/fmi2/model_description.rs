@@ -64,7 +64,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
         .write_inner_content(|w| {
             let directional = if M::provides_directional_derivative() { "true" } else { "false" };
             // XSD order: ModelExchange before CoSimulation (one binary, one modelIdentifier).
-            if !M::continuous_states().is_empty() {
+            if M::model_exchange() {
                 w.create_element("ModelExchange")
                     .with_attributes([
                         ("modelIdentifier", info.identifier),
