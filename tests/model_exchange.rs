@@ -368,3 +368,46 @@ fn the_controller_ticks_at_its_time_events_from_the_inputs_of_that_instant() {
         assert_eq!(info.new_discrete_states_needed, 0);
     }
 }
+
+fn rss_kib() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    let pages: u64 = statm.split_whitespace().nth(1).and_then(|v| v.parse().ok()).unwrap_or(0);
+    pages * 4
+}
+
+/// 10,000 Model Exchange lifecycles (instantiate, initialise, event iteration, Continuous-Time
+/// Mode, states, derivatives, indicators, a directional derivative, an FMU state, terminate,
+/// free): the resident set stays flat.
+#[test]
+fn ten_thousand_model_exchange_cycles_leak_no_memory() {
+    let cycle = || {
+        let p = me_in(Me::W);
+        let mut x = [0.0; 3];
+        let mut z = [0.0; 2];
+        let mut st: Fmi2FmuState = std::ptr::null_mut();
+        unsafe {
+            assert_eq!(api::set_continuous_states::<P>(p.c, [0.2, 0.1, 0.3].as_ptr(), 3), Fmi2Status::Ok);
+            assert_eq!(api::get_derivatives::<P>(p.c, x.as_mut_ptr(), 3), Fmi2Status::Ok);
+            assert_eq!(api::get_event_indicators::<P>(p.c, z.as_mut_ptr(), 2), Fmi2Status::Ok);
+            let (unknown, known) = (vr::<P>("thetaddot"), vr::<P>("I"));
+            let mut dv = [0.0];
+            let s = api::get_directional_derivative::<P>(p.c, &unknown, 1, &known, 1, [1.0].as_ptr(), dv.as_mut_ptr());
+            assert_eq!(s, Fmi2Status::Ok);
+            assert_eq!(api::get_fmu_state::<P>(p.c, &mut st), Fmi2Status::Ok);
+            assert_eq!(api::set_fmu_state::<P>(p.c, st), Fmi2Status::Ok);
+            api::free_fmu_state::<P>(p.c, &mut st);
+            assert_eq!(api::enter_event_mode::<P>(p.c), Fmi2Status::Ok);
+        }
+        assert_eq!(p.terminate(), Fmi2Status::Ok);
+    };
+    for _ in 0..500 {
+        cycle();
+    }
+    let before = rss_kib();
+    for _ in 0..10_000 {
+        cycle();
+    }
+    let grown = rss_kib().saturating_sub(before);
+    eprintln!("AeroPendulum: 10000 Model Exchange cycles, RSS grew {grown} KiB");
+    assert!(grown < 1024, "RSS grew {grown} KiB over 10,000 cycles");
+}
