@@ -85,5 +85,18 @@ impl FmuModel for ScenarioSignals {
         Ok(())
     }
 
+    fn model_exchange() -> bool {
+        true
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.set_exchange_time(t);
+    }
+
+    fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmi2::EventUpdate, ModelError> {
+        let next = self.exchange_event().map_err(ModelError::error)?;
+        Ok(crate::fmi2::EventUpdate { next_event_time: next, ..Default::default() })
+    }
+
     crate::serde_fmu_state!();
 }

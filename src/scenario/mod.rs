@@ -212,6 +212,30 @@ impl Scenario {
         }
     }
 
+    /// Every instant at which an output changes, in time order (Model Exchange's time
+    /// events): the step, F's second step, D's pulse edges, E's payload, C's noise updates.
+    pub fn change_times(&self) -> Vec<f64> {
+        let mut t = vec![0.0];
+        match self.id {
+            ScenarioId::F => t.push(self.t_step2),
+            ScenarioId::D => {
+                for p in self.t_pulses {
+                    t.extend([p, p + self.pulse_width]);
+                }
+            }
+            ScenarioId::E => t.push(self.t_payload),
+            ScenarioId::C => t.extend((1..=noise_c().len()).map(|k| k as f64 * NOISE_HOLD)),
+            _ => {}
+        }
+        t.sort_by(f64::total_cmp);
+        t
+    }
+
+    /// The first change strictly after `t` (beyond the time tolerance), if any.
+    pub fn next_change(&self, t: f64) -> Option<f64> {
+        self.change_times().into_iter().find(|&c| !at_or_after(t, c))
+    }
+
     /// The events that segment the metrics, in time order.
     pub fn events(&self) -> Vec<Event> {
         let mut ev = vec![Event::Step { t: 0.0, from: 0.0, to: self.step }];
@@ -237,10 +261,12 @@ pub struct ScenarioSignals {
     pub prefilter_tau: f64,
     time: f64,
     filter: Option<Prefilter>,
+    /// Model Exchange: the outputs frozen at the last event (they change only in Event Mode).
+    frozen: Option<SignalValues>,
 }
 
 /// The outputs at one instant.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct SignalValues {
     /// Reference, rad.
     pub theta_ref: f64,
@@ -267,8 +293,11 @@ impl ScenarioSignals {
         Ok(())
     }
 
-    /// The signals at the current time.
+    /// The signals at the current time (under Model Exchange: as of the last event).
     pub fn values(&self) -> SignalValues {
+        if let Some(v) = self.frozen {
+            return v;
+        }
         let t = self.time;
         let s = &self.scenario;
         let r = s.reference(t);
@@ -285,6 +314,27 @@ impl ScenarioSignals {
             tau_d: s.tau_d(t),
             e_noise: s.noise(t),
         }
+    }
+
+    /// Model Exchange: the time the master set (the outputs stay frozen until an event).
+    pub fn set_exchange_time(&mut self, t: f64) {
+        self.time = t;
+    }
+
+    /// Model Exchange's event update at the current time: the outputs there, and the next
+    /// change. The prefilter would need continuous states, which a fixed-size Model Exchange
+    /// interface cannot add by parameter: it is refused there.
+    pub fn exchange_event(&mut self) -> Result<Option<f64>, String> {
+        if self.prefilter_tau > 0.0 {
+            return Err(format!(
+                "prefilter_tau = {} needs continuous states, which ScenarioSignals does not have under Model \
+                 Exchange: use prefilter_tau = 0 (raw steps) or Co-Simulation",
+                self.prefilter_tau
+            ));
+        }
+        self.frozen = None;
+        self.frozen = Some(self.values());
+        Ok(self.scenario.next_change(self.time))
     }
 
     /// Advances to `t + h`; the prefilter holds the reference at `t` over the step.

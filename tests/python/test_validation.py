@@ -84,7 +84,7 @@ def test_exports_exactly_the_fmi_functions_of_its_interfaces(name, build, tmp_pa
     assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_FUNCTIONS) == 10
     me = read_model_description(fmu_path(name, build)).modelExchange is not None
     assert symbols == sorted(FMI2_CS_FUNCTIONS + (FMI2_ME_FUNCTIONS if me else []))
-    assert me == (name in ("AeroPendulum", "LqRviController"))
+    assert me == (name != "RigAdapter")
 
 
 def test_committed_descriptions_exist_for_every_fmu():
