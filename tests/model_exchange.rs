@@ -411,3 +411,31 @@ fn ten_thousand_model_exchange_cycles_leak_no_memory() {
     eprintln!("AeroPendulum: 10000 Model Exchange cycles, RSS grew {grown} KiB");
     assert!(grown < 1024, "RSS grew {grown} KiB over 10,000 cycles");
 }
+
+/// The Co-Simulation interface gives the same exact partials (providesDirectionalDerivative
+/// on <CoSimulation> too): outputs and state derivatives against states and inputs at the
+/// state the instance holds.
+#[test]
+fn co_simulation_gives_the_same_directional_derivatives() {
+    let cs = Inst::<P>::new("cs");
+    assert_eq!(cs.setup(None), Fmi2Status::Ok);
+    assert_eq!(cs.enter_init(), Fmi2Status::Ok);
+    set(&cs, &[("theta_0", 0.4), ("I_0", 0.7), ("u", 2.0)]);
+    assert_eq!(cs.exit_init(), Fmi2Status::Ok);
+    let m = me_in(Me::W);
+    unsafe { api::set_continuous_states::<P>(m.c, [0.4, 0.0, 0.7].as_ptr(), 3) };
+    set(&m, &[("u", 2.0)]);
+    let unknowns: Vec<u32> = ["thetaddot", "der(I)", "theta"].iter().map(|n| vr::<P>(n)).collect();
+    for known in ["theta", "thetadot", "I", "u", "tau_d"] {
+        let k = vr::<P>(known);
+        let (mut a, mut b) = (vec![0.0; 3], vec![0.0; 3]);
+        unsafe {
+            let s1 =
+                api::get_directional_derivative::<P>(cs.c, unknowns.as_ptr(), 3, &k, 1, [1.0].as_ptr(), a.as_mut_ptr());
+            let s2 =
+                api::get_directional_derivative::<P>(m.c, unknowns.as_ptr(), 3, &k, 1, [1.0].as_ptr(), b.as_mut_ptr());
+            assert_eq!((s1, s2), (Fmi2Status::Ok, Fmi2Status::Ok), "{}", cs.log_text());
+        }
+        assert_eq!(a, b, "d / d {known}");
+    }
+}
