@@ -18,27 +18,14 @@ use serde_json::json;
 use vtol_fmi::fmi2::api::Fmi2EventInfo;
 use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_MODEL_EXCHANGE};
 
+use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
 use crate::master::Archive;
 
-type Vr = u32;
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const Fmi2CallbackFunctions,
-    c_int,
-    c_int,
-) -> Fmi2Component;
-type Simple = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
-type Setup = unsafe extern "C" fn(Fmi2Component, c_int, f64, f64, c_int, f64) -> Fmi2Status;
-type RealIo = unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut f64) -> Fmi2Status;
 type IntIo = unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const c_int) -> Fmi2Status;
 type Array = unsafe extern "C" fn(Fmi2Component, *mut f64, usize) -> Fmi2Status;
 type NewDiscrete = unsafe extern "C" fn(Fmi2Component, *mut Fmi2EventInfo) -> Fmi2Status;
 type Directional =
     unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Fmi2Status;
-type Logger = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
 
 /// Prints the FMU's errors on stderr. Stable Rust cannot define a C-variadic function: this
 /// one takes the fixed arguments the layer passes ("%s" and the message) and is cast to the
@@ -162,10 +149,7 @@ impl Me {
         let so = archive.dir().join(format!("binaries/linux64/{id}.so"));
         // SAFETY: an FMU binary; loading it runs its initialisers, as any master's dlopen does.
         let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
-        let sym = |name: &[u8]| -> Result<*const c_void, String> {
-            // SAFETY: the symbol is read as an opaque pointer and cast to its FMI 2.0 type below.
-            unsafe { lib.get::<*const c_void>(name) }.map(|s| *s).map_err(|e| format!("{id}: {e}"))
-        };
+        let sym = |name: &[u8]| symbol(&lib, name, &id);
         // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
         let m = unsafe {
             let instantiate = std::mem::transmute::<*const c_void, Instantiate>(sym(b"fmi2Instantiate")?);
@@ -445,8 +429,7 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
 }
 
 fn sym_of(me: &Me, name: &[u8]) -> Result<*const c_void, String> {
-    // SAFETY: read as an opaque pointer; the caller casts it to the symbol's FMI type.
-    unsafe { me._lib.get::<*const c_void>(name) }.map(|s| *s).map_err(|e| e.to_string())
+    symbol(&me._lib, name, "linearize")
 }
 
 fn call_simple(me: &Me, name: &[u8]) -> Result<(), String> {

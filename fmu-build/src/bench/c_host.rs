@@ -11,21 +11,9 @@ use vtol_fmi::arm::MotorArm;
 use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION};
 
 use super::ns_per;
+use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
 use crate::master::Archive;
 
-type Vr = u32;
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const Fmi2CallbackFunctions,
-    c_int,
-    c_int,
-) -> Fmi2Component;
-type Simple = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
-type Setup = unsafe extern "C" fn(Fmi2Component, c_int, f64, f64, c_int, f64) -> Fmi2Status;
-type RealIo = unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *mut f64) -> Fmi2Status;
 type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, c_int) -> Fmi2Status;
 
 /// A logger that drops everything (the instances run with loggingOn = false, so it is
@@ -33,8 +21,6 @@ type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, c_int) -> Fmi2Status
 /// arguments and is cast to the variadic type, which is harmless for a function that never
 /// reads its arguments.
 unsafe extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: c_int, _: *const c_char, _: *const c_char) {}
-
-type Logger = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
 
 /// One FMU's cost per step, ns.
 pub struct HostCost {
@@ -62,10 +48,7 @@ impl Host {
         let so = dir.join(format!("binaries/linux64/{id}.so"));
         // SAFETY: our own FMU binary; loading it runs no initialiser with side effects.
         let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
-        let sym = |name: &[u8]| -> Result<*const c_void, String> {
-            // SAFETY: the symbol is read as an opaque pointer and cast to its FMI 2.0 type below.
-            unsafe { lib.get::<*const c_void>(name) }.map(|s| *s).map_err(|e| format!("{id}: {e}"))
-        };
+        let sym = |name: &[u8]| symbol(&lib, name, id);
         // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
         let (instantiate, setup, enter, exit, set, get, step, free) = unsafe {
             (
