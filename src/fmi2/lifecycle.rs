@@ -291,8 +291,54 @@ impl Call {
         }
     }
 
+    /// Whether this is a Model Exchange function (a match, not a search: it runs on every call).
+    pub fn is_model_exchange(self) -> bool {
+        matches!(
+            self,
+            Call::EnterEventMode
+                | Call::NewDiscreteStates
+                | Call::EnterContinuousTimeMode
+                | Call::CompletedIntegratorStep
+                | Call::SetTime
+                | Call::SetContinuousStates
+                | Call::GetDerivatives
+                | Call::GetEventIndicators
+                | Call::GetContinuousStates
+                | Call::GetNominalsOfContinuousStates
+        )
+    }
+
+    /// Whether this is a function of section 4 that a Model Exchange instance refuses.
+    pub fn is_co_simulation_only(self) -> bool {
+        matches!(
+            self,
+            Call::SetRealInputDerivatives
+                | Call::GetRealOutputDerivatives
+                | Call::DoStep
+                | Call::CancelStep
+                | Call::GetStatus
+                | Call::GetRealStatus
+                | Call::GetIntegerStatus
+                | Call::GetBooleanStatus
+                | Call::GetStringStatus
+        )
+    }
+
     /// Whether the function may be called in `state`.
     pub fn allowed_in(self, state: LifeState) -> bool {
         self.allowed_states() & state.bit() != 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_interface_predicates_match_the_lists() {
+        for c in Call::ALL.into_iter().chain(Call::MODEL_EXCHANGE) {
+            assert_eq!(c.is_model_exchange(), Call::MODEL_EXCHANGE.contains(&c), "{c:?}");
+            assert_eq!(c.is_co_simulation_only(), Call::CO_SIMULATION_ONLY.contains(&c), "{c:?}");
+        }
     }
 }

@@ -53,8 +53,8 @@ pub(super) unsafe fn with_instance<M: FmuModel>(
     // A Model Exchange function on a Co-Simulation instance, or a Co-Simulation-only one on a
     // Model Exchange instance, is refused whatever the state (FMI 2.0 sections 3.2.3, 4.2.4).
     let wrong_interface = match inst.interface {
-        super::instance::Interface::CoSimulation => Call::MODEL_EXCHANGE.contains(&call),
-        super::instance::Interface::ModelExchange => Call::CO_SIMULATION_ONLY.contains(&call),
+        super::instance::Interface::CoSimulation => call.is_model_exchange(),
+        super::instance::Interface::ModelExchange => call.is_co_simulation_only(),
     };
     if wrong_interface {
         inst.logger.log(
