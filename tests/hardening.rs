@@ -13,6 +13,7 @@ use std::ffi::CString;
 use common::dl::{dangling, null, Fmu, Inst};
 use common::fsm::{expected, St};
 use common::inproc::{callbacks, Sink};
+use common::rss_kib;
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::Call;
 
@@ -90,17 +91,6 @@ fn invoke(i: &Inst, call: Call) -> Fmi2Status {
         match call {
             Call::SetDebugLogging => (a.set_debug_logging)(c, 1, 0, null()),
             Call::FreeInstance => unreachable!(),
-            // The Model Exchange functions have their own table test (tests/model_exchange.rs).
-            Call::EnterEventMode
-            | Call::NewDiscreteStates
-            | Call::EnterContinuousTimeMode
-            | Call::CompletedIntegratorStep
-            | Call::SetTime
-            | Call::SetContinuousStates
-            | Call::GetDerivatives
-            | Call::GetEventIndicators
-            | Call::GetContinuousStates
-            | Call::GetNominalsOfContinuousStates => unreachable!(),
             Call::SetupExperiment => (a.setup)(c, 0, 0.0, 0.0, 1, 10.0),
             Call::EnterInitializationMode => (a.enter)(c),
             Call::ExitInitializationMode => (a.exit)(c),
@@ -136,6 +126,9 @@ fn invoke(i: &Inst, call: Call) -> Fmi2Status {
             Call::GetIntegerStatus => (a.get_integer_status)(c, status_kind::DO_STEP_STATUS, n.as_mut_ptr()),
             Call::GetBooleanStatus => (a.get_boolean_status)(c, status_kind::TERMINATED, n.as_mut_ptr()),
             Call::GetStringStatus => (a.get_string_status)(c, status_kind::PENDING_STATUS, s.as_mut_ptr()),
+            // The Model Exchange functions have their own table test (tests/model_exchange.rs);
+            // this loop runs Call::ALL, the Co-Simulation ones, and never reaches them.
+            other => unreachable!("{} is tested in tests/model_exchange.rs", other.name()),
         }
     }
 }
@@ -284,12 +277,6 @@ fn terminate_and_free_repeated_or_out_of_order() {
             }
         }
     }
-}
-
-fn rss_kib() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: u64 = statm.split_whitespace().nth(1).and_then(|v| v.parse().ok()).unwrap_or(0);
-    pages * 4
 }
 
 fn fds() -> usize {

@@ -11,6 +11,7 @@ mod common;
 
 use common::fsm::{expected_me, Me, ME_STATES};
 use common::inproc::{vr, Inst};
+use common::rss_kib;
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::model_description::guid;
@@ -117,21 +118,15 @@ fn invoke(p: &Inst<P>, call: Call, state: Fmi2FmuState) -> Fmi2Status {
                 let (unknown, known) = (vr::<P>("thetaddot"), vr::<P>("theta"));
                 api::get_directional_derivative::<P>(c, &unknown, 1, &known, 1, [1.0].as_ptr(), r.as_mut_ptr())
             }
+            Call::DoStep => api::do_step::<P>(c, 0.0, 0.002, 1),
+            Call::CancelStep => api::unsupported::<P>(c, call, "test"),
+            Call::GetRealStatus => api::get_real_status::<P>(c, status_kind::LAST_SUCCESSFUL_TIME, r.as_mut_ptr()),
+            Call::GetBooleanStatus => api::get_boolean_status::<P>(c, status_kind::TERMINATED, i.as_mut_ptr()),
             Call::SetRealInputDerivatives
             | Call::GetRealOutputDerivatives
-            | Call::DoStep
-            | Call::CancelStep
             | Call::GetStatus
-            | Call::GetRealStatus
             | Call::GetIntegerStatus
-            | Call::GetBooleanStatus
-            | Call::GetStringStatus => match call {
-                Call::DoStep => api::do_step::<P>(c, 0.0, 0.002, 1),
-                Call::CancelStep => api::unsupported::<P>(c, call, "test"),
-                Call::GetRealStatus => api::get_real_status::<P>(c, status_kind::LAST_SUCCESSFUL_TIME, r.as_mut_ptr()),
-                Call::GetBooleanStatus => api::get_boolean_status::<P>(c, status_kind::TERMINATED, i.as_mut_ptr()),
-                _ => api::status_unsupported::<P>(c, call, status_kind::DO_STEP_STATUS),
-            },
+            | Call::GetStringStatus => api::status_unsupported::<P>(c, call, status_kind::DO_STEP_STATUS),
             Call::EnterEventMode => api::enter_event_mode::<P>(c),
             Call::NewDiscreteStates => {
                 let mut info = api::Fmi2EventInfo::default();
@@ -367,12 +362,6 @@ fn the_controller_ticks_at_its_time_events_from_the_inputs_of_that_instant() {
         assert_eq!(u(&c), u1);
         assert_eq!(info.new_discrete_states_needed, 0);
     }
-}
-
-fn rss_kib() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: u64 = statm.split_whitespace().nth(1).and_then(|v| v.parse().ok()).unwrap_or(0);
-    pages * 4
 }
 
 /// 10,000 Model Exchange lifecycles (instantiate, initialise, event iteration, Continuous-Time

@@ -162,3 +162,10 @@ pub fn check_plant_case(case: &PlantCase, g: &Golden, sim: &[[f64; 3]]) {
         );
     }
 }
+
+/// This process's resident set, KiB (the leak checks of the cycle tests).
+pub fn rss_kib() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    let pages: u64 = statm.split_whitespace().nth(1).and_then(|v| v.parse().ok()).unwrap_or(0);
+    pages * 4
+}
