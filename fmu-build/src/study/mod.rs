@@ -91,15 +91,21 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
     }
 }
 
-/// The outcome of one search, as study.json records it.
-fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBar) -> Result<Value, String> {
+/// The outcome of one search: its best parameters and cost, and the record study.json keeps.
+struct Searched {
+    params: [f64; 8],
+    cost: f64,
+    json: Value,
+}
+
+fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBar) -> Result<Searched, String> {
     let o = search_with(base, limits, tuning, Some(bar))?;
     let best = o.best().ok_or("a search ran no trial")?;
     let params: serde_json::Map<String, Value> =
         NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), json!(v))).collect();
     let given: Vec<Value> =
         o.trials.iter().filter(|t| t.phase == "given").map(|t| json!({"params": t.params, "cost": t.cost})).collect();
-    Ok(json!({
+    let json = json!({
         "cost": best.cost,
         "params": params,
         "vector": best.params,
@@ -108,17 +114,8 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
         "on_bound": tuning.space.on_bound(&best.params),
         "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
         "given": given,
-    }))
-}
-
-fn vector(v: &Value) -> [f64; 8] {
-    let mut p = [0.0; 8];
-    if let Some(a) = v["vector"].as_array() {
-        for (x, y) in p.iter_mut().zip(a) {
-            *x = y.as_f64().unwrap_or(0.0);
-        }
-    }
-    p
+    });
+    Ok(Searched { params: best.params, cost: best.cost, json })
 }
 
 fn lqi_tuning(cost: CostKind) -> Tuning {
@@ -216,8 +213,7 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
             || searched(&lqi_base, budget.main, &lqi_tuning(CostKind::SettleOvershoot), &bar),
         );
         let (lqi, lqi_so) = (lqi?, lqi_so?);
-        let lqi_p = vector(&lqi);
-        let (j_lqi, s_lqi) = (lqi["cost"].as_f64().unwrap_or(f64::NAN), lqi_so["cost"].as_f64().unwrap_or(f64::NAN));
+        let (lqi_p, j_lqi, s_lqi) = (lqi.params, lqi.cost, lqi_so.cost);
         let per_reading: Vec<Result<(String, Value), String>> = forms
             .par_iter()
             .map(|&form| {
@@ -225,18 +221,16 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
                 let rvi = searched(&b, budget.main, &lqrvi_tuning(CostKind::Eq40), &bar)?;
                 let rvi_so = searched(&b, budget.main, &lqrvi_tuning(CostKind::SettleOvershoot), &bar)?;
                 let only = searched(&b, budget.main, &rvi_only_tuning(&lqi_p), &bar)?;
-                let j_rvi = rvi["cost"].as_f64().unwrap_or(f64::NAN);
-                let s_rvi = rvi_so["cost"].as_f64().unwrap_or(f64::NAN);
-                let j_only = only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi);
-                let table = table2(&b, &lqi_p, &vector(&rvi), &budget.scenarios)?;
+                let j_only = only.cost.min(j_lqi);
+                let table = table2(&b, &lqi_p, &rvi.params, &budget.scenarios)?;
                 Ok((
                     form.name().to_string(),
                     json!({
-                        "lqrvi_eq40": rvi,
-                        "lqrvi_so": rvi_so,
-                        "rvi_only": only,
-                        "improvement_eq40_pct": improvement(j_lqi, j_rvi),
-                        "improvement_so_pct": improvement(s_lqi, s_rvi),
+                        "lqrvi_eq40": rvi.json,
+                        "lqrvi_so": rvi_so.json,
+                        "rvi_only": only.json,
+                        "improvement_eq40_pct": improvement(j_lqi, rvi.cost),
+                        "improvement_so_pct": improvement(s_lqi, rvi_so.cost),
                         "rvi_only_removed_pct": improvement(j_lqi, j_only),
                         "table2": table,
                     }),
@@ -248,7 +242,10 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
             let (k, v) = r?;
             readings.insert(k, v);
         }
-        plants_json.insert(plant.name().to_string(), json!({"lqi_eq40": lqi, "lqi_so": lqi_so, "readings": readings}));
+        plants_json.insert(
+            plant.name().to_string(),
+            json!({"lqi_eq40": lqi.json, "lqi_so": lqi_so.json, "readings": readings}),
+        );
     }
     bar.set_message("friction sweep");
     // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
@@ -260,14 +257,14 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
         .map(|&level| {
             let b = base(&opts.dist, PlantModel::RigLike, RviForm::Recursive, Some(level));
             let lqi = searched(&b, budget.sweep, &lqi_tuning(CostKind::Eq40), &bar)?;
-            let j_lqi = lqi["cost"].as_f64().unwrap_or(f64::NAN);
+            let j_lqi = lqi.cost;
             let (mut imp, mut rem) = (Vec::new(), Vec::new());
             for &form in forms {
                 let bf = base(&opts.dist, PlantModel::RigLike, form, Some(level));
                 let rvi = searched(&bf, budget.sweep, &lqrvi_tuning(CostKind::Eq40), &bar)?;
-                imp.push(improvement(j_lqi, rvi["cost"].as_f64().unwrap_or(f64::NAN)));
-                let only = searched(&bf, budget.sweep, &rvi_only_tuning(&vector(&lqi)), &bar)?;
-                rem.push(improvement(j_lqi, only["cost"].as_f64().unwrap_or(f64::NAN).min(j_lqi)));
+                imp.push(improvement(j_lqi, rvi.cost));
+                let only = searched(&bf, budget.sweep, &rvi_only_tuning(&lqi.params), &bar)?;
+                rem.push(improvement(j_lqi, only.cost.min(j_lqi)));
             }
             Ok((j_lqi, imp, rem))
         })
