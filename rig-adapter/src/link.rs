@@ -69,12 +69,7 @@ pub struct Link {
 
 /// The error a failed open gives: path, OS error, available ports, hints.
 pub fn open_error(path: &str, e: &serialport::Error) -> String {
-    // serialport's sysfs scan panics where /sys/class/tty is missing (some containers).
-    let ports: Vec<String> = if cfg!(target_os = "linux") && !std::path::Path::new("/sys/class/tty").is_dir() {
-        Vec::new()
-    } else {
-        serialport::available_ports().map(|v| v.into_iter().map(|p| p.port_name).collect()).unwrap_or_default()
-    };
+    let ports: Vec<String> = crate::port_choice::system_ports().into_iter().map(|c| c.path).collect();
     format!(
         "cannot open the rig port '{path}': {e}. Available ports: [{}]. Hints: \
          is the rig plugged in and the path right (a udev symlink keyed on the serial number is safest)? \

@@ -23,13 +23,20 @@ pub struct Candidate {
 
 /// The port to open and why: the parameter if set, else the environment variable, else the
 /// only Uno on USB, else the default (whose open error then lists the ports and hints).
-pub fn choose(param: &str, default: &str, env: Option<String>, ports: &[Candidate]) -> (String, String) {
+/// `ports` lists the machine's ports; it is called only when the USB identity decides.
+pub fn choose(
+    param: &str,
+    default: &str,
+    env: Option<String>,
+    ports: impl FnOnce() -> Vec<Candidate>,
+) -> (String, String) {
     if param != default {
         return (param.to_string(), "the port parameter".into());
     }
     if let Some(p) = env.filter(|p| !p.trim().is_empty()) {
         return (p, format!("the environment variable {PORT_ENV}"));
     }
+    let ports = ports();
     let unos: Vec<&Candidate> = ports.iter().filter(|c| c.usb.is_some_and(|id| UNO_IDS.contains(&id))).collect();
     if let [uno] = unos.as_slice() {
         if uno.path != default {
@@ -85,22 +92,25 @@ mod tests {
     #[test]
     fn the_parameter_wins_then_the_environment_then_the_usb_identity() {
         let ports = [uno("/dev/ttyACM3"), Candidate { path: "/dev/ttyS0".into(), usb: None, serial: None }];
-        assert_eq!(choose("/dev/rig", DEFAULT, Some("/dev/env".into()), &ports).0, "/dev/rig");
-        let (p, why) = choose(DEFAULT, DEFAULT, Some("/dev/env".into()), &ports);
+        assert_eq!(choose("/dev/rig", DEFAULT, Some("/dev/env".into()), || ports.to_vec()).0, "/dev/rig");
+        let (p, why) = choose(DEFAULT, DEFAULT, Some("/dev/env".into()), || ports.to_vec());
         assert_eq!((p.as_str(), why.as_str()), ("/dev/env", "the environment variable RIG_ADAPTER_PORT"));
-        let (p, why) = choose(DEFAULT, DEFAULT, None, &ports);
+        let (p, why) = choose(DEFAULT, DEFAULT, None, || ports.to_vec());
         assert_eq!(p, "/dev/ttyACM3");
         assert!(why.contains("USB identity") && why.contains("2341") && why.contains("85736323"), "{why}");
         // An empty variable is not a choice.
-        assert_eq!(choose(DEFAULT, DEFAULT, Some(" ".into()), &ports).0, "/dev/ttyACM3");
+        assert_eq!(choose(DEFAULT, DEFAULT, Some(" ".into()), || ports.to_vec()).0, "/dev/ttyACM3");
     }
 
     #[test]
     fn two_unos_or_none_leave_the_default_and_say_why() {
-        let (p, why) = choose(DEFAULT, DEFAULT, None, &[uno("/dev/ttyACM1"), uno("/dev/ttyACM2")]);
+        let (p, why) = choose(DEFAULT, DEFAULT, None, || vec![uno("/dev/ttyACM1"), uno("/dev/ttyACM2")]);
         assert_eq!(p, DEFAULT);
         assert!(why.contains("2 Arduino Unos"), "{why}");
         let other = Candidate { path: "/dev/ttyUSB0".into(), usb: Some((0x0403, 0x6001)), serial: None };
-        assert_eq!(choose(DEFAULT, DEFAULT, None, &[other]), (DEFAULT.into(), "the port parameter's default".into()));
+        assert_eq!(
+            choose(DEFAULT, DEFAULT, None, || vec![other]),
+            (DEFAULT.into(), "the port parameter's default".into())
+        );
     }
 }

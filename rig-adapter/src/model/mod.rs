@@ -133,7 +133,7 @@ impl RigAdapter {
             u32::try_from(p.baud).map_err(|_| RigFault::Error(format!("parameter baud = {} is invalid", p.baud)))?;
         let default_port = RigParams::default().port;
         let env = std::env::var(crate::port_choice::PORT_ENV).ok();
-        let (port, why) = crate::port_choice::choose(&p.port, &default_port, env, &crate::port_choice::system_ports());
+        let (port, why) = crate::port_choice::choose(&p.port, &default_port, env, crate::port_choice::system_ports);
         log.events.push(format!("using port {port} from {why}"));
         let mut link = Link::open(&port, baud).map_err(RigFault::Error)?;
         self.port = port.clone();
