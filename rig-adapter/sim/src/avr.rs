@@ -59,16 +59,48 @@ mod sys {
     }
 }
 
+/// Without simavr: stand-ins with the same signatures. `rs_new` returns null, so no Avr is
+/// ever made and the others are never called; `Avr::new` says what to install.
+#[cfg(not(simavr))]
+#[allow(clippy::missing_safety_doc)]
+mod sys {
+    use super::Profile;
+    use std::ffi::{c_char, c_int, c_void};
+
+    pub type PulseCb = extern "C" fn(*mut c_void, u32, u32, u64);
+    pub type UartCb = extern "C" fn(*mut c_void, u8, u64);
+    pub type BootCb = extern "C" fn(*mut c_void, u64);
+
+    pub struct RsSim;
+
+    pub unsafe fn rs_new(_: *const c_char, _: *mut c_void, _: PulseCb, _: UartCb, _: BootCb) -> *mut RsSim {
+        std::ptr::null_mut()
+    }
+    pub unsafe fn rs_cycle(_: *const RsSim) -> u64 {
+        0
+    }
+    pub unsafe fn rs_can_profile(_: *const RsSim) -> c_int {
+        0
+    }
+    pub unsafe fn rs_run(_: *mut RsSim, _: u64, _: c_int) -> c_int {
+        -1
+    }
+    pub unsafe fn rs_profile(_: *const RsSim, _: *mut Profile) {}
+    pub unsafe fn rs_set_encoder(_: *mut RsSim, _: u32, _: u32) {}
+    pub unsafe fn rs_uart_push(_: *mut RsSim, _: u8) -> c_int {
+        0
+    }
+    pub unsafe fn rs_free(_: *mut RsSim) {}
+}
+
 /// The simulated MCU running the firmware.
 pub struct Avr {
-    #[cfg(simavr)]
     sim: *mut sys::RsSim,
     /// Boxed so that its address, given to C as the callbacks' context, never moves.
     events: Box<Events>,
     profile: bool,
 }
 
-#[cfg(simavr)]
 extern "C" fn on_pulse(ctx: *mut c_void, a: u32, b: u32, cycle: u64) {
     // SAFETY: ctx is the Box<Events> of the Avr that registered this callback; simavr calls it
     // only from rs_run, while that Avr is borrowed mutably by run() and nothing else touches it.
@@ -76,14 +108,12 @@ extern "C" fn on_pulse(ctx: *mut c_void, a: u32, b: u32, cycle: u64) {
     e.pulses.push((cycle, a, b));
 }
 
-#[cfg(simavr)]
 extern "C" fn on_uart(ctx: *mut c_void, byte: u8, cycle: u64) {
     // SAFETY: as in on_pulse.
     let e = unsafe { &mut *(ctx as *mut Events) };
     e.tx.push((cycle, byte));
 }
 
-#[cfg(simavr)]
 extern "C" fn on_boot(ctx: *mut c_void, cycle: u64) {
     // SAFETY: as in on_pulse.
     let e = unsafe { &mut *(ctx as *mut Events) };
@@ -92,7 +122,6 @@ extern "C" fn on_boot(ctx: *mut c_void, cycle: u64) {
 
 impl Avr {
     /// Loads the firmware ELF into a new ATmega328P at 16 MHz.
-    #[cfg(simavr)]
     pub fn new(elf: &std::path::Path, profile: bool) -> Result<Avr, String> {
         let path = CString::new(elf.to_string_lossy().as_bytes()).map_err(|_| "the ELF path has a NUL byte")?;
         let mut events = Box::<Events>::default();
@@ -100,46 +129,37 @@ impl Avr {
         // SAFETY: path is a valid C string for the call; ctx points into a Box owned by the
         // returned Avr, which frees the simulator (and so the callbacks) before the Box.
         let sim = unsafe { sys::rs_new(path.as_ptr(), ctx, on_pulse, on_uart, on_boot) };
+        if sim.is_null() && !cfg!(simavr) {
+            return Err("rig-sim was built without simavr: apt-get install simavr libsimavr-dev libsimavrparts1 \
+                        libelf-dev, then rebuild (cargo build --release -p rig-sim)"
+                .into());
+        }
         if sim.is_null() {
             return Err(format!("simavr could not load {}", elf.display()));
         }
         // SAFETY: sim is a live simulator.
         if profile && unsafe { sys::rs_can_profile(sim) } == 0 {
+            // SAFETY: made by rs_new above, freed once.
+            unsafe { sys::rs_free(sim) };
             return Err("the ELF has no loop() symbol: the profile needs it".into());
         }
         Ok(Avr { sim, events, profile })
     }
 
-    /// Without simavr: the message that says what to install.
-    #[cfg(not(simavr))]
-    pub fn new(_elf: &std::path::Path, _profile: bool) -> Result<Avr, String> {
-        let _ = (CString::default(), Box::<Events>::default(), false);
-        Err("rig-sim was built without simavr: apt-get install simavr libsimavr-dev libsimavrparts1 libelf-dev, \
-             then rebuild (cargo build --release -p rig-sim)"
-            .into())
-    }
-
     /// The current cycle.
     pub fn cycle(&self) -> u64 {
-        #[cfg(simavr)]
         // SAFETY: self.sim is live for self's lifetime.
-        return unsafe { sys::rs_cycle(self.sim) };
-        #[cfg(not(simavr))]
-        0
+        unsafe { sys::rs_cycle(self.sim) }
     }
 
     /// Runs the core until `until` (a cycle); an error if it stopped or crashed.
     pub fn run(&mut self, until: u64) -> Result<(), String> {
-        #[cfg(simavr)]
-        {
-            // SAFETY: self.sim is live; the callbacks write only into self.events, which this
-            // &mut self borrow keeps exclusive for the call.
-            let st = unsafe { sys::rs_run(self.sim, until, i32::from(self.profile)) };
-            if st != 0 {
-                return Err(format!("the AVR core stopped or crashed at cycle {}", self.cycle()));
-            }
+        // SAFETY: self.sim is live; the callbacks write only into self.events, which this
+        // &mut self borrow keeps exclusive for the call.
+        let st = unsafe { sys::rs_run(self.sim, until, i32::from(self.profile)) };
+        if st != 0 {
+            return Err(format!("the AVR core stopped or crashed at cycle {}", self.cycle()));
         }
-        let _ = until;
         Ok(())
     }
 
@@ -151,43 +171,27 @@ impl Avr {
     /// The loop profile so far.
     pub fn profile(&self) -> Profile {
         let mut p = Profile::default();
-        #[cfg(simavr)]
         // SAFETY: self.sim is live; p is a valid, writable Profile (same layout as rs_profile_t).
-        unsafe {
-            sys::rs_profile(self.sim, &mut p)
-        };
+        unsafe { sys::rs_profile(self.sim, &mut p) };
         p
     }
 
     /// Sets the encoder's A and B lines.
     pub fn set_encoder(&mut self, a: bool, b: bool) {
-        #[cfg(simavr)]
         // SAFETY: self.sim is live.
-        unsafe {
-            sys::rs_set_encoder(self.sim, u32::from(a), u32::from(b))
-        };
-        let _ = (a, b);
+        unsafe { sys::rs_set_encoder(self.sim, u32::from(a), u32::from(b)) };
     }
 
     /// Offers a byte to the UART receiver; false if its FIFO is full.
     pub fn uart_push(&mut self, byte: u8) -> bool {
-        #[cfg(simavr)]
         // SAFETY: self.sim is live.
-        return unsafe { sys::rs_uart_push(self.sim, byte) } != 0;
-        #[cfg(not(simavr))]
-        {
-            let _ = byte;
-            false
-        }
+        unsafe { sys::rs_uart_push(self.sim, byte) != 0 }
     }
 }
 
 impl Drop for Avr {
     fn drop(&mut self) {
-        #[cfg(simavr)]
         // SAFETY: self.sim came from rs_new and is freed once, here.
-        unsafe {
-            sys::rs_free(self.sim)
-        };
+        unsafe { sys::rs_free(self.sim) };
     }
 }

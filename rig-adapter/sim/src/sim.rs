@@ -67,7 +67,7 @@ impl Sim {
             pending: VecDeque::new(),
             line_free_at: 0,
             pulses: (0.0, 0.0),
-            counters: Counters { pulse_min: 0.0, pulse_max: 0.0, ..Counters::default() },
+            counters: Counters::default(),
             tlm_bytes: 0,
         })
     }
