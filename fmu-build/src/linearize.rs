@@ -69,6 +69,12 @@ struct Me {
     get_x: Array,
     derivatives: Array,
     directional: Directional,
+    setup: Setup,
+    enter_init: Simple,
+    exit_init: Simple,
+    enter_event: Simple,
+    enter_continuous: Simple,
+    new_discrete: NewDiscrete,
     free: unsafe extern "C" fn(Fmi2Component),
 }
 
@@ -188,6 +194,12 @@ impl Me {
                 get_x: std::mem::transmute::<*const c_void, Array>(sym(b"fmi2GetContinuousStates")?),
                 derivatives: std::mem::transmute::<*const c_void, Array>(sym(b"fmi2GetDerivatives")?),
                 directional: std::mem::transmute::<*const c_void, Directional>(sym(b"fmi2GetDirectionalDerivative")?),
+                setup: std::mem::transmute::<*const c_void, Setup>(sym(b"fmi2SetupExperiment")?),
+                enter_init: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterInitializationMode")?),
+                exit_init: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2ExitInitializationMode")?),
+                enter_event: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterEventMode")?),
+                enter_continuous: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterContinuousTimeMode")?),
+                new_discrete: std::mem::transmute::<*const c_void, NewDiscrete>(sym(b"fmi2NewDiscreteStates")?),
                 free: std::mem::transmute::<*const c_void, unsafe extern "C" fn(Fmi2Component)>(sym(
                     b"fmi2FreeInstance",
                 )?),
@@ -196,6 +208,12 @@ impl Me {
             }
         };
         Ok(m)
+    }
+
+    /// One of the functions of the instance alone.
+    fn call(&self, f: Simple, what: &str) -> Result<(), String> {
+        // SAFETY: a live instance of this library; f is one of its fmi2 (fmi2Component) functions.
+        ok(unsafe { f(self.c) }, what)
     }
 
     fn set(&self, vr: Vr, integer: bool, x: f64) -> Result<(), String> {
@@ -263,16 +281,9 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
     let l = layout(&archive)?;
     let me = Me::open(&archive)?;
     let is_state = |n: &str| l.states.iter().any(|s| s.0 == n);
-    // SAFETY: a live instance (every call below).
-    unsafe {
-        ok(
-            (std::mem::transmute::<*const c_void, Setup>(sym_of(&me, b"fmi2SetupExperiment")?))(
-                me.c, 0, 0.0, 0.0, 0, 0.0,
-            ),
-            "fmi2SetupExperiment",
-        )?;
-    }
-    call_simple(&me, b"fmi2EnterInitializationMode")?;
+    // SAFETY: a live instance.
+    ok(unsafe { (me.setup)(me.c, 0, 0.0, 0.0, 0, 0.0) }, "fmi2SetupExperiment")?;
+    me.call(me.enter_init, "fmi2EnterInitializationMode")?;
     let mut given = Vec::new();
     for (name, text) in &opts.at {
         let (integer, x) = value(&archive, name, text)?;
@@ -283,9 +294,9 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
             me.set(vr, integer, x)?;
         }
     }
-    call_simple(&me, b"fmi2ExitInitializationMode")?;
+    me.call(me.exit_init, "fmi2ExitInitializationMode")?;
     event_iteration(&me)?;
-    call_simple(&me, b"fmi2EnterContinuousTimeMode")?;
+    me.call(me.enter_continuous, "fmi2EnterContinuousTimeMode")?;
     let n = l.states.len();
     let mut x = vec![0.0; n];
     // SAFETY: a live instance; x holds n elements.
@@ -428,30 +439,19 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
     Ok(())
 }
 
-fn sym_of(me: &Me, name: &[u8]) -> Result<*const c_void, String> {
-    symbol(&me._lib, name, "linearize")
-}
-
-fn call_simple(me: &Me, name: &[u8]) -> Result<(), String> {
-    let f = sym_of(me, name)?;
-    // SAFETY: these symbols have the fmi2 (fmi2Component) -> fmi2Status signature; a live instance.
-    ok(unsafe { std::mem::transmute::<*const c_void, Simple>(f)(me.c) }, &String::from_utf8_lossy(name))
-}
-
 /// Event Mode, the event iteration, back to Continuous-Time Mode.
 fn reevaluate(me: &Me) -> Result<(), String> {
-    call_simple(me, b"fmi2EnterEventMode")?;
+    me.call(me.enter_event, "fmi2EnterEventMode")?;
     event_iteration(me)?;
-    call_simple(me, b"fmi2EnterContinuousTimeMode")
+    me.call(me.enter_continuous, "fmi2EnterContinuousTimeMode")
 }
 
 /// The event iteration after initialisation (FMI 2.0 section 3.2.2), at most 100 rounds.
 fn event_iteration(me: &Me) -> Result<(), String> {
-    let f = sym_of(me, b"fmi2NewDiscreteStates")?;
     for _ in 0..100 {
         let mut info = Fmi2EventInfo::default();
-        // SAFETY: the fmi2NewDiscreteStates signature; a live instance and a writable struct.
-        ok(unsafe { std::mem::transmute::<*const c_void, NewDiscrete>(f)(me.c, &mut info) }, "fmi2NewDiscreteStates")?;
+        // SAFETY: a live instance and a writable struct.
+        ok(unsafe { (me.new_discrete)(me.c, &mut info) }, "fmi2NewDiscreteStates")?;
         if info.new_discrete_states_needed == 0 {
             return Ok(());
         }
