@@ -3,6 +3,8 @@
 
 pub mod arm;
 pub mod fmi2;
+pub mod fmi3;
+pub mod fmu;
 pub mod plant;
 pub mod units;
 

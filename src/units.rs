@@ -1,6 +1,6 @@
 //! The SI units of the project's variables, with degree display units (SPEC.md section 1).
 
-use crate::fmi2::UnitDef;
+use crate::fmu::UnitDef;
 
 /// Degrees per radian, the display factor of every angle unit.
 pub const DEG_PER_RAD: f64 = 57.29577951308232;

@@ -14,7 +14,7 @@ use common::inproc::{vr, Inst};
 use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::Fmi2Status;
-use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::fmu::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::ScenarioSignals;
 

@@ -4,7 +4,7 @@
 use vtol_fmi::controller::law::{ControllerKind, RviForm};
 use vtol_fmi::controller::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use vtol_fmi::controller::LqRviController;
-use vtol_fmi::fmi2::enumeration::check_round_trip;
+use vtol_fmi::fmu::enumeration::check_round_trip;
 use vtol_fmi::plant::params::{GravityModel, Integrator};
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::{ScenarioId, ScenarioSignals};

@@ -15,7 +15,8 @@ use serde::{Deserialize, Serialize};
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::model_description::guid;
-use vtol_fmi::fmi2::{Call, EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use vtol_fmi::fmi2::Call;
+use vtol_fmi::fmu::{EnumItem, EnumType, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use vtol_fmi::real_var;
 use vtol_fmi::units::UNITS;
 

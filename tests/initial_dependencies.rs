@@ -8,15 +8,15 @@ use std::collections::BTreeSet;
 use vtol_fmi::controller::law::ControllerKind;
 use vtol_fmi::controller::params::{MeasuredDerivative, ReferenceDerivative};
 use vtol_fmi::controller::LqRviController;
-use vtol_fmi::fmi2::dependencies::observed_initial_inputs;
-use vtol_fmi::fmi2::model_description::initial_inputs;
-use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::fmu::dependencies::observed_initial_inputs;
+use vtol_fmi::fmu::xml::initial_inputs;
+use vtol_fmi::fmu::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::ScenarioSignals;
 
 /// Observed input dependencies of each output, united over `configs`, against the declared ones.
 fn check<M: FmuModel>(configs: &[&dyn Fn(&mut M)]) {
-    for v in M::variables().iter().filter(|v| v.causality == vtol_fmi::fmi2::Causality::Output) {
+    for v in M::variables().iter().filter(|v| v.causality == vtol_fmi::fmu::Causality::Output) {
         let declared: BTreeSet<&str> = initial_inputs(v).iter().copied().collect();
         let mut seen = BTreeSet::new();
         for configure in configs {

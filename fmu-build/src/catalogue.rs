@@ -4,9 +4,9 @@
 //! tests and the Python tests read. Adding an FMU: the model, one `export_fmu!` line in its
 //! crate, one entry here.
 
-use vtol_fmi::fmi2::docs::{html_page, variable_table};
 use vtol_fmi::fmi2::model_description::model_description;
-use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::fmu::docs::{html_page, variable_table};
+use vtol_fmi::fmu::FmuModel;
 
 use crate::icon::Icon;
 
@@ -28,6 +28,29 @@ pub struct FmuSpec {
     pub icon: Icon,
     /// Whether it drives hardware (the tests cannot initialise it without a rig).
     pub rig: bool,
+    /// The same model as an FMI 3.0 FMU.
+    pub fmi3: Fmi3Spec,
+}
+
+/// The FMI 3.0 binary and descriptions of an FMU (`dist/fmi3/<identifier>.fmu`).
+pub struct Fmi3Spec {
+    /// The Cargo package of its cdylib.
+    pub package: &'static str,
+    /// The cdylib's library name.
+    pub lib_name: &'static str,
+    /// Generates its FMI 3.0 modelDescription.xml from the model's declaration.
+    pub xml: fn() -> String,
+    /// Generates its terminalsAndIcons.xml (None: the model has no terminal).
+    pub terminals: fn() -> Option<String>,
+}
+
+fn fmi3_of<M: FmuModel>(package: &'static str, lib_name: &'static str) -> Fmi3Spec {
+    Fmi3Spec {
+        package,
+        lib_name,
+        xml: vtol_fmi::fmi3::model_description::model_description::<M>,
+        terminals: vtol_fmi::fmi3::model_description::terminals_and_icons::<M>,
+    }
 }
 
 /// `dist/catalogue.json`: identifier and rig flag of every FMU, for the tests.
@@ -55,6 +78,7 @@ pub fn all() -> Vec<FmuSpec> {
             html: html_page::<vtol_fmi::plant::AeroPendulum>,
             icon: Icon::Arm,
             rig: false,
+            fmi3: fmi3_of::<vtol_fmi::plant::AeroPendulum>("aero-pendulum-fmi3", "aero_pendulum_fmi3"),
         },
         FmuSpec {
             identifier: "LqRviController",
@@ -65,6 +89,7 @@ pub fn all() -> Vec<FmuSpec> {
             html: html_page::<vtol_fmi::controller::LqRviController>,
             icon: Icon::Controller,
             rig: false,
+            fmi3: fmi3_of::<vtol_fmi::controller::LqRviController>("lq-rvi-controller-fmi3", "lq_rvi_controller_fmi3"),
         },
         FmuSpec {
             identifier: "ScenarioSignals",
@@ -75,6 +100,7 @@ pub fn all() -> Vec<FmuSpec> {
             html: html_page::<vtol_fmi::scenario::ScenarioSignals>,
             icon: Icon::Signals,
             rig: false,
+            fmi3: fmi3_of::<vtol_fmi::scenario::ScenarioSignals>("scenario-signals-fmi3", "scenario_signals_fmi3"),
         },
         FmuSpec {
             identifier: "RigAdapter",
@@ -85,6 +111,7 @@ pub fn all() -> Vec<FmuSpec> {
             html: html_page::<rig_adapter::model::RigAdapter>,
             icon: Icon::Rig,
             rig: true,
+            fmi3: fmi3_of::<rig_adapter::model::RigAdapter>("rig-adapter-fmi3", "rig_adapter_fmi3"),
         },
     ]
 }
@@ -110,6 +137,15 @@ mod tests {
                 s.identifier
             );
             assert!(generated.contains(&format!("modelIdentifier=\"{}\"", s.identifier)), "{}", s.identifier);
+            assert!(
+                root_file(&format!("modelDescription/fmi3/{}.xml", s.identifier)) == (s.fmi3.xml)(),
+                "modelDescription/fmi3/{}.xml drifted: run `cargo run --release -p fmu-build -- xml --write`",
+                s.identifier
+            );
+            if let Some(t) = (s.fmi3.terminals)() {
+                let committed = root_file(&format!("modelDescription/fmi3/{}.terminalsAndIcons.xml", s.identifier));
+                assert!(committed == t, "the terminalsAndIcons.xml of {} drifted", s.identifier);
+            }
             let block = format!("<!-- variables:{} -->\n{}<!-- /variables -->", s.identifier, (s.doc)());
             assert!(readme.contains(&block), "README.md's table of {} drifted: paste `fmu-build doc`", s.identifier);
         }

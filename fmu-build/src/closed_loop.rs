@@ -4,7 +4,7 @@
 //! from the models' own variable declarations.
 
 use vtol_fmi::controller::LqRviController;
-use vtol_fmi::fmi2::{Causality, FmuModel};
+use vtol_fmi::fmu::{Causality, FmuModel};
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::ScenarioSignals;
 

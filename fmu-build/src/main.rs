@@ -297,9 +297,9 @@ fn run(cli: Cli) -> Result<(), String> {
             let xmls = specs.iter().map(|s| package::check_drift(&layout, s)).collect::<Result<Vec<_>, _>>()?;
             let build = if portable { package::Build::Portable } else { package::Build::Host };
             package::cargo_build(&layout, &specs, build)?;
-            for (spec, xml) in specs.iter().zip(&xmls) {
-                let path = package::pack(&layout, spec, xml, build)?;
-                println!("packaged {}", path.display());
+            for (spec, d) in specs.iter().zip(&xmls) {
+                println!("packaged {}", package::pack(&layout, spec, &d.fmi2, build)?.display());
+                println!("packaged {}", package::pack3(&layout, spec, d, build)?.display());
             }
             let manifest = layout.dist.join("catalogue.json");
             std::fs::write(&manifest, catalogue::manifest(&specs))
@@ -384,8 +384,8 @@ fn parse_assignment(s: &str) -> Result<(String, String), String> {
 }
 
 /// NAME=VALUE pairs as start values of the model `M` (numbers, or enumeration item names).
-fn start_values<M: vtol_fmi::fmi2::FmuModel>(pairs: &[(String, String)]) -> Result<Vec<(String, f64)>, String> {
-    pairs.iter().map(|(k, v)| vtol_fmi::fmi2::enumeration::start_value::<M>(k, v).map(|x| (k.clone(), x))).collect()
+fn start_values<M: vtol_fmi::fmu::FmuModel>(pairs: &[(String, String)]) -> Result<Vec<(String, f64)>, String> {
+    pairs.iter().map(|(k, v)| vtol_fmi::fmu::enumeration::start_value::<M>(k, v).map(|x| (k.clone(), x))).collect()
 }
 
 /// A run's length: a positive, finite number of seconds.

@@ -28,6 +28,16 @@ impl Layout {
         self.root.join("modelDescription").join(format!("{id}.xml"))
     }
 
+    /// The committed FMI 3.0 modelDescription of an FMU.
+    pub fn committed_xml3(&self, id: &str) -> PathBuf {
+        self.root.join("modelDescription").join("fmi3").join(format!("{id}.xml"))
+    }
+
+    /// The committed FMI 3.0 terminalsAndIcons.xml of an FMU.
+    pub fn committed_terminals3(&self, id: &str) -> PathBuf {
+        self.root.join("modelDescription").join("fmi3").join(format!("{id}.terminalsAndIcons.xml"))
+    }
+
     fn target_dir(&self) -> PathBuf {
         std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| self.root.join("target"))
     }
@@ -39,8 +49,8 @@ impl Layout {
     }
 
     /// Where the cdylib of `spec` is after the build.
-    fn binary(&self, spec: &FmuSpec, build: Build) -> PathBuf {
-        let file = format!("lib{}.so", spec.lib_name);
+    fn binary(&self, lib_name: &str, build: Build) -> PathBuf {
+        let file = format!("lib{lib_name}.so");
         match build {
             Build::Host => self.target_dir().join("release").join(file),
             Build::Portable => self.portable_target_dir().join(HOST_TRIPLE).join("release").join(file),
@@ -77,7 +87,7 @@ pub fn cargo_build(layout: &Layout, specs: &[FmuSpec], build: Build) -> Result<(
         }
     }
     for s in specs {
-        cmd.args(["-p", s.package]);
+        cmd.args(["-p", s.package, "-p", s.fmi3.package]);
     }
     // Cargo reports on stderr; keep our stdout for results.
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
@@ -93,10 +103,30 @@ pub fn cargo_build(layout: &Layout, specs: &[FmuSpec], build: Build) -> Result<(
     }
 }
 
-/// Fails with a clear message when the generated XML differs from the committed one.
-pub fn check_drift(layout: &Layout, spec: &FmuSpec) -> Result<String, String> {
-    let generated = (spec.xml)();
-    let path = layout.committed_xml(spec.identifier);
+/// The generated descriptions of one FMU, checked against the committed ones.
+pub struct Descriptions {
+    /// FMI 2.0 modelDescription.xml.
+    pub fmi2: String,
+    /// FMI 3.0 modelDescription.xml.
+    pub fmi3: String,
+    /// FMI 3.0 terminalsAndIcons.xml, if the model has a terminal.
+    pub terminals: Option<String>,
+}
+
+/// Fails with a clear message when a generated description differs from the committed one.
+pub fn check_drift(layout: &Layout, spec: &FmuSpec) -> Result<Descriptions, String> {
+    let terminals = (spec.fmi3.terminals)();
+    if let Some(t) = &terminals {
+        same_as_committed(&layout.committed_terminals3(spec.identifier), t)?;
+    }
+    Ok(Descriptions {
+        fmi2: same_as_committed(&layout.committed_xml(spec.identifier), &(spec.xml)())?,
+        fmi3: same_as_committed(&layout.committed_xml3(spec.identifier), &(spec.fmi3.xml)())?,
+        terminals,
+    })
+}
+
+fn same_as_committed(path: &Path, generated: &str) -> Result<String, String> {
     let committed = fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     if committed != generated {
         return Err(format!(
@@ -105,25 +135,33 @@ pub fn check_drift(layout: &Layout, spec: &FmuSpec) -> Result<String, String> {
             path.display()
         ));
     }
-    Ok(generated)
+    Ok(generated.to_string())
 }
 
 /// Writes the generated XML of every FMU to modelDescription/.
 pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec]) -> Result<(), String> {
     for spec in specs {
-        let path = layout.committed_xml(spec.identifier);
-        if let Some(dir) = path.parent() {
-            fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let mut files = vec![
+            (layout.committed_xml(spec.identifier), (spec.xml)()),
+            (layout.committed_xml3(spec.identifier), (spec.fmi3.xml)()),
+        ];
+        if let Some(t) = (spec.fmi3.terminals)() {
+            files.push((layout.committed_terminals3(spec.identifier), t));
         }
-        fs::write(&path, (spec.xml)()).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        println!("wrote {}", path.display());
+        for (path, text) in files {
+            if let Some(dir) = path.parent() {
+                fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            }
+            fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            println!("wrote {}", path.display());
+        }
     }
     Ok(())
 }
 
 /// Packs one FMU archive and returns its path.
 pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str, build: Build) -> Result<PathBuf, String> {
-    let so = layout.binary(spec, build);
+    let so = layout.binary(spec.lib_name, build);
     let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
     fs::create_dir_all(&layout.dist).map_err(|e| format!("cannot create {}: {e}", layout.dist.display()))?;
     let out = layout.dist.join(format!("{}.fmu", spec.identifier));
@@ -135,6 +173,30 @@ pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str, build: Build) -> Result<
         (format!("binaries/linux64/{}.so", spec.identifier), &binary),
         ("documentation/index.html".into(), html.as_bytes()),
     ];
+    write_zip(&out, &entries)?;
+    Ok(out)
+}
+
+/// Packs the FMI 3.0 archive `dist/fmi3/<identifier>.fmu` (FMI 3.0 section 2.5.1: the
+/// binary under `binaries/x86_64-linux/`, the icon and terminals under `terminalsAndIcons/`)
+/// and returns its path.
+pub fn pack3(layout: &Layout, spec: &FmuSpec, d: &Descriptions, build: Build) -> Result<PathBuf, String> {
+    let so = layout.binary(spec.fmi3.lib_name, build);
+    let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let dir = layout.dist.join("fmi3");
+    fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let out = dir.join(format!("{}.fmu", spec.identifier));
+    let html = (spec.html)();
+    let icon = crate::icon::png(spec.icon)?;
+    let mut entries: Vec<(String, &[u8])> = vec![
+        ("modelDescription.xml".into(), d.fmi3.as_bytes()),
+        (format!("binaries/x86_64-linux/{}.so", spec.identifier), &binary),
+        ("documentation/index.html".into(), html.as_bytes()),
+        ("terminalsAndIcons/icon.png".into(), &icon),
+    ];
+    if let Some(t) = &d.terminals {
+        entries.push(("terminalsAndIcons/terminalsAndIcons.xml".into(), t.as_bytes()));
+    }
     write_zip(&out, &entries)?;
     Ok(out)
 }

@@ -8,9 +8,9 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use rig_adapter::model::RigAdapter;
 use vtol_fmi::controller::LqRviController;
-use vtol_fmi::fmi2::model_description::write_base_unit;
-use vtol_fmi::fmi2::variables::Access;
-use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::fmu::variables::Access;
+use vtol_fmi::fmu::xml::write_base_unit;
+use vtol_fmi::fmu::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::{Scenario, ScenarioId, ScenarioSignals};
 use vtol_fmi::units::UNITS;
@@ -92,7 +92,7 @@ fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, Strin
             ("xmlns:oms", "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"),
             ("version", "1.0"),
             ("name", name),
-            ("generationTool", vtol_fmi::fmi2::model_description::GENERATION_TOOL),
+            ("generationTool", vtol_fmi::fmu::xml::GENERATION_TOOL),
         ])
         .write_inner_content(|w| {
             w.create_element("ssd:System")

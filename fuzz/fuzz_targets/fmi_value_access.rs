@@ -7,7 +7,7 @@ use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::model_description::guid;
-use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::fmu::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 
 unsafe extern "C" fn quiet(_: *mut std::ffi::c_void, _: Fmi2String, _: i32, _: Fmi2String, _: Fmi2String, _: Fmi2String) {}

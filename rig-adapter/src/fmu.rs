@@ -1,7 +1,7 @@
 //! The RigAdapter FMU's variables: the plant FMU's interface plus diagnostics and the rig
 //! parameters of RIG.md. canGetAndSetFMUstate is false: hardware cannot roll back.
 
-use vtol_fmi::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use vtol_fmi::fmu::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use vtol_fmi::real_var;
 use vtol_fmi::units::UNITS;
 

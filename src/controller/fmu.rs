@@ -4,7 +4,7 @@
 use super::law::{ControllerKind, RviForm};
 use super::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use super::LqRviController;
-use crate::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use crate::fmu::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
 use crate::{enum_var, real_var};
 
@@ -227,12 +227,12 @@ impl FmuModel for LqRviController {
         self.exchange_time = t;
     }
 
-    fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmi2::EventUpdate, ModelError> {
+    fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmu::EventUpdate, ModelError> {
         let next = self.event_at(self.exchange_time);
         if !self.with_output(|o| o.u).is_finite() {
             return Err(ModelError::error("the control output is not finite; check gains and inputs"));
         }
-        Ok(crate::fmi2::EventUpdate { next_event_time: Some(next), ..Default::default() })
+        Ok(crate::fmu::EventUpdate { next_event_time: Some(next), ..Default::default() })
     }
 
     crate::serde_fmu_state!();

@@ -237,7 +237,7 @@ macro_rules! export_fmu {
                 dv_known: *const f64,
                 dv_unknown: *mut f64,
             ) -> Fmi2Status {
-                if <M as $crate::fmi2::FmuModel>::provides_directional_derivative() {
+                if <M as $crate::fmu::FmuModel>::provides_directional_derivative() {
                     unsafe {
                         api::get_directional_derivative::<M>(
                             c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,

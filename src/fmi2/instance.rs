@@ -5,7 +5,7 @@ use std::ffi::CString;
 use super::ffi::Fmi2Status;
 use super::lifecycle::LifeState;
 use super::logging::Logger;
-use super::model::{FmuModel, ModelEnv, ModelError, ModelLog, Severity};
+use crate::fmu::model::{FmuModel, ModelEnv, ModelError, ModelLog, Severity};
 
 /// Marks a live instance; cleared on free so a stale handle is refused, not trusted.
 pub(crate) const INSTANCE_MAGIC: u64 = 0x5654_4f4c_2d46_4d55; // "VTOL-FMU"

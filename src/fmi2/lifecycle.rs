@@ -53,6 +53,19 @@ impl LifeState {
         matches!(self, LifeState::StepComplete | LifeState::StepFailed | LifeState::StepCanceled)
     }
 
+    /// What may be set in this state (`Variable::settable_in`).
+    pub fn phase(self) -> crate::fmu::Phase {
+        use crate::fmu::Phase;
+        match self {
+            LifeState::Instantiated => Phase::Instantiated,
+            LifeState::InitializationMode => Phase::Initialization,
+            LifeState::StepComplete => Phase::Step,
+            LifeState::EventMode => Phase::Event,
+            LifeState::ContinuousTimeMode => Phase::ContinuousTime,
+            _ => Phase::Other,
+        }
+    }
+
     /// This state's bit.
     pub const fn bit(self) -> u16 {
         self as u16

@@ -1,39 +1,16 @@
-//! Messages to the master's logger (FMI 2.0 section 2.1.5) with the log categories this
-//! layer declares (section 2.2.4).
+//! Messages to the master's logger (FMI 2.0 section 2.1.5), in the categories of
+//! `fmu::logging`.
 
 use std::ffi::{c_int, CString};
 
 use super::ffi::{Fmi2CallbackFunctions, Fmi2Status};
-
-/// A log category declared in modelDescription.xml.
-pub struct LogCategory {
-    /// Name as the master passes it to fmi2SetDebugLogging.
-    pub name: &'static str,
-    /// What it carries.
-    pub description: &'static str,
-}
-
-/// The categories every FMU of this project declares, in bit order.
-pub const LOG_CATEGORIES: [LogCategory; 5] = [
-    LogCategory { name: "logEvents", description: "Model events: parameter checks, mode changes, faults" },
-    LogCategory { name: "logStatusWarning", description: "Calls that returned fmi2Warning" },
-    LogCategory { name: "logStatusDiscard", description: "Calls that returned fmi2Discard" },
-    LogCategory { name: "logStatusError", description: "Calls that returned fmi2Error" },
-    LogCategory { name: "logStatusFatal", description: "Calls that returned fmi2Fatal" },
-];
-
-const EVENTS: u32 = 1 << 0;
-const WARNING: u32 = 1 << 1;
-const DISCARD: u32 = 1 << 2;
-const ERROR: u32 = 1 << 3;
-const FATAL: u32 = 1 << 4;
-const ALL: u32 = EVENTS | WARNING | DISCARD | ERROR | FATAL;
+use crate::fmu::logging::{to_cstring, Categories, Level};
 
 /// The logger of one instance, with its enabled categories.
 pub struct Logger {
     callbacks: Fmi2CallbackFunctions,
     instance_name: CString,
-    enabled: u32,
+    categories: Categories,
 }
 
 // SAFETY: the callbacks are C function pointers and an opaque environment pointer owned by
@@ -43,48 +20,26 @@ unsafe impl Send for Logger {}
 impl Logger {
     /// A logger that sends to `callbacks.logger`, all categories on if `logging_on`.
     pub fn new(callbacks: Fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
-        Logger { callbacks, instance_name: to_cstring(instance_name), enabled: if logging_on { ALL } else { 0 } }
+        Logger { callbacks, instance_name: to_cstring(instance_name), categories: Categories::new(logging_on) }
     }
 
-    /// fmi2SetDebugLogging: `categories` empty means all. Unknown names are an error that
-    /// names them, and nothing changes.
+    /// fmi2SetDebugLogging: `categories` empty means all; unknown names change nothing.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        let mut mask = 0;
-        if categories.is_empty() {
-            mask = ALL;
-        }
-        for name in categories {
-            match LOG_CATEGORIES.iter().position(|c| c.name == *name) {
-                Some(i) => mask |= 1 << i,
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.name).collect();
-                    return Err(format!("unknown log category '{name}' (declared: {})", known.join(", ")));
-                }
-            }
-        }
-        if on {
-            self.enabled |= mask;
-        } else {
-            self.enabled &= !mask;
-        }
-        Ok(())
+        self.categories.set_debug_logging(on, categories)
     }
 
-    /// Logs `msg` with `status` when its category is enabled (FMI 2.0 section 2.1.5: the
-    /// logger is called only for the categories that loggingOn and fmi2SetDebugLogging
-    /// enabled, errors included, as the Reference FMUs do).
+    /// Logs `msg` with `status` when its category is enabled (FMI 2.0 section 2.1.5).
     pub fn log(&self, status: Fmi2Status, msg: &str) {
-        let (category, bit) = match status {
-            Fmi2Status::Ok | Fmi2Status::Pending => ("logEvents", EVENTS),
-            Fmi2Status::Warning => ("logStatusWarning", WARNING),
-            Fmi2Status::Discard => ("logStatusDiscard", DISCARD),
-            Fmi2Status::Error => ("logStatusError", ERROR),
-            Fmi2Status::Fatal => ("logStatusFatal", FATAL),
+        let level = match status {
+            Fmi2Status::Ok | Fmi2Status::Pending => Level::Event,
+            Fmi2Status::Warning => Level::Warning,
+            Fmi2Status::Discard => Level::Discard,
+            Fmi2Status::Error => Level::Error,
+            Fmi2Status::Fatal => Level::Fatal,
         };
-        if self.enabled & bit == 0 {
-            return;
+        if let Some(category) = self.categories.category(level) {
+            self.emit(status, category, msg);
         }
-        self.emit(status, category, msg);
     }
 
     fn emit(&self, status: Fmi2Status, category: &str, msg: &str) {
@@ -107,9 +62,4 @@ impl Logger {
             );
         }
     }
-}
-
-/// A C string from Rust text; interior NULs become '?' so no message is lost.
-pub fn to_cstring(s: &str) -> CString {
-    CString::new(s.replace('\0', "?")).unwrap_or_default()
 }

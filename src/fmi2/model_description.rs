@@ -6,13 +6,10 @@
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use super::logging::LOG_CATEGORIES;
-use super::model::FmuModel;
-use super::variables::UnitDef;
-use super::variables::{Access, Causality, Variable};
-
-/// Name and version of this generator, written as generationTool.
-pub const GENERATION_TOOL: &str = concat!("vtol-fmi ", env!("CARGO_PKG_VERSION"));
+use crate::fmu::logging::LOG_CATEGORIES;
+use crate::fmu::model::FmuModel;
+use crate::fmu::variables::{Access, Causality, Variable};
+use crate::fmu::xml::{initial_inputs, num, write_base_unit, GENERATION_TOOL};
 
 /// The model's GUID, derived from its interface (a UUID v5 of the description written
 /// without the GUID), so it changes exactly when the interface does.
@@ -25,19 +22,6 @@ pub fn guid<M: FmuModel>() -> String {
 /// The complete modelDescription.xml of `M`.
 pub fn model_description<M: FmuModel>() -> String {
     write::<M>(&guid::<M>())
-}
-
-/// Formats a double so that it reads back to the same bits.
-/// Writes `<tag kg="1" m="2" .../>`, the SI exponents of `unit` (the FMI `BaseUnit`; the SSP
-/// `ssc:BaseUnit` has the same attributes).
-pub fn write_base_unit<W: std::io::Write>(w: &mut Writer<W>, tag: &str, unit: &UnitDef) -> std::io::Result<()> {
-    let exps: Vec<(&str, String)> = unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
-    w.create_element(tag).with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str()))).write_empty()?;
-    Ok(())
-}
-
-fn num(v: f64) -> String {
-    format!("{v}")
 }
 
 fn write<M: FmuModel>(guid: &str) -> String {
@@ -136,7 +120,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
             w.create_element("LogCategories").write_inner_content(|w| {
                 for c in &LOG_CATEGORIES {
                     w.create_element("Category")
-                        .with_attributes([("name", c.name), ("description", c.description)])
+                        .with_attributes([("name", c.name), ("description", c.description("fmi2").as_str())])
                         .write_empty()?;
                 }
                 Ok(())
@@ -162,17 +146,6 @@ fn write<M: FmuModel>(guid: &str) -> String {
     let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
     xml.push('\n');
     xml
-}
-
-/// The inputs an initial unknown depends on in initialisation mode: an output's declared
-/// initial dependencies, or its dependencies after initialisation when it declares none;
-/// a calculated parameter depends on no input.
-pub fn initial_inputs<M>(v: &Variable<M>) -> &'static [&'static str] {
-    match v.causality {
-        Causality::Output => v.initial_depends_on.unwrap_or(v.depends_on),
-        _ if v.derivative_of.is_some() => v.derivative_depends_on,
-        _ => &[],
-    }
 }
 
 /// ModelStructure (FMI 2.0 section 2.2.8): every output with the inputs it depends on

@@ -3,7 +3,7 @@
 
 use super::params::{GravityModel, Integrator};
 use super::AeroPendulum;
-use crate::fmi2::{self, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use crate::fmu::{self, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
 use crate::{enum_var, real_var};
 
@@ -154,14 +154,14 @@ impl FmuModel for AeroPendulum {
         z.copy_from_slice(&self.event_indicators());
     }
 
-    fn event_update(&mut self, log: &mut ModelLog) -> Result<fmi2::EventUpdate, ModelError> {
+    fn event_update(&mut self, log: &mut ModelLog) -> Result<fmu::EventUpdate, ModelError> {
         let before = self.friction_mode_name();
         let (changed, again) = self.friction_event();
         let after = self.friction_mode_name();
         if before != after {
             log.event(format!("friction mode {before} -> {after}"));
         }
-        Ok(fmi2::EventUpdate {
+        Ok(fmu::EventUpdate {
             new_discrete_states_needed: again,
             values_of_continuous_states_changed: changed,
             ..Default::default()

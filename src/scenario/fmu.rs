@@ -2,7 +2,7 @@
 //! get/set dispatch and modelDescription.xml.
 
 use super::{ScenarioId, ScenarioSignals};
-use crate::fmi2::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use crate::fmu::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
 use crate::units::UNITS;
 use crate::{enum_var, real_var};
 
@@ -93,9 +93,9 @@ impl FmuModel for ScenarioSignals {
         self.set_exchange_time(t);
     }
 
-    fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmi2::EventUpdate, ModelError> {
+    fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmu::EventUpdate, ModelError> {
         let next = self.exchange_event().map_err(ModelError::error)?;
-        Ok(crate::fmi2::EventUpdate { next_event_time: next, ..Default::default() })
+        Ok(crate::fmu::EventUpdate { next_event_time: next, ..Default::default() })
     }
 
     crate::serde_fmu_state!();

@@ -10,7 +10,7 @@ use std::sync::Mutex;
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::model_description::guid;
-use vtol_fmi::fmi2::FmuModel;
+use vtol_fmi::fmu::FmuModel;
 
 /// Messages received by the logger: (status, category, message).
 pub type Sink = Mutex<Vec<(i32, String, String)>>;

@@ -8,10 +8,10 @@ use super::*;
 use crate::fmi2::instance::{Instance, Interface};
 use crate::fmi2::lifecycle::{Call, LifeState};
 use crate::fmi2::logging::Logger;
-use crate::fmi2::model::{FmuModel, ModelEnv, Severity};
 use crate::fmi2::model_description::guid;
-use crate::fmi2::registry::{self, Kind};
 use crate::fmi2::uri::resource_path;
+use crate::fmu::model::{FmuModel, ModelEnv, Severity};
+use crate::fmu::registry::{self, Kind};
 
 /// fmi2GetTypesPlatform.
 pub fn types_platform() -> *const c_char {

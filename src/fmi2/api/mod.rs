@@ -2,29 +2,20 @@
 //! an `extern "C"` symbol. Every body runs under `catch_unwind` (FMI-EXPORT.md item 6): a
 //! panic that reached the C boundary would abort the master's process.
 
-use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::slice;
 
 use super::ffi::*;
 use super::instance::{Instance, INSTANCE_MAGIC};
 use super::lifecycle::{Call, LifeState};
-use super::model::FmuModel;
-use super::registry::{self, Kind};
-use super::variables::{Causality, Variable};
+use crate::fmu::model::FmuModel;
+use crate::fmu::registry::{self, Kind};
+use crate::fmu::variables::Variable;
 
 /// What an argument check returns: a status, or a reason logged with fmi2Error.
 pub(super) type CallResult = Result<Fmi2Status, String>;
 
-pub(super) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".to_string()
-    }
-}
+pub(super) use crate::fmu::c_args::{c_str, panic_message};
 
 /// Runs `body` on the instance behind `c` when `call` is legal in its state (section
 /// 4.2.4). An argument error is logged and returns fmi2Error with the instance unchanged;
@@ -99,15 +90,6 @@ pub(super) unsafe fn with_instance<M: FmuModel>(
     }
 }
 
-/// Reads a C string argument; None for null or invalid UTF-8.
-pub(super) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        return None;
-    }
-    // SAFETY: the master passes NUL-terminated strings (FMI 2.0 section 2.1.2).
-    unsafe { CStr::from_ptr(p) }.to_str().ok()
-}
-
 /// Checks an array argument pair and views it as slices (the values read-only).
 ///
 /// # Safety
@@ -140,82 +122,12 @@ pub(super) unsafe fn arrays_mut<'a, T>(
     Ok(unsafe { (slice::from_raw_parts(vr, nvr), slice::from_raw_parts_mut(values, nvr)) })
 }
 
-pub(super) fn lookup<M: FmuModel>(vr: Fmi2ValueReference) -> Result<&'static Variable<M>, String> {
-    M::variables().get(vr as usize).ok_or_else(|| {
-        format!(
-            "unknown value reference {vr} ({} declares 0..{})",
-            M::info().identifier,
-            M::variables().len().saturating_sub(1)
-        )
-    })
-}
+pub(super) use crate::fmu::access::{check_range, lookup, wrong_type, Refusal};
 
-pub(super) fn wrong_type<M>(v: &Variable<M>, vr: Fmi2ValueReference, wanted: &str) -> String {
-    format!("value reference {vr} is '{}', a {} variable, not {wanted}", v.name, v.type_tag())
-}
-
+/// Whether `v` may be set in the instance's state (the neutral rule of `Variable::settable_in`).
 #[inline]
 pub(super) fn check_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: LifeState) -> Result<(), String> {
-    if v.settable_in(state) {
-        Ok(())
-    } else {
-        Err(not_settable(v, vr, state))
-    }
-}
-
-/// Why a value cannot be set (the slow path, kept out of the per-step code).
-#[cold]
-fn not_settable<M>(v: &Variable<M>, vr: Fmi2ValueReference, state: LifeState) -> String {
-    let why = match v.causality {
-        Causality::Output | Causality::Local | Causality::CalculatedParameter => {
-            format!("is an {}, which the FMU computes", v.causality.as_str())
-        }
-        Causality::Parameter => {
-            format!("is a {} parameter, settable only before fmi2ExitInitializationMode", v.variability.as_str())
-        }
-        Causality::Input => "is an input".to_string(),
-    };
-    format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name)
-}
-
-/// Why a value was refused: most reasons are errors; a value outside the variable's
-/// [min, max] is a discard (FMI 2.0 section 2.2.7: the instance is fine, only this value is
-/// not taken).
-pub(super) enum Refusal {
-    /// Logged under logStatusError, fmi2Error.
-    Error(String),
-    /// Logged under logStatusDiscard, fmi2Discard.
-    Discard(String),
-}
-
-impl From<String> for Refusal {
-    fn from(reason: String) -> Self {
-        Refusal::Error(reason)
-    }
-}
-
-#[inline]
-pub(super) fn check_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Result<(), Refusal> {
-    let in_range = x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m);
-    if in_range {
-        Ok(())
-    } else {
-        Err(out_of_range(v, vr, x))
-    }
-}
-
-/// Why a value is refused (the slow path, kept out of the per-step code).
-#[cold]
-fn out_of_range<M>(v: &Variable<M>, vr: Fmi2ValueReference, x: f64) -> Refusal {
-    if !x.is_finite() {
-        return Refusal::Error(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
-    }
-    Refusal::Discard(format!(
-        "value {x} for '{}' (vr {vr}) is outside [{}, {}] and was not set",
-        v.name,
-        v.min.map_or("-inf".into(), |m| m.to_string()),
-        v.max.map_or("inf".into(), |m| m.to_string())
-    ))
+    crate::fmu::access::check_settable(v, vr, state.phase(), &state)
 }
 
 mod calls;

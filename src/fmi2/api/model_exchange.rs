@@ -5,7 +5,7 @@
 use std::slice;
 
 use super::*;
-use crate::fmi2::model::EventUpdate;
+use crate::fmu::model::EventUpdate;
 
 /// fmi2EventInfo (FMI 2.0 section 3.2.2), as the C header lays it out.
 #[repr(C)]
@@ -278,26 +278,8 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
                     slice::from_raw_parts(dv_known, n_known),
                 )
             };
-            if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
-                return Err(format!("a seed dvKnown = {s} is not finite"));
-            }
-            let mut out = Vec::with_capacity(n_unknown);
-            for &ui in u {
-                let uv = lookup::<M>(ui)?;
-                let mut sum = 0.0;
-                for (&ki, &dk) in k.iter().zip(seed) {
-                    let kv = lookup::<M>(ki)?;
-                    let p = inst.model.partial_derivative(ui as usize, ki as usize).ok_or_else(|| {
-                        format!(
-                            "d {} / d {} is not provided (unknowns: outputs and state derivatives; knowns: inputs \
-                             and continuous states)",
-                            uv.name, kv.name
-                        )
-                    })?;
-                    sum += p * dk;
-                }
-                out.push(sum);
-            }
+            let mut out = vec![0.0; n_unknown];
+            crate::fmu::access::directional_derivative(&inst.model, u, k, seed, &mut out)?;
             // SAFETY: non-null with n_unknown writable elements (checked above).
             slice::from_raw_parts_mut(dv_unknown, n_unknown).copy_from_slice(&out);
             Ok(Fmi2Status::Ok)

@@ -5,8 +5,7 @@ use std::slice;
 use super::*;
 use crate::fmi2::fmu_state::{self, StateBlob};
 use crate::fmi2::lifecycle::Call;
-use crate::fmi2::model::FmuModel;
-use crate::fmi2::registry::{self, Kind};
+use crate::fmu::model::FmuModel;
 
 fn require_state_support<M: FmuModel>() -> Result<(), String> {
     if M::info().can_get_and_set_state {
@@ -21,30 +20,13 @@ fn require_state_support<M: FmuModel>() -> Result<(), String> {
 
 /// Views an fmi2FMUstate as our blob, refusing null and foreign pointers.
 unsafe fn blob<'a>(state: Fmi2FmuState) -> Result<&'a mut StateBlob, String> {
-    if state.is_null() {
-        return Err("FMUstate is null".into());
-    }
-    if !registry::is_live(state as usize, Kind::State) {
-        return Err("FMUstate is not a live state of this FMU (freed or foreign)".into());
-    }
-    // SAFETY: the master passes back a pointer made by get_fmu_state/de_serialize.
-    let b = unsafe { &mut *(state as *mut StateBlob) };
-    if !b.is_valid() {
-        return Err("FMUstate is not a live state of this FMU (freed or foreign)".into());
-    }
-    Ok(b)
+    // SAFETY: the pointer is checked against the registry before it is read.
+    unsafe { crate::fmu::state_bytes::live_blob(state) }
 }
 
 /// A new state object, registered as live.
 fn new_blob(bytes: Vec<u8>) -> Result<Fmi2FmuState, String> {
-    let p = Box::into_raw(Box::new(StateBlob::new(bytes))) as Fmi2FmuState;
-    if registry::register(p as usize, Kind::State) {
-        Ok(p)
-    } else {
-        // SAFETY: just made by Box::into_raw above and never handed out.
-        drop(unsafe { Box::from_raw(p as *mut StateBlob) });
-        Err(format!("{} instances and FMU states are live already: free some FMU states", registry::MAX_LIVE))
-    }
+    crate::fmu::state_bytes::new_live_blob(bytes)
 }
 
 /// fmi2GetFMUstate: a new state object, or the given one overwritten.
@@ -101,10 +83,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuS
             if state.is_null() || (*state).is_null() {
                 return Ok(Fmi2Status::Ok);
             }
-            let b = blob(*state)?;
-            b.invalidate();
-            registry::unregister(*state as usize, Kind::State);
-            drop(Box::from_raw(b as *mut StateBlob));
+            crate::fmu::state_bytes::free_live_blob(*state)?;
             *state = std::ptr::null_mut();
             Ok(Fmi2Status::Ok)
         })

@@ -4,7 +4,7 @@ use std::ffi::c_int;
 
 use super::*;
 use crate::fmi2::lifecycle::Call;
-use crate::fmi2::model::FmuModel;
+use crate::fmu::model::FmuModel;
 use crate::time::time_tolerance;
 
 /// A function that this FMU declares it does not provide: logged, fmi2Error.

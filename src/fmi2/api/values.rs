@@ -2,8 +2,8 @@
 
 use super::*;
 use crate::fmi2::lifecycle::Call;
-use crate::fmi2::model::FmuModel;
-use crate::fmi2::variables::{Access, Causality, Variable};
+use crate::fmu::model::FmuModel;
+use crate::fmu::variables::{Access, Causality, Variable};
 
 macro_rules! getter {
     ($fn_name:ident, $call:expr, $t:ty, $what:literal, $pat:pat => $conv:expr) => {
@@ -69,7 +69,7 @@ pub unsafe fn get_string<M: FmuModel>(
                 let Access::Str { get, .. } = &v.access else {
                     return Err(wrong_type(v, r, "String"));
                 };
-                inst.strings.push(crate::fmi2::logging::to_cstring(&get(&inst.model)));
+                inst.strings.push(crate::fmu::logging::to_cstring(&get(&inst.model)));
             }
             for (slot, s) in out.iter_mut().zip(&inst.strings) {
                 *slot = s.as_ptr();
@@ -173,25 +173,7 @@ pub unsafe fn set_integer<M: FmuModel>(
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
     let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: Fmi2Integer| {
-        match &v.access {
-            Access::Integer { .. } => check_range(v, r, f64::from(x))?,
-            Access::Enumeration { type_name, .. } => {
-                let ty = M::info().enumeration(type_name);
-                let n = ty.map_or(0, |t| t.items.len()) as i32;
-                if !(1..=n).contains(&x) {
-                    let names: Vec<String> = ty
-                        .map(|t| t.items.iter().enumerate().map(|(i, it)| format!("{}={}", i + 1, it.name)).collect())
-                        .unwrap_or_default();
-                    return Err(format!(
-                        "value {x} for '{}' (vr {r}) is not an item of {type_name} ({})",
-                        v.name,
-                        names.join(", ")
-                    )
-                    .into());
-                }
-            }
-            _ => return Err(wrong_type(v, r, "Integer or Enumeration").into()),
-        }
+        crate::fmu::access::check_integer(v, r, i64::from(x))?;
         Ok(check_settable(v, r, inst.state)?)
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x| match &v.access {

@@ -1,7 +1,7 @@
 //! The one declaration of a model's variables. Value references (the position in the list),
 //! the get/set dispatch and modelDescription.xml are all derived from it.
 
-/// FMI 2.0 causality (section 2.2.7).
+/// Causality (FMI 2.0 section 2.2.7, FMI 3.0 section 2.4.7.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     /// A value the user sets before initialisation.
@@ -29,7 +29,7 @@ impl Causality {
     }
 }
 
-/// FMI 2.0 variability (section 2.2.7).
+/// Variability (FMI 2.0 section 2.2.7, FMI 3.0 section 2.4.7.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
     /// Set before initialisation, then constant.
@@ -278,11 +278,12 @@ impl<M> Variable<M> {
         }
     }
 
-    /// Whether fmi2SetXxx may write it in a state of the given kind (FMI 2.0 section 4.2.4:
-    /// fixed parameters before initialisation ends, tunable parameters and inputs also
-    /// between steps; outputs and locals never).
-    pub fn settable_in(&self, state: crate::fmi2::LifeState) -> bool {
-        use crate::fmi2::LifeState as S;
+    /// Whether a setter may write it in `phase` (FMI 2.0 sections 3.2.3 and 4.2.4, FMI 3.0
+    /// section 2.3.1's tables: fixed parameters before initialisation ends, tunable
+    /// parameters and inputs also in Event Mode and between steps, continuous inputs also in
+    /// Continuous-Time Mode; outputs and locals never).
+    pub fn settable_in(&self, phase: Phase) -> bool {
+        use Phase as P;
         let has_setter = match &self.access {
             Access::Real { set, .. } => set.is_some(),
             Access::Integer { set, .. } => set.is_some(),
@@ -294,19 +295,31 @@ impl<M> Variable<M> {
             return false;
         }
         match (self.causality, self.variability) {
-            // Model Exchange (FMI 2.0 section 3.2.3): inputs and tunable parameters in Event
-            // Mode, continuous (Real) inputs in Continuous-Time Mode.
-            (Causality::Input, Variability::Continuous) => matches!(
-                state,
-                S::Instantiated | S::InitializationMode | S::StepComplete | S::EventMode | S::ContinuousTimeMode
-            ),
+            (Causality::Input, Variability::Continuous) => !matches!(phase, P::Other),
             (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => {
-                matches!(state, S::Instantiated | S::InitializationMode | S::StepComplete | S::EventMode)
+                matches!(phase, P::Instantiated | P::Initialization | P::Step | P::Event)
             }
-            (Causality::Parameter, _) => matches!(state, S::Instantiated | S::InitializationMode),
+            (Causality::Parameter, _) => matches!(phase, P::Instantiated | P::Initialization),
             _ => false,
         }
     }
+}
+
+/// Where an instance is, as far as setting values goes: each standard's states map to one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Instantiated (before initialisation).
+    Instantiated,
+    /// Initialization Mode.
+    Initialization,
+    /// Co-Simulation between steps (FMI 2.0 StepComplete, FMI 3.0 Step Mode).
+    Step,
+    /// Model Exchange (and FMI 3.0 Co-Simulation) Event Mode.
+    Event,
+    /// Model Exchange Continuous-Time Mode.
+    ContinuousTime,
+    /// Any other state: nothing is settable.
+    Other,
 }
 
 /// A Real variable read from and written to a field path of the model struct:
@@ -314,7 +327,7 @@ impl<M> Variable<M> {
 #[macro_export]
 macro_rules! real_var {
     ($t:ty, $name:expr, $($place:tt)+) => {
-        $crate::fmi2::Variable::real(
+        $crate::fmu::Variable::real(
             $name,
             |m: &$t| m.$($place)+,
             Some(|m: &mut $t, v: f64| m.$($place)+ = v),

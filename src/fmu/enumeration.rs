@@ -40,9 +40,9 @@ macro_rules! fmi_enum {
             pub const ALL: &'static [$name] = &[$( $name::$variant ),+];
 
             /// The Enumeration type written into TypeDefinitions.
-            pub const TYPE: $crate::fmi2::EnumType = $crate::fmi2::EnumType {
+            pub const TYPE: $crate::fmu::EnumType = $crate::fmu::EnumType {
                 name: $type_name,
-                items: &[$( $crate::fmi2::EnumItem { name: $item, description: $description } ),+],
+                items: &[$( $crate::fmu::EnumItem { name: $item, description: $description } ),+],
             };
 
             /// The FMI item number (1-based position in the declaration).
@@ -96,7 +96,7 @@ macro_rules! fmi_enum {
 #[macro_export]
 macro_rules! enum_var {
     ($t:ty, $name:expr, $enum:ty, $($place:tt)+) => {
-        $crate::fmi2::Variable::enumeration(
+        $crate::fmu::Variable::enumeration(
             $name,
             <$enum>::TYPE.name,
             |m: &$t| m.$($place)+.item(),

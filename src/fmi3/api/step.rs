@@ -1,0 +1,68 @@
+//! fmi3DoStep and the Co-Simulation calls (FMI 3.0 section 4.2).
+
+use super::*;
+use crate::time::time_tolerance;
+
+/// fmi3DoStep (section 4.2.1): rejects a non-finite or non-positive step, a communication
+/// point that is not the end of the previous step, and a step past the stop time. All four
+/// out-parameters are written on every call that reaches the model.
+///
+/// # Safety
+/// See `with_instance`; the out-parameters writable.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: FmuModel>(
+    c: Fmi3Instance,
+    t: f64,
+    h: f64,
+    _no_set_prior: Fmi3Boolean,
+    event_handling_needed: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    early_return: *mut Fmi3Boolean,
+    last_successful_time: *mut f64,
+) -> Fmi3Status {
+    // SAFETY: the handle is checked by with_instance; every out-parameter by put.
+    unsafe {
+        with_instance::<M>(c, Call::DoStep, |inst| {
+            if event_handling_needed.is_null()
+                || terminate_simulation.is_null()
+                || early_return.is_null()
+                || last_successful_time.is_null()
+            {
+                return Err("a null out-parameter (eventHandlingNeeded, terminateSimulation, earlyReturn or \
+                            lastSuccessfulTime)"
+                    .into());
+            }
+            if !h.is_finite() || h <= 0.0 {
+                return Err(format!("communicationStepSize must be finite and > 0, got {h}"));
+            }
+            let tol = time_tolerance(inst.time);
+            if !t.is_finite() || (t - inst.time).abs() > tol {
+                return Err(format!(
+                    "currentCommunicationPoint {t} is not the end of the previous step ({})",
+                    inst.time
+                ));
+            }
+            if let Some(stop) = inst.stop_time {
+                if t + h > stop + time_tolerance(stop) {
+                    return Err(format!("a step to {} goes past stopTime {stop}", t + h));
+                }
+            }
+            let status = match inst.model.do_step(t, h, &mut inst.log) {
+                Ok(()) => {
+                    inst.time = t + h;
+                    inst.last_successful_time = inst.time;
+                    inst.flush_model_log()
+                }
+                Err(e) => {
+                    inst.terminate_requested = true;
+                    inst.fail("fmi3DoStep", e)
+                }
+            };
+            put(event_handling_needed, FMI3_FALSE, "eventHandlingNeeded")?;
+            put(terminate_simulation, u8::from(inst.terminate_requested), "terminateSimulation")?;
+            put(early_return, FMI3_FALSE, "earlyReturn")?;
+            put(last_successful_time, inst.last_successful_time, "lastSuccessfulTime")?;
+            Ok(status)
+        })
+    }
+}

@@ -1,0 +1,361 @@
+//! modelDescription.xml for FMI 3.0 (section 2.4), from the same declaration as FMI 2.0's.
+//!
+//! FMI 3.0 adds what the declaration does not hold, in this front end: the independent
+//! variable `time` (section 2.4.7.4: exactly one), and one Float64 local per event indicator,
+//! because ModelStructure/EventIndicator names variables (section 2.4.8) where FMI 2.0 had a
+//! count. Their value references follow the model's own (the position in the declaration).
+
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+
+use crate::fmu::logging::LOG_CATEGORIES;
+use crate::fmu::model::FmuModel;
+use crate::fmu::variables::{Access, Causality, Variable};
+use crate::fmu::xml::{initial_inputs, num, write_base_unit, GENERATION_TOOL};
+
+/// The value reference of the independent variable `time`.
+pub fn time_vr<M: FmuModel>() -> u32 {
+    M::variables().len() as u32
+}
+
+/// The value reference of event indicator `i` (0-based).
+pub fn event_indicator_vr<M: FmuModel>(i: usize) -> u32 {
+    time_vr::<M>() + 1 + i as u32
+}
+
+/// The name of event indicator `i` (0-based): `z[1]`, `z[2]`, ...
+pub fn event_indicator_name(i: usize) -> String {
+    format!("z[{}]", i + 1)
+}
+
+/// The instantiation token, derived from the interface (a UUID v5 of the description written
+/// without it), so it changes exactly when the interface does.
+pub fn instantiation_token<M: FmuModel>() -> String {
+    let canonical = write::<M>("");
+    let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, canonical.as_bytes());
+    format!("{{{}}}", id.hyphenated())
+}
+
+/// The complete FMI 3.0 modelDescription.xml of `M`.
+pub fn model_description<M: FmuModel>() -> String {
+    write::<M>(&instantiation_token::<M>())
+}
+
+fn flag(b: bool) -> &'static str {
+    if b {
+        "true"
+    } else {
+        "false"
+    }
+}
+
+fn write<M: FmuModel>(token: &str) -> String {
+    let info = M::info();
+    let vars = M::variables();
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
+    let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let (start, stop, step) = info.default_experiment;
+    let can_state = flag(info.can_get_and_set_state);
+    let derivatives = flag(M::provides_directional_derivative());
+    let _ = w
+        .create_element("fmiModelDescription")
+        .with_attributes([
+            ("fmiVersion", "3.0"),
+            ("modelName", info.identifier),
+            ("instantiationToken", token),
+            ("description", info.description),
+            ("version", env!("CARGO_PKG_VERSION")),
+            ("generationTool", GENERATION_TOOL),
+            ("generationDateAndTime", info.interface_date),
+            ("variableNamingConvention", "structured"),
+        ])
+        .write_inner_content(|w| {
+            // XSD order (fmi3ModelDescription.xsd): ModelExchange, CoSimulation, ...
+            if M::model_exchange() {
+                w.create_element("ModelExchange")
+                    .with_attributes([
+                        ("modelIdentifier", info.identifier),
+                        ("needsExecutionTool", "false"),
+                        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                        ("canGetAndSetFMUState", can_state),
+                        ("canSerializeFMUState", can_state),
+                        ("providesDirectionalDerivatives", derivatives),
+                        ("providesAdjointDerivatives", derivatives),
+                        ("providesPerElementDependencies", "false"),
+                        ("needsCompletedIntegratorStep", "false"),
+                        ("providesEvaluateDiscreteStates", "false"),
+                    ])
+                    .write_empty()?;
+            }
+            w.create_element("CoSimulation")
+                .with_attributes([
+                    ("modelIdentifier", info.identifier),
+                    ("needsExecutionTool", "false"),
+                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                    ("canGetAndSetFMUState", can_state),
+                    ("canSerializeFMUState", can_state),
+                    ("providesDirectionalDerivatives", derivatives),
+                    ("providesAdjointDerivatives", derivatives),
+                    ("providesPerElementDependencies", "false"),
+                    ("canHandleVariableCommunicationStepSize", "true"),
+                    ("maxOutputDerivativeOrder", "0"),
+                    ("providesIntermediateUpdate", "false"),
+                    ("mightReturnEarlyFromDoStep", "false"),
+                    ("canReturnEarlyAfterIntermediateUpdate", "false"),
+                    ("hasEventMode", "false"),
+                    ("providesEvaluateDiscreteStates", "false"),
+                ])
+                .write_empty()?;
+            // Only the units some variable uses, so that validators see no dangling ones.
+            let used: Vec<_> = info.units.iter().filter(|u| vars.iter().any(|v| v.unit == Some(u.name))).collect();
+            if !used.is_empty() {
+                w.create_element("UnitDefinitions").write_inner_content(|w| {
+                    for unit in &used {
+                        w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
+                            write_base_unit(w, "BaseUnit", unit)?;
+                            for (name, factor) in unit.display {
+                                w.create_element("DisplayUnit")
+                                    .with_attributes([("name", *name), ("factor", num(*factor).as_str())])
+                                    .write_empty()?;
+                            }
+                            Ok(())
+                        })?;
+                    }
+                    Ok(())
+                })?;
+            }
+            if !info.enumerations.is_empty() {
+                w.create_element("TypeDefinitions").write_inner_content(|w| {
+                    for e in info.enumerations {
+                        w.create_element("EnumerationType").with_attribute(("name", e.name)).write_inner_content(
+                            |w| {
+                                for (i, item) in e.items.iter().enumerate() {
+                                    w.create_element("Item")
+                                        .with_attributes([
+                                            ("name", item.name),
+                                            ("value", (i + 1).to_string().as_str()),
+                                            ("description", item.description),
+                                        ])
+                                        .write_empty()?;
+                                }
+                                Ok(())
+                            },
+                        )?;
+                    }
+                    Ok(())
+                })?;
+            }
+            w.create_element("LogCategories").write_inner_content(|w| {
+                for c in &LOG_CATEGORIES {
+                    w.create_element("Category")
+                        .with_attributes([("name", c.name), ("description", c.description("fmi3").as_str())])
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+            w.create_element("DefaultExperiment")
+                .with_attributes([
+                    ("startTime", num(start).as_str()),
+                    ("stopTime", num(stop).as_str()),
+                    ("stepSize", num(step).as_str()),
+                ])
+                .write_empty()?;
+            w.create_element("ModelVariables").write_inner_content(|w| {
+                w.create_element("Float64")
+                    .with_attributes([
+                        ("name", "time"),
+                        ("valueReference", time_vr::<M>().to_string().as_str()),
+                        ("description", "Simulation time"),
+                        ("causality", "independent"),
+                        ("variability", "continuous"),
+                    ])
+                    .write_empty()?;
+                let template = M::new(&Default::default());
+                for (vr, v) in vars.iter().enumerate() {
+                    write_variable(w, vr, v, &template, vars)?;
+                }
+                for i in 0..M::number_of_event_indicators() {
+                    w.create_element("Float64")
+                        .with_attributes([
+                            ("name", event_indicator_name(i).as_str()),
+                            ("valueReference", event_indicator_vr::<M>(i).to_string().as_str()),
+                            ("description", "Model Exchange event indicator: a change of sign is a state event"),
+                            ("causality", "local"),
+                            ("variability", "continuous"),
+                        ])
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+            w.create_element("ModelStructure").write_inner_content(|w| write_structure::<M>(w, vars))?;
+            Ok(())
+        });
+    let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
+    xml.push('\n');
+    xml
+}
+
+/// ModelStructure (section 2.4.8): the same unknowns and knowns as FMI 2.0's, by value
+/// reference, in the XSD's order: Output, ContinuousStateDerivative, InitialUnknown,
+/// EventIndicator.
+fn write_structure<M: FmuModel>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
+    let states = if M::model_exchange() { M::continuous_states() } else { &[] };
+    let known_list = |names: &mut dyn Iterator<Item = &str>| {
+        let mut vrs: Vec<usize> = names.filter_map(|n| vars.iter().position(|x| x.name == n)).collect();
+        vrs.sort_unstable();
+        vrs.dedup();
+        vrs.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+    };
+    let unknown = |w: &mut Writer<Vec<u8>>, tag: &str, vr: usize, deps: &str| {
+        w.create_element(tag)
+            .with_attributes([("valueReference", vr.to_string().as_str()), ("dependencies", deps)])
+            .write_empty()
+            .map(|_| ())
+    };
+    for (i, v) in vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
+        let deps = known_list(&mut v.state_depends_on.iter().chain(v.depends_on).copied());
+        unknown(w, "Output", i, &deps)?;
+    }
+    for s in states {
+        if let Some(i) = vars.iter().position(|v| v.derivative_of == Some(*s)) {
+            let deps = known_list(&mut vars[i].derivative_depends_on.iter().copied());
+            unknown(w, "ContinuousStateDerivative", i, &deps)?;
+        }
+    }
+    for (i, v) in vars.iter().enumerate() {
+        let initial = matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+            || (v.derivative_of.is_some() && !states.is_empty());
+        if !initial {
+            continue;
+        }
+        // In initialisation mode the states are computed from parameters, so they are not
+        // knowns there: parameters and the inputs the declaration names.
+        let deps: Vec<String> = (0..vars.len())
+            .filter(|&j| {
+                vars[j].causality == Causality::Parameter
+                    || (vars[j].causality == Causality::Input && initial_inputs(v).contains(&vars[j].name))
+            })
+            .map(|j| j.to_string())
+            .collect();
+        unknown(w, "InitialUnknown", i, &deps.join(" "))?;
+    }
+    if M::model_exchange() {
+        for i in 0..M::number_of_event_indicators() {
+            w.create_element("EventIndicator")
+                .with_attribute(("valueReference", event_indicator_vr::<M>(i).to_string().as_str()))
+                .write_empty()?;
+        }
+    }
+    Ok(())
+}
+
+/// The FMI 3.0 element name of a variable's type: Real is Float64, Integer is Int32.
+pub fn type_tag<M>(v: &Variable<M>) -> &'static str {
+    match v.access {
+        Access::Real { .. } => "Float64",
+        Access::Integer { .. } => "Int32",
+        Access::Boolean { .. } => "Boolean",
+        Access::Enumeration { .. } => "Enumeration",
+        Access::Str { .. } => "String",
+    }
+}
+
+fn write_variable<M>(
+    w: &mut Writer<Vec<u8>>,
+    vr: usize,
+    v: &Variable<M>,
+    template: &M,
+    vars: &[Variable<M>],
+) -> std::io::Result<()> {
+    let mut attrs: Vec<(&str, String)> = vec![("name", v.name.into()), ("valueReference", vr.to_string())];
+    if !v.description.is_empty() {
+        attrs.push(("description", v.description.into()));
+    }
+    attrs.push(("causality", v.causality.as_str().into()));
+    attrs.push(("variability", v.variability.as_str().into()));
+    if v.causality == Causality::Parameter {
+        attrs.push(("initial", "exact".into()));
+    }
+    if let Access::Enumeration { type_name, .. } = &v.access {
+        attrs.push(("declaredType", type_name.to_string()));
+    }
+    if let Some(u) = v.unit {
+        attrs.push(("unit", u.into()));
+    }
+    if let Some(d) = v.display_unit {
+        attrs.push(("displayUnit", d.into()));
+    }
+    if let Some(m) = v.min {
+        attrs.push(("min", num(m)));
+    }
+    if let Some(m) = v.max {
+        attrs.push(("max", num(m)));
+    }
+    let has_start = matches!(v.causality, Causality::Parameter | Causality::Input);
+    let start = match &v.access {
+        Access::Real { get, .. } => num(get(template)),
+        Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(template).to_string(),
+        Access::Boolean { get, .. } => get(template).to_string(),
+        Access::Str { get, .. } => get(template),
+    };
+    let is_string = matches!(v.access, Access::Str { .. });
+    if has_start && !is_string {
+        attrs.push(("start", start.clone()));
+    }
+    if let Some(state) = v.derivative_of {
+        if let Some(k) = vars.iter().position(|x| x.name == state) {
+            attrs.push(("derivative", k.to_string()));
+        }
+    }
+    let el = w.create_element(type_tag(v)).with_attributes(attrs.iter().map(|(k, val)| (*k, val.as_str())));
+    if has_start && is_string {
+        // A String's start is a child element (fmi3Variable.xsd).
+        el.write_inner_content(|w| {
+            w.create_element("Start").with_attribute(("value", start.as_str())).write_empty().map(|_| ())
+        })?;
+    } else {
+        el.write_empty()?;
+    }
+    Ok(())
+}
+
+/// terminalsAndIcons/terminalsAndIcons.xml (section 2.4.9): the closed loop's bus (`loop`:
+/// the plant's inputs u, u_dist, tau_d and outputs theta, thetadot, thetaddot) as one
+/// terminal, for a model that has all six; None otherwise.
+pub fn terminals_and_icons<M: FmuModel>() -> Option<String> {
+    const BUS: [&str; 6] = ["u", "u_dist", "tau_d", "theta", "thetadot", "thetaddot"];
+    if !BUS.iter().all(|n| M::variable(n).is_some()) {
+        return None;
+    }
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let _ = w.create_element("fmiTerminalsAndIcons").with_attribute(("fmiVersion", "3.0")).write_inner_content(|w| {
+        w.create_element("Terminals").write_inner_content(|w| {
+            w.create_element("Terminal")
+                .with_attributes([
+                    ("name", "loop"),
+                    ("matchingRule", "bus"),
+                    ("terminalKind", "vtol-fmi:aero-pendulum-loop"),
+                    (
+                        "description",
+                        "The plant side of the closed loop: voltage, disturbance voltage and torque in; angle, rate \
+                         and acceleration out (the same on AeroPendulum and RigAdapter)",
+                    ),
+                ])
+                .write_inner_content(|w| {
+                    for name in BUS {
+                        w.create_element("TerminalMemberVariable")
+                            .with_attributes([("variableName", name), ("memberName", name), ("variableKind", "signal")])
+                            .write_empty()?;
+                    }
+                    Ok(())
+                })?;
+            Ok(())
+        })?;
+        Ok(())
+    });
+    let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
+    xml.push('\n');
+    Some(xml)
+}

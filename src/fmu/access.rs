@@ -1,0 +1,173 @@
+//! The checks every setter and getter makes, whatever the standard: the value reference, the
+//! type, whether the variable may be set now, its range and an enumeration's items; and the
+//! directional derivative from the model's partials. Each front end maps a refusal to its
+//! status and log.
+
+use super::model::FmuModel;
+use super::variables::{Access, Causality, Phase, Variable};
+
+/// Why a value was refused: most reasons are errors; a value outside the variable's
+/// [min, max] is a discard (FMI 2.0 section 2.2.7, FMI 3.0 section 2.4.7.5: the instance is
+/// fine, only this value is not taken).
+pub enum Refusal {
+    /// Logged under logStatusError, Error status.
+    Error(String),
+    /// Logged under logStatusDiscard, Discard status.
+    Discard(String),
+}
+
+impl From<String> for Refusal {
+    fn from(reason: String) -> Self {
+        Refusal::Error(reason)
+    }
+}
+
+/// The variable behind a value reference (its position in the declaration).
+pub fn lookup<M: FmuModel>(vr: u32) -> Result<&'static Variable<M>, String> {
+    M::variables().get(vr as usize).ok_or_else(|| {
+        format!(
+            "unknown value reference {vr} ({} declares 0..{})",
+            M::info().identifier,
+            M::variables().len().saturating_sub(1)
+        )
+    })
+}
+
+/// The message for a value reference of another type than the call's.
+pub fn wrong_type<M>(v: &Variable<M>, vr: u32, wanted: &str) -> String {
+    format!("value reference {vr} is '{}', a {} variable, not {wanted}", v.name, v.type_tag())
+}
+
+/// Whether the variable may be set in `phase` (the state is named in the refusal).
+#[inline]
+pub fn check_settable<M>(v: &Variable<M>, vr: u32, phase: Phase, state: &dyn std::fmt::Debug) -> Result<(), String> {
+    if v.settable_in(phase) {
+        Ok(())
+    } else {
+        Err(not_settable(v, vr, state))
+    }
+}
+
+/// Why a value cannot be set (the slow path, kept out of the per-step code).
+#[cold]
+fn not_settable<M>(v: &Variable<M>, vr: u32, state: &dyn std::fmt::Debug) -> String {
+    let why = match v.causality {
+        Causality::Output | Causality::Local | Causality::CalculatedParameter => {
+            format!("is an {}, which the FMU computes", v.causality.as_str())
+        }
+        Causality::Parameter => {
+            format!("is a {} parameter, settable only before fmi2ExitInitializationMode", v.variability.as_str())
+        }
+        Causality::Input => "is an input".to_string(),
+    };
+    format!("variable '{}' (vr {vr}) {why} and cannot be set in state {state:?}", v.name)
+}
+
+/// A finite value inside the variable's [min, max].
+#[inline]
+pub fn check_range<M>(v: &Variable<M>, vr: u32, x: f64) -> Result<(), Refusal> {
+    let in_range = x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m);
+    if in_range {
+        Ok(())
+    } else {
+        Err(out_of_range(v, vr, x))
+    }
+}
+
+/// Why a value is refused (the slow path, kept out of the per-step code).
+#[cold]
+fn out_of_range<M>(v: &Variable<M>, vr: u32, x: f64) -> Refusal {
+    if !x.is_finite() {
+        return Refusal::Error(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
+    }
+    Refusal::Discard(format!(
+        "value {x} for '{}' (vr {vr}) is outside [{}, {}] and was not set",
+        v.name,
+        v.min.map_or("-inf".into(), |m| m.to_string()),
+        v.max.map_or("inf".into(), |m| m.to_string())
+    ))
+}
+
+/// An integer for an Integer variable (in range) or an Enumeration (a declared item).
+pub fn check_integer<M: FmuModel>(v: &Variable<M>, vr: u32, x: i64) -> Result<(), Refusal> {
+    match &v.access {
+        Access::Integer { .. } => {
+            if i32::try_from(x).is_err() {
+                return Err(format!("value {x} for '{}' (vr {vr}) does not fit an Int32", v.name).into());
+            }
+            check_range(v, vr, x as f64)
+        }
+        Access::Enumeration { type_name, .. } => {
+            let ty = M::info().enumeration(type_name);
+            let n = ty.map_or(0, |t| t.items.len()) as i64;
+            if (1..=n).contains(&x) {
+                return Ok(());
+            }
+            let names: Vec<String> = ty
+                .map(|t| t.items.iter().enumerate().map(|(i, it)| format!("{}={}", i + 1, it.name)).collect())
+                .unwrap_or_default();
+            Err(format!("value {x} for '{}' (vr {vr}) is not an item of {type_name} ({})", v.name, names.join(", "))
+                .into())
+        }
+        _ => Err(wrong_type(v, vr, "Integer or Enumeration").into()),
+    }
+}
+
+/// dvUnknown = (d unknown / d known) dvKnown at the model's current time, states and inputs,
+/// from its exact partials (FMI 2.0 section 2.1.9, FMI 3.0 section 2.2.11); a pair the model
+/// does not provide is an error naming it. No side effects.
+pub fn directional_derivative<M: FmuModel>(
+    model: &M,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    out: &mut [f64],
+) -> Result<(), String> {
+    if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
+        return Err(format!("a seed = {s} is not finite"));
+    }
+    let partials = partials_of(model, unknowns, knowns)?;
+    for (i, slot) in out.iter_mut().enumerate() {
+        *slot = (0..knowns.len()).map(|j| partials[i * knowns.len() + j] * seed[j]).sum();
+    }
+    Ok(())
+}
+
+/// The adjoint product: sensitivity = seed^T (d unknown / d known), one value per known
+/// (FMI 3.0 section 2.2.11, fmi3GetAdjointDerivative).
+pub fn adjoint_derivative<M: FmuModel>(
+    model: &M,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+    out: &mut [f64],
+) -> Result<(), String> {
+    if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
+        return Err(format!("a seed = {s} is not finite"));
+    }
+    let partials = partials_of(model, unknowns, knowns)?;
+    for (j, slot) in out.iter_mut().enumerate() {
+        *slot = (0..unknowns.len()).map(|i| seed[i] * partials[i * knowns.len() + j]).sum();
+    }
+    Ok(())
+}
+
+/// The partials d unknowns[i] / d knowns[j], row-major.
+fn partials_of<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f64>, String> {
+    let mut partials = Vec::with_capacity(unknowns.len() * knowns.len());
+    for &ui in unknowns {
+        let uv = lookup::<M>(ui)?;
+        for &ki in knowns {
+            let kv = lookup::<M>(ki)?;
+            let p = model.partial_derivative(ui as usize, ki as usize).ok_or_else(|| {
+                format!(
+                    "d {} / d {} is not provided (unknowns: outputs and state derivatives; knowns: inputs and \
+                     continuous states)",
+                    uv.name, kv.name
+                )
+            })?;
+            partials.push(p);
+        }
+    }
+    Ok(partials)
+}

@@ -1,0 +1,19 @@
+//! What an FMU of this project is, whatever the standard it is exported under: the model
+//! trait, the one declaration of its variables, the value checks, the registry of live
+//! handles, the log categories and the FMU-state bytes. `fmi2` and `fmi3` are thin front
+//! ends over it (their C types, state machines and modelDescription.xml).
+
+pub mod access;
+pub mod c_args;
+pub mod dependencies;
+pub mod docs;
+pub mod enumeration;
+pub mod logging;
+pub mod model;
+pub mod registry;
+pub mod state_bytes;
+pub mod variables;
+pub mod xml;
+
+pub use model::{EventUpdate, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Severity};
+pub use variables::{Causality, EnumItem, EnumType, Phase, UnitDef, Variability, Variable};
