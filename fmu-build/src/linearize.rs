@@ -19,7 +19,7 @@ use vtol_fmi::fmi2::api::Fmi2EventInfo;
 use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_MODEL_EXCHANGE};
 
 use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
-use crate::master::Archive;
+use crate::master::fmi2::Archive;
 
 type IntIo = unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const c_int) -> Fmi2Status;
 type Array = unsafe extern "C" fn(Fmi2Component, *mut f64, usize) -> Fmi2Status;

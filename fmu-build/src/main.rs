@@ -166,6 +166,10 @@ struct RunArgs {
     /// Length of each experiment, s.
     #[arg(long, default_value_t = run::DURATION, value_parser = parse_duration)]
     duration: f64,
+    /// Which FMUs: FMI 2.0 (dist/) or FMI 3.0 (dist/fmi3/); the same models, the same
+    /// master and ordering.
+    #[arg(long, value_enum, default_value = "2")]
+    fmi: master::Fmi,
 }
 
 /// What the tuning and sensitivity runs simulate.
@@ -255,6 +259,7 @@ fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOption
         lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&m.controller_set)?,
         lqi_extra: vec![],
         dist,
+        fmi: master::Fmi::V2,
         duration: run::DURATION,
     })
 }
@@ -351,6 +356,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 lqrvi_extra: vec![],
                 lqi_extra: vec![],
                 dist,
+                fmi: master::Fmi::V2,
                 duration: run::DURATION,
             };
             let out = if out.is_absolute() { out } else { root.join(out) };
@@ -415,11 +421,12 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     };
     let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
     let dist = rel(args.dist);
+    let fmus = args.fmi.dir(&dist);
     let (plant_fmu, plant_strings) = match args.plant {
-        PlantChoice::Model => (dist.join("AeroPendulum.fmu"), vec![]),
+        PlantChoice::Model => (fmus.join("AeroPendulum.fmu"), vec![]),
         PlantChoice::Rig => {
             let port = args.port.ok_or("--plant rig needs --port PATH (the rig, or the path rig-emulator prints)")?;
-            (dist.join("RigAdapter.fmu"), vec![("port".to_string(), port)])
+            (fmus.join("RigAdapter.fmu"), vec![("port".to_string(), port)])
         }
     };
     let opts = run::RunOptions {
@@ -438,6 +445,7 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
         lqi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
         dist,
+        fmi: args.fmi,
         duration: args.duration,
     };
     run::suite::run_suite(&opts, &rel(args.out))

@@ -12,7 +12,7 @@ use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2
 
 use super::ns_per;
 use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
-use crate::master::Archive;
+use crate::master::fmi2::Archive;
 
 type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, c_int) -> Fmi2Status;
 

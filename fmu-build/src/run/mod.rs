@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use vtol_fmi::metrics::{compute, Metrics, Samples};
 use vtol_fmi::scenario::{Scenario, ScenarioId};
 
-use crate::master::Archive;
+use crate::master::{Archive, Fmi};
 use cosim::{Loop, Master, Trace};
 use presets::{Controller, Preset, RviForm};
 
@@ -49,8 +49,10 @@ pub struct RunOptions {
     pub lqrvi_extra: Vec<(String, f64)>,
     /// Start values for the LQI controller after the preset's (a tuned LQI).
     pub lqi_extra: Vec<(String, f64)>,
-    /// Folder of the packaged FMUs.
+    /// Folder of the packaged FMUs (the FMI 2.0 ones; FMI 3.0's are in its `fmi3/`).
     pub dist: PathBuf,
+    /// Which generation of the FMUs runs.
+    pub fmi: Fmi,
     /// Length of each run, s.
     pub duration: f64,
 }
@@ -91,8 +93,8 @@ impl Archives {
     /// Opens the packaged FMUs.
     pub fn open(opts: &RunOptions) -> Result<Archives, String> {
         Ok(Archives {
-            signals: Archive::open(&opts.dist.join("ScenarioSignals.fmu"))?,
-            controller: Archive::open(&opts.dist.join("LqRviController.fmu"))?,
+            signals: Archive::open(&opts.fmi.dir(&opts.dist).join("ScenarioSignals.fmu"))?,
+            controller: Archive::open(&opts.fmi.dir(&opts.dist).join("LqRviController.fmu"))?,
             plant: Archive::open(&opts.plant_fmu)?,
         })
     }

@@ -38,11 +38,12 @@ fn header(opts: &RunOptions) -> String {
         Master::Jacobi => "jacobi",
     };
     format!(
-        "preset {}, plant model {}, master {master}, rvi form {}, plant {}",
+        "preset {}, plant model {}, master {master}, rvi form {}, plant {}, {}",
         opts.preset.name(),
         opts.plant_model.name(),
         opts.rvi_form.name(),
-        opts.plant_fmu.file_name().map_or("?".into(), |f| f.to_string_lossy().into_owned())
+        opts.plant_fmu.file_name().map_or("?".into(), |f| f.to_string_lossy().into_owned()),
+        opts.fmi.label()
     )
 }
 

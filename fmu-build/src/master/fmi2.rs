@@ -133,17 +133,6 @@ impl Instance<'_> {
         self.archive.vr(name).ok_or_else(|| format!("{} has no variable '{name}'", self.archive.identifier))
     }
 
-    /// Whether the FMU has a variable of that name.
-    pub fn has(&self, name: &str) -> bool {
-        self.archive.vr(name).is_some()
-    }
-
-    /// setupExperiment, start values by name, enter and exit initialisation mode.
-    pub fn initialize(&self, start: f64, stop: Option<f64>, params: &[(&str, f64)]) -> Result<(), String> {
-        self.enter(start, stop, params, &[])?;
-        self.exit_initialization()
-    }
-
     /// setupExperiment, enter initialisation mode and set the start values by name; the
     /// instance stays in initialisation mode, where a master resolves the initial loop
     /// (get after set is allowed there, FMI 2.0 section 4.2.4).

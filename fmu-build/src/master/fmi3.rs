@@ -1,0 +1,354 @@
+//! An FMI 3.0 Co-Simulation importer for the runner: unzip, dlopen
+//! `binaries/x86_64-linux/<id>.so`, the C API of fmi3FunctionTypes.h, names resolved to
+//! value references once. Written here because the Rust FMI 3.0 importer on crates.io
+//! (`fmi`) generates its bindings with bindgen, which needs libclang, and the main command
+//! must build with the Rust toolchain alone; the C types come from `vtol_fmi::fmi3::ffi`.
+
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+
+use libloading::Library;
+use quick_xml::events::Event;
+use quick_xml::Reader;
+use vtol_fmi::fmi3::ffi::{
+    Fmi3Boolean, Fmi3Instance, Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status, Fmi3String,
+    Fmi3ValueReference,
+};
+
+use crate::c_api::symbol;
+
+type Instantiate = unsafe extern "C" fn(
+    Fmi3String,
+    Fmi3String,
+    Fmi3String,
+    Fmi3Boolean,
+    Fmi3Boolean,
+    Fmi3Boolean,
+    Fmi3Boolean,
+    *const Fmi3ValueReference,
+    usize,
+    Fmi3InstanceEnvironment,
+    Fmi3LogMessageCallback,
+    Option<unsafe extern "C" fn()>,
+) -> Fmi3Instance;
+type Free = unsafe extern "C" fn(Fmi3Instance);
+type Simple = unsafe extern "C" fn(Fmi3Instance) -> Fmi3Status;
+type EnterInit = unsafe extern "C" fn(Fmi3Instance, Fmi3Boolean, f64, f64, Fmi3Boolean, f64) -> Fmi3Status;
+type Values<T> = unsafe extern "C" fn(Fmi3Instance, *const Fmi3ValueReference, usize, T, usize) -> Fmi3Status;
+type DoStep = unsafe extern "C" fn(
+    Fmi3Instance,
+    f64,
+    f64,
+    Fmi3Boolean,
+    *mut Fmi3Boolean,
+    *mut Fmi3Boolean,
+    *mut Fmi3Boolean,
+    *mut f64,
+) -> Fmi3Status;
+
+/// The functions the runner calls, resolved once.
+struct Api {
+    instantiate: Instantiate,
+    free: Free,
+    enter_init: EnterInit,
+    exit_init: Simple,
+    terminate: Simple,
+    set_float64: Values<*const f64>,
+    get_float64: Values<*mut f64>,
+    set_int32: Values<*const i32>,
+    get_int32: Values<*mut i32>,
+    set_int64: Values<*const i64>,
+    get_int64: Values<*mut i64>,
+    set_string: Values<*const Fmi3String>,
+    do_step: DoStep,
+}
+
+/// The FMUs' messages on stderr, without their event messages (as the FMI 2.0 importer).
+unsafe extern "C" fn log_to_stderr(_env: *mut c_void, status: c_int, category: Fmi3String, message: Fmi3String) {
+    if status == Fmi3Status::Ok as c_int {
+        return;
+    }
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: the FMU passes NUL-terminated strings that live for this call.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    eprintln!("[status {status}] [{}] {}", text(category), text(message).trim_end());
+}
+
+/// One packaged FMI 3.0 FMU, unzipped; instances are made from it.
+pub struct Archive {
+    _dir: tempfile::TempDir,
+    resources: CString,
+    lib: Library,
+    api: Api,
+    token: CString,
+    identifier: String,
+    /// name -> (value reference, type element).
+    vrs: HashMap<String, (u32, String)>,
+}
+
+/// What the runner reads from modelDescription.xml.
+struct Description {
+    token: String,
+    identifier: String,
+    vrs: HashMap<String, (u32, String)>,
+}
+
+fn read_description(xml: &str) -> Result<Description, String> {
+    let mut reader = Reader::from_str(xml);
+    let (mut token, mut identifier, mut vrs, mut version) = (None, None, HashMap::new(), None);
+    let mut in_variables = false;
+    loop {
+        let ev = reader.read_event().map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let (e, empty) = match &ev {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(e) if e.name().0 == "ModelVariables" => {
+                in_variables = false;
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let tag = e.name().0.to_string();
+        let attr = |name: &str| {
+            e.attributes()
+                .flatten()
+                .find(|a| a.key.0 == name)
+                .and_then(|a| quick_xml::escape::unescape(&a.value).ok().map(|v| v.into_owned()))
+        };
+        match tag.as_str() {
+            "fmiModelDescription" => {
+                version = attr("fmiVersion");
+                token = attr("instantiationToken");
+            }
+            "CoSimulation" => identifier = attr("modelIdentifier"),
+            "ModelVariables" if !empty => in_variables = true,
+            _ if in_variables => {
+                if let (Some(name), Some(vr)) = (attr("name"), attr("valueReference")) {
+                    let vr = vr.parse::<u32>().map_err(|e| format!("{name}: valueReference {vr}: {e}"))?;
+                    vrs.insert(name, (vr, tag.clone()));
+                }
+            }
+            _ => {}
+        }
+    }
+    if !version.is_some_and(|v| v.starts_with("3.")) {
+        return Err("not an FMI 3.0 modelDescription (fmiVersion is not 3.x)".into());
+    }
+    Ok(Description {
+        token: token.ok_or("no instantiationToken")?,
+        identifier: identifier.ok_or("no <CoSimulation> interface")?,
+        vrs,
+    })
+}
+
+fn unzip(path: &Path, dir: &Path) -> Result<(), String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+    zip.extract(dir).map_err(|e| format!("{}: cannot unzip: {e}", path.display()))
+}
+
+impl Archive {
+    /// Unzips `path`, reads its modelDescription and loads its binary.
+    pub fn open(path: &Path) -> Result<Archive, String> {
+        let dir = tempfile::tempdir().map_err(|e| format!("cannot make a folder to unzip into: {e}"))?;
+        unzip(path, dir.path())?;
+        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+            .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
+        let d = read_description(&xml).map_err(|e| format!("{}: {e}", path.display()))?;
+        let so = dir.path().join("binaries").join("x86_64-linux").join(format!("{}.so", d.identifier));
+        // SAFETY: loading the FMU's binary runs its initialisers; it is the FMU the user asked
+        // to run, as any master does.
+        let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
+        let who = d.identifier.clone();
+        macro_rules! sym {
+            ($name:literal) => {
+                // SAFETY: the symbol has the type fmi3FunctionTypes.h gives it.
+                unsafe { std::mem::transmute::<*const c_void, _>(symbol(&lib, $name, &who)?) }
+            };
+        }
+        let api = Api {
+            instantiate: sym!(b"fmi3InstantiateCoSimulation"),
+            free: sym!(b"fmi3FreeInstance"),
+            enter_init: sym!(b"fmi3EnterInitializationMode"),
+            exit_init: sym!(b"fmi3ExitInitializationMode"),
+            terminate: sym!(b"fmi3Terminate"),
+            set_float64: sym!(b"fmi3SetFloat64"),
+            get_float64: sym!(b"fmi3GetFloat64"),
+            set_int32: sym!(b"fmi3SetInt32"),
+            get_int32: sym!(b"fmi3GetInt32"),
+            set_int64: sym!(b"fmi3SetInt64"),
+            get_int64: sym!(b"fmi3GetInt64"),
+            set_string: sym!(b"fmi3SetString"),
+            do_step: sym!(b"fmi3DoStep"),
+        };
+        // resourcePath: an absolute path with a trailing separator (FMI 3.0 section 2.3.1).
+        let resources: PathBuf = dir.path().join("resources");
+        let resources = CString::new(format!("{}/", resources.display())).map_err(|e| e.to_string())?;
+        Ok(Archive {
+            _dir: dir,
+            resources,
+            lib,
+            api,
+            token: CString::new(d.token).map_err(|e| e.to_string())?,
+            identifier: d.identifier,
+            vrs: d.vrs,
+        })
+    }
+
+    /// A new Co-Simulation instance (loggingOn, no event mode, no early return).
+    pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
+        let cname = CString::new(name).map_err(|e| e.to_string())?;
+        let _ = &self.lib;
+        // SAFETY: the function from this archive's binary, with valid strings and a logger
+        // that lives as long as the program.
+        let c = unsafe {
+            (self.api.instantiate)(
+                cname.as_ptr(),
+                self.token.as_ptr(),
+                self.resources.as_ptr(),
+                0,
+                1,
+                0,
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                Some(log_to_stderr),
+                None,
+            )
+        };
+        if c.is_null() {
+            return Err(format!("{}: fmi3InstantiateCoSimulation returned NULL (see its log above)", self.identifier));
+        }
+        Ok(Instance { archive: self, c, name: name.to_string() })
+    }
+
+    /// The value reference and type element of a variable.
+    pub fn var(&self, name: &str) -> Option<&(u32, String)> {
+        self.vrs.get(name)
+    }
+
+    /// The modelIdentifier.
+    pub fn identifier(&self) -> &str {
+        &self.identifier
+    }
+}
+
+/// A running FMI 3.0 instance; freed on drop.
+pub struct Instance<'a> {
+    archive: &'a Archive,
+    c: Fmi3Instance,
+    name: String,
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: made by this archive's fmi3InstantiateCoSimulation and freed only here.
+        unsafe { (self.archive.api.free)(self.c) };
+    }
+}
+
+impl Instance<'_> {
+    fn check(&self, status: Fmi3Status, what: &str) -> Result<(), String> {
+        match status {
+            Fmi3Status::Ok | Fmi3Status::Warning => Ok(()),
+            other => Err(format!("{}: {what} returned {other:?} (see the FMU's log above)", self.name)),
+        }
+    }
+
+    /// fmi3EnterInitializationMode with the times.
+    pub fn enter_initialization(&self, start: f64, stop: Option<f64>) -> Result<(), String> {
+        // SAFETY: a live instance of this archive's binary.
+        let s = unsafe {
+            (self.archive.api.enter_init)(self.c, 0, 0.0, start, u8::from(stop.is_some()), stop.unwrap_or(0.0))
+        };
+        self.check(s, "fmi3EnterInitializationMode")
+    }
+
+    /// Sets a start value by the variable's type: Float64, Int32, or an Enumeration (Int64).
+    pub fn set_by_type(&self, vr: u32, type_tag: &str, value: f64, what: &str) -> Result<(), String> {
+        // SAFETY: a live instance; one value reference and one value.
+        let s = unsafe {
+            match type_tag {
+                "Int32" => (self.archive.api.set_int32)(self.c, &vr, 1, &(value as i32), 1),
+                "Enumeration" => (self.archive.api.set_int64)(self.c, &vr, 1, &(value as i64), 1),
+                _ => (self.archive.api.set_float64)(self.c, &vr, 1, &value, 1),
+            }
+        };
+        self.check(s, what)
+    }
+
+    /// fmi3SetString of one variable.
+    pub fn set_string(&self, vr: u32, value: &str, what: &str) -> Result<(), String> {
+        let v = CString::new(value).map_err(|e| e.to_string())?;
+        let p = v.as_ptr();
+        // SAFETY: a live instance; one value reference and one string that lives for the call.
+        let s = unsafe { (self.archive.api.set_string)(self.c, &vr, 1, &p, 1) };
+        self.check(s, what)
+    }
+
+    /// fmi3ExitInitializationMode.
+    pub fn exit_initialization(&self) -> Result<(), String> {
+        // SAFETY: a live instance.
+        self.check(unsafe { (self.archive.api.exit_init)(self.c) }, "fmi3ExitInitializationMode")
+    }
+
+    /// fmi3SetFloat64.
+    pub fn set(&self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the slices hold the counts passed.
+        let s =
+            unsafe { (self.archive.api.set_float64)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) };
+        self.check(s, "fmi3SetFloat64")
+    }
+
+    /// fmi3GetFloat64 into `out`.
+    pub fn get(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        // SAFETY: a live instance; the slices hold the counts passed.
+        let s = unsafe { (self.archive.api.get_float64)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+        self.check(s, "fmi3GetFloat64")
+    }
+
+    /// An Int32 or Enumeration (Int64) variable.
+    pub fn get_integer(&self, vr: u32, type_tag: &str) -> Result<i64, String> {
+        if type_tag == "Enumeration" {
+            let mut out = 0i64;
+            // SAFETY: a live instance; one value reference, one value.
+            let s = unsafe { (self.archive.api.get_int64)(self.c, &vr, 1, &mut out, 1) };
+            self.check(s, "fmi3GetInt64").map(|_| out)
+        } else {
+            let mut out = 0i32;
+            // SAFETY: as above.
+            let s = unsafe { (self.archive.api.get_int32)(self.c, &vr, 1, &mut out, 1) };
+            self.check(s, "fmi3GetInt32").map(|_| i64::from(out))
+        }
+    }
+
+    /// fmi3DoStep; an early return or a request to terminate is an error.
+    pub fn step(&self, t: f64, h: f64) -> Result<(), String> {
+        let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
+        // SAFETY: a live instance; the out-parameters are locals.
+        let s =
+            unsafe { (self.archive.api.do_step)(self.c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) };
+        self.check(s, "fmi3DoStep")?;
+        if terminate != 0 || early != 0 {
+            return Err(format!(
+                "{}: fmi3DoStep at t = {t} ended early at {last} (terminate = {terminate})",
+                self.name
+            ));
+        }
+        Ok(())
+    }
+
+    /// fmi3Terminate (errors are reported by the FMU's log).
+    pub fn terminate(&self) {
+        // SAFETY: a live instance.
+        let _ = unsafe { (self.archive.api.terminate)(self.c) };
+    }
+}
