@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AeroPendulum" instantiationToken="{0970964b-7a9e-5ecc-ae7e-ab1bc08df212}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AeroPendulum" instantiationToken="{c059cef2-e92c-50ad-8daf-c1fe15bd321b}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="AeroPendulum" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="AeroPendulum" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -56,6 +56,22 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="V" unit="V"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="rad in deg" unit="rad" displayUnit="deg"/>
+    <Float64Type name="rad/s in deg/s" unit="rad/s" displayUnit="deg/s"/>
+    <Float64Type name="rad/s2 in deg/s2" unit="rad/s2" displayUnit="deg/s2"/>
+    <Float64Type name="A" unit="A"/>
+    <Float64Type name="N.m/A" unit="N.m/A"/>
+    <Float64Type name="kg.m2" unit="kg.m2"/>
+    <Float64Type name="N.m.s/rad" unit="N.m.s/rad"/>
+    <Float64Type name="N.m/rad" unit="N.m/rad"/>
+    <Float64Type name="Ohm" unit="Ohm"/>
+    <Float64Type name="H" unit="H"/>
+    <Float64Type name="kg" unit="kg"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="s" unit="s"/>
+    <Float64Type name="A/s" unit="A/s"/>
     <EnumerationType name="GravityModel">
       <Item name="linear" value="1" description="K theta (Eq. 10)"/>
       <Item name="sin" value="2" description="K sin(theta), theta from the hanging vertical"/>
@@ -76,31 +92,31 @@
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>
     <Float64 name="time" valueReference="25" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="u" valueReference="0" description="Motor voltage command from the controller" causality="input" variability="continuous" unit="V" start="0"/>
-    <Float64 name="u_dist" valueReference="1" description="Actuator disturbance added to u after the controller&apos;s saturation (scenario D)" causality="input" variability="continuous" unit="V" start="0"/>
-    <Float64 name="tau_d" valueReference="2" description="Disturbance torque on the arm (scenario E)" causality="input" variability="continuous" unit="N.m" start="0"/>
-    <Float64 name="theta" valueReference="3" description="Arm pitch angle from the hanging vertical" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="thetadot" valueReference="4" description="Arm pitch rate" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s" derivative="3"/>
-    <Float64 name="thetaddot" valueReference="5" description="Arm pitch acceleration (depends directly on tau_d)" causality="output" variability="continuous" unit="rad/s2" displayUnit="deg/s2" derivative="4"/>
-    <Float64 name="I" valueReference="6" description="Motor current" causality="output" variability="continuous" unit="A"/>
-    <Float64 name="Kt" valueReference="7" description="Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)" causality="parameter" variability="fixed" initial="exact" unit="N.m/A" start="0.029"/>
-    <Float64 name="J" valueReference="8" description="Arm inertia" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" min="0" start="0.058"/>
-    <Float64 name="B" valueReference="9" description="Viscous friction coefficient" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" min="0" start="0.041"/>
-    <Float64 name="K" valueReference="10" description="Restoring (gravity) stiffness" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" min="0" start="0.32"/>
-    <Float64 name="Rm" valueReference="11" description="Armature resistance" causality="parameter" variability="fixed" initial="exact" unit="Ohm" min="0" start="3"/>
-    <Float64 name="Lm" valueReference="12" description="Armature inductance" causality="parameter" variability="fixed" initial="exact" unit="H" min="0" start="0.06"/>
-    <Float64 name="theta_0" valueReference="13" description="Initial arm angle" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="omega_0" valueReference="14" description="Initial arm rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="deg/s" start="0"/>
-    <Float64 name="I_0" valueReference="15" description="Initial motor current" causality="parameter" variability="fixed" initial="exact" unit="A" start="0"/>
-    <Float64 name="m_p" valueReference="16" description="Added point mass (scenario B)" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0" start="0"/>
-    <Float64 name="l_p" valueReference="17" description="Lever arm of the added mass" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="0.1"/>
+    <Float64 name="u" valueReference="0" description="Motor voltage command from the controller" causality="input" variability="continuous" declaredType="V" start="0"/>
+    <Float64 name="u_dist" valueReference="1" description="Actuator disturbance added to u after the controller&apos;s saturation (scenario D)" causality="input" variability="continuous" declaredType="V" start="0"/>
+    <Float64 name="tau_d" valueReference="2" description="Disturbance torque on the arm (scenario E)" causality="input" variability="continuous" declaredType="N.m" start="0"/>
+    <Float64 name="theta" valueReference="3" description="Arm pitch angle from the hanging vertical" causality="output" variability="continuous" declaredType="rad in deg"/>
+    <Float64 name="thetadot" valueReference="4" description="Arm pitch rate" causality="output" variability="continuous" declaredType="rad/s in deg/s" derivative="3"/>
+    <Float64 name="thetaddot" valueReference="5" description="Arm pitch acceleration (depends directly on tau_d)" causality="output" variability="continuous" declaredType="rad/s2 in deg/s2" derivative="4"/>
+    <Float64 name="I" valueReference="6" description="Motor current" causality="output" variability="continuous" declaredType="A"/>
+    <Float64 name="Kt" valueReference="7" description="Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/A" start="0.029"/>
+    <Float64 name="J" valueReference="8" description="Arm inertia" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" min="0" start="0.058"/>
+    <Float64 name="B" valueReference="9" description="Viscous friction coefficient" causality="parameter" variability="fixed" initial="exact" declaredType="N.m.s/rad" min="0" start="0.041"/>
+    <Float64 name="K" valueReference="10" description="Restoring (gravity) stiffness" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/rad" min="0" start="0.32"/>
+    <Float64 name="Rm" valueReference="11" description="Armature resistance" causality="parameter" variability="fixed" initial="exact" declaredType="Ohm" min="0" start="3"/>
+    <Float64 name="Lm" valueReference="12" description="Armature inductance" causality="parameter" variability="fixed" initial="exact" declaredType="H" min="0" start="0.06"/>
+    <Float64 name="theta_0" valueReference="13" description="Initial arm angle" causality="parameter" variability="fixed" initial="exact" declaredType="rad in deg" start="0"/>
+    <Float64 name="omega_0" valueReference="14" description="Initial arm rate" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s in deg/s" start="0"/>
+    <Float64 name="I_0" valueReference="15" description="Initial motor current" causality="parameter" variability="fixed" initial="exact" declaredType="A" start="0"/>
+    <Float64 name="m_p" valueReference="16" description="Added point mass (scenario B)" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="0" start="0"/>
+    <Float64 name="l_p" valueReference="17" description="Lever arm of the added mass" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0" start="0.1"/>
     <Enumeration name="gravity" valueReference="18" description="Gravity model: linear K theta or K sin(theta)" causality="parameter" variability="fixed" initial="exact" declaredType="GravityModel" start="1"/>
-    <Float64 name="tau_c" valueReference="19" description="Coulomb friction torque (0 = off)" causality="parameter" variability="fixed" initial="exact" unit="N.m" min="0" start="0"/>
-    <Float64 name="tau_s" valueReference="20" description="Stiction breakaway torque, Karnopp model (0 = off)" causality="parameter" variability="fixed" initial="exact" unit="N.m" min="0" start="0"/>
-    <Float64 name="v_db" valueReference="21" description="Motor dead zone half-width (0 = off)" causality="parameter" variability="fixed" initial="exact" unit="V" min="0" start="0"/>
+    <Float64 name="tau_c" valueReference="19" description="Coulomb friction torque (0 = off)" causality="parameter" variability="fixed" initial="exact" declaredType="N.m" min="0" start="0"/>
+    <Float64 name="tau_s" valueReference="20" description="Stiction breakaway torque, Karnopp model (0 = off)" causality="parameter" variability="fixed" initial="exact" declaredType="N.m" min="0" start="0"/>
+    <Float64 name="v_db" valueReference="21" description="Motor dead zone half-width (0 = off)" causality="parameter" variability="fixed" initial="exact" declaredType="V" min="0" start="0"/>
     <Enumeration name="integrator" valueReference="22" description="How a step is integrated" causality="parameter" variability="fixed" initial="exact" declaredType="Integrator" start="1"/>
-    <Float64 name="rk4_max_substep" valueReference="23" description="Longest RK4 substep (T/10 by default)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0.0002"/>
-    <Float64 name="der(I)" valueReference="24" description="Rate of change of the motor current (Model Exchange&apos;s third state derivative)" causality="local" variability="continuous" unit="A/s" derivative="6"/>
+    <Float64 name="rk4_max_substep" valueReference="23" description="Longest RK4 substep (T/10 by default)" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.0002"/>
+    <Float64 name="der(I)" valueReference="24" description="Rate of change of the motor current (Model Exchange&apos;s third state derivative)" causality="local" variability="continuous" declaredType="A/s" derivative="6"/>
     <Float64 name="z[1]" valueReference="26" description="Model Exchange event indicator: a change of sign is a state event" causality="local" variability="continuous"/>
     <Float64 name="z[2]" valueReference="27" description="Model Exchange event indicator: a change of sign is a state event" causality="local" variability="continuous"/>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{06240f79-29a3-5b63-8439-c7fffda17427}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{8c792305-1ed6-5969-99d4-29684096d4ac}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -60,6 +60,25 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="rad in deg" unit="rad" displayUnit="deg"/>
+    <Float64Type name="rad/s in deg/s" unit="rad/s" displayUnit="deg/s"/>
+    <Float64Type name="rad/s2 in deg/s2" unit="rad/s2" displayUnit="deg/s2"/>
+    <Float64Type name="V" unit="V"/>
+    <Float64Type name="rad.s in deg.s" unit="rad.s" displayUnit="deg.s"/>
+    <Float64Type name="N.m/A" unit="N.m/A"/>
+    <Float64Type name="kg.m2" unit="kg.m2"/>
+    <Float64Type name="N.m.s/rad" unit="N.m.s/rad"/>
+    <Float64Type name="N.m/rad" unit="N.m/rad"/>
+    <Float64Type name="Ohm" unit="Ohm"/>
+    <Float64Type name="H" unit="H"/>
+    <Float64Type name="V/rad" unit="V/rad"/>
+    <Float64Type name="V.s/rad" unit="V.s/rad"/>
+    <Float64Type name="V.s2/rad" unit="V.s2/rad"/>
+    <Float64Type name="V/(rad.s)" unit="V/(rad.s)"/>
+    <Float64Type name="s2" unit="s2"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
+    <Float64Type name="s" unit="s"/>
     <EnumerationType name="ControllerKind">
       <Item name="lqi" value="1" description="linear quadratic integral tracker (Eq. 26)"/>
       <Item name="lqrvi" value="2" description="LQI with the rate-varying integral (Eq. 27-37)"/>
@@ -94,23 +113,23 @@
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>
     <Float64 name="time" valueReference="52" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="theta_ref" valueReference="0" description="Reference pitch angle" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="theta" valueReference="1" description="Measured pitch angle" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="thetadot" valueReference="2" description="Measured pitch rate (used when derivative_source = inputs)" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" start="0"/>
-    <Float64 name="thetaddot" valueReference="3" description="Measured pitch acceleration (used when derivative_source = inputs)" causality="input" variability="continuous" unit="rad/s2" displayUnit="deg/s2" start="0"/>
-    <Float64 name="e_noise" valueReference="4" description="Noise added to the tracking error (scenario C)" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="theta_ref_dot" valueReference="5" description="Reference rate (used when reference_derivative = inputs)" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" start="0"/>
-    <Float64 name="theta_ref_ddot" valueReference="6" description="Reference acceleration (used when reference_derivative = inputs)" causality="input" variability="continuous" unit="rad/s2" displayUnit="deg/s2" start="0"/>
-    <Float64 name="u" valueReference="7" description="Motor voltage, saturated to +-u_max and held between samples" causality="output" variability="continuous" unit="V"/>
-    <Float64 name="u_raw" valueReference="8" description="Motor voltage before saturation" causality="output" variability="continuous" unit="V"/>
-    <Float64 name="e" valueReference="9" description="Tracking error e = theta_ref - theta + e_noise" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="eps" valueReference="10" description="Error integral that enters u" causality="output" variability="continuous" unit="rad.s" displayUnit="deg.s"/>
+    <Float64 name="theta_ref" valueReference="0" description="Reference pitch angle" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
+    <Float64 name="theta" valueReference="1" description="Measured pitch angle" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
+    <Float64 name="thetadot" valueReference="2" description="Measured pitch rate (used when derivative_source = inputs)" causality="input" variability="continuous" declaredType="rad/s in deg/s" start="0"/>
+    <Float64 name="thetaddot" valueReference="3" description="Measured pitch acceleration (used when derivative_source = inputs)" causality="input" variability="continuous" declaredType="rad/s2 in deg/s2" start="0"/>
+    <Float64 name="e_noise" valueReference="4" description="Noise added to the tracking error (scenario C)" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
+    <Float64 name="theta_ref_dot" valueReference="5" description="Reference rate (used when reference_derivative = inputs)" causality="input" variability="continuous" declaredType="rad/s in deg/s" start="0"/>
+    <Float64 name="theta_ref_ddot" valueReference="6" description="Reference acceleration (used when reference_derivative = inputs)" causality="input" variability="continuous" declaredType="rad/s2 in deg/s2" start="0"/>
+    <Float64 name="u" valueReference="7" description="Motor voltage, saturated to +-u_max and held between samples" causality="output" variability="continuous" declaredType="V"/>
+    <Float64 name="u_raw" valueReference="8" description="Motor voltage before saturation" causality="output" variability="continuous" declaredType="V"/>
+    <Float64 name="e" valueReference="9" description="Tracking error e = theta_ref - theta + e_noise" causality="output" variability="continuous" declaredType="rad in deg"/>
+    <Float64 name="eps" valueReference="10" description="Error integral that enters u" causality="output" variability="continuous" declaredType="rad.s in deg.s"/>
     <Float64 name="m" valueReference="11" description="Integral modulator m = sech(alpha edot^2) (1 for LQI)" causality="output" variability="continuous"/>
     <Float64 name="alpha" valueReference="12" description="Modulator gain alpha (Eq. 29)" causality="output" variability="continuous"/>
     <Float64 name="delta" valueReference="13" description="Braking variance delta (Eq. 35)" causality="output" variability="continuous"/>
-    <Float64 name="brk" valueReference="14" description="Braking acceleration (Eq. 34; 0 for LQI)" causality="output" variability="continuous" unit="rad/s2" displayUnit="deg/s2"/>
-    <Float64 name="thref_dot" valueReference="15" description="Reference rate in use" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s"/>
-    <Float64 name="thref_ddot" valueReference="16" description="Reference acceleration in use" causality="output" variability="continuous" unit="rad/s2" displayUnit="deg/s2"/>
+    <Float64 name="brk" valueReference="14" description="Braking acceleration (Eq. 34; 0 for LQI)" causality="output" variability="continuous" declaredType="rad/s2 in deg/s2"/>
+    <Float64 name="thref_dot" valueReference="15" description="Reference rate in use" causality="output" variability="continuous" declaredType="rad/s in deg/s"/>
+    <Float64 name="thref_ddot" valueReference="16" description="Reference acceleration in use" causality="output" variability="continuous" declaredType="rad/s2 in deg/s2"/>
     <Enumeration name="controller" valueReference="17" description="Control law: lqi or lqrvi" causality="parameter" variability="fixed" initial="exact" declaredType="ControllerKind" start="2"/>
     <Enumeration name="rvi_form" valueReference="18" description="Reading of Eq. 37: recursive (as printed), output modulation or increment" causality="parameter" variability="fixed" initial="exact" declaredType="RviForm" start="1"/>
     <Enumeration name="gain_source" valueReference="19" description="Where K comes from: riccati design or explicit gains" causality="parameter" variability="fixed" initial="exact" declaredType="GainSource" start="1"/>
@@ -119,32 +138,32 @@
     <Float64 name="q_thdd" valueReference="22" description="Q weight of thetaddot" causality="parameter" variability="fixed" initial="exact" start="2.15"/>
     <Float64 name="q_eps" valueReference="23" description="Q weight of the error integral" causality="parameter" variability="fixed" initial="exact" start="50.74"/>
     <Float64 name="R" valueReference="24" description="Input weight R (&gt; 0)" causality="parameter" variability="fixed" initial="exact" start="1.14"/>
-    <Float64 name="Kt" valueReference="25" description="Design model torque constant" causality="parameter" variability="fixed" initial="exact" unit="N.m/A" start="0.029"/>
-    <Float64 name="J" valueReference="26" description="Design model inertia" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.058"/>
-    <Float64 name="B" valueReference="27" description="Design model viscous friction" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" start="0.041"/>
-    <Float64 name="K" valueReference="28" description="Design model stiffness" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="0.32"/>
-    <Float64 name="Rm" valueReference="29" description="Design model resistance" causality="parameter" variability="fixed" initial="exact" unit="Ohm" start="3"/>
-    <Float64 name="Lm" valueReference="30" description="Design model inductance" causality="parameter" variability="fixed" initial="exact" unit="H" start="0.06"/>
-    <Float64 name="k_th" valueReference="31" description="Explicit gain on theta (gain_source = explicit)" causality="parameter" variability="fixed" initial="exact" unit="V/rad" start="9.57"/>
-    <Float64 name="k_thd" valueReference="32" description="Explicit gain on thetadot" causality="parameter" variability="fixed" initial="exact" unit="V.s/rad" start="3.26"/>
-    <Float64 name="k_thdd" valueReference="33" description="Explicit gain on thetaddot" causality="parameter" variability="fixed" initial="exact" unit="V.s2/rad" start="1.08"/>
-    <Float64 name="k_eps" valueReference="34" description="Explicit gain on the error integral" causality="parameter" variability="fixed" initial="exact" unit="V/(rad.s)" start="-11.24"/>
-    <Float64 name="Ka" valueReference="35" description="Braking-acceleration gain (Eq. 37)" causality="parameter" variability="fixed" initial="exact" unit="s2" start="8.18"/>
+    <Float64 name="Kt" valueReference="25" description="Design model torque constant" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/A" start="0.029"/>
+    <Float64 name="J" valueReference="26" description="Design model inertia" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" start="0.058"/>
+    <Float64 name="B" valueReference="27" description="Design model viscous friction" causality="parameter" variability="fixed" initial="exact" declaredType="N.m.s/rad" start="0.041"/>
+    <Float64 name="K" valueReference="28" description="Design model stiffness" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/rad" start="0.32"/>
+    <Float64 name="Rm" valueReference="29" description="Design model resistance" causality="parameter" variability="fixed" initial="exact" declaredType="Ohm" start="3"/>
+    <Float64 name="Lm" valueReference="30" description="Design model inductance" causality="parameter" variability="fixed" initial="exact" declaredType="H" start="0.06"/>
+    <Float64 name="k_th" valueReference="31" description="Explicit gain on theta (gain_source = explicit)" causality="parameter" variability="fixed" initial="exact" declaredType="V/rad" start="9.57"/>
+    <Float64 name="k_thd" valueReference="32" description="Explicit gain on thetadot" causality="parameter" variability="fixed" initial="exact" declaredType="V.s/rad" start="3.26"/>
+    <Float64 name="k_thdd" valueReference="33" description="Explicit gain on thetaddot" causality="parameter" variability="fixed" initial="exact" declaredType="V.s2/rad" start="1.08"/>
+    <Float64 name="k_eps" valueReference="34" description="Explicit gain on the error integral" causality="parameter" variability="fixed" initial="exact" declaredType="V/(rad.s)" start="-11.24"/>
+    <Float64 name="Ka" valueReference="35" description="Braking-acceleration gain (Eq. 37)" causality="parameter" variability="fixed" initial="exact" declaredType="s2" start="8.18"/>
     <Float64 name="alpha_max" valueReference="36" description="Modulator scale (Eq. 29)" causality="parameter" variability="fixed" initial="exact" min="0" start="36.8"/>
     <Float64 name="delta_max" valueReference="37" description="Braking variance scale (Eq. 35)" causality="parameter" variability="fixed" initial="exact" min="0" start="25.6"/>
-    <Float64 name="thd_max" valueReference="38" description="Reference-rate scale of alpha (not in the article)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0" start="1"/>
-    <Float64 name="thdd_max" valueReference="39" description="Reference-acceleration scale of delta (not in the article)" causality="parameter" variability="fixed" initial="exact" unit="rad/s2" min="0" start="10"/>
-    <Float64 name="T" valueReference="40" description="Sample period" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0.002"/>
-    <Float64 name="u_max" valueReference="41" description="Output saturation |u| &lt;= u_max" causality="parameter" variability="fixed" initial="exact" unit="V" min="0" start="12"/>
+    <Float64 name="thd_max" valueReference="38" description="Reference-rate scale of alpha (not in the article)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0" start="1"/>
+    <Float64 name="thdd_max" valueReference="39" description="Reference-acceleration scale of delta (not in the article)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s2" min="0" start="10"/>
+    <Float64 name="T" valueReference="40" description="Sample period" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.002"/>
+    <Float64 name="u_max" valueReference="41" description="Output saturation |u| &lt;= u_max" causality="parameter" variability="fixed" initial="exact" declaredType="V" min="0" start="12"/>
     <Enumeration name="derivative_source" valueReference="42" description="Where thetadot and thetaddot come from" causality="parameter" variability="fixed" initial="exact" declaredType="MeasuredDerivative" start="1"/>
-    <Float64 name="tau" valueReference="43" description="Time constant of the dirty measured derivative" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0.02"/>
+    <Float64 name="tau" valueReference="43" description="Time constant of the dirty measured derivative" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.02"/>
     <Enumeration name="reference_derivative" valueReference="44" description="Where the reference derivatives come from" causality="parameter" variability="fixed" initial="exact" declaredType="ReferenceDerivative" start="1"/>
-    <Float64 name="tau_r" valueReference="45" description="Time constant of the dirty reference derivative" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="0.02"/>
+    <Float64 name="tau_r" valueReference="45" description="Time constant of the dirty reference derivative" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.02"/>
     <Int32 name="encoder_cpr" valueReference="46" description="Encoder quantisation of theta in counts per revolution (0 = off)" causality="parameter" variability="fixed" initial="exact" min="0" start="0"/>
-    <Float64 name="gain_th" valueReference="47" description="Gain on theta in use" causality="calculatedParameter" variability="fixed" unit="V/rad"/>
-    <Float64 name="gain_thd" valueReference="48" description="Gain on thetadot in use" causality="calculatedParameter" variability="fixed" unit="V.s/rad"/>
-    <Float64 name="gain_thdd" valueReference="49" description="Gain on thetaddot in use" causality="calculatedParameter" variability="fixed" unit="V.s2/rad"/>
-    <Float64 name="gain_eps" valueReference="50" description="Gain on the error integral in use" causality="calculatedParameter" variability="fixed" unit="V/(rad.s)"/>
+    <Float64 name="gain_th" valueReference="47" description="Gain on theta in use" causality="calculatedParameter" variability="fixed" declaredType="V/rad"/>
+    <Float64 name="gain_thd" valueReference="48" description="Gain on thetadot in use" causality="calculatedParameter" variability="fixed" declaredType="V.s/rad"/>
+    <Float64 name="gain_thdd" valueReference="49" description="Gain on thetaddot in use" causality="calculatedParameter" variability="fixed" declaredType="V.s2/rad"/>
+    <Float64 name="gain_eps" valueReference="50" description="Gain on the error integral in use" causality="calculatedParameter" variability="fixed" declaredType="V/(rad.s)"/>
     <Float64 name="riccati_residual" valueReference="51" description="Relative residual of the Riccati solution (0 for explicit gains)" causality="calculatedParameter" variability="fixed"/>
   </ModelVariables>
   <ModelStructure>

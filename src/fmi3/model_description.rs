@@ -125,8 +125,16 @@ fn write<M: FmuModel>(token: &str) -> String {
                     Ok(())
                 })?;
             }
-            if !info.enumerations.is_empty() {
+            let unit_types = unit_types(vars);
+            if !info.enumerations.is_empty() || !unit_types.is_empty() {
                 w.create_element("TypeDefinitions").write_inner_content(|w| {
+                    for (name, unit, display) in &unit_types {
+                        let mut attrs = vec![("name", name.as_str()), ("unit", *unit)];
+                        if let Some(d) = display {
+                            attrs.push(("displayUnit", d));
+                        }
+                        w.create_element("Float64Type").with_attributes(attrs).write_empty()?;
+                    }
                     for e in info.enumerations {
                         w.create_element("EnumerationType").with_attribute(("name", e.name)).write_inner_content(
                             |w| {
@@ -194,6 +202,31 @@ fn write<M: FmuModel>(token: &str) -> String {
     let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();
     xml.push('\n');
     xml
+}
+
+/// The Float64Type of a unit and display unit: the unit's name, or "rad in deg".
+pub fn unit_type_name(unit: &str, display: Option<&str>) -> String {
+    match display {
+        Some(d) => format!("{unit} in {d}"),
+        None => unit.to_string(),
+    }
+}
+
+/// One Float64Type per (unit, display unit) the Real variables use, in first-use order.
+/// The units go on types, which variables name with declaredType (section 2.4.4), rather
+/// than on each variable: the schema allows both, and the one Rust FMI 3.0 importer
+/// (jondo2010's `fmi` 0.8) reads only the first.
+fn unit_types<M>(vars: &[Variable<M>]) -> Vec<(String, &'static str, Option<&'static str>)> {
+    let mut types: Vec<(String, &'static str, Option<&'static str>)> = Vec::new();
+    for v in vars {
+        if let (Access::Real { .. }, Some(u)) = (&v.access, v.unit) {
+            let name = unit_type_name(u, v.display_unit);
+            if !types.iter().any(|t| t.0 == name) {
+                types.push((name, u, v.display_unit));
+            }
+        }
+    }
+    types
 }
 
 /// ModelStructure (section 2.4.8): the same unknowns and knowns as FMI 2.0's, by value
@@ -277,14 +310,10 @@ fn write_variable<M>(
     if v.causality == Causality::Parameter {
         attrs.push(("initial", "exact".into()));
     }
-    if let Access::Enumeration { type_name, .. } = &v.access {
-        attrs.push(("declaredType", type_name.to_string()));
-    }
-    if let Some(u) = v.unit {
-        attrs.push(("unit", u.into()));
-    }
-    if let Some(d) = v.display_unit {
-        attrs.push(("displayUnit", d.into()));
+    match (&v.access, v.unit) {
+        (Access::Enumeration { type_name, .. }, _) => attrs.push(("declaredType", type_name.to_string())),
+        (Access::Real { .. }, Some(u)) => attrs.push(("declaredType", unit_type_name(u, v.display_unit))),
+        _ => {}
     }
     if let Some(m) = v.min {
         attrs.push(("min", num(m)));
