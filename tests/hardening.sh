@@ -23,6 +23,18 @@ while read -r line; do
   row "10000 cycles: $name" pass "${line#*: 10000 cycles, }"
 done < <(grep -Eo '[A-Za-z]+: 10000 cycles.*' "$tmp/hardening.log" || true)
 
+# 1b. The same over the FMI 3.0 binaries (dist/fmi3/): both interfaces' state tables, bad
+#     arguments, 10,000 cycles.
+if timeout -k 10 900 cargo test --release --locked -q --test fmi3_hardening -- --nocapture > "$tmp/fmi3.log" 2>&1; then
+  row "FMI 3.0 misuse: every call x state, CS and ME" pass "$(grep -Eo '[0-9]+ passed' "$tmp/fmi3.log" | tail -1)"
+else
+  cat "$tmp/fmi3.log"; row "FMI 3.0 misuse / cycles" FAIL "see log"; fail=1
+fi
+while read -r line; do
+  name=${line%%:*}
+  row "10000 FMI 3.0 cycles: $name" pass "${line#*: 10000 FMI 3.0 cycles, }"
+done < <(grep -Eo '[A-Za-z]+: 10000 FMI 3.0 cycles.*' "$tmp/fmi3.log" || true)
+
 # 2. valgrind memcheck over full runs: the three simulation FMUs (scenario C, both
 #    controllers, 60 s each), and the rig adapter against the emulator (5 s).
 vg=(timeout -k 10 900 valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=9 -q)
@@ -50,6 +62,21 @@ if "${vg[@]}" target/release/fmu-build linearize "$ROOT/dist/AeroPendulum.fmu" -
   row "valgrind: AeroPendulum as Model Exchange" pass "0 errors, 0 bytes definitely lost"
 else
   cat "$tmp/vglin.log"; row "valgrind: Model Exchange" FAIL "see log"; fail=1
+fi
+
+# FMI 3.0: the three simulation FMUs through the runner's FMI 3.0 importer (C, both
+# controllers), and Model Exchange, the golden files and the terminals through the fmi crate.
+if "${vg[@]}" "${run[@]}" --fmi 3 --scenario C --controller both --out "$tmp/vg3" > "$tmp/vg3.log" 2>&1; then
+  row "valgrind: FMI 3.0 signals+controller+plant, C x2" pass "0 errors, 0 bytes definitely lost"
+else
+  cat "$tmp/vg3.log"; row "valgrind: FMI 3.0 simulation FMUs" FAIL "see log"; fail=1
+fi
+importer=$(cargo test --release --locked -q --test fmi3_importer --no-run --message-format=json 2>/dev/null |
+  grep -Eo '"executable":"[^"]+"' | tail -1 | cut -d'"' -f4)
+if [ -n "$importer" ] && "${vg[@]}" "$importer" --test-threads=1 > "$tmp/vgimp.log" 2>&1; then
+  row "valgrind: FMI 3.0 CS and ME via the fmi crate" pass "0 errors, 0 bytes definitely lost"
+else
+  cat "$tmp/vgimp.log" 2>/dev/null; row "valgrind: FMI 3.0 via the fmi crate" FAIL "see log"; fail=1
 fi
 
 # 3. cargo fuzz (libFuzzer + ASan) on the stable toolchain: RUSTC_BOOTSTRAP lets it use the

@@ -290,7 +290,10 @@ pub unsafe fn enter_event_mode<M: FmuModel>(c: Fmi3Instance) -> Fmi3Status {
     unsafe {
         with_instance::<M>(c, Call::EnterEventMode, |inst| {
             if inst.interface == Interface::CoSimulation {
-                return Err("this Co-Simulation instance was made with eventModeUsed = false".into());
+                return Err(
+                    "Illegal call sequence. (a Co-Simulation instance without Event Mode: hasEventMode=\"false\")"
+                        .into(),
+                );
             }
             inst.state = LifeState::EventMode;
             Ok(Fmi3Status::Ok)
