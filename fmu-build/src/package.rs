@@ -127,7 +127,7 @@ pub fn check_drift(layout: &Layout, spec: &FmuSpec) -> Result<Descriptions, Stri
 }
 
 fn same_as_committed(path: &Path, generated: &str) -> Result<String, String> {
-    let committed = fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let committed = fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     if committed != generated {
         return Err(format!(
             "{} differs from the XML generated from the code; if the interface change is \

@@ -132,7 +132,7 @@ pub fn html_page<M: FmuModel>() -> String {
     }
     h.push_str("</table>\n<h2>Log categories</h2>\n<ul>\n");
     for c in super::logging::LOG_CATEGORIES.iter() {
-        h.push_str(&format!("<li><code>{}</code>: {}</li>\n", c.name, escape(&c.description("fmi2"))));
+        h.push_str(&format!("<li><code>{}</code>: {}</li>\n", c.name, escape(c.description("fmi2"))));
     }
     h.push_str(
         "</ul>\n<p>The logger is called only for the categories enabled by <code>loggingOn</code> and \

@@ -16,8 +16,6 @@ use vtol_fmi::fmi3::ffi::{
     Fmi3ValueReference,
 };
 
-use crate::c_api::symbol;
-
 type Instantiate = unsafe extern "C" fn(
     Fmi3String,
     Fmi3String,
@@ -169,8 +167,8 @@ impl Archive {
         let who = d.identifier.clone();
         macro_rules! sym {
             ($name:literal) => {
-                // SAFETY: the symbol has the type fmi3FunctionTypes.h gives it.
-                unsafe { std::mem::transmute::<*const c_void, _>(symbol(&lib, $name, &who)?) }
+                // SAFETY: the symbol has the type fmi3FunctionTypes.h gives it (the field's).
+                *unsafe { lib.get($name) }.map_err(|e| format!("{who}: {e}"))?
             };
         }
         let api = Api {

@@ -57,18 +57,18 @@ fn version_of(path: &Path) -> Result<Fmi, String> {
 
 /// One packaged FMU of either generation, unzipped; instances are made from it.
 pub enum Archive {
-    /// FMI 2.0.
-    V2(fmi2::Archive),
+    /// FMI 2.0 (both boxed: they are large, and a run opens three).
+    V2(Box<fmi2::Archive>),
     /// FMI 3.0.
-    V3(fmi3::Archive),
+    V3(Box<fmi3::Archive>),
 }
 
 impl Archive {
     /// Unzips and reads `path`, FMI 2.0 or 3.0 as its modelDescription says.
     pub fn open(path: &Path) -> Result<Archive, String> {
         match version_of(path)? {
-            Fmi::V2 => fmi2::Archive::open(path).map(Archive::V2),
-            Fmi::V3 => fmi3::Archive::open(path).map(Archive::V3),
+            Fmi::V2 => fmi2::Archive::open(path).map(|a| Archive::V2(Box::new(a))),
+            Fmi::V3 => fmi3::Archive::open(path).map(|a| Archive::V3(Box::new(a))),
         }
     }
 
