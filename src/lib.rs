@@ -1,5 +1,5 @@
-//! vtol-fmi: the FMI 2.0 co-simulation export layer and the models of the VTOL
-//! aero-pendulum article (plant; LQI / LQ-RVI controller).
+//! vtol-fmi: the FMI export layer (FMI 2.0 and 3.0, Co-Simulation and Model Exchange) and the
+//! models of the VTOL aero-pendulum article (plant; LQI / LQ-RVI controller; signals).
 
 pub mod arm;
 pub mod fmi2;

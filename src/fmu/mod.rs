@@ -8,6 +8,7 @@ pub mod c_args;
 pub mod dependencies;
 pub mod docs;
 pub mod enumeration;
+pub mod experiment;
 pub mod logging;
 pub mod model;
 pub mod registry;

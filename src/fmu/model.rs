@@ -34,14 +34,14 @@ impl ModelInfo {
     }
 }
 
-/// Where the instance runs: what fmi2Instantiate was told.
+/// Where the instance runs: what instantiation was told (fmi2Instantiate, fmi3Instantiate*).
 #[derive(Debug, Clone, Default)]
 pub struct ModelEnv {
     /// The FMU's `resources/` folder, when the master gave a usable file URI.
     pub resource_dir: Option<PathBuf>,
 }
 
-/// How bad a model failure is; maps to fmi2Discard, fmi2Error and fmi2Fatal.
+/// How bad a model failure is; maps to the Discard, Error and Fatal statuses of either standard.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Severity {
     /// The step could not be completed, the instance is still consistent.
@@ -119,8 +119,8 @@ pub struct EventUpdate {
     pub next_event_time: Option<f64>,
 }
 
-/// A co-simulation model behind the FMI 2.0 export layer; a model with continuous states
-/// (`continuous_states` not empty) also runs under Model Exchange.
+/// A co-simulation model behind the export layer (FMI 2.0 and FMI 3.0); a model with
+/// continuous states (`continuous_states` not empty) also runs under Model Exchange.
 pub trait FmuModel: Sized + Send + 'static {
     /// Static facts for modelDescription.xml.
     fn info() -> &'static ModelInfo;
@@ -133,21 +133,21 @@ pub trait FmuModel: Sized + Send + 'static {
         Self::variables().iter().find(|v| v.name == name)
     }
 
-    /// A model with every start value (also what fmi2Reset returns to).
+    /// A model with every start value (also what fmi2Reset / fmi3Reset return to).
     fn new(env: &ModelEnv) -> Self;
 
-    /// fmi2SetupExperiment and fmi2EnterInitializationMode: the start time, so that the
+    /// fmi2SetupExperiment / fmi3EnterInitializationMode: the start time, so that the
     /// initial unknowns read in initialisation mode have their values at startTime (FMI 2.0
     /// section 4.2.4), not at t = 0.
     fn set_start_time(&mut self, _start_time: f64) {}
 
-    /// fmi2ExitInitializationMode: check parameters, set up the initial state.
+    /// ExitInitializationMode: check parameters, set up the initial state.
     fn initialize(&mut self, start_time: f64, log: &mut ModelLog) -> Result<(), ModelError>;
 
     /// Advances from `t` to `t + h` with the inputs held. Messages go to `log`.
     fn do_step(&mut self, t: f64, h: f64, log: &mut ModelLog) -> Result<(), ModelError>;
 
-    /// fmi2Terminate: release what the model holds (ports, motors).
+    /// Terminate: release what the model holds (ports, motors).
     fn terminate(&mut self, _log: &mut ModelLog) {}
 
     /// After a contained panic: make hardware safe without taking locks (motors off).

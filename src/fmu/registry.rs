@@ -15,9 +15,9 @@ use std::sync::Mutex;
 /// What a handle points to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    /// An fmi2Component.
+    /// An instance (fmi2Component, fmi3Instance).
     Instance,
-    /// An fmi2FMUstate.
+    /// An FMU state (fmi2FMUstate, fmi3FMUState).
     State,
 }
 

@@ -192,17 +192,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SetupExperiment, |inst| {
-            if !start_time.is_finite() {
-                return Err(format!("startTime {start_time} is not finite"));
-            }
-            let stop = if stop_time_defined != 0 {
-                if stop_time.is_nan() || stop_time < start_time {
-                    return Err(format!("stopTime {stop_time} is before startTime {start_time}"));
-                }
-                Some(stop_time)
-            } else {
-                None
-            };
+            let stop = crate::fmu::experiment::stop_time(start_time, stop_time_defined != 0, stop_time)?;
             inst.start_time = start_time;
             inst.time = start_time;
             inst.stop_time = stop;

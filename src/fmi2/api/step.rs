@@ -5,7 +5,6 @@ use std::ffi::c_int;
 use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmu::model::FmuModel;
-use crate::time::time_tolerance;
 
 /// A function that this FMU declares it does not provide: logged, fmi2Error.
 ///
@@ -27,21 +26,7 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_pri
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::DoStep, |inst| {
-            if !h.is_finite() || h <= 0.0 {
-                return Err(format!("communicationStepSize must be finite and > 0, got {h}"));
-            }
-            let tol = time_tolerance(inst.time);
-            if !t.is_finite() || (t - inst.time).abs() > tol {
-                return Err(format!(
-                    "currentCommunicationPoint {t} is not the end of the previous step ({})",
-                    inst.time
-                ));
-            }
-            if let Some(stop) = inst.stop_time {
-                if t + h > stop + time_tolerance(stop) {
-                    return Err(format!("a step to {} goes past stopTime {stop}", t + h));
-                }
-            }
+            crate::fmu::experiment::check_step(inst.time, inst.stop_time, t, h)?;
             let result = inst.model.do_step(t, h, &mut inst.log);
             match result {
                 Ok(()) => {

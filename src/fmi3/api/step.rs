@@ -1,7 +1,6 @@
 //! fmi3DoStep and the Co-Simulation calls (FMI 3.0 section 4.2).
 
 use super::*;
-use crate::time::time_tolerance;
 
 /// fmi3DoStep (section 4.2.1): rejects a non-finite or non-positive step, a communication
 /// point that is not the end of the previous step, and a step past the stop time. All four
@@ -32,21 +31,7 @@ pub unsafe fn do_step<M: FmuModel>(
                             lastSuccessfulTime)"
                     .into());
             }
-            if !h.is_finite() || h <= 0.0 {
-                return Err(format!("communicationStepSize must be finite and > 0, got {h}"));
-            }
-            let tol = time_tolerance(inst.time);
-            if !t.is_finite() || (t - inst.time).abs() > tol {
-                return Err(format!(
-                    "currentCommunicationPoint {t} is not the end of the previous step ({})",
-                    inst.time
-                ));
-            }
-            if let Some(stop) = inst.stop_time {
-                if t + h > stop + time_tolerance(stop) {
-                    return Err(format!("a step to {} goes past stopTime {stop}", t + h));
-                }
-            }
+            crate::fmu::experiment::check_step(inst.time, inst.stop_time, t, h)?;
             let status = match inst.model.do_step(t, h, &mut inst.log) {
                 Ok(()) => {
                     inst.time = t + h;

@@ -1,0 +1,36 @@
+//! The checks of an experiment's times, the same in both standards: the start and stop time
+//! (FMI 2.0's fmi2SetupExperiment, FMI 3.0's fmi3EnterInitializationMode) and each
+//! communication step (FMI 2.0 section 4.2.2, FMI 3.0 section 4.2.1).
+
+use crate::time::time_tolerance;
+
+/// The stop time, if defined, after checking that both times are usable.
+pub fn stop_time(start: f64, stop_defined: bool, stop: f64) -> Result<Option<f64>, String> {
+    if !start.is_finite() {
+        return Err(format!("startTime {start} is not finite"));
+    }
+    if !stop_defined {
+        return Ok(None);
+    }
+    if stop.is_nan() || stop < start {
+        return Err(format!("stopTime {stop} is before startTime {start}"));
+    }
+    Ok(Some(stop))
+}
+
+/// A step of `h` from `t` for an instance at time `now`: a finite, positive step from the end
+/// of the previous one, not past the stop time.
+pub fn check_step(now: f64, stop: Option<f64>, t: f64, h: f64) -> Result<(), String> {
+    if !h.is_finite() || h <= 0.0 {
+        return Err(format!("communicationStepSize must be finite and > 0, got {h}"));
+    }
+    if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+        return Err(format!("currentCommunicationPoint {t} is not the end of the previous step ({now})"));
+    }
+    if let Some(stop) = stop {
+        if t + h > stop + time_tolerance(stop) {
+            return Err(format!("a step to {} goes past stopTime {stop}", t + h));
+        }
+    }
+    Ok(())
+}
