@@ -165,6 +165,23 @@ def test_the_plant_as_fmi3_model_exchange_equals_fmi2_model_exchange(solver):
     assert r3["theta"][-1] > 0.2  # it moved (the same answer is not the trivial one)
 
 
+@pytest.mark.parametrize("name,start", [
+    ("LqRviController", {"theta_ref": np.radians(60), "theta": 0.2}),
+    ("ScenarioSignals", {"scenario": 3}),  # C: the held noise on e changes every sample
+])
+def test_the_sampled_fmus_as_fmi3_model_exchange_equal_fmi2_model_exchange(name, start):
+    """The controller's ticks and the signals' steps are time events in both standards."""
+    kw = dict(start_values=start, stop_time=2.0, output_interval=0.01, fmi_type="ModelExchange", solver="Euler",
+              step_size=0.001)
+    r3 = simulate_fmu(fmu3(name), **kw)
+    r2 = simulate_fmu(fmu_path(name), **kw)
+    assert r3.dtype.names == r2.dtype.names and len(r3) == len(r2) > 100
+    for col in r2.dtype.names:
+        assert np.array_equal(r3[col], r2[col]), col
+    moving = [c for c in r2.dtype.names if c != "time" and np.ptp(r2[c]) > 0]
+    assert moving, "some output changes over the run"
+
+
 @pytest.mark.parametrize("file,params,cols,relative", __import__("test_plant_fmpy").CASES,
                          ids=[c[0] for c in __import__("test_plant_fmpy").CASES])
 def test_plant_golden_through_fmi3(file, params, cols, relative):
