@@ -38,6 +38,18 @@ def test_portable_binaries_need_glibc_2_17_at_most(name, tmp_path):
     assert glibc_versions(extract_so(name, "host", tmp_path))
 
 
+@pytest.mark.parametrize("name", FMUS)
+def test_portable_fmi3_binaries_need_glibc_2_17_at_most_and_are_stripped(name, tmp_path):
+    path = PORTABLE / "fmi3" / f"{name}.fmu"
+    assert path.exists(), f"{path} missing: `fmu-build build --portable --out target/dist-portable`"
+    with zipfile.ZipFile(path) as z:
+        so = z.extract(f"binaries/x86_64-linux/{name}.so", tmp_path)
+    versions = glibc_versions(so)
+    assert versions and max(versions) <= (2, 17), versions
+    sections = subprocess.run(["objdump", "-h", so], capture_output=True, text=True, check=True).stdout
+    assert ".symtab" not in sections and ".debug_info" not in sections
+
+
 @pytest.mark.parametrize("build", ["host", "portable"])
 @pytest.mark.parametrize("name", FMUS)
 def test_binaries_are_stripped_of_their_local_symbols(name, build, tmp_path):
@@ -143,5 +155,6 @@ def test_archives_are_the_same_bytes_for_the_same_sources(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     for name in FMUS:
         assert (tmp_path / f"{name}.fmu").read_bytes() == (DIST / f"{name}.fmu").read_bytes(), name
+        assert (tmp_path / "fmi3" / f"{name}.fmu").read_bytes() == (DIST / "fmi3" / f"{name}.fmu").read_bytes(), name
     for ssp in ["AeroPendulumLoop.ssp", "AeroPendulumRigLoop.ssp"]:
         assert (tmp_path / ssp).read_bytes() == (DIST / ssp).read_bytes(), ssp
