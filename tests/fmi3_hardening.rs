@@ -40,7 +40,8 @@ struct Fmu {
     /// name -> (value reference, type, causality), from the FMI 2.0 twin's description
     /// (the same references: tests/fmi3_importer.rs and test_fmi3.py check it).
     vars: Vec<(String, u32, String, String)>,
-    _dir: PathBuf,
+    /// Where it is unzipped (removed on drop; the mapped library survives the unlink).
+    dir: PathBuf,
 }
 
 impl Fmu {
@@ -70,7 +71,7 @@ impl Fmu {
             resources: CString::new(format!("{}/resources/", dir.display())).unwrap(),
             me: xml.contains("<ModelExchange"),
             vars,
-            _dir: dir,
+            dir,
         }
     }
 
@@ -85,6 +86,12 @@ impl Fmu {
     fn f<T: Copy>(&self, name: &str) -> T {
         let sym = CString::new(name).unwrap();
         *unsafe { self.lib.get::<T>(sym.as_bytes_with_nul()) }.unwrap_or_else(|e| panic!("{name}: {e}"))
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
