@@ -10,17 +10,7 @@ pub use crate::fmu::state_bytes::StateBlob;
 
 /// Serializes the instance's state.
 pub(crate) fn save<M: FmuModel>(inst: &Instance<M>, guid: &str) -> Result<Vec<u8>, String> {
-    Snapshot::new(
-        guid,
-        inst.state.code(),
-        inst.time,
-        inst.start_time,
-        inst.stop_time,
-        inst.last_successful_time,
-        inst.terminate_requested,
-        inst.model.save_state()?,
-    )
-    .encode()
+    inst.run.save(guid, inst.state.code())
 }
 
 fn decode(bytes: &[u8], guid: &str) -> Result<(Snapshot, LifeState), String> {
@@ -47,12 +37,7 @@ pub(crate) fn restore<M: FmuModel>(inst: &mut Instance<M>, bytes: &[u8], guid: &
             inst.interface
         ));
     }
-    inst.model.restore_state(&snap.model)?;
+    inst.run.restore(&snap)?;
     inst.state = st;
-    inst.time = snap.time;
-    inst.start_time = snap.start_time;
-    inst.stop_time = snap.stop_time;
-    inst.last_successful_time = snap.last_successful_time;
-    inst.terminate_requested = snap.terminate_requested;
     Ok(())
 }

@@ -12,6 +12,7 @@ pub mod experiment;
 pub mod logging;
 pub mod model;
 pub mod registry;
+pub mod run;
 pub mod state_bytes;
 pub mod variables;
 pub mod xml;

@@ -10,7 +10,7 @@ use crate::fmi2::lifecycle::{Call, LifeState};
 use crate::fmi2::logging::Logger;
 use crate::fmi2::model_description::guid;
 use crate::fmi2::uri::resource_path;
-use crate::fmu::model::{FmuModel, ModelEnv, Severity};
+use crate::fmu::model::{FmuModel, ModelEnv};
 use crate::fmu::registry::{self, Kind};
 
 /// fmi2GetTypesPlatform.
@@ -192,11 +192,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::SetupExperiment, |inst| {
-            let stop = crate::fmu::experiment::stop_time(start_time, stop_time_defined != 0, stop_time)?;
-            inst.start_time = start_time;
-            inst.time = start_time;
-            inst.stop_time = stop;
-            inst.model.set_start_time(start_time);
+            inst.run.set_experiment(start_time, stop_time_defined != 0, stop_time)?;
             Ok(Fmi2Status::Ok)
         })
     }
@@ -211,7 +207,7 @@ pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2St
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::EnterInitializationMode, |inst| {
-            inst.model.set_start_time(inst.start_time);
+            inst.run.model.set_start_time(inst.run.start_time);
             inst.state = LifeState::InitializationMode;
             Ok(Fmi2Status::Ok)
         })
@@ -227,31 +223,15 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Sta
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::ExitInitializationMode, |inst| {
-            let mut log = std::mem::take(&mut inst.log);
-            let result = inst.model.initialize(inst.start_time, &mut log);
-            inst.log = log;
-            match result {
+            let model_exchange = inst.interface == Interface::ModelExchange;
+            match inst.run.initialize(model_exchange) {
                 Ok(()) => {
-                    // Model Exchange continues in Event Mode (FMI 2.0 section 3.2.3).
-                    inst.state = match inst.interface {
-                        Interface::CoSimulation => LifeState::StepComplete,
-                        Interface::ModelExchange => LifeState::EventMode,
-                    };
-                    if inst.interface == Interface::ModelExchange {
-                        inst.model.start_model_exchange();
-                        inst.model.set_time(inst.start_time);
-                    }
-                    inst.time = inst.start_time;
-                    inst.last_successful_time = inst.start_time;
+                    // Model Exchange continues in Event Mode (FMI 2.0 section 3.2.3, FMI 3.0
+                    // section 2.3.3).
+                    inst.state = if model_exchange { LifeState::EventMode } else { LifeState::StepComplete };
                     Ok(inst.flush_model_log())
                 }
-                Err(mut e) => {
-                    // A failed initialisation cannot be retried by the master: at least Error.
-                    if e.severity == Severity::Discard {
-                        e.severity = Severity::Error;
-                    }
-                    Ok(inst.fail("fmi2ExitInitializationMode", e))
-                }
+                Err(e) => Ok(inst.fail("fmi2ExitInitializationMode", e)),
             }
         })
     }
@@ -266,9 +246,7 @@ pub unsafe fn terminate<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
         with_instance::<M>(c, Call::Terminate, |inst| {
-            let mut log = std::mem::take(&mut inst.log);
-            inst.model.terminate(&mut log);
-            inst.log = log;
+            inst.run.terminate();
             inst.state = LifeState::Terminated;
             Ok(inst.flush_model_log())
         })

@@ -75,7 +75,7 @@ pub(super) unsafe fn with_instance<M: FmuModel>(
         Err(payload) => {
             // SAFETY: as above. The model may be half-updated, hence the Error state.
             let inst = unsafe { &mut *ptr };
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.model.emergency_stop()));
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.run.model.emergency_stop()));
             inst.state = LifeState::Error;
             inst.logger.log(
                 Fmi2Status::Error,

@@ -65,9 +65,7 @@ pub unsafe fn new_discrete_states<M: FmuModel>(c: Fmi2Component, info: *mut Fmi2
             if info.is_null() {
                 return Err("null fmi2EventInfo".into());
             }
-            let mut log = std::mem::take(&mut inst.log);
-            let result = inst.model.event_update(&mut log);
-            inst.log = log;
+            let result = inst.run.event_update();
             match result {
                 Ok(u) => {
                     let EventUpdate {
@@ -145,8 +143,8 @@ pub unsafe fn set_time<M: FmuModel>(c: Fmi2Component, t: f64) -> Fmi2Status {
             if !t.is_finite() {
                 return Err(format!("time {t} is not finite"));
             }
-            inst.time = t;
-            inst.model.set_time(t);
+            inst.run.time = t;
+            inst.run.model.set_time(t);
             Ok(Fmi2Status::Ok)
         })
     }
@@ -166,7 +164,7 @@ pub unsafe fn set_continuous_states<M: FmuModel>(c: Fmi2Component, x: *const f64
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
                 return Err(format!("state {} = {} is not finite; nothing set", M::continuous_states()[i], x[i]));
             }
-            inst.model.set_continuous_states(x);
+            inst.run.model.set_continuous_states(x);
             Ok(Fmi2Status::Ok)
         })
     }
@@ -190,7 +188,7 @@ unsafe fn get_array<M: FmuModel>(
             }
             // SAFETY: non-null with n writable elements (checked above; the master's contract).
             let out = slice::from_raw_parts_mut(out, n);
-            fill(&inst.model, out);
+            fill(&inst.run.model, out);
             if out.iter().all(|v| v.is_finite()) {
                 Ok(Fmi2Status::Ok)
             } else {
@@ -279,7 +277,7 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
                 )
             };
             let mut out = vec![0.0; n_unknown];
-            crate::fmu::access::directional_derivative(&inst.model, u, k, seed, &mut out)?;
+            crate::fmu::access::directional_derivative(&inst.run.model, u, k, seed, &mut out)?;
             // SAFETY: non-null with n_unknown writable elements (checked above).
             slice::from_raw_parts_mut(dv_unknown, n_unknown).copy_from_slice(&out);
             Ok(Fmi2Status::Ok)

@@ -25,20 +25,9 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_pri
     // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
-        with_instance::<M>(c, Call::DoStep, |inst| {
-            crate::fmu::experiment::check_step(inst.time, inst.stop_time, t, h)?;
-            let result = inst.model.do_step(t, h, &mut inst.log);
-            match result {
-                Ok(()) => {
-                    inst.time = t + h;
-                    inst.last_successful_time = inst.time;
-                    Ok(inst.flush_model_log())
-                }
-                Err(e) => {
-                    inst.terminate_requested = true;
-                    Ok(inst.fail("fmi2DoStep", e))
-                }
-            }
+        with_instance::<M>(c, Call::DoStep, |inst| match inst.run.step(t, h)? {
+            Ok(()) => Ok(inst.flush_model_log()),
+            Err(e) => Ok(inst.fail("fmi2DoStep", e)),
         })
     }
 }
@@ -88,7 +77,7 @@ pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value:
                 let why = format!("status kind {kind} is not a Real status (use fmi2LastSuccessfulTime)");
                 return Ok(status_not_available(inst, Call::GetRealStatus, why));
             }
-            *value = inst.last_successful_time;
+            *value = inst.run.last_successful_time;
             Ok(Fmi2Status::Ok)
         })
     }
@@ -110,7 +99,7 @@ pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: c_int, val
                 let why = format!("status kind {kind} is not a Boolean status (use fmi2Terminated)");
                 return Ok(status_not_available(inst, Call::GetBooleanStatus, why));
             }
-            *value = if inst.terminate_requested { FMI2_TRUE } else { FMI2_FALSE };
+            *value = if inst.run.terminate_requested { FMI2_TRUE } else { FMI2_FALSE };
             Ok(Fmi2Status::Ok)
         })
     }

@@ -28,7 +28,7 @@ macro_rules! getter {
                     for (slot, &r) in out.iter_mut().zip(vrs) {
                         let v = lookup::<M>(r)?;
                         *slot = match &v.access {
-                            $pat => $conv(&inst.model),
+                            $pat => $conv(&inst.run.model),
                             _ => return Err(wrong_type(v, r, $what)),
                         };
                     }
@@ -63,15 +63,15 @@ pub unsafe fn get_string<M: FmuModel>(
                 return Ok(Fmi2Status::Ok);
             }
             let (vrs, out) = arrays_mut(vr, value, nvr)?;
-            inst.strings.clear();
+            inst.run.strings.clear();
             for &r in vrs {
                 let v = lookup::<M>(r)?;
                 let Access::Str { get, .. } = &v.access else {
                     return Err(wrong_type(v, r, "String"));
                 };
-                inst.strings.push(crate::fmu::logging::to_cstring(&get(&inst.model)));
+                inst.run.strings.push(crate::fmu::logging::to_cstring(&get(&inst.run.model)));
             }
-            for (slot, s) in out.iter_mut().zip(&inst.strings) {
+            for (slot, s) in out.iter_mut().zip(&inst.run.strings) {
                 *slot = s.as_ptr();
             }
             Ok(Fmi2Status::Ok)
@@ -122,7 +122,7 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
             }
             for (i, (&r, &x)) in vrs.iter().zip(vals).enumerate() {
                 if let Some(v) = found.get(i).copied().flatten().or_else(|| lookup::<M>(r).ok()) {
-                    apply(&mut inst.model, v, x);
+                    apply(&mut inst.run.model, v, x);
                 }
             }
             Ok(Fmi2Status::Ok)
@@ -149,7 +149,7 @@ pub unsafe fn set_real<M: FmuModel>(
             if !x.is_finite() && v.causality == Causality::Input {
                 // A non-finite input means the master's loop is broken: make hardware safe
                 // now (RIG.md: NaN -> STOP + fmi2Error); a no-op for models.
-                inst.model.emergency_stop();
+                inst.run.model.emergency_stop();
             }
         })
     };

@@ -8,7 +8,7 @@ use super::*;
 use crate::fmi3::logging::Logger;
 use crate::fmi3::model_description::instantiation_token;
 use crate::fmu::c_args::c_str;
-use crate::fmu::model::{ModelEnv, Severity};
+use crate::fmu::model::ModelEnv;
 
 /// fmi3GetVersion.
 pub fn version() -> *const c_char {
@@ -222,11 +222,7 @@ pub unsafe fn enter_initialization_mode<M: FmuModel>(
     // SAFETY: the handle is checked by with_instance before use.
     unsafe {
         with_instance::<M>(c, Call::EnterInitializationMode, |inst| {
-            let stop = crate::fmu::experiment::stop_time(start_time, stop_time_defined != 0, stop_time)?;
-            inst.start_time = start_time;
-            inst.time = start_time;
-            inst.stop_time = stop;
-            inst.model.set_start_time(start_time);
+            inst.run.set_experiment(start_time, stop_time_defined != 0, stop_time)?;
             inst.state = LifeState::InitializationMode;
             Ok(Fmi3Status::Ok)
         })
@@ -242,30 +238,15 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi3Instance) -> Fmi3Stat
     // SAFETY: the handle is checked by with_instance before use.
     unsafe {
         with_instance::<M>(c, Call::ExitInitializationMode, |inst| {
-            let mut log = std::mem::take(&mut inst.log);
-            let result = inst.model.initialize(inst.start_time, &mut log);
-            inst.log = log;
-            match result {
+            let model_exchange = inst.interface == Interface::ModelExchange;
+            match inst.run.initialize(model_exchange) {
                 Ok(()) => {
-                    inst.state = match inst.interface {
-                        Interface::CoSimulation => LifeState::StepMode,
-                        Interface::ModelExchange => LifeState::EventMode,
-                    };
-                    if inst.interface == Interface::ModelExchange {
-                        inst.model.start_model_exchange();
-                        inst.model.set_time(inst.start_time);
-                    }
-                    inst.time = inst.start_time;
-                    inst.last_successful_time = inst.start_time;
+                    // Model Exchange continues in Event Mode (FMI 2.0 section 3.2.3, FMI 3.0
+                    // section 2.3.3).
+                    inst.state = if model_exchange { LifeState::EventMode } else { LifeState::StepMode };
                     Ok(inst.flush_model_log())
                 }
-                Err(mut e) => {
-                    // A failed initialisation cannot be retried by the master: at least Error.
-                    if e.severity == Severity::Discard {
-                        e.severity = Severity::Error;
-                    }
-                    Ok(inst.fail("fmi3ExitInitializationMode", e))
-                }
+                Err(e) => Ok(inst.fail("fmi3ExitInitializationMode", e)),
             }
         })
     }
@@ -299,9 +280,7 @@ pub unsafe fn terminate<M: FmuModel>(c: Fmi3Instance) -> Fmi3Status {
     // SAFETY: the handle is checked by with_instance before use.
     unsafe {
         with_instance::<M>(c, Call::Terminate, |inst| {
-            let mut log = std::mem::take(&mut inst.log);
-            inst.model.terminate(&mut log);
-            inst.log = log;
+            inst.run.terminate();
             inst.state = LifeState::Terminated;
             Ok(inst.flush_model_log())
         })

@@ -40,9 +40,7 @@ pub unsafe fn update_discrete_states<M: FmuModel>(
             {
                 return Err("a null out-parameter".into());
             }
-            let mut log = std::mem::take(&mut inst.log);
-            let result = inst.model.event_update(&mut log);
-            inst.log = log;
+            let result = inst.run.event_update();
             let u = match result {
                 Ok(u) => u,
                 Err(e) => return Ok(inst.fail("fmi3UpdateDiscreteStates", e)),
@@ -110,8 +108,8 @@ pub unsafe fn set_time<M: FmuModel>(c: Fmi3Instance, t: f64) -> Fmi3Status {
             if !t.is_finite() {
                 return Err(format!("time {t} is not finite"));
             }
-            inst.time = t;
-            inst.model.set_time(t);
+            inst.run.time = t;
+            inst.run.model.set_time(t);
             Ok(Fmi3Status::Ok)
         })
     }
@@ -132,7 +130,7 @@ pub unsafe fn set_continuous_states<M: FmuModel>(c: Fmi3Instance, x: *const f64,
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
                 return Err(format!("state {} = {} is not finite; nothing set", M::continuous_states()[i], x[i]));
             }
-            inst.model.set_continuous_states(x);
+            inst.run.model.set_continuous_states(x);
             Ok(Fmi3Status::Ok)
         })
     }
@@ -157,7 +155,7 @@ unsafe fn get_array<M: FmuModel>(
                 return Err(format!("n = {n}, but {} has {}", M::info().identifier, want()));
             }
             let out = output(out, n, "the array")?;
-            fill(&inst.model, out);
+            fill(&inst.run.model, out);
             if out.iter().all(|v| v.is_finite()) {
                 Ok(Fmi3Status::Ok)
             } else {
@@ -262,9 +260,9 @@ pub unsafe fn get_derivative<M: FmuModel>(
             let s = input(seed, n_seed, "seed")?;
             let mut out = vec![0.0; n_sensitivity];
             if adjoint {
-                adjoint_derivative(&inst.model, u, k, s, &mut out)?;
+                adjoint_derivative(&inst.run.model, u, k, s, &mut out)?;
             } else {
-                directional_derivative(&inst.model, u, k, s, &mut out)?;
+                directional_derivative(&inst.run.model, u, k, s, &mut out)?;
             }
             output(sensitivity, n_sensitivity, "sensitivity")?.copy_from_slice(&out);
             Ok(Fmi3Status::Ok)

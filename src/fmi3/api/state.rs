@@ -16,17 +16,7 @@ fn require_state_support<M: FmuModel>() -> Result<(), String> {
 }
 
 fn save<M: FmuModel>(inst: &Instance<M>) -> Result<Vec<u8>, String> {
-    Snapshot::new(
-        &inst.token,
-        inst.state.code(),
-        inst.time,
-        inst.start_time,
-        inst.stop_time,
-        inst.last_successful_time,
-        inst.terminate_requested,
-        inst.model.save_state()?,
-    )
-    .encode()
+    inst.run.save(&inst.token, inst.state.code())
 }
 
 /// Checks that `bytes` are a state this instance can enter.
@@ -78,13 +68,8 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi3Instance, state: Fmi3FmuState) -
             require_state_support::<M>()?;
             let b = live_blob(state)?;
             let (snap, st) = decode(inst, &b.bytes)?;
-            inst.model.restore_state(&snap.model)?;
+            inst.run.restore(&snap)?;
             inst.state = st;
-            inst.time = snap.time;
-            inst.start_time = snap.start_time;
-            inst.stop_time = snap.stop_time;
-            inst.last_successful_time = snap.last_successful_time;
-            inst.terminate_requested = snap.terminate_requested;
             Ok(Fmi3Status::Ok)
         })
     }

@@ -31,22 +31,14 @@ pub unsafe fn do_step<M: FmuModel>(
                             lastSuccessfulTime)"
                     .into());
             }
-            crate::fmu::experiment::check_step(inst.time, inst.stop_time, t, h)?;
-            let status = match inst.model.do_step(t, h, &mut inst.log) {
-                Ok(()) => {
-                    inst.time = t + h;
-                    inst.last_successful_time = inst.time;
-                    inst.flush_model_log()
-                }
-                Err(e) => {
-                    inst.terminate_requested = true;
-                    inst.fail("fmi3DoStep", e)
-                }
+            let status = match inst.run.step(t, h)? {
+                Ok(()) => inst.flush_model_log(),
+                Err(e) => inst.fail("fmi3DoStep", e),
             };
             put(event_handling_needed, FMI3_FALSE, "eventHandlingNeeded")?;
-            put(terminate_simulation, u8::from(inst.terminate_requested), "terminateSimulation")?;
+            put(terminate_simulation, u8::from(inst.run.terminate_requested), "terminateSimulation")?;
             put(early_return, FMI3_FALSE, "earlyReturn")?;
-            put(last_successful_time, inst.last_successful_time, "lastSuccessfulTime")?;
+            put(last_successful_time, inst.run.last_successful_time, "lastSuccessfulTime")?;
             Ok(status)
         })
     }

@@ -62,17 +62,17 @@ pub unsafe fn get_float64<M: FmuModel>(
             let mut z: Vec<f64> = Vec::new();
             for (slot, &r) in out.iter_mut().zip(vrs) {
                 *slot = if r == time_vr::<M>() {
-                    inst.time
+                    inst.run.time
                 } else if nz > 0 && r >= event_indicator_vr::<M>(0) && r <= event_indicator_vr::<M>(nz - 1) {
                     if z.is_empty() {
                         z = vec![0.0; nz];
-                        inst.model.get_event_indicators(&mut z);
+                        inst.run.model.get_event_indicators(&mut z);
                     }
                     z[(r - event_indicator_vr::<M>(0)) as usize]
                 } else {
                     let v = lookup::<M>(r)?;
                     match &v.access {
-                        Access::Real { get, .. } => get(&inst.model),
+                        Access::Real { get, .. } => get(&inst.run.model),
                         _ => return Err(wrong_type(v, r, "Float64")),
                     }
                 };
@@ -102,7 +102,7 @@ macro_rules! getter {
                     for (slot, &r) in out.iter_mut().zip(vrs) {
                         let v = lookup::<M>(r)?;
                         *slot = match &v.access {
-                            $pat => $conv(&inst.model),
+                            $pat => $conv(&inst.run.model),
                             _ => return Err(wrong_type(v, r, $what)),
                         };
                     }
@@ -160,15 +160,15 @@ pub unsafe fn get_string<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, Call::GetString, |inst| {
             let (vrs, out) = counted_output(vr, nvr, values, n_values)?;
-            inst.strings.clear();
+            inst.run.strings.clear();
             for &r in vrs {
                 let v = lookup::<M>(r)?;
                 let Access::Str { get, .. } = &v.access else {
                     return Err(wrong_type(v, r, "String"));
                 };
-                inst.strings.push(to_cstring(&get(&inst.model)));
+                inst.run.strings.push(to_cstring(&get(&inst.run.model)));
             }
-            for (slot, s) in out.iter_mut().zip(&inst.strings) {
+            for (slot, s) in out.iter_mut().zip(&inst.run.strings) {
                 *slot = s.as_ptr();
             }
             Ok(Fmi3Status::Ok)
@@ -222,7 +222,7 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
             }
             for (&r, &x) in vrs.iter().zip(vals) {
                 if let Ok(v) = lookup::<M>(r) {
-                    apply(&mut inst.model, v, x);
+                    apply(&mut inst.run.model, v, x);
                 }
             }
             Ok(Fmi3Status::Ok)
@@ -257,7 +257,7 @@ pub unsafe fn set_float64<M: FmuModel>(
             if !x.is_finite() && v.causality == Causality::Input {
                 // A non-finite input means the master's loop is broken: make hardware safe
                 // now (RIG.md: NaN -> STOP + Error); a no-op for models.
-                inst.model.emergency_stop();
+                inst.run.model.emergency_stop();
             }
         })
     };
