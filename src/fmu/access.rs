@@ -123,10 +123,7 @@ pub fn directional_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
-        return Err(format!("a seed = {s} is not finite"));
-    }
-    let partials = partials_of(model, unknowns, knowns)?;
+    let partials = partials_of(model, unknowns, knowns, seed)?;
     for (i, slot) in out.iter_mut().enumerate() {
         *slot = (0..knowns.len()).map(|j| partials[i * knowns.len() + j] * seed[j]).sum();
     }
@@ -142,18 +139,18 @@ pub fn adjoint_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
-        return Err(format!("a seed = {s} is not finite"));
-    }
-    let partials = partials_of(model, unknowns, knowns)?;
+    let partials = partials_of(model, unknowns, knowns, seed)?;
     for (j, slot) in out.iter_mut().enumerate() {
         *slot = (0..unknowns.len()).map(|i| seed[i] * partials[i * knowns.len() + j]).sum();
     }
     Ok(())
 }
 
-/// The partials d unknowns[i] / d knowns[j], row-major.
-fn partials_of<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f64>, String> {
+/// The partials d unknowns[i] / d knowns[j], row-major, once the seed is known to be finite.
+fn partials_of<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Result<Vec<f64>, String> {
+    if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
+        return Err(format!("a seed = {s} is not finite"));
+    }
     let mut partials = Vec::with_capacity(unknowns.len() * knowns.len());
     for &ui in unknowns {
         let uv = lookup::<M>(ui)?;
