@@ -6,10 +6,12 @@
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use crate::fmu::logging::LOG_CATEGORIES;
 use crate::fmu::model::FmuModel;
 use crate::fmu::variables::{Access, Causality, Variable};
-use crate::fmu::xml::{initial_inputs, num, write_base_unit, GENERATION_TOOL};
+use crate::fmu::xml::{
+    initial_unknowns, num, positions, start_text, write_default_experiment, write_log_categories,
+    write_unit_definitions, GENERATION_TOOL,
+};
 
 /// The model's GUID, derived from its interface (a UUID v5 of the description written
 /// without the GUID), so it changes exactly when the interface does.
@@ -30,7 +32,6 @@ fn write<M: FmuModel>(guid: &str) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-    let (start, stop, step) = info.default_experiment;
     let can_state = if info.can_get_and_set_state { "true" } else { "false" };
     let _ = w
         .create_element("fmiModelDescription")
@@ -47,54 +48,35 @@ fn write<M: FmuModel>(guid: &str) -> String {
         ])
         .write_inner_content(|w| {
             let directional = if M::provides_directional_derivative() { "true" } else { "false" };
+            // What both interface elements declare, after their own attributes.
+            let common = [
+                ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                ("canNotUseMemoryManagementFunctions", "true"),
+                ("canGetAndSetFMUstate", can_state),
+                ("canSerializeFMUstate", can_state),
+                ("providesDirectionalDerivative", directional),
+            ];
+            let element = |own: &[(&'static str, &'static str)]| {
+                let mut a = vec![("modelIdentifier", info.identifier), ("needsExecutionTool", "false")];
+                a.extend_from_slice(own);
+                a.extend_from_slice(&common);
+                a
+            };
             // XSD order: ModelExchange before CoSimulation (one binary, one modelIdentifier).
             if M::model_exchange() {
                 w.create_element("ModelExchange")
-                    .with_attributes([
-                        ("modelIdentifier", info.identifier),
-                        ("needsExecutionTool", "false"),
-                        ("completedIntegratorStepNotNeeded", "true"),
-                        ("canBeInstantiatedOnlyOncePerProcess", "false"),
-                        ("canNotUseMemoryManagementFunctions", "true"),
-                        ("canGetAndSetFMUstate", can_state),
-                        ("canSerializeFMUstate", can_state),
-                        ("providesDirectionalDerivative", directional),
-                    ])
+                    .with_attributes(element(&[("completedIntegratorStepNotNeeded", "true")]))
                     .write_empty()?;
             }
             w.create_element("CoSimulation")
-                .with_attributes([
-                    ("modelIdentifier", info.identifier),
-                    ("needsExecutionTool", "false"),
+                .with_attributes(element(&[
                     ("canHandleVariableCommunicationStepSize", "true"),
                     ("canInterpolateInputs", "false"),
                     ("maxOutputDerivativeOrder", "0"),
                     ("canRunAsynchronuously", "false"),
-                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
-                    ("canNotUseMemoryManagementFunctions", "true"),
-                    ("canGetAndSetFMUstate", can_state),
-                    ("canSerializeFMUstate", can_state),
-                    ("providesDirectionalDerivative", directional),
-                ])
+                ]))
                 .write_empty()?;
-            // Only the units some variable uses, so that validators see no dangling ones.
-            let used: Vec<_> = info.units.iter().filter(|u| vars.iter().any(|v| v.unit == Some(u.name))).collect();
-            if !used.is_empty() {
-                w.create_element("UnitDefinitions").write_inner_content(|w| {
-                    for unit in &used {
-                        w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
-                            write_base_unit(w, "BaseUnit", unit)?;
-                            for (name, factor) in unit.display {
-                                w.create_element("DisplayUnit")
-                                    .with_attributes([("name", *name), ("factor", num(*factor).as_str())])
-                                    .write_empty()?;
-                            }
-                            Ok(())
-                        })?;
-                    }
-                    Ok(())
-                })?;
-            }
+            write_unit_definitions(w, info.units, vars)?;
             if !info.enumerations.is_empty() {
                 w.create_element("TypeDefinitions").write_inner_content(|w| {
                     for e in info.enumerations {
@@ -117,21 +99,8 @@ fn write<M: FmuModel>(guid: &str) -> String {
                     Ok(())
                 })?;
             }
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for c in &LOG_CATEGORIES {
-                    w.create_element("Category")
-                        .with_attributes([("name", c.name), ("description", c.description("fmi2").as_str())])
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", num(start).as_str()),
-                    ("stopTime", num(stop).as_str()),
-                    ("stepSize", num(step).as_str()),
-                ])
-                .write_empty()?;
+            write_log_categories(w, "fmi2")?;
+            write_default_experiment(w, info.default_experiment)?;
             w.create_element("ModelVariables").write_inner_content(|w| {
                 let template = M::new(&Default::default());
                 for (vr, v) in vars.iter().enumerate() {
@@ -159,25 +128,20 @@ fn write<M: FmuModel>(guid: &str) -> String {
 /// each state's derivative with its knowns, and the derivatives that are not outputs join
 /// the initial unknowns (FMI 2.0 section 2.2.8).
 fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>], states: &[&str]) -> std::io::Result<()> {
-    // Knowns in index order, without duplicates.
-    let known_list = |names: &mut dyn Iterator<Item = &str>| {
-        let mut idx: Vec<usize> = names.filter_map(|n| vars.iter().position(|x| x.name == n)).collect();
-        idx.sort_unstable();
-        idx.dedup();
-        idx.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(" ")
+    // FMI 2.0 names variables by their 1-based index in ModelVariables.
+    let indices = |p: &[usize]| p.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(" ");
+    let unknown = |w: &mut Writer<Vec<u8>>, i: usize, deps: &str| {
+        w.create_element("Unknown")
+            .with_attributes([("index", (i + 1).to_string().as_str()), ("dependencies", deps)])
+            .write_empty()
+            .map(|_| ())
     };
     let outputs: Vec<usize> = (0..vars.len()).filter(|&i| vars[i].causality == Causality::Output).collect();
     if !outputs.is_empty() {
         w.create_element("Outputs").write_inner_content(|w| {
             for &i in &outputs {
-                let deps = known_list(&mut vars[i].state_depends_on.iter().chain(vars[i].depends_on).copied());
-                let deps: Vec<String> = if deps.is_empty() { vec![] } else { vec![deps] };
-                w.create_element("Unknown")
-                    .with_attributes([
-                        ("index", (i + 1).to_string().as_str()),
-                        ("dependencies", deps.join(" ").as_str()),
-                    ])
-                    .write_empty()?;
+                let v = &vars[i];
+                unknown(w, i, &indices(&positions(vars, &mut v.state_depends_on.iter().chain(v.depends_on).copied())))?;
             }
             Ok(())
         })?;
@@ -186,38 +150,17 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>], states: &[&
         w.create_element("Derivatives").write_inner_content(|w| {
             for s in states {
                 if let Some(i) = vars.iter().position(|v| v.derivative_of == Some(*s)) {
-                    let deps = known_list(&mut vars[i].derivative_depends_on.iter().copied());
-                    w.create_element("Unknown")
-                        .with_attributes([("index", (i + 1).to_string().as_str()), ("dependencies", deps.as_str())])
-                        .write_empty()?;
+                    unknown(w, i, &indices(&positions(vars, &mut vars[i].derivative_depends_on.iter().copied())))?;
                 }
             }
             Ok(())
         })?;
     }
-    let initial: Vec<usize> = (0..vars.len())
-        .filter(|&i| {
-            matches!(vars[i].causality, Causality::Output | Causality::CalculatedParameter)
-                || (vars[i].derivative_of.is_some() && !states.is_empty())
-        })
-        .collect();
+    let initial = initial_unknowns(vars, !states.is_empty());
     if !initial.is_empty() {
         w.create_element("InitialUnknowns").write_inner_content(|w| {
-            for &i in &initial {
-                let index = (i + 1).to_string();
-                // In initialisation mode the states are computed from parameters (theta_0, ..),
-                // so they are not knowns there: parameters and inputs only.
-                let deps: Vec<String> = (0..vars.len())
-                    .filter(|&j| {
-                        vars[j].causality == Causality::Parameter
-                            || (vars[j].causality == Causality::Input
-                                && initial_inputs(&vars[i]).contains(&vars[j].name))
-                    })
-                    .map(|j| (j + 1).to_string())
-                    .collect();
-                w.create_element("Unknown")
-                    .with_attributes([("index", index.as_str()), ("dependencies", deps.join(" ").as_str())])
-                    .write_empty()?;
+            for (i, deps) in &initial {
+                unknown(w, *i, &indices(deps))?;
             }
             Ok(())
         })?;
@@ -246,12 +189,7 @@ fn write_variable<M>(
     }
     w.create_element("ScalarVariable").with_attributes(attrs).write_inner_content(|w| {
         let mut inner: Vec<(&str, String)> = Vec::new();
-        let start = match &v.access {
-            Access::Real { get, .. } => num(get(template)),
-            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(template).to_string(),
-            Access::Boolean { get, .. } => get(template).to_string(),
-            Access::Str { get, .. } => get(template),
-        };
+        let start = start_text(v, template);
         if let Access::Enumeration { type_name, .. } = &v.access {
             inner.push(("declaredType", type_name.to_string()));
         }

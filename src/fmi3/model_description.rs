@@ -8,10 +8,12 @@
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use crate::fmu::logging::LOG_CATEGORIES;
 use crate::fmu::model::FmuModel;
 use crate::fmu::variables::{Access, Causality, Variable};
-use crate::fmu::xml::{initial_inputs, num, write_base_unit, GENERATION_TOOL};
+use crate::fmu::xml::{
+    initial_unknowns, num, positions, start_text, write_default_experiment, write_log_categories,
+    write_unit_definitions, GENERATION_TOOL,
+};
 
 /// The value reference of the independent variable `time`.
 pub fn time_vr<M: FmuModel>() -> u32 {
@@ -55,7 +57,6 @@ fn write<M: FmuModel>(token: &str) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-    let (start, stop, step) = info.default_experiment;
     let can_state = flag(info.can_get_and_set_state);
     let derivatives = flag(M::provides_directional_derivative());
     let _ = w
@@ -72,24 +73,9 @@ fn write<M: FmuModel>(token: &str) -> String {
         ])
         .write_inner_content(|w| {
             // XSD order (fmi3ModelDescription.xsd): ModelExchange, CoSimulation, ...
-            if M::model_exchange() {
-                w.create_element("ModelExchange")
-                    .with_attributes([
-                        ("modelIdentifier", info.identifier),
-                        ("needsExecutionTool", "false"),
-                        ("canBeInstantiatedOnlyOncePerProcess", "false"),
-                        ("canGetAndSetFMUState", can_state),
-                        ("canSerializeFMUState", can_state),
-                        ("providesDirectionalDerivatives", derivatives),
-                        ("providesAdjointDerivatives", derivatives),
-                        ("providesPerElementDependencies", "false"),
-                        ("needsCompletedIntegratorStep", "false"),
-                        ("providesEvaluateDiscreteStates", "false"),
-                    ])
-                    .write_empty()?;
-            }
-            w.create_element("CoSimulation")
-                .with_attributes([
+            // What both interface elements declare, before their own attributes.
+            let element = |own: &[(&'static str, &'static str)]| {
+                let mut a = vec![
                     ("modelIdentifier", info.identifier),
                     ("needsExecutionTool", "false"),
                     ("canBeInstantiatedOnlyOncePerProcess", "false"),
@@ -98,6 +84,20 @@ fn write<M: FmuModel>(token: &str) -> String {
                     ("providesDirectionalDerivatives", derivatives),
                     ("providesAdjointDerivatives", derivatives),
                     ("providesPerElementDependencies", "false"),
+                ];
+                a.extend_from_slice(own);
+                a
+            };
+            if M::model_exchange() {
+                w.create_element("ModelExchange")
+                    .with_attributes(element(&[
+                        ("needsCompletedIntegratorStep", "false"),
+                        ("providesEvaluateDiscreteStates", "false"),
+                    ]))
+                    .write_empty()?;
+            }
+            w.create_element("CoSimulation")
+                .with_attributes(element(&[
                     ("canHandleVariableCommunicationStepSize", "true"),
                     ("maxOutputDerivativeOrder", "0"),
                     ("providesIntermediateUpdate", "false"),
@@ -105,26 +105,9 @@ fn write<M: FmuModel>(token: &str) -> String {
                     ("canReturnEarlyAfterIntermediateUpdate", "false"),
                     ("hasEventMode", "false"),
                     ("providesEvaluateDiscreteStates", "false"),
-                ])
+                ]))
                 .write_empty()?;
-            // Only the units some variable uses, so that validators see no dangling ones.
-            let used: Vec<_> = info.units.iter().filter(|u| vars.iter().any(|v| v.unit == Some(u.name))).collect();
-            if !used.is_empty() {
-                w.create_element("UnitDefinitions").write_inner_content(|w| {
-                    for unit in &used {
-                        w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
-                            write_base_unit(w, "BaseUnit", unit)?;
-                            for (name, factor) in unit.display {
-                                w.create_element("DisplayUnit")
-                                    .with_attributes([("name", *name), ("factor", num(*factor).as_str())])
-                                    .write_empty()?;
-                            }
-                            Ok(())
-                        })?;
-                    }
-                    Ok(())
-                })?;
-            }
+            write_unit_definitions(w, info.units, vars)?;
             let unit_types = unit_types(vars);
             if !info.enumerations.is_empty() || !unit_types.is_empty() {
                 w.create_element("TypeDefinitions").write_inner_content(|w| {
@@ -154,21 +137,8 @@ fn write<M: FmuModel>(token: &str) -> String {
                     Ok(())
                 })?;
             }
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for c in &LOG_CATEGORIES {
-                    w.create_element("Category")
-                        .with_attributes([("name", c.name), ("description", c.description("fmi3").as_str())])
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", num(start).as_str()),
-                    ("stopTime", num(stop).as_str()),
-                    ("stepSize", num(step).as_str()),
-                ])
-                .write_empty()?;
+            write_log_categories(w, "fmi3")?;
+            write_default_experiment(w, info.default_experiment)?;
             w.create_element("ModelVariables").write_inner_content(|w| {
                 w.create_element("Float64")
                     .with_attributes([
@@ -234,12 +204,7 @@ fn unit_types<M>(vars: &[Variable<M>]) -> Vec<(String, &'static str, Option<&'st
 /// EventIndicator.
 fn write_structure<M: FmuModel>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
     let states = if M::model_exchange() { M::continuous_states() } else { &[] };
-    let known_list = |names: &mut dyn Iterator<Item = &str>| {
-        let mut vrs: Vec<usize> = names.filter_map(|n| vars.iter().position(|x| x.name == n)).collect();
-        vrs.sort_unstable();
-        vrs.dedup();
-        vrs.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
-    };
+    let refs = |p: &[usize]| p.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ");
     let unknown = |w: &mut Writer<Vec<u8>>, tag: &str, vr: usize, deps: &str| {
         w.create_element(tag)
             .with_attributes([("valueReference", vr.to_string().as_str()), ("dependencies", deps)])
@@ -247,31 +212,16 @@ fn write_structure<M: FmuModel>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -
             .map(|_| ())
     };
     for (i, v) in vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
-        let deps = known_list(&mut v.state_depends_on.iter().chain(v.depends_on).copied());
-        unknown(w, "Output", i, &deps)?;
+        unknown(w, "Output", i, &refs(&positions(vars, &mut v.state_depends_on.iter().chain(v.depends_on).copied())))?;
     }
     for s in states {
         if let Some(i) = vars.iter().position(|v| v.derivative_of == Some(*s)) {
-            let deps = known_list(&mut vars[i].derivative_depends_on.iter().copied());
-            unknown(w, "ContinuousStateDerivative", i, &deps)?;
+            let deps = positions(vars, &mut vars[i].derivative_depends_on.iter().copied());
+            unknown(w, "ContinuousStateDerivative", i, &refs(&deps))?;
         }
     }
-    for (i, v) in vars.iter().enumerate() {
-        let initial = matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
-            || (v.derivative_of.is_some() && !states.is_empty());
-        if !initial {
-            continue;
-        }
-        // In initialisation mode the states are computed from parameters, so they are not
-        // knowns there: parameters and the inputs the declaration names.
-        let deps: Vec<String> = (0..vars.len())
-            .filter(|&j| {
-                vars[j].causality == Causality::Parameter
-                    || (vars[j].causality == Causality::Input && initial_inputs(v).contains(&vars[j].name))
-            })
-            .map(|j| j.to_string())
-            .collect();
-        unknown(w, "InitialUnknown", i, &deps.join(" "))?;
+    for (i, deps) in initial_unknowns(vars, !states.is_empty()) {
+        unknown(w, "InitialUnknown", i, &refs(&deps))?;
     }
     if M::model_exchange() {
         for i in 0..M::number_of_event_indicators() {
@@ -322,12 +272,7 @@ fn write_variable<M>(
         attrs.push(("max", num(m)));
     }
     let has_start = matches!(v.causality, Causality::Parameter | Causality::Input);
-    let start = match &v.access {
-        Access::Real { get, .. } => num(get(template)),
-        Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(template).to_string(),
-        Access::Boolean { get, .. } => get(template).to_string(),
-        Access::Str { get, .. } => get(template),
-    };
+    let start = start_text(v, template);
     let is_string = matches!(v.access, Access::Str { .. });
     if has_start && !is_string {
         attrs.push(("start", start.clone()));

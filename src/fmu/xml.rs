@@ -31,3 +31,103 @@ pub fn initial_inputs<M>(v: &Variable<M>) -> &'static [&'static str] {
         _ => &[],
     }
 }
+
+/// UnitDefinitions (FMI 2.0 section 2.2.2, FMI 3.0 section 2.4.3, the same elements): only
+/// the units some variable uses, so that validators see no dangling ones.
+pub fn write_unit_definitions<M, W: std::io::Write>(
+    w: &mut Writer<W>,
+    units: &[UnitDef],
+    vars: &[Variable<M>],
+) -> std::io::Result<()> {
+    let used: Vec<_> = units.iter().filter(|u| vars.iter().any(|v| v.unit == Some(u.name))).collect();
+    if used.is_empty() {
+        return Ok(());
+    }
+    w.create_element("UnitDefinitions").write_inner_content(|w| {
+        for unit in &used {
+            w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
+                write_base_unit(w, "BaseUnit", unit)?;
+                for (name, factor) in unit.display {
+                    w.create_element("DisplayUnit")
+                        .with_attributes([("name", *name), ("factor", num(*factor).as_str())])
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// LogCategories, the status named with the standard's `prefix` ("fmi2", "fmi3").
+pub fn write_log_categories<W: std::io::Write>(w: &mut Writer<W>, prefix: &str) -> std::io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for c in &super::logging::LOG_CATEGORIES {
+            w.create_element("Category")
+                .with_attributes([("name", c.name), ("description", c.description(prefix).as_str())])
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// DefaultExperiment: start, stop, step size.
+pub fn write_default_experiment<W: std::io::Write>(
+    w: &mut Writer<W>,
+    (start, stop, step): (f64, f64, f64),
+) -> std::io::Result<()> {
+    w.create_element("DefaultExperiment")
+        .with_attributes([
+            ("startTime", num(start).as_str()),
+            ("stopTime", num(stop).as_str()),
+            ("stepSize", num(step).as_str()),
+        ])
+        .write_empty()?;
+    Ok(())
+}
+
+/// A variable's start value as its XML attribute text, from a model with every start value.
+pub fn start_text<M>(v: &Variable<M>, template: &M) -> String {
+    use super::variables::Access;
+    match &v.access {
+        Access::Real { get, .. } => num(get(template)),
+        Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(template).to_string(),
+        Access::Boolean { get, .. } => get(template).to_string(),
+        Access::Str { get, .. } => get(template),
+    }
+}
+
+/// The positions (value references) of the variables `names`, sorted, without duplicates:
+/// the knowns of a ModelStructure entry.
+pub fn positions<M>(vars: &[Variable<M>], names: &mut dyn Iterator<Item = &str>) -> Vec<usize> {
+    let mut idx: Vec<usize> = names.filter_map(|n| vars.iter().position(|x| x.name == n)).collect();
+    idx.sort_unstable();
+    idx.dedup();
+    idx
+}
+
+/// The initial unknowns with the positions of the knowns they depend on in initialisation
+/// mode (FMI 2.0 section 2.2.8, FMI 3.0 section 2.4.8): outputs, calculated parameters and,
+/// with continuous states, the state derivatives. In initialisation mode the states are
+/// computed from parameters (theta_0, ..), so they are not knowns there: the parameters (all
+/// initial="exact"; listed whole, a safe over-approximation) and the inputs the declaration
+/// names (`initial_inputs`), so a master sees no algebraic loop that is not there.
+pub fn initial_unknowns<M>(vars: &[Variable<M>], has_states: bool) -> Vec<(usize, Vec<usize>)> {
+    (0..vars.len())
+        .filter(|&i| {
+            matches!(vars[i].causality, Causality::Output | Causality::CalculatedParameter)
+                || (vars[i].derivative_of.is_some() && has_states)
+        })
+        .map(|i| {
+            let deps = (0..vars.len())
+                .filter(|&j| {
+                    vars[j].causality == Causality::Parameter
+                        || (vars[j].causality == Causality::Input && initial_inputs(&vars[i]).contains(&vars[j].name))
+                })
+                .collect();
+            (i, deps)
+        })
+        .collect()
+}
