@@ -88,6 +88,38 @@ fn out_of_range<M>(v: &Variable<M>, vr: u32, x: f64) -> Refusal {
     ))
 }
 
+/// A Real value for `v`: the variable is a Real, settable in `phase` and the value finite and
+/// in range. A non-finite input means the master's loop is broken: the model makes its
+/// hardware safe at once (RIG.md: NaN -> STOP + Error; a no-op for models).
+pub fn check_real_set<M: FmuModel>(
+    model: &mut M,
+    v: &Variable<M>,
+    vr: u32,
+    x: f64,
+    phase: Phase,
+    state: &dyn std::fmt::Debug,
+    wanted: &str,
+) -> Result<(), Refusal> {
+    if !matches!(v.access, Access::Real { .. }) {
+        return Err(wrong_type(v, vr, wanted).into());
+    }
+    check_settable(v, vr, phase, state)?;
+    check_range(v, vr, x).inspect_err(|_| {
+        if !x.is_finite() && v.causality == Causality::Input {
+            model.emergency_stop();
+        }
+    })
+}
+
+/// Continuous states a master sets: all finite, else the first one that is not is named and
+/// none is set (fmiXSetContinuousStates).
+pub fn check_states<M: FmuModel>(x: &[f64]) -> Result<(), String> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(format!("state {} = {} is not finite; nothing set", M::continuous_states()[i], x[i])),
+        None => Ok(()),
+    }
+}
+
 /// An integer for an Integer variable (in range) or an Enumeration (a declared item).
 pub fn check_integer<M: FmuModel>(v: &Variable<M>, vr: u32, x: i64) -> Result<(), Refusal> {
     match &v.access {

@@ -122,7 +122,7 @@ pub(super) unsafe fn arrays_mut<'a, T>(
     Ok(unsafe { (slice::from_raw_parts(vr, nvr), slice::from_raw_parts_mut(values, nvr)) })
 }
 
-pub(super) use crate::fmu::access::{check_range, lookup, wrong_type, Refusal};
+pub(super) use crate::fmu::access::{lookup, wrong_type, Refusal};
 
 /// Whether `v` may be set in the instance's state (the neutral rule of `Variable::settable_in`).
 #[inline]

@@ -161,9 +161,7 @@ pub unsafe fn set_continuous_states<M: FmuModel>(c: Fmi2Component, x: *const f64
             counted::<M>(x, n, nx::<M>(), "fmi2SetContinuousStates")?;
             // SAFETY: non-null with n elements (checked above; the master's contract).
             let x = if n == 0 { &[][..] } else { slice::from_raw_parts(x, n) };
-            if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                return Err(format!("state {} = {} is not finite; nothing set", M::continuous_states()[i], x[i]));
-            }
+            crate::fmu::access::check_states::<M>(x)?;
             inst.run.model.set_continuous_states(x);
             Ok(Fmi2Status::Ok)
         })

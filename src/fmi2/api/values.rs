@@ -2,8 +2,9 @@
 
 use super::*;
 use crate::fmi2::lifecycle::Call;
+use crate::fmu::access::check_real_set;
 use crate::fmu::model::FmuModel;
-use crate::fmu::variables::{Access, Causality, Variable};
+use crate::fmu::variables::{Access, Variable};
 
 macro_rules! getter {
     ($fn_name:ident, $call:expr, $t:ty, $what:literal, $pat:pat => $conv:expr) => {
@@ -141,17 +142,8 @@ pub unsafe fn set_real<M: FmuModel>(
     value: *const f64,
 ) -> Fmi2Status {
     let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: f64| {
-        if !matches!(v.access, Access::Real { .. }) {
-            return Err(wrong_type(v, r, "Real").into());
-        }
-        check_settable(v, r, inst.state)?;
-        check_range(v, r, x).inspect_err(|_| {
-            if !x.is_finite() && v.causality == Causality::Input {
-                // A non-finite input means the master's loop is broken: make hardware safe
-                // now (RIG.md: NaN -> STOP + fmi2Error); a no-op for models.
-                inst.run.model.emergency_stop();
-            }
-        })
+        let (phase, state) = (inst.state.phase(), inst.state);
+        check_real_set(&mut inst.run.model, v, r, x, phase, &state, "Real")
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x| {
         if let Access::Real { set: Some(set), .. } = &v.access {

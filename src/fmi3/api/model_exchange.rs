@@ -127,9 +127,7 @@ pub unsafe fn set_continuous_states<M: FmuModel>(c: Fmi3Instance, x: *const f64,
                 return Err(format!("nContinuousStates = {n}, but {} has {}", M::info().identifier, nx::<M>()));
             }
             let x = input(x, n, "continuousStates")?;
-            if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                return Err(format!("state {} = {} is not finite; nothing set", M::continuous_states()[i], x[i]));
-            }
+            crate::fmu::access::check_states::<M>(x)?;
             inst.run.model.set_continuous_states(x);
             Ok(Fmi3Status::Ok)
         })

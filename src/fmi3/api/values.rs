@@ -4,10 +4,11 @@
 
 use super::*;
 use crate::fmi3::model_description::{event_indicator_vr, time_vr};
-use crate::fmu::access::{check_integer, check_range, check_settable, lookup, wrong_type, Refusal};
+use crate::fmu::access::check_real_set;
+use crate::fmu::access::{check_integer, check_settable, lookup, wrong_type, Refusal};
 use crate::fmu::c_args::c_str;
 use crate::fmu::logging::to_cstring;
-use crate::fmu::variables::{Access, Causality, Variable};
+use crate::fmu::variables::{Access, Variable};
 
 /// Checks the counts and views the arrays.
 ///
@@ -249,17 +250,8 @@ pub unsafe fn set_float64<M: FmuModel>(
     n_values: usize,
 ) -> Fmi3Status {
     let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: f64| {
-        if !matches!(v.access, Access::Real { .. }) {
-            return Err(wrong_type(v, r, "Float64").into());
-        }
-        settable(inst, v, r)?;
-        check_range(v, r, x).inspect_err(|_| {
-            if !x.is_finite() && v.causality == Causality::Input {
-                // A non-finite input means the master's loop is broken: make hardware safe
-                // now (RIG.md: NaN -> STOP + Error); a no-op for models.
-                inst.run.model.emergency_stop();
-            }
-        })
+        let (phase, state) = (inst.state.phase(), inst.state);
+        check_real_set(&mut inst.run.model, v, r, x, phase, &state, "Float64")
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x| {
         if let Access::Real { set: Some(set), .. } = &v.access {
