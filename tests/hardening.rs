@@ -13,7 +13,7 @@ use std::ffi::CString;
 use common::dl::{dangling, null, Fmu, Inst};
 use common::fsm::{expected, St};
 use common::inproc::{callbacks, Sink};
-use common::rss_kib;
+use common::{fds, rss_kib};
 use vtol_fmi::fmi2::ffi::*;
 use vtol_fmi::fmi2::Call;
 
@@ -277,10 +277,6 @@ fn terminate_and_free_repeated_or_out_of_order() {
             }
         }
     }
-}
-
-fn fds() -> usize {
-    std::fs::read_dir("/proc/self/fd").map(|d| d.count()).unwrap_or(0)
 }
 
 #[test]

@@ -3,7 +3,9 @@
 
 pub mod counting;
 pub mod dl;
+pub mod dl3;
 pub mod fsm;
+pub mod fsm3;
 pub mod inproc;
 
 use std::collections::HashMap;
@@ -161,6 +163,11 @@ pub fn check_plant_case(case: &PlantCase, g: &Golden, sim: &[[f64; 3]]) {
             if case.relative { "relative" } else { "absolute" }
         );
     }
+}
+
+/// This process's open file descriptors (the leak checks of the cycle tests).
+pub fn fds() -> usize {
+    std::fs::read_dir("/proc/self/fd").map(|d| d.count()).unwrap_or(0)
 }
 
 /// This process's resident set, KiB (the leak checks of the cycle tests).
