@@ -128,10 +128,19 @@ class Slave:
         for k, v in params.items():
             if isinstance(v, str):
                 v = next(int(i.value) for i in self.declared[k].items if i.name == v)
-            if self.types[k] in ("Integer", "Enumeration"):
-                self.fmu.setInteger([self.vrs[k]], [int(v)])
-            else:
-                self.fmu.setReal([self.vrs[k]], [float(v)])
+            self._set_scalar(k, v)
+
+    def _set_scalar(self, k, v):
+        if self.types[k] in ("Integer", "Enumeration"):
+            self.fmu.setInteger([self.vrs[k]], [int(v)])
+        else:
+            self.fmu.setReal([self.vrs[k]], [float(v)])
+
+    def set_reals(self, names, values):
+        self.fmu.setReal([self.vrs[n] for n in names], [float(v) for v in values])
+
+    def step(self, t, h):
+        self.fmu.doStep(t, h)
 
     def start(self, params, exit=True, start_time=0.0):
         self.fmu.setupExperiment(startTime=start_time)
@@ -147,6 +156,77 @@ class Slave:
         self.fmu.terminate()
         self.fmu.freeInstance()
         restore_default_logger()
+
+
+FMI3 = DIST / "fmi3"
+# Every FMI 3.0 log callback ever made stays alive (ctypes frees a thunk with its last reference).
+_KEEP_FMI3_LOGGERS = []
+
+
+def fmu3_path(name):
+    """A packaged FMI 3.0 FMU; fails (never skips) when it has not been built."""
+    p = FMI3 / f"{name}.fmu"
+    assert p.exists(), f"{p} missing: run `cargo run --release -p fmu-build -- build`"
+    return str(p)
+
+
+class Slave3(Slave):
+    """The same, for the FMI 3.0 FMU: an FMU3Slave (or FMU3Model) with a recorded log."""
+
+    def __init__(self, name="AeroPendulum", interface="cs", instance="fmpy3"):
+        from fmpy.fmi3 import FMU3Model, FMU3Slave
+        path = fmu3_path(name)
+        self.md = read_model_description(path)
+        self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.types = {v.name: v.type for v in self.md.modelVariables}
+        self.declared = {v.name: v.declaredType for v in self.md.modelVariables}
+        self.dir = extract(path)
+        self.messages = []
+
+        def log(env, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        _KEEP_FMI3_LOGGERS.append(log)
+        cls, ident = (FMU3Slave, self.md.coSimulation) if interface == "cs" else (FMU3Model, self.md.modelExchange)
+        self.fmu = cls(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=ident.modelIdentifier,
+                       instanceName=instance)
+        self.fmu.instantiate(loggingOn=True, logMessage=log)
+
+    def _set_scalar(self, k, v):
+        # FMI 3.0: an Enumeration is an Int64, an Integer an Int32, a Real a Float64.
+        if self.types[k] == "Enumeration":
+            self.fmu.setInt64([self.vrs[k]], [int(v)])
+        elif self.types[k] == "Int32":
+            self.fmu.setInt32([self.vrs[k]], [int(v)])
+        else:
+            self.fmu.setFloat64([self.vrs[k]], [float(v)])
+
+    def set_reals(self, names, values):
+        self.fmu.setFloat64([self.vrs[n] for n in names], [float(v) for v in values])
+
+    def step(self, t, h):
+        """fmi3DoStep, which must report no event, no termination, no early return, and t + h."""
+        event, terminate, early, last = self.fmu.doStep(t, h)
+        assert (event, terminate, early) == (False, False, False) and abs(last - (t + h)) <= 1e-12
+
+    def start(self, params, exit=True, start_time=0.0):
+        self.fmu.enterInitializationMode(startTime=start_time)
+        self.set(params)
+        if exit:
+            self.fmu.exitInitializationMode()
+
+    def get(self, names):
+        return self.fmu.getFloat64([self.vrs[n] for n in names])
+
+    def log(self):
+        return "\n".join(m[2] for m in self.messages)
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+SLAVES = {"2": Slave, "3": Slave3}
 
 
 

@@ -6,14 +6,16 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 
-from conftest import Golden, Slave, fmu_path
+from conftest import SLAVES, Golden, Slave, fmu_path
 
 
 
-def test_lqi_matches_ctrl_lqi_csv():
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_lqi_matches_ctrl_lqi_csv(fmi):
+    """Through the FMI 2.0 FMU (FMU2Slave) and the FMI 3.0 one (FMU3Slave)."""
     g = Golden("ctrl_lqi.csv")
     k = [float(x) for x in g.params["K"].split()]
-    s = Slave("LqRviController", "lqi")
+    s = SLAVES[fmi]("LqRviController", instance="lqi")
     T = g.param("T")
     ins = ["theta", "thetadot", "thetaddot", "theta_ref"]
     outs = ["e", "eps", "u_raw", "u"]
@@ -23,11 +25,11 @@ def test_lqi_matches_ctrl_lqi_csv():
     s.start({"controller": "lqi", "gain_source": "explicit", "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
              "k_eps": k[3], "u_max": g.param("umax"), "T": g.param("T")}, exit=False)
     for i, row in enumerate(g.data):
-        s.fmu.setReal([s.vrs[n] for n in ins], [row[g.columns.index(n)] for n in ins])
+        s.set_reals(ins, [row[g.columns.index(n)] for n in ins])
         if i == 0:
             s.fmu.exitInitializationMode()
         else:
-            s.fmu.doStep((i - 1) * T, T)
+            s.step((i - 1) * T, T)
         got.append(s.get(outs))
     s.close()
     got = np.array(got)

@@ -1,8 +1,9 @@
 """The FMI 3.0 FMUs (dist/fmi3/) through fmpy: validation, the XSDs, symbols, FMU3Slave and
-FMU3Model by hand, simulate_fmu, the golden files, and every result against the same model's
-FMI 2.0 FMU (the same declarations and model code behind both front ends).
+FMU3Model by hand, simulate_fmu, and every result against the same model's FMI 2.0 FMU (the
+same declarations and model code behind both front ends). The golden files run through both
+standards in test_plant_fmpy.py and test_controller_fmpy.py (conftest's SLAVES).
 
-Tolerances: the golden files at 1e-12 as in the FMI 2.0 tests; an FMI 3.0 run against its
+Tolerances: an FMI 3.0 run against its
 FMI 2.0 twin bit for bit (same code, same calls); directional derivatives against central
 differences at 1e-6 relative.
 """
@@ -15,78 +16,20 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3LogMessageCallback
+from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from conftest import DIST, FMUS, ROOT, Golden, Slave, fmu_path
+from conftest import FMUS, ROOT, Slave, Slave3, fmu3_path, fmu_path
 
-FMI3 = DIST / "fmi3"
 SCHEMA = pathlib.Path(__import__("fmpy").__file__).parent / "schema" / "fmi3"
-SIMULATION = ["AeroPendulum", "LqRviController", "ScenarioSignals"]
 BUS = ["u", "u_dist", "tau_d", "theta", "thetadot", "thetaddot"]
 KEEP = []
 
 
-def fmu3(name):
-    p = FMI3 / f"{name}.fmu"
-    assert p.exists(), f"{p} missing: run `cargo run --release -p fmu-build -- build`"
-    return str(p)
-
-
-class Slave3:
-    """An FMU3Slave (or FMU3Model) with value references by name and a recorded log."""
-
-    def __init__(self, name="AeroPendulum", interface="cs", instance="fmpy3"):
-        path = fmu3(name)
-        self.md = read_model_description(path)
-        self.vrs = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.types = {v.name: v.type for v in self.md.modelVariables}
-        self.declared = {v.name: v.declaredType for v in self.md.modelVariables}
-        self.dir = extract(path)
-        self.messages = []
-
-        def log(env, status, category, message):
-            self.messages.append((status, category.decode(), message.decode()))
-
-        self.log_cb = log
-        KEEP.append(log)
-        cls, ident = (FMU3Slave, self.md.coSimulation) if interface == "cs" else (FMU3Model, self.md.modelExchange)
-        self.fmu = cls(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=ident.modelIdentifier,
-                       instanceName=instance)
-        self.fmu.instantiate(loggingOn=True, logMessage=log)
-
-    def set(self, params):
-        for k, v in params.items():
-            if isinstance(v, str):
-                v = next(int(i.value) for i in self.declared[k].items if i.name == v)
-            if self.types[k] == "Enumeration":
-                self.fmu.setInt64([self.vrs[k]], [int(v)])
-            elif self.types[k] == "Int32":
-                self.fmu.setInt32([self.vrs[k]], [int(v)])
-            else:
-                self.fmu.setFloat64([self.vrs[k]], [float(v)])
-
-    def start(self, params, exit=True):
-        self.fmu.enterInitializationMode(startTime=0.0)
-        self.set(params)
-        if exit:
-            self.fmu.exitInitializationMode()
-
-    def get(self, names):
-        return self.fmu.getFloat64([self.vrs[n] for n in names])
-
-    def log(self):
-        return "\n".join(m[2] for m in self.messages)
-
-    def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-
-
 @pytest.mark.parametrize("name", FMUS)
 def test_every_fmi3_fmu_validates_in_fmpy_and_against_the_fmi3_xsd(name):
-    assert validate_fmu(fmu3(name)) == []
-    with zipfile.ZipFile(fmu3(name)) as z:
+    assert validate_fmu(fmu3_path(name)) == []
+    with zipfile.ZipFile(fmu3_path(name)) as z:
         xml = z.read("modelDescription.xml")
         names = z.namelist()
     assert f"binaries/x86_64-linux/{name}.so" in names and "terminalsAndIcons/icon.png" in names
@@ -97,7 +40,7 @@ def test_every_fmi3_fmu_validates_in_fmpy_and_against_the_fmi3_xsd(name):
     assert r.returncode == 0, r.stderr
     # The same variables as the FMI 2.0 FMU, under the same value references, plus `time`.
     v2 = {v.name: v.valueReference for v in read_model_description(fmu_path(name)).modelVariables}
-    v3 = {v.name: v.valueReference for v in read_model_description(fmu3(name)).modelVariables}
+    v3 = {v.name: v.valueReference for v in read_model_description(fmu3_path(name)).modelVariables}
     assert {k: v for k, v in v3.items() if k in v2} == v2
     extra = set(v3) - set(v2)
     assert "time" in extra and all(e == "time" or e.startswith("z[") for e in extra), extra
@@ -105,7 +48,7 @@ def test_every_fmi3_fmu_validates_in_fmpy_and_against_the_fmi3_xsd(name):
 
 @pytest.mark.parametrize("name", ["AeroPendulum", "RigAdapter"])
 def test_the_loop_bus_is_one_terminal_on_the_plant_and_on_the_rig(name):
-    with zipfile.ZipFile(fmu3(name)) as z:
+    with zipfile.ZipFile(fmu3_path(name)) as z:
         text = z.read("terminalsAndIcons/terminalsAndIcons.xml")
     path = ROOT / "target" / f"fmi3-{name}-terminals.xml"
     path.write_bytes(text)
@@ -119,13 +62,13 @@ def test_the_loop_bus_is_one_terminal_on_the_plant_and_on_the_rig(name):
     members = [(m.get("memberName"), m.get("variableName")) for m in terminals[0]]
     assert members == [(b, b) for b in BUS]
     # Each member has the same causality on the model and on the rig: one terminal swaps them.
-    causality = {v.name: v.causality for v in read_model_description(fmu3(name)).modelVariables}
+    causality = {v.name: v.causality for v in read_model_description(fmu3_path(name)).modelVariables}
     assert [causality[b] for b in BUS] == ["input"] * 3 + ["output"] * 3
 
 
 @pytest.mark.parametrize("name", FMUS)
 def test_each_binary_exports_the_75_fmi3_functions_and_no_fmi2_one(name):
-    d = extract(fmu3(name))
+    d = extract(fmu3_path(name))
     so = pathlib.Path(d) / "binaries" / "x86_64-linux" / f"{name}.so"
     out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout
     syms = [line.split()[-1] for line in out.splitlines() if " T " in line]
@@ -145,7 +88,7 @@ def test_each_binary_exports_the_75_fmi3_functions_and_no_fmi2_one(name):
 def test_simulate_fmu_co_simulation_equals_the_fmi2_fmu_bit_for_bit(name, start, inputs):
     kw = dict(start_values={**start, **inputs}, stop_time=3.0, step_size=0.002, output_interval=0.01,
               fmi_type="CoSimulation")
-    r3 = simulate_fmu(fmu3(name), **kw)
+    r3 = simulate_fmu(fmu3_path(name), **kw)
     r2 = simulate_fmu(fmu_path(name), **kw)
     assert r3.dtype.names == r2.dtype.names and len(r3) == len(r2) > 100
     for col in r2.dtype.names:
@@ -157,7 +100,7 @@ def test_the_plant_as_fmi3_model_exchange_equals_fmi2_model_exchange(solver):
     kw = dict(start_values={"Kt": 0.20706, "u": 6.0, "gravity": 2, "tau_c": 0.03, "tau_s": 0.05},
               stop_time=3.0, output_interval=0.01, fmi_type="ModelExchange", solver=solver, step_size=0.001,
               output=["theta", "thetadot", "I"])
-    r3 = simulate_fmu(fmu3("AeroPendulum"), **kw)
+    r3 = simulate_fmu(fmu3_path("AeroPendulum"), **kw)
     r2 = simulate_fmu(fmu_path("AeroPendulum"), **kw)
     assert len(r3) == len(r2) > 100
     for col in ["theta", "thetadot", "I"]:
@@ -173,58 +116,13 @@ def test_the_sampled_fmus_as_fmi3_model_exchange_equal_fmi2_model_exchange(name,
     """The controller's ticks and the signals' steps are time events in both standards."""
     kw = dict(start_values=start, stop_time=2.0, output_interval=0.01, fmi_type="ModelExchange", solver="Euler",
               step_size=0.001)
-    r3 = simulate_fmu(fmu3(name), **kw)
+    r3 = simulate_fmu(fmu3_path(name), **kw)
     r2 = simulate_fmu(fmu_path(name), **kw)
     assert r3.dtype.names == r2.dtype.names and len(r3) == len(r2) > 100
     for col in r2.dtype.names:
         assert np.array_equal(r3[col], r2[col]), col
     moving = [c for c in r2.dtype.names if c != "time" and np.ptp(r2[c]) > 0]
     assert moving, "some output changes over the run"
-
-
-@pytest.mark.parametrize("file,params,cols,relative", __import__("test_plant_fmpy").CASES,
-                         ids=[c[0] for c in __import__("test_plant_fmpy").CASES])
-def test_plant_golden_through_fmi3(file, params, cols, relative):
-    g = Golden(file)
-    T = g.param("T")
-    s = Slave3()
-    s.start(params)
-    u = s.vrs["u"]
-    sim = []
-    for k, v in enumerate(g["V"]):
-        sim.append(s.get(cols))
-        s.fmu.setFloat64([u], [v])
-        event, terminate, early, last = s.fmu.doStep(k * T, T)
-        assert (event, terminate, early) == (False, False, False) and last == pytest.approx((k + 1) * T, abs=1e-12)
-    s.close()
-    sim = np.array(sim)
-    names = __import__("test_plant_fmpy").GOLDEN_COLS.get(cols[2], ["theta", "thetadot", "thetaddot"])
-    for j, col in enumerate(names):
-        want = g[col]
-        scale = max(np.abs(want).max(), 1e-300) if relative else 1.0
-        assert np.abs(sim[:, j] - want).max() / scale <= 1e-12, col
-
-
-def test_controller_golden_through_fmi3():
-    g = Golden("ctrl_lqi.csv")
-    k = [float(x) for x in g.params["K"].split()]
-    s = Slave3("LqRviController")
-    T = g.param("T")
-    ins, outs = ["theta", "thetadot", "thetaddot", "theta_ref"], ["e", "eps", "u_raw", "u"]
-    s.start({"controller": "lqi", "gain_source": "explicit", "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
-             "k_eps": k[3], "u_max": g.param("umax"), "T": T}, exit=False)
-    got = []
-    for i, row in enumerate(g.data):
-        s.fmu.setFloat64([s.vrs[n] for n in ins], [row[g.columns.index(n)] for n in ins])
-        if i == 0:
-            s.fmu.exitInitializationMode()
-        else:
-            s.fmu.doStep((i - 1) * T, T)
-        got.append(s.get(outs))
-    s.close()
-    got = np.array(got)
-    for j, col in enumerate(outs):
-        assert np.abs(got[:, j] - g[col]).max() <= 1e-12, col
 
 
 def test_enumerations_go_through_int64_and_time_is_the_independent_variable():
@@ -272,8 +170,8 @@ def test_illegal_calls_and_refused_values_are_errors_that_change_nothing():
 
 
 def test_event_mode_is_refused_where_the_fmu_declares_none():
-    md = read_model_description(fmu3("AeroPendulum"))
-    f = FMU3Slave(guid=md.guid, unzipDirectory=extract(fmu3("AeroPendulum")),
+    md = read_model_description(fmu3_path("AeroPendulum"))
+    f = FMU3Slave(guid=md.guid, unzipDirectory=extract(fmu3_path("AeroPendulum")),
                   modelIdentifier="AeroPendulum", instanceName="ev")
     msgs = []
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import Golden, Slave, fmu_path, item
+from conftest import SLAVES, Golden, Slave, fmu_path, item
 
 CASES = [
     ("plant_zoh_table1.csv", {}, ["theta", "thetadot", "thetaddot"], True),
@@ -21,18 +21,19 @@ CASES = [
 GOLDEN_COLS = {"I": ["theta", "omega", "current"]}
 
 
+@pytest.mark.parametrize("fmi", ["2", "3"])
 @pytest.mark.parametrize("file,params,cols,relative", CASES, ids=[c[0] for c in CASES])
-def test_plant_matches_golden_in_fmpy(file, params, cols, relative):
+def test_plant_matches_golden_in_fmpy(file, params, cols, relative, fmi):
+    """Through the FMI 2.0 FMU (FMU2Slave) and the FMI 3.0 one (FMU3Slave)."""
     g = Golden(file)
     T = g.param("T")
-    s = Slave()
+    s = SLAVES[fmi]()
     s.start(params)
-    u = s.vrs["u"]
     sim = []
     for k, v in enumerate(g["V"]):
         sim.append(s.get(cols))
-        s.fmu.setReal([u], [v])
-        s.fmu.doStep(currentCommunicationPoint=k * T, communicationStepSize=T)
+        s.set_reals(["u"], [v])
+        s.step(k * T, T)
     s.close()
     sim = np.array(sim)
     for j, col in enumerate(GOLDEN_COLS.get(cols[2], ["theta", "thetadot", "thetaddot"])):
