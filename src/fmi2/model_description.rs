@@ -9,7 +9,7 @@ use quick_xml::Writer;
 use crate::fmu::model::FmuModel;
 use crate::fmu::variables::{Access, Causality, Variable};
 use crate::fmu::xml::{
-    initial_unknowns, num, positions, start_text, write_default_experiment, write_log_categories,
+    initial_unknowns, num, positions, start_text, write_default_experiment, write_enum_items, write_log_categories,
     write_unit_definitions, GENERATION_TOOL,
 };
 
@@ -81,18 +81,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
                 w.create_element("TypeDefinitions").write_inner_content(|w| {
                     for e in info.enumerations {
                         w.create_element("SimpleType").with_attribute(("name", e.name)).write_inner_content(|w| {
-                            w.create_element("Enumeration").write_inner_content(|w| {
-                                for (i, item) in e.items.iter().enumerate() {
-                                    w.create_element("Item")
-                                        .with_attributes([
-                                            ("name", item.name),
-                                            ("value", (i + 1).to_string().as_str()),
-                                            ("description", item.description),
-                                        ])
-                                        .write_empty()?;
-                                }
-                                Ok(())
-                            })?;
+                            w.create_element("Enumeration").write_inner_content(|w| write_enum_items(w, e))?;
                             Ok(())
                         })?;
                     }

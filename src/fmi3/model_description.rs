@@ -11,7 +11,7 @@ use quick_xml::Writer;
 use crate::fmu::model::FmuModel;
 use crate::fmu::variables::{Access, Causality, Variable};
 use crate::fmu::xml::{
-    initial_unknowns, num, positions, start_text, write_default_experiment, write_log_categories,
+    initial_unknowns, num, positions, start_text, write_default_experiment, write_enum_items, write_log_categories,
     write_unit_definitions, GENERATION_TOOL,
 };
 
@@ -119,20 +119,9 @@ fn write<M: FmuModel>(token: &str) -> String {
                         w.create_element("Float64Type").with_attributes(attrs).write_empty()?;
                     }
                     for e in info.enumerations {
-                        w.create_element("EnumerationType").with_attribute(("name", e.name)).write_inner_content(
-                            |w| {
-                                for (i, item) in e.items.iter().enumerate() {
-                                    w.create_element("Item")
-                                        .with_attributes([
-                                            ("name", item.name),
-                                            ("value", (i + 1).to_string().as_str()),
-                                            ("description", item.description),
-                                        ])
-                                        .write_empty()?;
-                                }
-                                Ok(())
-                            },
-                        )?;
+                        w.create_element("EnumerationType")
+                            .with_attribute(("name", e.name))
+                            .write_inner_content(|w| write_enum_items(w, e))?;
                     }
                     Ok(())
                 })?;

@@ -131,3 +131,17 @@ pub fn initial_unknowns<M>(vars: &[Variable<M>], has_states: bool) -> Vec<(usize
         })
         .collect()
 }
+
+/// The Items of an Enumeration type, numbered 1, 2, ... (the same element in both standards).
+pub fn write_enum_items<W: std::io::Write>(w: &mut Writer<W>, e: &super::variables::EnumType) -> std::io::Result<()> {
+    for (i, item) in e.items.iter().enumerate() {
+        w.create_element("Item")
+            .with_attributes([
+                ("name", item.name),
+                ("value", (i + 1).to_string().as_str()),
+                ("description", item.description),
+            ])
+            .write_empty()?;
+    }
+    Ok(())
+}
