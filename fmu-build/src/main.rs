@@ -147,9 +147,22 @@ struct RunArgs {
     /// sample of delay, so the Jacobi master).
     #[arg(long, value_enum, default_value = "linear")]
     plant_model: run::presets::PlantModel,
-    /// The rig's serial device (with --plant rig), e.g. the path rig-emulator prints.
+    /// The rig's serial device (with --plant rig), e.g. the path rig-emulator prints; without
+    /// it RigAdapter chooses (RIG_ADAPTER_PORT, else the only Arduino Uno on USB, else
+    /// /dev/ttyACM0) and the run says which port it used.
     #[arg(long)]
     port: Option<String>,
+    /// Pace the model to the wall clock, simulated seconds per second (e.g. 1: as the rig
+    /// runs, to try the live view without hardware). The rig paces itself.
+    #[arg(long, value_parser = parse_factor)]
+    realtime: Option<f64>,
+    /// What to show while it runs: auto is the live view for runs paced in real time on a
+    /// terminal, one status line a second on stderr off a terminal, else a progress bar.
+    #[arg(long, value_enum, default_value = "auto")]
+    view: run::view::ViewChoice,
+    /// Longest wait for the arm to come to rest between two rig runs, s.
+    #[arg(long, default_value_t = 60.0, value_parser = parse_duration)]
+    rest_timeout: f64,
     /// Extra plant start values, NAME=VALUE, repeatable (e.g. arm_delay=0.05 for the emulator).
     #[arg(long = "plant-set", value_parser = parse_assignment)]
     plant_set: Vec<(String, String)>,
@@ -261,6 +274,7 @@ fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOption
         dist,
         fmi: master::Fmi::V2,
         duration: run::DURATION,
+        realtime: None,
     })
 }
 
@@ -358,6 +372,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 dist,
                 fmi: master::Fmi::V2,
                 duration: run::DURATION,
+                realtime: None,
             };
             let out = if out.is_absolute() { out } else { root.join(out) };
             let python = (!no_python).then(|| bench::default_python(&root, python));
@@ -403,6 +418,15 @@ fn parse_duration(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A real-time factor: a positive, finite number of simulated seconds per second.
+fn parse_factor(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(f) if f.is_finite() && f > 0.0 => Ok(f),
+        Ok(f) => Err(format!("{f} is not a positive, finite factor")),
+        Err(e) => Err(format!("'{s}': {e}")),
+    }
+}
+
 fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     use run::presets::Controller;
     use vtol_fmi::scenario::ScenarioId;
@@ -425,8 +449,8 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     let (plant_fmu, plant_strings) = match args.plant {
         PlantChoice::Model => (fmus.join("AeroPendulum.fmu"), vec![]),
         PlantChoice::Rig => {
-            let port = args.port.ok_or("--plant rig needs --port PATH (the rig, or the path rig-emulator prints)")?;
-            (fmus.join("RigAdapter.fmu"), vec![("port".to_string(), port)])
+            // Without --port the FMU's own choice (RIG_ADAPTER_PORT, the Uno on USB); its log says which.
+            (fmus.join("RigAdapter.fmu"), args.port.map(|p| ("port".to_string(), p)).into_iter().collect())
         }
     };
     let opts = run::RunOptions {
@@ -447,8 +471,10 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         dist,
         fmi: args.fmi,
         duration: args.duration,
+        realtime: args.realtime,
     };
-    run::suite::run_suite(&opts, &rel(args.out))
+    let suite = run::suite::SuiteOptions { view: args.view, rest_timeout: args.rest_timeout };
+    run::suite::run_suite(&opts, &suite, &rel(args.out))
 }
 
 fn main() -> ExitCode {

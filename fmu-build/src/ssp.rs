@@ -60,15 +60,27 @@ fn bound<M: FmuModel>(role: Role, params: Vec<(&'static str, f64)>) -> Vec<(Stri
         .collect()
 }
 
-/// The parameter values bound in the SSD: the calibrated preset, LQ-RVI, scenario A, each
-/// for a variable the component's model has (the rig's loop binds none of the model's
-/// plant parameters, and its port is the user's to choose).
+/// The controller each loop binds: LQ-RVI as printed in the model loop (the article's
+/// experiment), LQI in the rig loop (a user's first rig run in a third-party master is the
+/// baseline that works: under a Jacobi master's one-sample delay, LQ-RVI as printed barely
+/// lifts the arm; LQ-RVI is one binding away, `controller.controller`).
+pub fn bound_controller<P: FmuModel>() -> Controller {
+    if P::info().identifier == "RigAdapter" {
+        Controller::Lqi
+    } else {
+        Controller::LqRvi
+    }
+}
+
+/// The parameter values bound in the SSD: the calibrated preset, the loop's controller
+/// (`bound_controller`), scenario A, each for a variable the component's model has (the
+/// rig's loop binds none of the model's plant parameters, and its port is the user's to choose).
 pub fn bound_parameters<P: FmuModel>() -> Vec<(String, f64, bool)> {
     let scenario = Scenario::new(ScenarioId::A);
     let mut out = bound::<ScenarioSignals>(Role::Signals, presets::signal_params(&scenario));
     out.extend(bound::<LqRviController>(
         Role::Controller,
-        presets::controller_params(Preset::Calibrated, Controller::LqRvi, RviForm::Recursive),
+        presets::controller_params(Preset::Calibrated, bound_controller::<P>(), RviForm::Recursive),
     ));
     // The plant's physical parameters only, not the runner's rig filter settings.
     let mut plant = presets::plant_params(Preset::Calibrated, &scenario);

@@ -57,6 +57,10 @@ pub struct EmulatorConfig {
     pub angle_limit_counts: u32,
     /// Faults.
     pub faults: FaultPlan,
+    /// Where to write the trace: every frame received, every change of the pulses and of the
+    /// arm state, `time kind details` with the time in 1/16 us since the emulator started
+    /// (rig-sim's cycle unit at 16 MHz, so one parser reads both traces).
+    pub trace: Option<std::path::PathBuf>,
 }
 
 impl Default for EmulatorConfig {
@@ -68,6 +72,7 @@ impl Default for EmulatorConfig {
             plant,
             angle_limit_counts: 640,
             faults: FaultPlan::default(),
+            trace: None,
         }
     }
 }
@@ -126,12 +131,21 @@ pub fn spawn(config: EmulatorConfig) -> Result<EmulatorHandle, String> {
     let received = Arc::new(Mutex::new(Vec::new()));
     let events = Arc::new(Mutex::new(EmulatorEvents::default()));
     let stop = Arc::new(AtomicBool::new(false));
+    let trace = match &config.trace {
+        Some(p) => {
+            let f = std::fs::File::create(p).map_err(|e| format!("cannot create the trace {}: {e}", p.display()))?;
+            let now = Instant::now();
+            Some(TraceFile { out: std::io::BufWriter::new(f), start: now, flushed: now, line: String::new() })
+        }
+        None => None,
+    };
     let thread = {
         let (received, stop, ev) = (received.clone(), stop.clone(), events.clone());
         std::thread::Builder::new()
             .name("rig-emulator".into())
             .spawn(move || {
                 let mut fw = Firmware::new(config);
+                fw.trace = trace;
                 fw.events = ev;
                 fw.run(master, slave, received, stop)
             })
@@ -140,8 +154,48 @@ pub fn spawn(config: EmulatorConfig) -> Result<EmulatorHandle, String> {
     Ok(EmulatorHandle { path, received, events, stop, thread: Some(thread) })
 }
 
+/// The trace file, flushed every 50 ms (a test that kills the emulator loses little).
+struct TraceFile {
+    out: std::io::BufWriter<std::fs::File>,
+    start: Instant,
+    flushed: Instant,
+    line: String,
+}
+
+impl TraceFile {
+    fn line(&mut self, what: std::fmt::Arguments) {
+        let cycle = self.start.elapsed().as_nanos() * 16 / 1000;
+        let _ = writeln!(self.out, "{cycle} {what}");
+        self.tick();
+    }
+
+    /// Flushes when the last flush is 50 ms old.
+    fn tick(&mut self) {
+        if self.flushed.elapsed() >= Duration::from_millis(50) {
+            let _ = self.out.flush();
+            self.flushed = Instant::now();
+        }
+    }
+
+    fn frame(&mut self, who: &str, f: &Frame) {
+        let mut line = std::mem::take(&mut self.line);
+        line.clear();
+        protocol::describe(f, &mut line);
+        self.line(format_args!("{who} {line}"));
+        self.line = line;
+    }
+}
+
+impl Drop for TraceFile {
+    fn drop(&mut self) {
+        let _ = self.out.flush();
+    }
+}
+
 struct Firmware {
     cfg: EmulatorConfig,
+    trace: Option<TraceFile>,
+    traced_pulses: Option<(u16, u16)>,
     plant: AeroPendulum,
     boot: Instant,
     hello_at: Option<Instant>,
@@ -174,6 +228,8 @@ impl Firmware {
         let angle_limit = cfg.angle_limit_counts;
         Firmware {
             cfg,
+            trace: None,
+            traced_pulses: None,
             plant,
             boot: Instant::now(),
             hello_at: None,
@@ -396,6 +452,9 @@ impl Firmware {
             }
             if !reset_done && self.after(self.cfg.faults.reset_at) {
                 reset_done = true;
+                if let Some(t) = self.trace.as_mut() {
+                    t.line(format_args!("boot"));
+                }
                 silent_until = Some(Instant::now() + Duration::from_millis(1500));
                 self.reboot();
             }
@@ -409,6 +468,9 @@ impl Firmware {
                         match r {
                             Ok(f) => {
                                 // Recorded even while rebooting (what the host sent), handled only when up.
+                                if let Some(t) = self.trace.as_mut() {
+                                    t.frame("host", &f);
+                                }
                                 if let Ok(mut log) = received.lock() {
                                     log.push(f.clone());
                                 }
@@ -433,6 +495,18 @@ impl Firmware {
                 Err(_) => std::thread::sleep(Duration::from_millis(1)),
             }
             self.note_motors(false);
+            if let Some(t) = self.trace.as_mut() {
+                t.tick();
+            }
+            // The pulses the ESCs get: the commanded ones while armed, else the off pulse.
+            let off = self.off();
+            let applied = if self.armed { self.pulses } else { (off, off) };
+            if self.traced_pulses != Some(applied) {
+                self.traced_pulses = Some(applied);
+                if let Some(t) = self.trace.as_mut() {
+                    t.line(format_args!("pulse a={} b={}", applied.0, applied.1));
+                }
+            }
             let now = Instant::now();
             let arming = self.arming_since.is_some();
             if (self.armed || arming) && now.duration_since(self.last_cmd) > self.watchdog {

@@ -139,6 +139,10 @@ static VARS: &[Variable<RigAdapter>] = &[
     bool_param!("auto_arm", auto_arm).describe("Arm the motors at initialisation"),
     real_var!(R, "arm_delay", params.arm_delay).parameter().unit("s").min(0.0).describe("ESC arming time after ARMED"),
     int_param!("max_consecutive_bad", max_consecutive_bad).min(1.0).describe("Consecutive bad frames before a fault"),
+    // Appended last so that every other value reference stays what it was.
+    Variable::integer("stale_steps", |m: &R| m.outputs().stale_steps, None).output(&[]).describe(
+        "Steps whose telemetry sample was older than three periods (within comm_timeout: outputs hold, the step succeeds)",
+    ),
 ];
 
 fn flush(rig: RigLog, log: &mut ModelLog) {

@@ -2,6 +2,7 @@
 //! model behind its FMU, and the rig emulator.
 
 pub mod emulator;
+pub mod exit_guard;
 mod fmu;
 pub mod link;
 pub mod model;

@@ -448,3 +448,38 @@ impl Deframer {
         }
     }
 }
+
+/// One frame as the traces write it (`cmd seq=12 flags=1 a=1000 b=1000`), appended to `s`.
+pub fn describe(f: &Frame, s: &mut String) {
+    use std::fmt::Write as _;
+    let _ = match f {
+        Frame::Hello(h) => write!(
+            s,
+            "hello seq={} watchdog_ms={} tlm_period_us={} angle_limit={} zero={}",
+            h.seq,
+            h.watchdog_ms,
+            h.tlm_period_us,
+            h.angle_limit_counts,
+            h.zero_count.map_or("none".into(), |z| z.to_string())
+        ),
+        Frame::HelloAck(a) => write!(
+            s,
+            "ack seq={} proto={}.{} watchdog_ms={} tlm_period_us={} angle_limit={} cpr={} off={}",
+            a.seq,
+            a.proto_major,
+            a.proto_minor,
+            a.watchdog_ms,
+            a.tlm_period_us,
+            a.angle_limit_counts,
+            a.enc_cpr,
+            a.pulse_off_us
+        ),
+        Frame::Cmd(c) => write!(s, "cmd seq={} flags={} a={} b={}", c.seq, c.flags, c.pulse_a_us, c.pulse_b_us),
+        Frame::Tlm(t) => write!(
+            s,
+            "tlm seq={} t_us={} count={} ack={} status={} rx_err={}",
+            t.seq, t.t_us, t.enc_count, t.ack_seq, t.status, t.rx_err
+        ),
+        other => write!(s, "other {other:?}"),
+    };
+}

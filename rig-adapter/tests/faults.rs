@@ -381,25 +381,28 @@ fn reset_and_free_stop_the_motors_and_close_the_port() {
 }
 
 #[test]
-fn stale_telemetry_warns_and_holds_the_outputs() {
+fn stale_telemetry_is_counted_and_reported_once_not_a_warning() {
     // A 60 ms pause: more than 3 telemetry periods, less than comm_timeout (0.3 s here).
+    // Routine jitter: the outputs hold, every step returns fmi2OK (a master that stops at
+    // fmi2Warning runs on), stale_steps counts the steps, the log reports it once (then at
+    // most every 5 s of simulated time) and the terminate summarises it.
     with_emulator(FaultPlan { stall: Some((0.8, 0.06)), ..Default::default() }, |emu| {
         let rig = rig_for(&emu.path);
         assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
-        let warn = CString::new("logStatusWarning").unwrap();
-        unsafe { api::set_debug_logging::<RigAdapter>(rig.c, 1, 1, [warn.as_ptr()].as_ptr()) };
         let u_vr = vr::<RigAdapter>("u");
-        let mut warned = 0;
         for k in 0..600 {
             assert_eq!(rig.set_real(&[u_vr], &[0.5]), Fmi2Status::Ok);
-            match rig.step(k as f64 * 0.002, 0.002) {
-                Fmi2Status::Ok => {}
-                Fmi2Status::Warning => warned += 1,
-                other => panic!("step {k}: {other:?}: {}", rig.log_text()),
-            }
+            let s = rig.step(k as f64 * 0.002, 0.002);
+            assert_eq!(s, Fmi2Status::Ok, "step {k}: {}", rig.log_text());
         }
-        assert!(warned >= 5, "{warned} warnings: {}", rig.log_text());
-        assert!(rig.log_text().contains("stale telemetry"));
+        let (status, stale) = rig.get_integer(&[vr::<RigAdapter>("stale_steps")]);
+        assert_eq!(status, Fmi2Status::Ok);
+        assert!(stale[0] >= 5, "{} stale steps: {}", stale[0], rig.log_text());
+        let log = rig.log_text();
+        assert_eq!(log.matches("stale telemetry at t = ").count(), 1, "{log}");
+        assert_eq!(rig.terminate(), Fmi2Status::Ok);
+        let log = rig.log_text();
+        assert!(log.contains(&format!("stale telemetry {} times in this run", stale[0])), "{log}");
         drop(rig);
         assert_last_frames_stop(emu);
     });

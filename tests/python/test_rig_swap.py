@@ -42,6 +42,12 @@ def test_rig_ssp_differs_only_in_the_plant_component():
     model_without_plant_bindings = re.sub(r' *<ssv:Parameter name="plant\.[^"]*">\s*<ssv:Real value="[^"]*"/>\s*'
                                           r'</ssv:Parameter>\n', "", model)
     assert model_without_plant_bindings != model
+    # And the controller: the model loop binds LQ-RVI (the article's experiment), the rig loop
+    # LQI (the baseline that works under a Jacobi master on the rig; LQ-RVI one binding away).
+    law = r'(<ssv:Parameter name="controller\.controller">\s*<ssv:Integer value=")(\d+)(")'
+    assert re.search(law, model).group(2) == str(item("LqRviController", "controller", "lqrvi"))
+    assert re.search(law, rig).group(2) == str(item("LqRviController", "controller", "lqi"))
+    rig = re.sub(law, lambda m: m.group(1) + re.search(law, model).group(2) + m.group(3), rig)
     assert (rig.replace("AeroPendulumRigLoop", "AeroPendulumLoop").replace("RigAdapter.fmu", "AeroPendulum.fmu")
             == model_without_plant_bindings)
     assert sorted(f.replace("RigAdapter", "AeroPendulum") for f in rig_files) == model_files

@@ -10,17 +10,24 @@ use fmi_rs::fmi2::log::Logger;
 use fmi_rs::fmi2::types::fmi2Status;
 use fmi_rs::fmi2::{CS, FMU2};
 
-/// The FMUs' messages on stderr, without their event messages: the instances are made with
-/// loggingOn (an FMU logs nothing otherwise, errors included: FMI 2.0 section 2.1.5), and
-/// fmi-rs's importer has no fmi2SetDebugLogging to turn the logEvents category off.
-struct StatusLogger;
+/// The FMUs' messages (to stderr, or to a live view: `super::messages`), without the event
+/// messages of the models: the instances are made with loggingOn (an FMU logs nothing
+/// otherwise, errors included: FMI 2.0 section 2.1.5), and fmi-rs's importer has no
+/// fmi2SetDebugLogging to turn the logEvents category off. The rig adapter's events (the
+/// port it chose, the firmware, the round trip, the stop) are shown: a user at the rig needs them.
+struct StatusLogger {
+    /// Show this FMU's events, prefixed with its identifier.
+    events: Option<String>,
+}
 
 impl Logger for StatusLogger {
     fn log_call(&self, _status: fmi2Status, _message: &str) {}
 
     fn log_message(&self, status: fmi2Status, category: &str, message: &str) {
         if !matches!(status, fmi2Status::Ok | fmi2Status::Pending) {
-            eprintln!("[{status:?}] [{category}] {}", message.trim_end());
+            super::messages::emit(format!("[{status:?}] [{category}] {}", message.trim_end()), true);
+        } else if let Some(who) = &self.events {
+            super::messages::emit(format!("[{who}] {}", message.trim_end()), false);
         }
     }
 }
@@ -69,7 +76,7 @@ impl Archive {
             false,
             true,
             false,
-            Arc::new(StatusLogger),
+            Arc::new(StatusLogger { events: super::shows_events(&self.identifier).then(|| self.identifier.clone()) }),
             !cs.canNotUseMemoryManagementFunctions,
         )
         .map_err(|e| format!("{}: instantiate: {e}", self.identifier))?;
@@ -107,6 +114,11 @@ impl Archive {
             .collect()
     }
 
+    /// Whether a variable is a Boolean (set from a number: 0 is false).
+    fn is_boolean(&self, name: &str) -> bool {
+        self.vrs.get(name).is_some_and(|(_, t)| t == "Boolean")
+    }
+
     /// Whether a variable is an Integer or Enumeration.
     fn is_integer(&self, name: &str) -> bool {
         self.vrs.get(name).is_some_and(|(_, t)| t == "Integer" || t == "Enumeration")
@@ -123,7 +135,7 @@ pub struct Instance<'a> {
 fn check(status: fmi2Status, what: &str, who: &str) -> Result<(), String> {
     match status {
         fmi2Status::Ok | fmi2Status::Warning => Ok(()),
-        other => Err(format!("{who}: {what} returned {other:?} (see the FMU's log above)")),
+        other => Err(super::messages::call_failed(who, what, &format!("{other:?}"))),
     }
 }
 
@@ -153,6 +165,8 @@ impl Instance<'_> {
             let vr = self.vr(name)?;
             let status = if self.archive.is_integer(name) {
                 self.fmu.setInteger(&[vr], &[*value as i32])
+            } else if self.archive.is_boolean(name) {
+                self.fmu.setBoolean(&[vr], &[i32::from(*value != 0.0)])
             } else {
                 self.fmu.setReal(&[vr], &[*value])
             };
@@ -181,6 +195,11 @@ impl Instance<'_> {
         let mut out = [0];
         check(self.fmu.getInteger(&[self.vr(name)?], &mut out), "fmi2GetInteger", &self.name)?;
         Ok(i64::from(out[0]))
+    }
+
+    /// fmi2GetInteger into `out`.
+    pub fn get_integers(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+        check(self.fmu.getInteger(vrs, out), "fmi2GetInteger", &self.name)
     }
 
     /// fmi2DoStep.

@@ -59,12 +59,18 @@ struct Api {
     set_int64: Values<*const i64>,
     get_int64: Values<*mut i64>,
     set_string: Values<*const Fmi3String>,
+    set_boolean: Values<*const Fmi3Boolean>,
     do_step: DoStep,
 }
 
-/// The FMUs' messages on stderr, without their event messages (as the FMI 2.0 importer).
-unsafe extern "C" fn log_to_stderr(_env: *mut c_void, status: c_int, category: Fmi3String, message: Fmi3String) {
-    if status == Fmi3Status::Ok as c_int {
+/// The instance environment of an FMU whose events are shown (see the FMI 2.0 importer).
+static SHOW_EVENTS: u8 = 1;
+
+/// The FMUs' messages (`super::messages`), without the models' event messages (as the FMI
+/// 2.0 importer); `env` is `SHOW_EVENTS` for the rig adapter, whose events are shown.
+unsafe extern "C" fn log_to_stderr(env: *mut c_void, status: c_int, category: Fmi3String, message: Fmi3String) {
+    let show_events = std::ptr::eq(env.cast_const(), std::ptr::from_ref(&SHOW_EVENTS).cast());
+    if status == Fmi3Status::Ok as c_int && !show_events {
         return;
     }
     let text = |p: *const c_char| {
@@ -75,7 +81,11 @@ unsafe extern "C" fn log_to_stderr(_env: *mut c_void, status: c_int, category: F
             unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
         }
     };
-    eprintln!("[status {status}] [{}] {}", text(category), text(message).trim_end());
+    if status == Fmi3Status::Ok as c_int {
+        super::messages::emit(format!("[RigAdapter] {}", text(message).trim_end()), false);
+    } else {
+        super::messages::emit(format!("[status {status}] [{}] {}", text(category), text(message).trim_end()), true);
+    }
 }
 
 /// One packaged FMI 3.0 FMU, unzipped; instances are made from it.
@@ -184,6 +194,7 @@ impl Archive {
             set_int64: sym!(b"fmi3SetInt64"),
             get_int64: sym!(b"fmi3GetInt64"),
             set_string: sym!(b"fmi3SetString"),
+            set_boolean: sym!(b"fmi3SetBoolean"),
             do_step: sym!(b"fmi3DoStep"),
         };
         // resourcePath: an absolute path with a trailing separator (FMI 3.0 section 2.3.1).
@@ -217,7 +228,11 @@ impl Archive {
                 0,
                 std::ptr::null(),
                 0,
-                std::ptr::null_mut(),
+                if super::shows_events(&self.identifier) {
+                    std::ptr::from_ref(&SHOW_EVENTS).cast_mut().cast()
+                } else {
+                    std::ptr::null_mut()
+                },
                 Some(log_to_stderr),
                 None,
             )
@@ -257,7 +272,7 @@ impl Instance<'_> {
     fn check(&self, status: Fmi3Status, what: &str) -> Result<(), String> {
         match status {
             Fmi3Status::Ok | Fmi3Status::Warning => Ok(()),
-            other => Err(format!("{}: {what} returned {other:?} (see the FMU's log above)", self.name)),
+            other => Err(super::messages::call_failed(&self.name, what, &format!("{other:?}"))),
         }
     }
 
@@ -270,13 +285,15 @@ impl Instance<'_> {
         self.check(s, "fmi3EnterInitializationMode")
     }
 
-    /// Sets a start value by the variable's type: Float64, Int32, or an Enumeration (Int64).
+    /// Sets a start value by the variable's type: Float64, Int32, an Enumeration (Int64), or a
+    /// Boolean (0 is false).
     pub fn set_by_type(&self, vr: u32, type_tag: &str, value: f64, what: &str) -> Result<(), String> {
         // SAFETY: a live instance; one value reference and one value.
         let s = unsafe {
             match type_tag {
                 "Int32" => (self.archive.api.set_int32)(self.c, &vr, 1, &(value as i32), 1),
                 "Enumeration" => (self.archive.api.set_int64)(self.c, &vr, 1, &(value as i64), 1),
+                "Boolean" => (self.archive.api.set_boolean)(self.c, &vr, 1, &u8::from(value != 0.0), 1),
                 _ => (self.archive.api.set_float64)(self.c, &vr, 1, &value, 1),
             }
         };
@@ -326,6 +343,13 @@ impl Instance<'_> {
             let s = unsafe { (self.archive.api.get_int32)(self.c, &vr, 1, &mut out, 1) };
             self.check(s, "fmi3GetInt32").map(|_| i64::from(out))
         }
+    }
+
+    /// fmi3GetInt32 into `out`.
+    pub fn get_int32s(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+        // SAFETY: a live instance; the slices hold the counts passed.
+        let s = unsafe { (self.archive.api.get_int32)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+        self.check(s, "fmi3GetInt32")
     }
 
     /// fmi3DoStep; an early return or a request to terminate is an error.

@@ -4,6 +4,13 @@
 
 pub mod fmi2;
 pub mod fmi3;
+pub mod messages;
+
+/// Whether the user sees an FMU's events (status OK messages) beside its problems: the rig
+/// adapter's (the port it chose, the firmware, the round trip, the stop) matter at the rig.
+fn shows_events(identifier: &str) -> bool {
+    identifier == "RigAdapter"
+}
 
 use std::io::Read;
 use std::path::Path;
@@ -170,6 +177,14 @@ impl Instance<'_> {
                 let (vr, tag) = a.var(name).ok_or_else(|| format!("{} has no variable '{name}'", a.identifier()))?;
                 i.get_integer(*vr, tag)
             }
+        }
+    }
+
+    /// Gets Integer (Int32) values into `out`.
+    pub fn get_integers(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+        match self {
+            Instance::V2(i) => i.get_integers(vrs, out),
+            Instance::V3(i, _) => i.get_int32s(vrs, out),
         }
     }
 

@@ -21,14 +21,14 @@ pub enum Master {
     Jacobi,
 }
 
-/// The columns of a recorded run.
-pub const COLUMNS: [&str; 18] = [
+/// The columns every recorded run has, in order; the plant's own recorded outputs
+/// (`PLANT_RECORDED`) follow `thetaddot`.
+pub const BASE_COLUMNS: [&str; 17] = [
     "t",
     "theta_ref",
     "theta",
     "thetadot",
     "thetaddot",
-    "I",
     "u",
     "u_dist",
     "tau_d",
@@ -43,22 +43,64 @@ pub const COLUMNS: [&str; 18] = [
     "thref_ddot",
 ];
 
-/// Column index by name.
-pub fn col(name: &str) -> usize {
-    COLUMNS.iter().position(|c| *c == name).unwrap_or(usize::MAX)
-}
+/// Outputs a plant may have beyond the loop's, recorded when it has them: the model's motor
+/// current, and the rig adapter's diagnostics (so a rig run's CSV has no NaN column and
+/// carries the link's health beside the angle). Real ones first, then Integer ones.
+pub const PLANT_RECORDED: [(&str, bool); 9] = [
+    ("I", false),
+    ("rtt", false),
+    ("sample_age", false),
+    ("u_applied", false),
+    ("late_steps", true),
+    ("stale_steps", true),
+    ("lost_telemetry", true),
+    ("rig_rx_errors", true),
+    ("crc_errors", true),
+];
 
-/// One row per communication point t_k = k h, k = 0..n.
+/// Most columns a row has.
+pub const MAX_COLUMNS: usize = BASE_COLUMNS.len() + PLANT_RECORDED.len() + 1;
+
+/// A recorded run, row after row of `columns` (what `tune` and `study` keep in memory; `run`
+/// streams its rows to disk instead).
+#[derive(Debug, Clone, Default)]
 pub struct Trace {
-    /// The rows.
-    pub rows: Vec<[f64; COLUMNS.len()]>,
+    /// The column names.
+    pub columns: Vec<&'static str>,
+    /// The rows, one after the other.
+    pub data: Vec<f64>,
 }
 
 impl Trace {
-    /// One column.
+    /// An empty trace with these columns.
+    pub fn new(columns: Vec<&'static str>) -> Trace {
+        Trace { columns, data: Vec::new() }
+    }
+
+    /// Rows recorded.
+    pub fn len(&self) -> usize {
+        self.data.len().checked_div(self.columns.len()).unwrap_or(0)
+    }
+
+    /// Whether no row was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// One column (empty if the trace has no such column).
     pub fn column(&self, name: &str) -> Vec<f64> {
-        let i = col(name);
-        self.rows.iter().map(|r| r[i]).collect()
+        let Some(i) = self.columns.iter().position(|c| *c == name) else { return Vec::new() };
+        self.data.chunks_exact(self.columns.len()).map(|r| r[i]).collect()
+    }
+
+    /// The last row.
+    pub fn last(&self) -> Option<&[f64]> {
+        self.data.chunks_exact(self.columns.len()).next_back()
+    }
+
+    /// Appends a row (as many values as columns).
+    pub fn push(&mut self, row: &[f64]) {
+        self.data.extend_from_slice(row);
     }
 }
 
@@ -93,7 +135,12 @@ pub struct Loop<'a> {
     controller: Side<'a>,
     plant: Side<'a>,
     wires: Vec<Wire>,
-    has_current: bool,
+    /// The plant's recorded Real outputs beyond the loop's (read with the loop's outputs).
+    plant_reals: usize,
+    /// The plant's recorded Integer outputs, value references.
+    plant_ints: Vec<u32>,
+    ints: Cell<[i32; PLANT_RECORDED.len()]>,
+    columns: Vec<&'static str>,
 }
 
 fn vrs(inst: &Instance, names: &[&str]) -> Result<Vec<u32>, String> {
@@ -108,10 +155,15 @@ impl<'a> Loop<'a> {
         plant: &'a Instance<'a>,
     ) -> Result<Self, String> {
         let mut plant_names = vec!["theta", "thetadot", "thetaddot"];
-        let has_current = plant.has("I");
-        if has_current {
-            plant_names.push("I");
-        }
+        let present: Vec<(&'static str, bool)> =
+            PLANT_RECORDED.iter().copied().filter(|(name, _)| plant.has(name)).collect();
+        plant_names.extend(present.iter().filter(|(_, int)| !int).map(|(n, _)| *n));
+        let plant_reals = plant_names.len() - 3;
+        let plant_ints = present.iter().filter(|(_, int)| *int).map(|(n, _)| plant.vr(n)).collect::<Result<_, _>>()?;
+        let mut columns: Vec<&'static str> = BASE_COLUMNS[..5].to_vec();
+        columns.extend(present.iter().filter(|(n, _)| *n == "I").map(|(n, _)| *n));
+        columns.extend(&BASE_COLUMNS[5..]);
+        columns.extend(present.iter().filter(|(n, _)| *n != "I").map(|(n, _)| *n));
         let side = |inst: &'a Instance<'a>, names: &[&str]| -> Result<Side<'a>, String> {
             Ok(Side {
                 inst,
@@ -140,7 +192,13 @@ impl<'a> Loop<'a> {
             wires.push(Wire { from: c.from, from_slot, value: Cell::new(0.0) });
         }
         let [signals, controller, plant] = sides;
-        Ok(Loop { signals, controller, plant, wires, has_current })
+        let ints = Cell::new([0; PLANT_RECORDED.len()]);
+        Ok(Loop { signals, controller, plant, wires, plant_reals, plant_ints, ints, columns })
+    }
+
+    /// The columns of this loop's rows: the base columns with the plant's recorded outputs.
+    pub fn columns(&self) -> &[&'static str] {
+        &self.columns
     }
 
     fn side(&self, role: Role) -> &Side<'a> {
@@ -151,12 +209,17 @@ impl<'a> Loop<'a> {
         }
     }
 
-    /// Reads the recorded outputs of `role` (one call).
+    /// Reads the recorded outputs of `role` (one call; the plant's Integer ones in another).
     fn read(&self, role: Role) -> Result<(), String> {
         let s = self.side(role);
         let mut out = s.out.get();
         s.inst.get(&s.out_vrs, &mut out[..s.out_vrs.len()])?;
         s.out.set(out);
+        if role == Role::Plant && !self.plant_ints.is_empty() {
+            let mut ints = self.ints.get();
+            s.inst.get_integers(&self.plant_ints, &mut ints[..self.plant_ints.len()])?;
+            self.ints.set(ints);
+        }
         Ok(())
     }
 
@@ -180,11 +243,33 @@ impl<'a> Loop<'a> {
         s.inst.set(&s.in_vrs, &values[..s.in_vrs.len()])
     }
 
-    /// The recorded row at `t`, from the outputs last read.
-    fn row(&self, t: f64) -> [f64; COLUMNS.len()] {
+    /// The recorded row at `t`, from the outputs last read, into `row` (as many values as
+    /// `columns()`); returns the row.
+    pub fn row<'r>(&self, t: f64, row: &'r mut [f64; MAX_COLUMNS]) -> &'r [f64] {
         let (s, p, c) = (self.signals.out.get(), self.plant.out.get(), self.controller.out.get());
-        let current = if self.has_current { p[3] } else { f64::NAN };
-        [t, s[0], p[0], p[1], p[2], current, c[0], s[1], s[2], s[3], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]]
+        let mut n = 0;
+        let mut put = |v: f64| {
+            row[n] = v;
+            n += 1;
+        };
+        for v in [t, s[0], p[0], p[1], p[2]] {
+            put(v);
+        }
+        // The motor current sits where the loop has always had it (the model's first extra).
+        let has_current = self.columns.get(5) == Some(&"I");
+        if has_current {
+            put(p[3]);
+        }
+        for v in [c[0], s[1], s[2], s[3], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]] {
+            put(v);
+        }
+        for &v in &p[3 + usize::from(has_current)..3 + self.plant_reals] {
+            put(v);
+        }
+        for &v in &self.ints.get()[..self.plant_ints.len()] {
+            put(f64::from(v));
+        }
+        &row[..n]
     }
 
     /// Ends initialisation of the three instances (all in initialisation mode). Gauss-Seidel:
@@ -207,41 +292,42 @@ impl<'a> Loop<'a> {
         }
     }
 
-    /// Runs `n` steps of `h` from t = 0 (after `initialize`) and records n + 1 rows; `on_step`
-    /// sees each k.
-    pub fn run(&self, master: Master, h: f64, n: usize, mut on_step: impl FnMut(usize)) -> Result<Trace, String> {
-        let mut rows = Vec::with_capacity(n + 1);
-        rows.push(self.row(0.0));
-        for k in 0..n {
-            let t = k as f64 * h;
-            match master {
-                Master::GaussSeidel => {
-                    // The plant holds u(t) and the disturbances at t over (t, t + h]; the
-                    // controller's tick at t + h then sees the plant and signals at t + h.
-                    self.deliver(Role::Plant)?;
-                    self.signals.inst.step(t, h)?;
-                    self.plant.inst.step(t, h)?;
-                    self.fetch(Role::Signals)?;
-                    self.fetch(Role::Plant)?;
-                    self.deliver(Role::Controller)?;
-                    self.controller.inst.step(t, h)?;
-                    self.fetch(Role::Controller)?;
-                }
-                Master::Jacobi => {
-                    // Every instance steps with the values of t; then all are read.
-                    self.signals.inst.step(t, h)?;
-                    self.deliver(Role::Controller)?;
-                    self.controller.inst.step(t, h)?;
-                    self.deliver(Role::Plant)?;
-                    self.plant.inst.step(t, h)?;
-                    for role in [Role::Signals, Role::Plant, Role::Controller] {
-                        self.fetch(role)?;
-                    }
+    /// One communication step from t = k h to (k + 1) h (after `initialize`); the outputs at
+    /// (k + 1) h are read, so `row` then gives the row of (k + 1) h.
+    pub fn step(&self, master: Master, k: usize, h: f64) -> Result<(), String> {
+        let t = k as f64 * h;
+        match master {
+            Master::GaussSeidel => {
+                // The plant holds u(t) and the disturbances at t over (t, t + h]; the
+                // controller's tick at t + h then sees the plant and signals at t + h.
+                self.deliver(Role::Plant)?;
+                self.signals.inst.step(t, h)?;
+                self.plant.inst.step(t, h)?;
+                self.fetch(Role::Signals)?;
+                self.fetch(Role::Plant)?;
+                self.deliver(Role::Controller)?;
+                self.controller.inst.step(t, h)?;
+                self.fetch(Role::Controller)?;
+            }
+            Master::Jacobi => {
+                // Every instance steps with the values of t; then all are read.
+                self.signals.inst.step(t, h)?;
+                self.deliver(Role::Controller)?;
+                self.controller.inst.step(t, h)?;
+                self.deliver(Role::Plant)?;
+                self.plant.inst.step(t, h)?;
+                for role in [Role::Signals, Role::Plant, Role::Controller] {
+                    self.fetch(role)?;
                 }
             }
-            rows.push(self.row((k + 1) as f64 * h));
-            on_step(k);
         }
-        Ok(Trace { rows })
+        Ok(())
+    }
+
+    /// Terminates the three instances (RigAdapter stops the motors and verifies it).
+    pub fn terminate(&self) {
+        for inst in [self.plant.inst, self.controller.inst, self.signals.inst] {
+            inst.terminate();
+        }
     }
 }

@@ -2,20 +2,28 @@
 
 pub mod article;
 pub mod cosim;
+pub mod live;
 pub mod output;
 pub mod plot;
 pub mod presets;
+pub mod record;
 pub mod report;
+pub mod rest;
+pub mod stop;
 pub mod suite;
+pub mod view;
 
 use std::path::PathBuf;
+
+use std::time::{Duration, Instant};
 
 use vtol_fmi::metrics::{compute, Metrics, Samples};
 use vtol_fmi::scenario::{Scenario, ScenarioId};
 
-use crate::master::{Archive, Fmi};
-use cosim::{Loop, Master, Trace};
+use crate::master::{Archive, Fmi, Instance};
+use cosim::{Loop, Master, Trace, MAX_COLUMNS};
 use presets::{Controller, Preset, RviForm};
+use record::{Recorder, RowSink};
 
 /// Communication step = controller sample time, s.
 pub const STEP: f64 = 0.002;
@@ -55,6 +63,9 @@ pub struct RunOptions {
     pub fmi: Fmi,
     /// Length of each run, s.
     pub duration: f64,
+    /// Pace the master to the wall clock at this many simulated seconds per second (the
+    /// model runs as the rig would; the rig adapter paces itself). None: as fast as it goes.
+    pub realtime: Option<f64>,
 }
 
 impl RunOptions {
@@ -70,16 +81,39 @@ impl RunOptions {
     }
 }
 
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum End {
+    /// Every step ran.
+    Complete,
+    /// Cut short at `t` (the last row recorded) by a stop request or a failure: `why` says
+    /// which, with the simulated time and the step.
+    Stopped {
+        /// Simulated time of the last recorded row, s.
+        t: f64,
+        /// Steps completed.
+        steps: usize,
+        /// What stopped it.
+        why: String,
+        /// A stop request (signal or key), not a failure.
+        requested: bool,
+    },
+}
+
 /// One scenario and controller.
 pub struct RunResult {
     /// Which scenario.
     pub scenario: ScenarioId,
     /// Which controller.
     pub controller: Controller,
-    /// Every signal.
+    /// Every signal (`run`: a thinned copy, for the plot).
     pub trace: Trace,
-    /// Metrics over t_k, k = 0..n-1.
+    /// Metrics over t_k, k = 0..n-1 (of the rows recorded, when the run was cut short).
     pub metrics: Metrics,
+    /// How it ended.
+    pub end: End,
+    /// max and RMS |theta - theta_model| (rig runs, with the model run beside them).
+    pub vs_model: Option<record::VsModel>,
 }
 
 /// The FMUs a run loads, unzipped once.
@@ -87,33 +121,53 @@ pub struct Archives {
     signals: Archive,
     controller: Archive,
     plant: Archive,
+    /// The model plant, for the model run beside a rig run.
+    model: Option<Archive>,
 }
 
 impl Archives {
     /// Opens the packaged FMUs.
     pub fn open(opts: &RunOptions) -> Result<Archives, String> {
+        let dir = opts.fmi.dir(&opts.dist);
+        let model = if opts.source() == "rig" { Some(Archive::open(&dir.join("AeroPendulum.fmu"))?) } else { None };
         Ok(Archives {
-            signals: Archive::open(&opts.fmi.dir(&opts.dist).join("ScenarioSignals.fmu"))?,
-            controller: Archive::open(&opts.fmi.dir(&opts.dist).join("LqRviController.fmu"))?,
+            signals: Archive::open(&dir.join("ScenarioSignals.fmu"))?,
+            controller: Archive::open(&dir.join("LqRviController.fmu"))?,
             plant: Archive::open(&opts.plant_fmu)?,
+            model,
         })
+    }
+
+    /// The rig adapter (when the plant is the rig).
+    pub fn rig(&self) -> Option<&Archive> {
+        self.model.as_ref().map(|_| &self.plant)
     }
 }
 
-/// Runs one scenario with one controller.
-pub fn run_one(
-    archives: &Archives,
+/// The three instances of one run, in initialisation mode with their start values.
+struct Instances<'a> {
+    signals: Instance<'a>,
+    ctrl: Instance<'a>,
+    plant: Instance<'a>,
+}
+
+/// Instantiates signals, controller and `plant` for one run and sets their start values
+/// (`rig_values`: the plant's extra and string values, which only the rig's own run takes).
+fn instances<'a>(
+    archives: &'a Archives,
+    plant: &'a Archive,
     opts: &RunOptions,
     id: ScenarioId,
     controller: Controller,
-    on_step: impl FnMut(usize),
-) -> Result<RunResult, String> {
+    tag: &str,
+    rig_values: bool,
+) -> Result<Instances<'a>, String> {
     let scenario = Scenario::new(id);
-    let name = format!("{}_{}", id.letter(), controller.name());
+    let name = format!("{}_{}{tag}", id.letter(), controller.name());
     let signals = archives.signals.instantiate(&format!("signals_{name}"))?;
     let ctrl = archives.controller.instantiate(&format!("controller_{name}"))?;
-    let plant = archives.plant.instantiate(&format!("plant_{name}"))?;
-    let n = (opts.duration / STEP).round() as usize;
+    let plant = plant.instantiate(&format!("plant_{name}"))?;
+    let n = steps(opts.duration);
     let stop = Some(n as f64 * STEP);
     // Every instance enters initialisation mode with its start values; the loop then
     // resolves the initial values and ends initialisation (Loop::initialize).
@@ -126,19 +180,193 @@ pub fn run_one(
     let mut plant_params = presets::plant_params(opts.preset, &scenario);
     plant_params.extend(opts.plant_model.plant_params());
     plant_params.retain(|(name, _)| plant.has(name));
-    let extra: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    plant_params.extend(extra);
-    let strings: Vec<(&str, &str)> = opts.plant_strings.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+    let mut strings: Vec<(&str, &str)> = vec![];
+    if rig_values {
+        plant_params.extend(opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)));
+        strings.extend(opts.plant_strings.iter().map(|(k, v)| (k.as_str(), v.as_str())));
+    }
     plant.enter(0.0, stop, &plant_params, &strings)?;
-    let closed_loop = Loop::new(&signals, &ctrl, &plant)?;
+    Ok(Instances { signals, ctrl, plant })
+}
+
+/// Steps in a run of `duration` seconds.
+pub fn steps(duration: f64) -> usize {
+    (duration / STEP).round() as usize
+}
+
+/// Runs one scenario with one controller, every row kept in memory (`tune`, `study`).
+pub fn run_one(
+    archives: &Archives,
+    opts: &RunOptions,
+    id: ScenarioId,
+    controller: Controller,
+    on_step: impl FnMut(usize),
+) -> Result<RunResult, String> {
+    let scenario = Scenario::new(id);
+    let i = instances(archives, &archives.plant, opts, id, controller, "", true)?;
+    let closed_loop = Loop::new(&i.signals, &i.ctrl, &i.plant)?;
     let master = opts.plant_model.master(opts.master);
+    let n = steps(opts.duration);
+    let mut trace = Trace::new(closed_loop.columns().to_vec());
+    trace.data.reserve((n + 1) * trace.columns.len());
     closed_loop.initialize(master)?;
-    let trace = closed_loop.run(master, STEP, n, on_step)?;
-    for inst in [&signals, &ctrl, &plant] {
-        inst.terminate();
+    let mut on_step = on_step;
+    let result = drive(&closed_loop, None, master, n, &mut trace, None, &mut on_step);
+    closed_loop.terminate();
+    if let End::Stopped { why, .. } = result {
+        return Err(why);
     }
     let cols = ["t", "theta_ref", "theta", "u"].map(|c| trace.column(c));
     let samples = Samples { t: &cols[0][..n], r: &cols[1][..n], theta: &cols[2][..n], u: &cols[3][..n] };
     let metrics = compute(&samples, &scenario.events());
-    Ok(RunResult { scenario: id, controller, trace, metrics })
+    Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None })
+}
+
+/// The columns of a rig run beside which the model runs: theta_model after theta's.
+fn with_model_column(columns: &[&'static str]) -> Vec<&'static str> {
+    let mut c = columns.to_vec();
+    let at = c.iter().position(|n| *n == "thref_ddot").map_or(c.len(), |i| i + 1);
+    c.insert(at, "theta_model");
+    c
+}
+
+/// Runs one scenario with one controller into `csv` as the rows come (`fmu-build run`): a
+/// stop request or a failure ends the run with every row so far kept; the model runs beside
+/// a rig run (its theta in the theta_model column). `on_row` sees each row and the run's status.
+pub fn run_recorded(
+    archives: &Archives,
+    opts: &RunOptions,
+    id: ScenarioId,
+    controller: Controller,
+    csv: &std::path::Path,
+    on_row: &mut dyn FnMut(&Recorder),
+) -> Result<RunResult, String> {
+    let scenario = Scenario::new(id);
+    let master = opts.plant_model.master(opts.master);
+    let n = steps(opts.duration);
+    // The model first: nothing on the rig has moved if it cannot start.
+    let shadow = match &archives.model {
+        Some(model) => Some(instances(archives, model, opts, id, controller, "_model", false)?),
+        None => None,
+    };
+    let shadow_loop = match &shadow {
+        Some(s) => Some(Loop::new(&s.signals, &s.ctrl, &s.plant)?),
+        None => None,
+    };
+    if let Some(l) = &shadow_loop {
+        l.initialize(master)?;
+    }
+    let i = instances(archives, &archives.plant, opts, id, controller, "", true)?;
+    let closed_loop = Loop::new(&i.signals, &i.ctrl, &i.plant)?;
+    let columns =
+        if shadow_loop.is_some() { with_model_column(closed_loop.columns()) } else { closed_loop.columns().to_vec() };
+    let mut recorder = Recorder::create(csv, &columns, &scenario.events())?;
+    let end = match closed_loop.initialize(master) {
+        Ok(()) => {
+            let mut sink = Observed { recorder: &mut recorder, on_row };
+            drive(&closed_loop, shadow_loop.as_ref(), master, n, &mut sink, opts.realtime, &mut |_| {})
+        }
+        Err(why) => End::Stopped {
+            t: 0.0,
+            steps: 0,
+            why: format!("initialisation failed, nothing was recorded: {why}"),
+            requested: false,
+        },
+    };
+    closed_loop.terminate();
+    if let Some(l) = &shadow_loop {
+        l.terminate();
+    }
+    recorder.finish()?;
+    Ok(RunResult {
+        scenario: id,
+        controller,
+        metrics: recorder.metrics(),
+        trace: std::mem::take(&mut recorder.plot.trace),
+        end,
+        vs_model: recorder.vs_model,
+    })
+}
+
+/// A recorder whose every row is also shown.
+struct Observed<'a, 'b> {
+    recorder: &'a mut Recorder,
+    on_row: &'b mut dyn FnMut(&Recorder),
+}
+
+impl RowSink for Observed<'_, '_> {
+    fn push(&mut self, row: &[f64]) -> Result<(), String> {
+        self.recorder.push(row)?;
+        (self.on_row)(self.recorder);
+        Ok(())
+    }
+}
+
+/// Steps `closed_loop` (and the model loop beside it, whose theta goes into the row after
+/// the loop's columns' thref_ddot) for `n` steps from t = 0, every row into `sink`, until a
+/// stop request, a failure or the end. `realtime`: paced to the wall clock at that factor.
+fn drive(
+    closed_loop: &Loop,
+    shadow: Option<&Loop>,
+    master: Master,
+    n: usize,
+    sink: &mut dyn RowSink,
+    realtime: Option<f64>,
+    on_step: &mut dyn FnMut(usize),
+) -> End {
+    let mut row = [0.0; MAX_COLUMNS];
+    let mut model_row = [0.0; MAX_COLUMNS];
+    let mut merged = [0.0; MAX_COLUMNS];
+    let model_at = closed_loop.columns().iter().position(|c| *c == "thref_ddot").map_or(0, |i| i + 1);
+    let theta_at = closed_loop.columns().iter().position(|c| *c == "theta").unwrap_or(2);
+    let mut shadow_ok = shadow.is_some();
+    let started = Instant::now();
+    let mut push = |t: f64, k: usize, shadow_ok: bool| -> Result<(), String> {
+        let r = closed_loop.row(t, &mut row);
+        match shadow {
+            Some(s) => {
+                let theta_model = if shadow_ok { s.row(t, &mut model_row)[theta_at] } else { f64::NAN };
+                merged[..model_at].copy_from_slice(&r[..model_at]);
+                merged[model_at] = theta_model;
+                merged[model_at + 1..=r.len()].copy_from_slice(&r[model_at..]);
+                sink.push(&merged[..=r.len()])
+            }
+            None => sink.push(r),
+        }
+        .map_err(|e| format!("recording the row of step {k}: {e}"))
+    };
+    let stopped =
+        |k: usize, why: String, requested: bool| End::Stopped { t: k as f64 * STEP, steps: k, why, requested };
+    if let Err(e) = push(0.0, 0, shadow_ok) {
+        return stopped(0, e, false);
+    }
+    for k in 0..n {
+        if let Some(by) = stop::requested() {
+            let t = k as f64 * STEP;
+            return stopped(k, format!("stopped at t = {t:.3} s (step {k} of {n}) by {}", by.name()), true);
+        }
+        if let Err(e) = closed_loop.step(master, k, STEP) {
+            let t = k as f64 * STEP;
+            let why = format!("step {} of {n} (t = {t:.3} -> {:.3} s) failed: {e}", k + 1, t + STEP);
+            return stopped(k, why, false);
+        }
+        if let Some(s) = shadow.filter(|_| shadow_ok) {
+            if let Err(e) = s.step(master, k, STEP) {
+                crate::master::messages::emit(format!("the model run beside the rig stopped: {e}"), true);
+                shadow_ok = false;
+            }
+        }
+        if let Some(factor) = realtime {
+            let due = started + Duration::from_secs_f64((k + 1) as f64 * STEP / factor);
+            let now = Instant::now();
+            if due > now {
+                std::thread::sleep(due - now);
+            }
+        }
+        if let Err(e) = push((k + 1) as f64 * STEP, k + 1, shadow_ok) {
+            return stopped(k + 1, e, false);
+        }
+        on_step(k);
+    }
+    End::Complete
 }

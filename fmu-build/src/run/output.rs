@@ -1,14 +1,11 @@
 //! What a run writes: the Table 2 style tables, per-scenario CSVs, metrics.json.
 
 use std::collections::BTreeMap;
-use std::fs;
-use std::path::Path;
 
 use vtol_fmi::metrics::Metrics;
 use vtol_fmi::scenario::ScenarioId;
 
 use super::article::{improvement, metrics_of, table2, Metric};
-use super::cosim::COLUMNS;
 use super::presets::Controller;
 use super::RunResult;
 
@@ -99,29 +96,56 @@ pub fn table(results: &[RunResult], id: ScenarioId, header: &str, source: &str) 
             row.paper_improvement().map_or("-".into(), |v| format!("{v:.1}")),
         ));
     }
+    for r in results.iter().filter(|r| r.scenario == id) {
+        out.push_str(&notes(r));
+    }
     out
 }
 
-/// Writes `<dir>/<controller>.csv` with every recorded signal.
-pub fn write_csv(dir: &Path, result: &RunResult) -> Result<(), String> {
-    fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let path = dir.join(format!("{}.csv", result.controller.name()));
-    let err = |e: csv::Error| format!("{}: {e}", path.display());
-    let mut w = csv::Writer::from_path(&path).map_err(err)?;
-    w.write_record(COLUMNS).map_err(err)?;
-    for row in &result.trace.rows {
-        w.write_record(row.iter().map(|v| format!("{v}"))).map_err(err)?;
+/// What a run's table and report add below its rows: a partial run's end, a rig run's
+/// distance from the model run.
+pub fn notes(r: &RunResult) -> String {
+    let mut out = String::new();
+    if let super::End::Stopped { t, why, .. } = &r.end {
+        out.push_str(&format!(
+            "{} is PARTIAL: its metrics cover t = 0 to {t:.3} s only ({why})\n",
+            super::plot::label(r.controller)
+        ));
     }
-    w.flush().map_err(|e| format!("{}: {e}", path.display()))
+    if let Some(vs) = &r.vs_model {
+        out.push_str(&format!(
+            "{} on the rig against the model run of the same scenario and controller: max |theta_rig - theta_model| \
+             = {:.4} rad ({:.2} deg), RMS {:.4} rad ({:.2} deg) over {} rows\n",
+            super::plot::label(r.controller),
+            vs.max,
+            vs.max.to_degrees(),
+            vs.rms(),
+            vs.rms().to_degrees(),
+            vs.n
+        ));
+    }
+    out
 }
 
-/// metrics.json: {scenario: {controller: {metric: value}}}, null where not settled.
+/// metrics.json: {scenario: {controller: {metric: value}}}, null where not settled; a run
+/// cut short also has `"partial": true`, `"t_end"` (s) and `"stopped"` (why), and a rig run
+/// `theta_vs_model_max` and `theta_vs_model_rms` (rad).
 pub fn metrics_json(results: &[RunResult]) -> String {
-    let mut all: BTreeMap<&str, BTreeMap<&str, BTreeMap<&str, Option<f64>>>> = BTreeMap::new();
+    use serde_json::{json, Map, Value};
+    let mut all: BTreeMap<&str, BTreeMap<&str, Map<String, Value>>> = BTreeMap::new();
     for r in results {
         let entry = all.entry(r.scenario.letter()).or_default().entry(r.controller.name()).or_default();
         for metric in metrics_of(r.scenario) {
-            entry.insert(metric.key(), value(&r.metrics, metric));
+            entry.insert(metric.key().to_string(), json!(value(&r.metrics, metric)));
+        }
+        if let super::End::Stopped { t, why, .. } = &r.end {
+            entry.insert("partial".into(), json!(true));
+            entry.insert("t_end".into(), json!(t));
+            entry.insert("stopped".into(), json!(why));
+        }
+        if let Some(vs) = &r.vs_model {
+            entry.insert("theta_vs_model_max".into(), json!(vs.max));
+            entry.insert("theta_vs_model_rms".into(), json!(vs.rms()));
         }
     }
     serde_json::to_string_pretty(&all).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))

@@ -27,7 +27,8 @@ fn colour(c: Controller) -> RGBColor {
     }
 }
 
-fn label(c: Controller) -> &'static str {
+/// The controller as the tables and plots name it.
+pub fn label(c: Controller) -> &'static str {
     match c {
         Controller::Lqi => "LQI",
         Controller::LqRvi => "LQ-RVI",
@@ -52,12 +53,22 @@ pub fn plot(path: &Path, title: &str, runs: &[&RunResult]) -> Result<(), String>
             runs.iter().map(|r| (r.controller, xy(&r.trace, col, scale))).collect();
         let mut all: Vec<f64> = series.iter().flat_map(|(_, s)| s.iter().map(|p| p.1)).collect();
         let reference = runs.first().map(|r| xy(&r.trace, "theta_ref", scale)).filter(|_| col == "theta");
+        // A rig run's model twin (the same scenario and controller on the model, stepped beside it).
+        let models: Vec<(Controller, Vec<(f64, f64)>)> = if col == "theta" {
+            runs.iter()
+                .map(|r| (r.controller, xy(&r.trace, "theta_model", scale)))
+                .filter(|(_, s)| !s.is_empty())
+                .collect()
+        } else {
+            vec![]
+        };
+        all.extend(models.iter().flat_map(|(_, s)| s.iter().map(|p| p.1)));
         if let Some(r) = &reference {
             all.extend(r.iter().map(|p| p.1));
         }
         let (lo, hi) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
         let pad = ((hi - lo) * 0.05).max(1e-3);
-        let t_end = runs.first().and_then(|r| r.trace.rows.last()).map_or(1.0, |r| r[0]);
+        let t_end = runs.iter().filter_map(|r| r.trace.last()).map(|r| r[0]).fold(0.0, f64::max).max(1e-3);
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .x_label_area_size(35)
@@ -71,6 +82,14 @@ pub fn plot(path: &Path, title: &str, runs: &[&RunResult]) -> Result<(), String>
                 .map_err(|e| err(&e))?
                 .label("reference")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        }
+        for (c, s) in models {
+            let colour = colour(c).mix(0.45);
+            chart
+                .draw_series(LineSeries::new(s, colour.stroke_width(1)))
+                .map_err(|e| err(&e))?
+                .label(format!("{} model", label(c)))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1)));
         }
         for (c, s) in series {
             let colour = colour(c);

@@ -83,6 +83,13 @@ pub fn report(
             );
         }
         let _ = writeln!(md);
+        for r in results.iter().filter(|r| r.scenario == id) {
+            let notes = super::output::notes(r);
+            if !notes.is_empty() {
+                let _ = writeln!(md, "{}", notes.lines().map(|l| format!("- {l}")).collect::<Vec<_>>().join("\n"));
+                let _ = writeln!(md);
+            }
+        }
     }
     let _ = writeln!(md, "## Summary\n");
     let _ = writeln!(

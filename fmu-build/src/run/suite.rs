@@ -5,7 +5,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use super::cosim::Master;
-use super::{output, plot, report, run_one, Archives, RunOptions, RunResult};
+use super::record::Recorder;
+use super::view::{self, ViewChoice};
+use super::{output, plot, report, run_recorded, Archives, End, RunOptions, RunResult};
 
 /// Why simulation and hardware differ (SPEC.md sections 2-5), appended to the report.
 pub const KNOWN_REASONS: &str = "## Why rows differ from the article\n\n\
@@ -66,53 +68,102 @@ fn study_link(out: &Path) -> String {
     )
 }
 
-/// Runs every combination, prints the tables, writes CSVs, plots, metrics.json, report.md.
-pub fn run_suite(opts: &RunOptions, out: &Path) -> Result<(), String> {
+/// How the suite runs: the view, the wait for rest between rig runs.
+pub struct SuiteOptions {
+    /// What the user sees.
+    pub view: ViewChoice,
+    /// Longest wait for the arm to come to rest between two rig runs, s.
+    pub rest_timeout: f64,
+}
+
+impl SuiteOptions {
+    /// A progress bar, the default rest timeout (the tuner's comparison runs).
+    pub fn quiet() -> SuiteOptions {
+        SuiteOptions { view: ViewChoice::Bar, rest_timeout: 60.0 }
+    }
+}
+
+/// Runs every combination, prints the tables, writes CSVs (as the runs go), plots,
+/// metrics.json and report.md. A stop request or a failure ends the suite: what was recorded
+/// is written with the partial run marked, and the error says what stopped it and when.
+pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<(), String> {
     let started = Instant::now();
+    super::stop::install()?;
     let archives = Archives::open(opts)?;
+    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let rig = opts.source() == "rig";
+    let paced = rig || opts.realtime.is_some();
+    let mut view = view::make(suite.view, paced, rig)?;
     let mut results: Vec<RunResult> = Vec::new();
     let total = opts.scenarios.len() * opts.controllers.len();
-    let bar = indicatif::ProgressBar::new(total as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} runs {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    for &id in &opts.scenarios {
+    let n = super::steps(opts.duration);
+    let mut failure: Option<String> = None;
+    'runs: for &id in &opts.scenarios {
         for &c in &opts.controllers {
-            bar.set_message(format!("{} {}", id.letter(), c.name()));
-            results.push(run_one(&archives, opts, id, c, |_| {})?);
-            bar.inc(1);
+            let label = format!("{} {}", id.letter(), c.name());
+            if let (Some(rig), false) = (archives.rig(), results.is_empty()) {
+                let mut show = |w: f64, th: f64, rate: f64| view.resting(w, th, rate);
+                if let Err(e) = super::rest::wait(rig, opts, suite.rest_timeout, &mut show) {
+                    failure = Some(format!("before {label}: {e}"));
+                    break 'runs;
+                }
+            }
+            view.run_started(&label, n, results.len(), total);
+            let csv = out.join(id.letter()).join(format!("{}.csv", c.name()));
+            let mut on_row = |rec: &Recorder| view.row(rec);
+            let r = match run_recorded(&archives, opts, id, c, &csv, &mut on_row) {
+                Ok(r) => r,
+                Err(e) => {
+                    failure = Some(format!("{label}: {e}"));
+                    break 'runs;
+                }
+            };
+            let stopped = match &r.end {
+                End::Complete => None,
+                End::Stopped { why, .. } => Some(format!("{label}: {why}")),
+            };
+            view.run_ended(stopped.as_deref());
+            results.push(r);
+            if stopped.is_some() {
+                failure = stopped;
+                break 'runs;
+            }
         }
     }
-    bar.finish_and_clear();
+    view.close();
+    drop(view);
     let simulated = started.elapsed();
     let header = header(opts);
-    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    for &id in &opts.scenarios {
+    let ran: Vec<_> = opts.scenarios.iter().copied().filter(|id| results.iter().any(|r| r.scenario == *id)).collect();
+    for &id in &ran {
         println!("{}", output::table(&results, id, &header, opts.source()));
-        let dir = out.join(id.letter());
-        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id).collect();
-        for r in &runs {
-            output::write_csv(&dir, r)?;
-        }
+        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id && !r.trace.is_empty()).collect();
         let title = format!("Scenario {}: {} ({}, {:?})", id.letter(), id.what(), opts.preset.name(), opts.rvi_form);
-        plot::plot(&dir.join("plot.png"), &title, &runs)?;
+        plot::plot(&out.join(id.letter()).join("plot.png"), &title, &runs)?;
     }
     let write = |name: &str, text: String| {
         let p = out.join(name);
         fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
     };
     write("metrics.json", output::metrics_json(&results))?;
-    let mut md = report::report(&results, &header, &opts.scenarios, KNOWN_REASONS, opts.source());
+    let mut md = report::report(&results, &header, &ran, KNOWN_REASONS, opts.source());
     md.push_str(&study_link(out));
     write("report.md", md)?;
+    let runs = results.len();
     println!(
-        "{} runs of {} s at 500 Hz simulated in {:.2} s (all outputs written in {:.2} s) -> {}",
-        results.len(),
+        "{runs} {} of {} s at 500 Hz {} in {:.2} s (all outputs written in {:.2} s) -> {}",
+        if runs == 1 { "run" } else { "runs" },
         opts.duration,
+        if rig { "on the rig" } else { "simulated" },
         simulated.as_secs_f64(),
         started.elapsed().as_secs_f64(),
         out.display()
     );
-    Ok(())
+    match failure {
+        None => Ok(()),
+        Some(why) => Err(format!(
+            "{why}; every row recorded so far is in {} (the partial run is marked in metrics.json and report.md)",
+            out.display()
+        )),
+    }
 }

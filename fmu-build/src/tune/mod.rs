@@ -126,7 +126,7 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         };
         println!("\nA-F (60 s each), the LQI column and the LQ-RVI column: {label}\n");
         write(&out.join("compare.md"), &format!("Columns: {label}.\n"))?;
-        crate::run::suite::run_suite(&opts, &out.join("compare"))?;
+        crate::run::suite::run_suite(&opts, &crate::run::suite::SuiteOptions::quiet(), &out.join("compare"))?;
     }
     Ok(())
 }

@@ -2,9 +2,11 @@
 //! direction, and the trace of the frames each side actually received.
 
 use std::fmt::Write as _;
+
+use rig_adapter::protocol::describe;
 use std::io::Write;
 
-use rig_adapter::protocol::{Deframer, Frame};
+use rig_adapter::protocol::Deframer;
 
 /// Per-byte fault probabilities of one direction.
 #[derive(Debug, Clone, Copy, Default)]
@@ -55,39 +57,6 @@ pub struct Trace {
     host: Deframer,
     rig: Deframer,
     line: String,
-}
-
-fn describe(f: &Frame, s: &mut String) {
-    let _ = match f {
-        Frame::Hello(h) => write!(
-            s,
-            "hello seq={} watchdog_ms={} tlm_period_us={} angle_limit={} zero={}",
-            h.seq,
-            h.watchdog_ms,
-            h.tlm_period_us,
-            h.angle_limit_counts,
-            h.zero_count.map_or("none".into(), |z| z.to_string())
-        ),
-        Frame::HelloAck(a) => write!(
-            s,
-            "ack seq={} proto={}.{} watchdog_ms={} tlm_period_us={} angle_limit={} cpr={} off={}",
-            a.seq,
-            a.proto_major,
-            a.proto_minor,
-            a.watchdog_ms,
-            a.tlm_period_us,
-            a.angle_limit_counts,
-            a.enc_cpr,
-            a.pulse_off_us
-        ),
-        Frame::Cmd(c) => write!(s, "cmd seq={} flags={} a={} b={}", c.seq, c.flags, c.pulse_a_us, c.pulse_b_us),
-        Frame::Tlm(t) => write!(
-            s,
-            "tlm seq={} t_us={} count={} ack={} status={} rx_err={}",
-            t.seq, t.t_us, t.enc_count, t.ack_seq, t.status, t.rx_err
-        ),
-        other => write!(s, "other {other:?}"),
-    };
 }
 
 impl Trace {

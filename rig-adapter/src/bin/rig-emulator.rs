@@ -41,6 +41,11 @@ struct Args {
     /// Stop after this many seconds (default: run until killed).
     #[arg(long)]
     duration: Option<f64>,
+    /// Write every frame received, every pulse change and every reboot here, one line each:
+    /// `time kind details`, the time in 1/16 us since the start (rig-sim's cycles at 16 MHz,
+    /// so one parser reads both traces), e.g. `4712032 host cmd seq=9 flags=0 a=1000 b=1000`.
+    #[arg(long)]
+    trace: Option<std::path::PathBuf>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -49,7 +54,7 @@ fn main() -> std::process::ExitCode {
         let (t, d) = s.split_once(',')?;
         Some((t.trim().parse().ok()?, d.trim().parse().ok()?))
     });
-    let mut cfg = EmulatorConfig { cpr: a.cpr, ..Default::default() };
+    let mut cfg = EmulatorConfig { cpr: a.cpr, trace: a.trace.clone(), ..Default::default() };
     cfg.plant.arm.kt = a.kt;
     cfg.faults = FaultPlan {
         seed: a.seed,

@@ -3,6 +3,7 @@
 //! estimates and the pacing are in their own files.
 
 mod faults;
+mod notes;
 mod pacing;
 mod rates;
 
@@ -15,6 +16,7 @@ use crate::link::Link;
 use crate::params::{EscMode, RigParams};
 use crate::protocol::{self, status, Frame, Hello, HelloAck, Tlm};
 use faults::Fault;
+use notes::Repeated;
 use pacing::Pacer;
 use rates::Rates;
 
@@ -54,6 +56,16 @@ pub struct RigOutputs {
     pub lost_telemetry: i32,
     /// The rig's rolling count of bad frames and lost bytes.
     pub rig_rx_errors: i32,
+    /// Steps whose telemetry sample was older than three telemetry periods (routine
+    /// jitter within comm_timeout: the outputs hold, the step succeeds).
+    pub stale_steps: i32,
+}
+
+/// The duplicated port handle for emergency stops, registered with the exit guard (the
+/// guard is dropped first, before the handle closes).
+struct Emergency {
+    _guard: crate::exit_guard::Guard,
+    port: TTYPort,
 }
 
 /// A fault with the severity the fault table gives.
@@ -83,7 +95,7 @@ pub struct RigAdapter {
     pub inputs: RigInputs,
     outputs: RigOutputs,
     link: Option<Link>,
-    emergency: Option<TTYPort>,
+    emergency: Option<Emergency>,
     ack: Option<HelloAck>,
     cpr: u32,
     zero_count: i32,
@@ -96,6 +108,10 @@ pub struct RigAdapter {
     port: String,
     /// HELLO_ACKs this adapter asked for; one more is a rig that reset.
     solicited_acks: usize,
+    /// Stale telemetry (value: the sample's age, s).
+    stale: Repeated,
+    /// Inputs clamped to V_max (value: |u|, V).
+    clamped: Repeated,
     /// Why the motors were stopped for good (a non-finite input, a contained panic, a step
     /// that failed): every later step sends ESTOP and fails, so a master that ignores the
     /// error can never re-arm the rig.
@@ -138,7 +154,10 @@ impl RigAdapter {
         let mut link = Link::open(&port, baud).map_err(RigFault::Error)?;
         self.port = port.clone();
         link.off_pulse = p.off_pulse().round() as u16;
-        self.emergency = link.emergency_writer();
+        self.emergency = link.emergency_writer().map(|port| {
+            use std::os::fd::AsRawFd;
+            Emergency { _guard: crate::exit_guard::register(port.as_raw_fd(), link.off_pulse), port }
+        });
         self.link = Some(link);
         let ack = self.hello(&p, None, p.hello_timeout)?;
         self.check_rig(&p, &ack)?;
@@ -158,8 +177,9 @@ impl RigAdapter {
                 rtts[rtts.len() * 95 / 100].as_secs_f64() * 1e3
             ));
         }
-        let zero = self.capture_zero()?;
-        self.zero_count = if p.zero_capture { zero.enc_count } else { 0 };
+        // Without a zero capture the angle counts from the rig's boot, and nothing waits for
+        // the arm to be at rest (a monitor of a swinging arm, between two runs).
+        self.zero_count = if p.zero_capture { self.capture_zero()?.enc_count } else { 0 };
         self.limit_rig_angle(&p, log)?;
         if p.auto_arm {
             self.arm(&p)?;
@@ -360,8 +380,9 @@ impl RigAdapter {
         }
     }
 
-    /// Reads the latest sample into the outputs and checks the faults of the table.
-    fn update_outputs(&mut self, running: bool) -> Result<Option<String>, RigFault> {
+    /// Reads the latest sample into the outputs and checks the faults of the table; Some(age)
+    /// when the sample is stale (older than three telemetry periods).
+    fn update_outputs(&mut self, running: bool) -> Result<Option<f64>, RigFault> {
         let summary = self.link()?.summary();
         self.outputs.crc_errors = i32::try_from(summary.bad_frames).unwrap_or(i32::MAX);
         self.outputs.lost_telemetry = i32::try_from(summary.lost_frames).unwrap_or(i32::MAX);
@@ -392,8 +413,7 @@ impl RigAdapter {
             faults::check_angle(&self.params, theta).map_err(|f| self.fail(f))?;
         }
         let period = f64::from(self.ack.map_or(2000, |a| a.tlm_period_us)) * 1e-6;
-        Ok((age > 3.0 * period)
-            .then(|| format!("stale telemetry: the sample is {:.1} ms old; outputs hold", age * 1e3)))
+        Ok((age > 3.0 * period).then_some(age))
     }
 
     /// One step (RIG.md): check the latest sample, clamp and send u, pace, read the latest
@@ -452,7 +472,10 @@ impl RigAdapter {
         let v_max = self.params.v_max;
         let clamped = u.clamp(-v_max, v_max);
         if clamped != u {
-            log.warnings.push(format!("u = {u} V clamped to {clamped} V (V_max)"));
+            if let Some(n) = self.clamped.note(t, u.abs()) {
+                let since = if n > 1 { format!(" ({n} clamped steps since the last report)") } else { String::new() };
+                log.warnings.push(format!("u = {u} V clamped to {clamped} V (V_max){since}"));
+            }
         }
         let (a, b) = self.params.pulses(clamped);
         let flag = if self.armed { protocol::flags::ARM } else { 0 };
@@ -473,14 +496,45 @@ impl RigAdapter {
                 ))));
             }
         }
-        if let Some(w) = self.update_outputs(true)? {
-            log.warnings.push(w);
+        // Routine jitter within comm_timeout: the outputs hold and the step succeeds (a
+        // master that stops at fmi2Warning must be able to run the rig); counted in
+        // stale_steps, logged as an event at most every few seconds, summarised at the end.
+        if let Some(age) = self.update_outputs(true)? {
+            self.outputs.stale_steps = self.outputs.stale_steps.saturating_add(1);
+            if let Some(n) = self.stale.note(t, age) {
+                let since = if n > 1 { format!(" ({n} stale steps since the last report)") } else { String::new() };
+                log.events.push(format!(
+                    "stale telemetry at t = {:.3} s: the sample is {:.1} ms old; outputs hold{since}",
+                    t + h,
+                    age * 1e3
+                ));
+            }
         }
         Ok(())
     }
 
+    /// The end-of-run summary of the recurring conditions.
+    fn summarise(&mut self, log: &mut RigLog) {
+        if self.stale.count > 0 {
+            log.events.push(format!(
+                "stale telemetry {} times in this run (outputs held), oldest sample {:.1} ms",
+                self.stale.count,
+                self.stale.worst * 1e3
+            ));
+        }
+        if self.clamped.count > 0 {
+            log.events.push(format!(
+                "u clamped to V_max = {} V in {} steps of this run, largest |u| {:.3} V",
+                self.params.v_max, self.clamped.count, self.clamped.worst
+            ));
+        }
+        self.stale = Repeated::default();
+        self.clamped = Repeated::default();
+    }
+
     /// STOP x3, drain, wait up to 100 ms for disarmed, close (Terminate, Free, Reset).
     pub fn shutdown(&mut self, log: &mut RigLog) {
+        self.summarise(log);
         if let Some(mut link) = self.link.take() {
             match link.stop_and_verify(Duration::from_millis(100)) {
                 Ok(true) => log.events.push("rig stopped and disarmed".into()),
@@ -502,7 +556,7 @@ impl RigAdapter {
         let frame = stop_frame(self.off());
         if let Some(w) = self.emergency.as_mut() {
             for _ in 0..3 {
-                let _ = w.write_all(&frame);
+                let _ = w.port.write_all(&frame);
             }
         }
     }

@@ -1,0 +1,326 @@
+//! The live view of a run paced in real time (ratatui over crossterm): theta_ref and theta, u
+//! and eps against time as moving charts, the run's state, the link's health, elapsed and
+//! remaining time, the FMUs' messages, and the keys: `s` (or Ctrl-C) stops the run at the
+//! next communication point and keeps everything, `e` is the emergency stop (ESTOP, exit).
+//! A thread of its own draws ten times a second, so the stepping thread only copies numbers.
+
+use std::collections::VecDeque;
+use std::io::Stdout;
+use std::sync::mpsc::{channel, Receiver};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use ratatui::backend::CrosstermBackend;
+use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::terminal::{disable_raw_mode, enable_raw_mode, EnterAlternateScreen, LeaveAlternateScreen};
+use ratatui::crossterm::{cursor, execute};
+use ratatui::layout::{Constraint, Direction, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Block, Borders, Chart, Dataset, GraphType, Paragraph};
+use ratatui::{Frame, Terminal};
+
+use super::record::Recorder;
+use super::view::{column, Phase, View};
+use super::{stop, STEP};
+use crate::master::messages;
+
+/// Seconds of history the charts show.
+const WINDOW: f64 = 20.0;
+/// Rows between two chart points (500 Hz rows, 50 Hz points).
+const EVERY: usize = 10;
+
+/// What the drawing thread shows; written by the stepping thread.
+#[derive(Default)]
+struct Shared {
+    label: String,
+    run: (usize, usize),
+    phase: Option<Phase>,
+    n: usize,
+    t: f64,
+    started: Option<Instant>,
+    series: [VecDeque<(f64, f64)>; 4],
+    health: Vec<(&'static str, String)>,
+    resting: Option<(f64, f64, f64)>,
+    ended: Option<String>,
+    log: VecDeque<String>,
+    rows: usize,
+    quit: bool,
+}
+
+/// The live view.
+pub struct Live {
+    shared: Arc<Mutex<Shared>>,
+    thread: Option<JoinHandle<Vec<String>>>,
+    rig: bool,
+}
+
+fn restore_terminal() {
+    let _ = disable_raw_mode();
+    let _ = execute!(std::io::stdout(), LeaveAlternateScreen, cursor::Show);
+}
+
+impl Live {
+    /// Takes the terminal (alternate screen, raw mode) and starts drawing.
+    pub fn start(rig: bool) -> Result<Live, String> {
+        enable_raw_mode().map_err(|e| format!("the live view cannot use this terminal: {e}"))?;
+        if let Err(e) = execute!(std::io::stdout(), EnterAlternateScreen, cursor::Hide) {
+            restore_terminal();
+            return Err(format!("the live view cannot use this terminal: {e}"));
+        }
+        stop::on_emergency(Some(restore_terminal));
+        let terminal = match Terminal::new(CrosstermBackend::new(std::io::stdout())) {
+            Ok(t) => t,
+            Err(e) => {
+                restore_terminal();
+                return Err(format!("the live view cannot use this terminal: {e}"));
+            }
+        };
+        let (tx, rx) = channel();
+        messages::capture(tx);
+        let shared = Arc::new(Mutex::new(Shared::default()));
+        let s = shared.clone();
+        let thread = std::thread::Builder::new()
+            .name("live-view".into())
+            .spawn(move || draw_loop(terminal, s, rx, rig))
+            .map_err(|e| format!("cannot start the live view: {e}"))?;
+        Ok(Live { shared, thread: Some(thread), rig })
+    }
+
+    fn with(&self, f: impl FnOnce(&mut Shared)) {
+        if let Ok(mut s) = self.shared.lock() {
+            f(&mut s);
+        }
+    }
+}
+
+impl View for Live {
+    fn run_started(&mut self, label: &str, n: usize, index: usize, total: usize) {
+        self.with(|s| {
+            s.label = label.to_string();
+            s.run = (index + 1, total);
+            s.phase = Some(Phase::Starting);
+            s.n = n;
+            s.t = 0.0;
+            s.started = Some(Instant::now());
+            s.series.iter_mut().for_each(VecDeque::clear);
+            s.health.clear();
+            s.resting = None;
+            s.ended = None;
+            s.rows = 0;
+        });
+    }
+
+    fn row(&mut self, rec: &Recorder) {
+        let rig = self.rig;
+        let at = |name: &str| column(rec, name).and_then(|i| rec.latest.get(i).copied()).unwrap_or(f64::NAN);
+        self.with(|s| {
+            s.phase = Some(Phase::Running);
+            s.rows += 1;
+            s.t = at("t");
+            if s.rows % EVERY == 1 {
+                let t = s.t;
+                let values = [at("theta_ref").to_degrees(), at("theta").to_degrees(), at("u"), at("eps").to_degrees()];
+                for (series, v) in s.series.iter_mut().zip(values) {
+                    series.push_back((t, v));
+                    while series.front().is_some_and(|(t0, _)| *t0 < t - WINDOW) {
+                        series.pop_front();
+                    }
+                }
+                if rig {
+                    s.health = vec![
+                        ("late steps", format!("{}", at("late_steps"))),
+                        ("sample age", format!("{:.1} ms", at("sample_age") * 1e3)),
+                        ("round trip", format!("{:.2} ms", at("rtt") * 1e3)),
+                        ("stale steps", format!("{}", at("stale_steps"))),
+                        ("lost telemetry", format!("{}", at("lost_telemetry"))),
+                        ("rx errors", format!("{} (rig) {} (host)", at("rig_rx_errors"), at("crc_errors"))),
+                    ];
+                }
+            }
+        });
+    }
+
+    fn resting(&mut self, waited: f64, theta: f64, rate: f64) {
+        self.with(|s| {
+            s.phase = Some(Phase::Resting);
+            s.resting = Some((waited, theta, rate));
+        });
+    }
+
+    fn run_ended(&mut self, why: Option<&str>) {
+        self.with(|s| {
+            s.phase = Some(Phase::Stopped);
+            s.ended = Some(why.map_or("done".to_string(), str::to_string));
+        });
+    }
+
+    fn close(&mut self) {
+        self.with(|s| s.quit = true);
+        let log = self.thread.take().and_then(|t| t.join().ok()).unwrap_or_default();
+        messages::release();
+        stop::on_emergency(None);
+        restore_terminal();
+        // What the FMUs said during the run, kept for the terminal after the view closes.
+        for line in log {
+            eprintln!("{line}");
+        }
+    }
+}
+
+impl Drop for Live {
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            self.close();
+        }
+    }
+}
+
+type Term = Terminal<CrosstermBackend<Stdout>>;
+
+/// Draws ten times a second and reads the keys until told to quit; returns every message.
+fn draw_loop(mut terminal: Term, shared: Arc<Mutex<Shared>>, rx: Receiver<String>, rig: bool) -> Vec<String> {
+    let mut all = Vec::new();
+    loop {
+        for line in rx.try_iter() {
+            all.push(line.clone());
+            if let Ok(mut s) = shared.lock() {
+                s.log.push_back(line);
+                while s.log.len() > 50 {
+                    s.log.pop_front();
+                }
+            }
+        }
+        let quit = match shared.lock() {
+            Ok(s) => {
+                let _ = terminal.draw(|f| draw(f, &s, rig));
+                s.quit
+            }
+            Err(_) => true,
+        };
+        if quit {
+            return all;
+        }
+        if event::poll(Duration::from_millis(100)).unwrap_or(false) {
+            if let Ok(Event::Key(k)) = event::read() {
+                if k.kind != KeyEventKind::Press {
+                    continue;
+                }
+                let ctrl_c = k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL);
+                match k.code {
+                    KeyCode::Char('s') | KeyCode::Char('q') => stop::request_by_key(),
+                    _ if ctrl_c => stop::request_by_key(),
+                    KeyCode::Char('e') | KeyCode::Char('E') | KeyCode::Char('!') => stop::emergency_by_key(),
+                    _ => {}
+                }
+            }
+        }
+    }
+}
+
+fn draw(f: &mut Frame, s: &Shared, rig: bool) {
+    let rows = Layout::default()
+        .direction(Direction::Vertical)
+        .constraints([Constraint::Length(3), Constraint::Min(12), Constraint::Length(8), Constraint::Length(1)])
+        .split(f.area());
+    draw_status(f, rows[0], s, rig);
+    let charts = Layout::default()
+        .direction(Direction::Vertical)
+        .constraints([Constraint::Percentage(50), Constraint::Percentage(25), Constraint::Percentage(25)])
+        .split(rows[1]);
+    chart(
+        f,
+        charts[0],
+        "theta [deg]",
+        &[("theta_ref", &s.series[0], Color::White), ("theta", &s.series[1], Color::Cyan)],
+        s.t,
+    );
+    chart(f, charts[1], "u [V]", &[("u", &s.series[2], Color::Yellow)], s.t);
+    chart(f, charts[2], "eps [deg s]", &[("eps", &s.series[3], Color::Magenta)], s.t);
+    let bottom = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Length(44), Constraint::Min(20)])
+        .split(rows[2]);
+    let health: Vec<Line> = if rig {
+        s.health.iter().map(|(k, v)| Line::from(format!("{k:<15} {v}"))).collect()
+    } else {
+        vec![Line::from("the model (no link)")]
+    };
+    f.render_widget(Paragraph::new(health).block(Block::default().borders(Borders::ALL).title(" link ")), bottom[0]);
+    let height = usize::from(bottom[1].height.saturating_sub(2));
+    let log: Vec<Line> =
+        s.log.iter().skip(s.log.len().saturating_sub(height)).map(|l| Line::from(l.as_str())).collect();
+    f.render_widget(Paragraph::new(log).block(Block::default().borders(Borders::ALL).title(" messages ")), bottom[1]);
+    let keys = Line::from(vec![
+        Span::styled(" s ", Style::default().add_modifier(Modifier::REVERSED)),
+        Span::raw(" stop (motors off, everything kept)   "),
+        Span::styled(" e ", Style::default().add_modifier(Modifier::REVERSED).fg(Color::Red)),
+        Span::raw(" emergency stop (ESTOP, exit now)"),
+    ]);
+    f.render_widget(Paragraph::new(keys), rows[3]);
+}
+
+fn draw_status(f: &mut Frame, area: Rect, s: &Shared, rig: bool) {
+    let phase = s.phase.map_or("starting", |p| p.word(rig));
+    let colour = match s.phase {
+        Some(Phase::Running) if rig => Color::Red,
+        Some(Phase::Running) => Color::Green,
+        Some(Phase::Stopped) => Color::Gray,
+        _ => Color::Yellow,
+    };
+    let elapsed = s.started.map_or(0.0, |t| t.elapsed().as_secs_f64());
+    let remaining = (s.n as f64 * STEP - s.t).max(0.0);
+    let mut spans = vec![
+        Span::raw(format!(" run {} of {}: {}  ", s.run.0, s.run.1, s.label)),
+        Span::styled(format!(" {phase} "), Style::default().bg(colour).fg(Color::Black)),
+        Span::raw(format!("  t = {:.2} s   elapsed {elapsed:.1} s   remaining {remaining:.1} s", s.t)),
+    ];
+    if let (Some(Phase::Resting), Some((w, th, rate))) = (s.phase, s.resting) {
+        spans.push(Span::raw(format!(
+            "   waited {w:.0} s: theta {:.2} deg, rate {:.2} deg/s",
+            th.to_degrees(),
+            rate.to_degrees()
+        )));
+    }
+    if let Some(e) = &s.ended {
+        spans.push(Span::raw(format!("   {e}")));
+    }
+    let title = if rig { " fmu-build run: the rig " } else { " fmu-build run: the model, paced in real time " };
+    f.render_widget(Paragraph::new(Line::from(spans)).block(Block::default().borders(Borders::ALL).title(title)), area);
+}
+
+/// A named series of (t, value) points and its colour.
+type Series<'a> = (&'a str, &'a VecDeque<(f64, f64)>, Color);
+
+fn chart(f: &mut Frame, area: Rect, title: &str, series: &[Series], t: f64) {
+    let data: Vec<Vec<(f64, f64)>> = series.iter().map(|(_, s, _)| s.iter().copied().collect()).collect();
+    let (lo, hi) = data.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() { (lo, hi) } else { (-1.0, 1.0) };
+    let pad = ((hi - lo) * 0.1).max(0.01);
+    let x0 = (t - WINDOW).max(0.0);
+    let datasets: Vec<Dataset> = series
+        .iter()
+        .zip(&data)
+        .map(|((name, _, c), d)| {
+            Dataset::default()
+                .name(*name)
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::default().fg(*c))
+                .data(d)
+        })
+        .collect();
+    let c = Chart::new(datasets)
+        .block(Block::default().borders(Borders::ALL).title(format!(" {title} ")))
+        .x_axis(
+            Axis::default().bounds([x0, x0 + WINDOW]).labels([format!("{x0:.0} s"), format!("{:.0} s", x0 + WINDOW)]),
+        )
+        .y_axis(
+            Axis::default()
+                .bounds([lo - pad, hi + pad])
+                .labels([format!("{:.1}", lo - pad), format!("{:.1}", hi + pad)]),
+        );
+    f.render_widget(c, area);
+}
