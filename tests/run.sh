@@ -52,6 +52,8 @@ command -v g++ >/dev/null || missing+=(g++) # libFuzzer for cargo fuzz
 [ -f /usr/include/simavr/sim_avr.h ] || missing+=(simavr libsimavr-dev libsimavrparts1)
 [ -f /usr/include/libelf.h ] || missing+=(libelf-dev)
 command -v clang >/dev/null || missing+=(clang)
+# The live view's test runs it in a real terminal.
+command -v tmux >/dev/null || missing+=(tmux)
 # The FMI 3.0 importer of the Rust tests (the fmi crate) generates its bindings with bindgen.
 ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1 || missing+=(libclang-dev)
 if ((${#missing[@]})); then

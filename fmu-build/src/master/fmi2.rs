@@ -64,8 +64,8 @@ impl Archive {
         Ok(Archive { builder, vrs, identifier })
     }
 
-    /// A new instance.
-    pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
+    /// A new instance (`events`: show its events where the FMU's are shown).
+    pub fn instantiate(&self, name: &str, events: bool) -> Result<Instance<'_>, String> {
         let b = &self.builder;
         let cs = b.model_description.coSimulation.as_ref().ok_or_else(|| format!("{}: not CS", self.identifier))?;
         let fmu = FMU2::<CS>::new(
@@ -76,7 +76,9 @@ impl Archive {
             false,
             true,
             false,
-            Arc::new(StatusLogger { events: super::shows_events(&self.identifier).then(|| self.identifier.clone()) }),
+            Arc::new(StatusLogger {
+                events: (events && super::shows_events(&self.identifier)).then(|| self.identifier.clone()),
+            }),
             !cs.canNotUseMemoryManagementFunctions,
         )
         .map_err(|e| format!("{}: instantiate: {e}", self.identifier))?;

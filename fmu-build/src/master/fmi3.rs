@@ -211,8 +211,9 @@ impl Archive {
         })
     }
 
-    /// A new Co-Simulation instance (loggingOn, no event mode, no early return).
-    pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
+    /// A new Co-Simulation instance (loggingOn, no event mode, no early return; `events`:
+    /// show its events where the FMU's are shown).
+    pub fn instantiate(&self, name: &str, events: bool) -> Result<Instance<'_>, String> {
         let cname = CString::new(name).map_err(|e| e.to_string())?;
         let _ = &self.lib;
         // SAFETY: the function from this archive's binary, with valid strings and a logger
@@ -228,7 +229,7 @@ impl Archive {
                 0,
                 std::ptr::null(),
                 0,
-                if super::shows_events(&self.identifier) {
+                if events && super::shows_events(&self.identifier) {
                     std::ptr::from_ref(&SHOW_EVENTS).cast_mut().cast()
                 } else {
                     std::ptr::null_mut()

@@ -81,9 +81,15 @@ impl Archive {
 
     /// A new Co-Simulation instance.
     pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
+        self.instantiate_with(name, true)
+    }
+
+    /// A new Co-Simulation instance; `events`: show its events when its FMU's are shown (the
+    /// rig's, except those of the monitor that waits for the arm to rest).
+    pub fn instantiate_with(&self, name: &str, events: bool) -> Result<Instance<'_>, String> {
         match self {
-            Archive::V2(a) => a.instantiate(name).map(Instance::V2),
-            Archive::V3(a) => a.instantiate(name).map(|i| Instance::V3(i, a)),
+            Archive::V2(a) => a.instantiate(name, events).map(Instance::V2),
+            Archive::V3(a) => a.instantiate(name, events).map(|i| Instance::V3(i, a)),
         }
     }
 }

@@ -313,6 +313,9 @@ fn chart(f: &mut Frame, area: Rect, title: &str, series: &[Series], t: f64) {
         })
         .collect();
     let c = Chart::new(datasets)
+        // The legend only where two series share a chart (theta_ref and theta).
+        .hidden_legend_constraints((Constraint::Ratio(1, 3), Constraint::Ratio(2, 3)))
+        .legend_position((series.len() > 1).then_some(ratatui::widgets::LegendPosition::TopRight))
         .block(Block::default().borders(Borders::ALL).title(format!(" {title} ")))
         .x_axis(
             Axis::default().bounds([x0, x0 + WINDOW]).labels([format!("{x0:.0} s"), format!("{:.0} s", x0 + WINDOW)]),

@@ -264,8 +264,12 @@ pub fn run_recorded(
     let end = match closed_loop.initialize(master) {
         Ok(()) => {
             let mut sink = Observed { recorder: &mut recorder, on_row };
-            drive(&closed_loop, shadow_loop.as_ref(), master, n, &mut sink, opts.realtime, &mut |_| {})
+            let end = drive(&closed_loop, shadow_loop.as_ref(), master, n, &mut sink, opts.realtime, &mut |_| {});
+            closed_loop.terminate();
+            end
         }
+        // The instances are freed as they are (fmi2FreeInstance is legal in every state); the
+        // rig adapter stopped and closed its port when its initialisation failed.
         Err(why) => End::Stopped {
             t: 0.0,
             steps: 0,
@@ -273,7 +277,6 @@ pub fn run_recorded(
             requested: false,
         },
     };
-    closed_loop.terminate();
     if let Some(l) = &shadow_loop {
         l.terminate();
     }

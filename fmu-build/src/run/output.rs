@@ -112,7 +112,7 @@ pub fn notes(r: &RunResult) -> String {
             super::plot::label(r.controller)
         ));
     }
-    if let Some(vs) = &r.vs_model {
+    if let Some(vs) = r.vs_model.filter(|v| v.n > 0) {
         out.push_str(&format!(
             "{} on the rig against the model run of the same scenario and controller: max |theta_rig - theta_model| \
              = {:.4} rad ({:.2} deg), RMS {:.4} rad ({:.2} deg) over {} rows\n",

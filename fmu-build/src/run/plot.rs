@@ -66,7 +66,12 @@ pub fn plot(path: &Path, title: &str, runs: &[&RunResult]) -> Result<(), String>
         if let Some(r) = &reference {
             all.extend(r.iter().map(|p| p.1));
         }
-        let (lo, hi) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let (lo, hi) = all
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        // Nothing finite to draw (a run that failed at once): a unit range, not an endless axis.
+        let (lo, hi) = if lo <= hi { (lo, hi) } else { (-1.0, 1.0) };
         let pad = ((hi - lo) * 0.05).max(1e-3);
         let t_end = runs.iter().filter_map(|r| r.trace.last()).map(|r| r[0]).fold(0.0, f64::max).max(1e-3);
         let mut chart = ChartBuilder::on(area)

@@ -21,7 +21,7 @@ pub type Show<'a> = &'a mut dyn FnMut(f64, f64, f64);
 /// Waits until the rig's arm is at rest, up to `timeout` seconds. Err: timeout, a stop
 /// request, or a rig failure, each saying so.
 pub fn wait(rig: &Archive, opts: &RunOptions, timeout: f64, show: Show) -> Result<(), String> {
-    let inst = rig.instantiate("rest_monitor")?;
+    let inst = rig.instantiate_with("rest_monitor", false)?;
     // The user's rig settings (timeouts, watchdog), then: no arming, no zero capture.
     let mut params: Vec<(&str, f64)> = opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)).collect();
     params.retain(|(k, _)| !matches!(*k, "auto_arm" | "zero_capture"));

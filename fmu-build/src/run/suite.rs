@@ -123,7 +123,10 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
                 End::Stopped { why, .. } => Some(format!("{label}: {why}")),
             };
             view.run_ended(stopped.as_deref());
-            results.push(r);
+            // A run that recorded nothing (its initialisation failed) has no metrics to show.
+            if !r.trace.is_empty() {
+                results.push(r);
+            }
             if stopped.is_some() {
                 failure = stopped;
                 break 'runs;
@@ -137,7 +140,7 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     let ran: Vec<_> = opts.scenarios.iter().copied().filter(|id| results.iter().any(|r| r.scenario == *id)).collect();
     for &id in &ran {
         println!("{}", output::table(&results, id, &header, opts.source()));
-        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id && !r.trace.is_empty()).collect();
+        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id).collect();
         let title = format!("Scenario {}: {} ({}, {:?})", id.letter(), id.what(), opts.preset.name(), opts.rvi_form);
         plot::plot(&out.join(id.letter()).join("plot.png"), &title, &runs)?;
     }

@@ -58,7 +58,8 @@ struct Args {
     /// must stop the motors).
     #[arg(long)]
     unplug_at: Option<f64>,
-    /// Write every pulse change, frame and boot here (`cycle kind details`, 16 cycles per us).
+    /// Write every pulse change, frame and boot here (`cycle kind details`, 16 cycles per us);
+    /// SIGUSR1 writes a `mark` line at the current cycle (a test marks when it acts).
     #[arg(long)]
     trace: Option<PathBuf>,
     /// Write the figures (timing, CPU, link load, speed) here as JSON at the end.
@@ -116,9 +117,15 @@ fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
     // Keeping the slave open too means reads on the master never fail between hosts.
     let mut line = Some((master, slave));
     let mut buf = [0u8; 512];
+    let mark = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    signal_hook::flag::register(signal_hook::consts::SIGUSR1, mark.clone())
+        .map_err(|e| format!("cannot install the SIGUSR1 handler: {e}"))?;
     let mut last_note = Instant::now();
     let factor = a.realtime_factor;
     while a.duration.is_none_or(|d| sim.time() < d) {
+        if mark.swap(false, std::sync::atomic::Ordering::SeqCst) {
+            sim.event(format_args!("mark"));
+        }
         if a.unplug_at.is_some_and(|t| sim.time() >= t) && line.is_some() {
             line = None;
             sim.event(format_args!("unplug"));

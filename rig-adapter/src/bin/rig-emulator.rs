@@ -23,6 +23,9 @@ struct Args {
     /// Corrupt every Nth telemetry frame.
     #[arg(long, default_value_t = 0)]
     corrupt_every: u32,
+    /// Corrupt every telemetry frame from T s after the first HELLO (bad frames in a row).
+    #[arg(long)]
+    corrupt_all_from: Option<f64>,
     /// Stall telemetry at T s for D s: "T,D".
     #[arg(long)]
     stall: Option<String>,
@@ -60,6 +63,7 @@ fn main() -> std::process::ExitCode {
         seed: a.seed,
         drop_every: a.drop_every,
         corrupt_every: a.corrupt_every,
+        corrupt_all_from: a.corrupt_all_from,
         stall,
         reset_at: a.reset_at,
         unplug_at: a.unplug_at,
