@@ -143,6 +143,7 @@ static VARS: &[Variable<RigAdapter>] = &[
     Variable::integer("stale_steps", |m: &R| m.outputs().stale_steps, None).output(&[]).describe(
         "Steps whose telemetry sample was older than three periods (within comm_timeout: outputs hold, the step succeeds)",
     ),
+    out!("lateness", lateness).unit("s").describe("How late the last step's wall-clock deadline was when its command had gone out"),
 ];
 
 fn flush(rig: RigLog, log: &mut ModelLog) {

@@ -396,3 +396,82 @@ def test_live_view_in_a_real_terminal_stops_on_its_key(tmp_path):
     if shot:
         pathlib_shot = __import__("pathlib").Path(shot)
         pathlib_shot.write_text(screen)
+
+
+def test_closing_the_terminal_stops_the_run_and_keeps_it(tmp_path):
+    """The live view's window closes mid-run (tmux kill-server: SIGHUP, the terminal hung up):
+    the run stops at the next communication point, writes everything and exits; nothing
+    hangs on the dead terminal and nothing panics printing to it."""
+    out = tmp_path / "out"
+    cmd = (f"{RUNNER} run --realtime 1 --scenario A --controller lqi --duration 30 --dist {DIST} --out {out} "
+           f"2> {tmp_path / 'stderr.txt'}")
+    tmux("new-session", "-d", "-s", "hup", "-x", "120", "-y", "40", cmd)
+    time.sleep(3)
+    tmux("kill-server", check=False)
+    deadline = time.monotonic() + 15
+    while time.monotonic() < deadline and not (out / "report.md").exists():
+        time.sleep(0.2)
+    time.sleep(0.5)
+    stderr = (tmp_path / "stderr.txt").read_text()
+    assert "by SIGHUP" in stderr and "panicked" not in stderr, stderr
+    metrics = json.loads((out / "metrics.json").read_text())["A"]["lqi"]
+    assert metrics["partial"] is True and 1.0 < metrics["t_end"] < 10.0
+    assert subprocess.run(["pgrep", "-f", str(out)], capture_output=True).returncode == 1, "the runner exited"
+
+
+def test_a_wrong_firmware_fails_at_initialisation_with_its_reason(tmp_path):
+    emu = Rig("emulator", tmp_path, "--wrong-version", "2")
+    try:
+        r = subprocess.run(run_cmd(emu.port, tmp_path / "out", "--scenario", "A", "--controller", "lqi"),
+                           capture_output=True, text=True, timeout=60)
+    finally:
+        emu.close()
+    assert r.returncode != 0
+    assert "initialisation failed, nothing was recorded" in r.stderr and "protocol 2." in r.stderr, r.stderr
+
+
+def test_single_bad_and_lost_frames_are_counted_and_the_run_completes(tmp_path):
+    emu = Rig("emulator", tmp_path, "--drop-every", "50", "--corrupt-every", "70")
+    try:
+        out = tmp_path / "out"
+        r = subprocess.run(run_cmd(emu.port, out, "--scenario", "A", "--controller", "lqi", "--duration", "4"),
+                           capture_output=True, text=True, timeout=60)
+    finally:
+        emu.close()
+    assert r.returncode == 0, r.stderr
+    d = csv(out / "A" / "lqi.csv")
+    assert len(d) == 2001
+    assert d["crc_errors"][-1] >= 10 and d["lost_telemetry"][-1] >= 10, (d["crc_errors"][-1], d["lost_telemetry"][-1])
+
+
+def test_a_killed_runner_loses_at_most_the_last_100_ms(tmp_path):
+    """kill -9 runs no code (the rig's own watchdog stops the motors, RIG.md): the rows
+    reached the disk every 50 ms before it. The rig run is paced 1:1 to the wall clock, so
+    the rows measured by the kill are those on disk at a flush plus the wall time since."""
+    def last_t(path):
+        lines = [l for l in path.read_text().splitlines()[1:] if l.count(",") >= 20]
+        return float(lines[-1].split(",")[0]) if lines else -1.0
+    emu = Rig("emulator", tmp_path)
+    try:
+        out = tmp_path / "out"
+        p = subprocess.Popen(run_cmd(emu.port, out, "--scenario", "A", "--controller", "lqi", "--duration", "20"),
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        csv_path = out / "A" / "lqi.csv"
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not (csv_path.exists() and last_t(csv_path) > 2.0):
+            time.sleep(0.05)
+        # Catch a flush: the moment the file's last row changes.
+        t1 = last_t(csv_path)
+        while last_t(csv_path) == t1:
+            time.sleep(0.002)
+        w1, t1 = time.monotonic(), last_t(csv_path)
+        time.sleep(0.5)
+        w2 = time.monotonic()
+        p.kill()
+        p.wait()
+        kept = last_t(csv_path)
+    finally:
+        emu.close()
+    measured = t1 + (w2 - w1)
+    # 100 ms, plus this VM's scheduling slack between the runner's flush and this poll.
+    assert measured - kept <= 0.1 + 0.1, (measured, kept)

@@ -4,6 +4,7 @@
 //! ratio compares figures measured in this same run.
 
 mod c_host;
+mod live_view;
 mod python;
 mod rig;
 mod steps;
@@ -48,6 +49,8 @@ pub struct BenchOptions {
     pub steps: u64,
     /// Steps of each rig loop (0: skip the rig).
     pub rig_steps: u64,
+    /// Steps of each rig run with and without the live view (0: skip).
+    pub live_view_steps: usize,
     /// The Python with pythonfmu and fmpy (None: skip the Python baselines).
     pub python: Option<PathBuf>,
     /// The workspace root.
@@ -267,6 +270,13 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
                 verdict(ok, "rtt p99 < 1 ms, 0 missed"),
                 floor_missed
             );
+        }
+    }
+    if bo.live_view_steps > 0 {
+        eprintln!("bench: the live view's cost, 2 x 2 rig runs of {} steps", bo.live_view_steps);
+        match live_view::cost(opts, bo.live_view_steps, 2) {
+            Ok(runs) => md.push_str(&live_view::section(&runs)),
+            Err(e) => md.push_str(&format!("\n## The live view's cost on a rig run\n\nfailed: {e}\n")),
         }
     }
     std::fs::write(out, &md).map_err(|e| format!("{}: {e}", out.display()))?;

@@ -21,7 +21,7 @@ pub fn emit(line: String, problem: bool) {
     }
     let sent = CAPTURE.lock().ok().and_then(|c| c.as_ref().map(|tx| tx.send(line.clone()).is_ok()));
     if sent != Some(true) {
-        eprintln!("{line}");
+        crate::run::console::err(&line);
     }
 }
 

@@ -46,10 +46,11 @@ pub const BASE_COLUMNS: [&str; 17] = [
 /// Outputs a plant may have beyond the loop's, recorded when it has them: the model's motor
 /// current, and the rig adapter's diagnostics (so a rig run's CSV has no NaN column and
 /// carries the link's health beside the angle). Real ones first, then Integer ones.
-pub const PLANT_RECORDED: [(&str, bool); 9] = [
+pub const PLANT_RECORDED: [(&str, bool); 10] = [
     ("I", false),
     ("rtt", false),
     ("sample_age", false),
+    ("lateness", false),
     ("u_applied", false),
     ("late_steps", true),
     ("stale_steps", true),

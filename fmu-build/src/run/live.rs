@@ -5,13 +5,12 @@
 //! A thread of its own draws ten times a second, so the stepping thread only copies numbers.
 
 use std::collections::VecDeque;
-use std::io::Stdout;
 use std::sync::mpsc::{channel, Receiver};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use ratatui::backend::CrosstermBackend;
+use ratatui::backend::{Backend, CrosstermBackend};
 use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
 use ratatui::crossterm::terminal::{disable_raw_mode, enable_raw_mode, EnterAlternateScreen, LeaveAlternateScreen};
 use ratatui::crossterm::{cursor, execute};
@@ -55,6 +54,8 @@ pub struct Live {
     shared: Arc<Mutex<Shared>>,
     thread: Option<JoinHandle<Vec<String>>>,
     rig: bool,
+    /// It owns the process's terminal (not an in-memory one, as the benchmark's).
+    owns_terminal: bool,
 }
 
 fn restore_terminal() {
@@ -80,13 +81,29 @@ impl Live {
         };
         let (tx, rx) = channel();
         messages::capture(tx);
+        Live::spawn(terminal, Some(rx), rig, true)
+    }
+
+    /// The same view drawing into an in-memory terminal of `width` x `height` (the benchmark
+    /// measures its cost without a terminal); the FMUs' messages stay on stderr.
+    pub fn in_memory(rig: bool, width: u16, height: u16) -> Result<Live, String> {
+        let terminal = Terminal::new(ratatui::backend::TestBackend::new(width, height)).map_err(|e| e.to_string())?;
+        Live::spawn(terminal, None, rig, false)
+    }
+
+    fn spawn<B: Backend + Send + 'static>(
+        terminal: Terminal<B>,
+        rx: Option<Receiver<String>>,
+        rig: bool,
+        owns_terminal: bool,
+    ) -> Result<Live, String> {
         let shared = Arc::new(Mutex::new(Shared::default()));
         let s = shared.clone();
         let thread = std::thread::Builder::new()
             .name("live-view".into())
-            .spawn(move || draw_loop(terminal, s, rx, rig))
+            .spawn(move || draw_loop(terminal, s, rx, rig, owns_terminal))
             .map_err(|e| format!("cannot start the live view: {e}"))?;
-        Ok(Live { shared, thread: Some(thread), rig })
+        Ok(Live { shared, thread: Some(thread), rig, owns_terminal })
     }
 
     fn with(&self, f: impl FnOnce(&mut Shared)) {
@@ -131,7 +148,7 @@ impl View for Live {
                 }
                 if rig {
                     s.health = vec![
-                        ("late steps", format!("{}", at("late_steps"))),
+                        ("lateness", format!("{:.2} ms ({} late steps)", at("lateness") * 1e3, at("late_steps"))),
                         ("sample age", format!("{:.1} ms", at("sample_age") * 1e3)),
                         ("round trip", format!("{:.2} ms", at("rtt") * 1e3)),
                         ("stale steps", format!("{}", at("stale_steps"))),
@@ -150,22 +167,32 @@ impl View for Live {
         });
     }
 
-    fn run_ended(&mut self, why: Option<&str>) {
+    fn run_ended(&mut self, why: Option<&str>, fault: bool) {
         self.with(|s| {
-            s.phase = Some(Phase::Stopped);
+            s.phase = Some(if fault { Phase::Fault } else { Phase::Stopped });
             s.ended = Some(why.map_or("done".to_string(), str::to_string));
         });
     }
 
     fn close(&mut self) {
         self.with(|s| s.quit = true);
-        let log = self.thread.take().and_then(|t| t.join().ok()).unwrap_or_default();
+        // The drawing thread ends within its 100 ms poll; one stuck in a dead terminal is left
+        // behind (the process is ending) rather than waited for.
+        let thread = self.thread.take();
+        let until = Instant::now() + Duration::from_secs(2);
+        while thread.as_ref().is_some_and(|t| !t.is_finished()) && Instant::now() < until {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let log = thread.filter(|t| t.is_finished()).and_then(|t| t.join().ok()).unwrap_or_default();
+        if !self.owns_terminal {
+            return;
+        }
         messages::release();
         stop::on_emergency(None);
         restore_terminal();
         // What the FMUs said during the run, kept for the terminal after the view closes.
         for line in log {
-            eprintln!("{line}");
+            super::console::err(&line);
         }
     }
 }
@@ -178,13 +205,18 @@ impl Drop for Live {
     }
 }
 
-type Term = Terminal<CrosstermBackend<Stdout>>;
-
-/// Draws ten times a second and reads the keys until told to quit; returns every message.
-fn draw_loop(mut terminal: Term, shared: Arc<Mutex<Shared>>, rx: Receiver<String>, rig: bool) -> Vec<String> {
+/// Draws ten times a second and reads the keys (from the process's terminal, when it owns
+/// it) until told to quit; returns every message.
+fn draw_loop<B: Backend>(
+    mut terminal: Terminal<B>,
+    shared: Arc<Mutex<Shared>>,
+    rx: Option<Receiver<String>>,
+    rig: bool,
+    mut keys: bool,
+) -> Vec<String> {
     let mut all = Vec::new();
     loop {
-        for line in rx.try_iter() {
+        for line in rx.iter().flat_map(|rx| rx.try_iter()) {
             all.push(line.clone());
             if let Ok(mut s) = shared.lock() {
                 s.log.push_back(line);
@@ -193,18 +225,43 @@ fn draw_loop(mut terminal: Term, shared: Arc<Mutex<Shared>>, rx: Receiver<String
                 }
             }
         }
-        let quit = match shared.lock() {
-            Ok(s) => {
-                let _ = terminal.draw(|f| draw(f, &s, rig));
-                s.quit
-            }
-            Err(_) => true,
+        let (quit, drawn) = match shared.lock() {
+            Ok(s) => (s.quit, terminal.draw(|f| draw(f, &s, rig)).is_ok()),
+            Err(_) => (true, false),
         };
         if quit {
             return all;
         }
-        if event::poll(Duration::from_millis(100)).unwrap_or(false) {
-            if let Ok(Event::Key(k)) = event::read() {
+        // A terminal that is gone (SIGHUP: its window closed) cannot be read: crossterm's poll
+        // spins for ever on a hung-up terminal.
+        if !drawn || stop::requested() == Some(stop::Request::Signal("SIGHUP")) {
+            keys = false;
+        }
+        if !keys {
+            std::thread::sleep(Duration::from_millis(100));
+            continue;
+        }
+        let ready = match event::poll(Duration::from_millis(100)) {
+            Ok(ready) => ready,
+            // The terminal is gone (its window closed: SIGHUP stops the run): stop reading
+            // keys, and never spin on a dead terminal.
+            Err(_) => {
+                keys = false;
+                false
+            }
+        };
+        if ready {
+            let key = match event::read() {
+                Ok(Event::Key(k)) => k,
+                Ok(_) => continue,
+                // A hung-up terminal polls ready and fails every read: stop reading it.
+                Err(_) => {
+                    keys = false;
+                    continue;
+                }
+            };
+            {
+                let k = key;
                 if k.kind != KeyEventKind::Press {
                     continue;
                 }
@@ -268,6 +325,7 @@ fn draw_status(f: &mut Frame, area: Rect, s: &Shared, rig: bool) {
         Some(Phase::Running) if rig => Color::Red,
         Some(Phase::Running) => Color::Green,
         Some(Phase::Stopped) => Color::Gray,
+        Some(Phase::Fault) => Color::LightRed,
         _ => Color::Yellow,
     };
     let elapsed = s.started.map_or(0.0, |t| t.elapsed().as_secs_f64());

@@ -1,6 +1,7 @@
 //! `fmu-build run`: the article's experiments A-F through the packaged FMUs.
 
 pub mod article;
+pub mod console;
 pub mod cosim;
 pub mod live;
 pub mod output;

@@ -110,11 +110,11 @@ fn emergency_exit(by: Request) -> ! {
     if let Some(f) = ON_EMERGENCY.try_lock().ok().and_then(|g| *g) {
         f();
     }
-    eprintln!(
+    super::console::err(&format!(
         "fmu-build: emergency stop by {} (a second stop request): ESTOP to the rig, exiting without writing the \
          outputs (the CSV rows written so far are kept)",
         by.name()
-    );
+    ));
     std::process::exit(EMERGENCY_EXIT_CODE)
 }
 

@@ -4,6 +4,7 @@ use std::fs;
 use std::path::Path;
 use std::time::Instant;
 
+use super::console;
 use super::cosim::Master;
 use super::record::Recorder;
 use super::view::{self, ViewChoice};
@@ -118,11 +119,11 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
                     break 'runs;
                 }
             };
-            let stopped = match &r.end {
-                End::Complete => None,
-                End::Stopped { why, .. } => Some(format!("{label}: {why}")),
+            let (stopped, fault) = match &r.end {
+                End::Complete => (None, false),
+                End::Stopped { why, requested, .. } => (Some(format!("{label}: {why}")), !requested),
             };
-            view.run_ended(stopped.as_deref());
+            view.run_ended(stopped.as_deref(), fault);
             // A run that recorded nothing (its initialisation failed) has no metrics to show.
             if !r.trace.is_empty() {
                 results.push(r);
@@ -138,8 +139,8 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     let simulated = started.elapsed();
     let header = header(opts);
     let ran: Vec<_> = opts.scenarios.iter().copied().filter(|id| results.iter().any(|r| r.scenario == *id)).collect();
+    // The files first: the console may be gone (SIGHUP), the files are what count.
     for &id in &ran {
-        println!("{}", output::table(&results, id, &header, opts.source()));
         let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id).collect();
         let title = format!("Scenario {}: {} ({}, {:?})", id.letter(), id.what(), opts.preset.name(), opts.rvi_form);
         plot::plot(&out.join(id.letter()).join("plot.png"), &title, &runs)?;
@@ -152,8 +153,11 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     let mut md = report::report(&results, &header, &ran, KNOWN_REASONS, opts.source());
     md.push_str(&study_link(out));
     write("report.md", md)?;
+    for &id in &ran {
+        console::out(&output::table(&results, id, &header, opts.source()));
+    }
     let runs = results.len();
-    println!(
+    console::out(&format!(
         "{runs} {} of {} s at 500 Hz {} in {:.2} s (all outputs written in {:.2} s) -> {}",
         if runs == 1 { "run" } else { "runs" },
         opts.duration,
@@ -161,11 +165,13 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
         simulated.as_secs_f64(),
         started.elapsed().as_secs_f64(),
         out.display()
-    );
+    ));
     match failure {
         None => Ok(()),
+        Some(why) if results.is_empty() => Err(why),
         Some(why) => Err(format!(
-            "{why}; every row recorded so far is in {} (the partial run is marked in metrics.json and report.md)",
+            "{why}; every row recorded so far is in {} (the run cut short is marked partial in metrics.json and \
+             report.md)",
             out.display()
         )),
     }

@@ -17,8 +17,10 @@ pub enum Phase {
     Running,
     /// Waiting for the arm to come to rest between two rig runs.
     Resting,
-    /// Stopped (done, a stop request or a fault).
+    /// Stopped (done, or by a stop request).
     Stopped,
+    /// Stopped by a fault (the rig's, the link's, a failed step).
+    Fault,
 }
 
 impl Phase {
@@ -31,6 +33,7 @@ impl Phase {
             (Phase::Running, false) => "running",
             (Phase::Resting, _) => "waiting for rest",
             (Phase::Stopped, _) => "stopped",
+            (Phase::Fault, _) => "FAULT",
         }
     }
 }
@@ -43,8 +46,8 @@ pub trait View {
     fn row(&mut self, rec: &Recorder);
     /// Waiting for the arm to come to rest: seconds waited, angle and rate.
     fn resting(&mut self, waited: f64, theta: f64, rate: f64);
-    /// The run ended; `why` when it was cut short.
-    fn run_ended(&mut self, why: Option<&str>);
+    /// The run ended; `why` when it was cut short, `fault` when by a failure.
+    fn run_ended(&mut self, why: Option<&str>, fault: bool);
     /// The suite is over: the view gives the terminal back.
     fn close(&mut self);
 }
@@ -107,7 +110,7 @@ impl View for Bar {
     }
     fn row(&mut self, _rec: &Recorder) {}
     fn resting(&mut self, _waited: f64, _theta: f64, _rate: f64) {}
-    fn run_ended(&mut self, _why: Option<&str>) {
+    fn run_ended(&mut self, _why: Option<&str>, _fault: bool) {
         if let Some(b) = &self.bar {
             b.inc(1);
         }
@@ -153,7 +156,8 @@ pub fn status_line(rec: &Recorder, label: &str, n: usize, rig: bool) -> String {
     );
     if rig {
         line.push_str(&format!(
-            " | late {} stale {} lost {} rx_err {} age {:.1} ms",
+            " | lateness {:.2} ms, late {} stale {} lost {} rx_err {} age {:.1} ms",
+            at("lateness") * 1e3,
             at("late_steps"),
             at("stale_steps"),
             at("lost_telemetry"),
@@ -168,28 +172,29 @@ impl View for Lines {
     fn run_started(&mut self, label: &str, n: usize, index: usize, total: usize) {
         self.label = label.to_string();
         self.n = n;
-        eprintln!("run {} of {total}: {label}: {}", index + 1, Phase::Starting.word(self.rig));
+        super::console::err(&format!("run {} of {total}: {label}: {}", index + 1, Phase::Starting.word(self.rig)));
     }
     fn row(&mut self, rec: &Recorder) {
         if self.last.elapsed() >= Duration::from_secs(1) {
             self.last = Instant::now();
-            eprintln!("{}", status_line(rec, &self.label, self.n, self.rig));
+            super::console::err(&status_line(rec, &self.label, self.n, self.rig));
         }
     }
     fn resting(&mut self, waited: f64, theta: f64, rate: f64) {
         if self.last.elapsed() >= Duration::from_secs(1) {
             self.last = Instant::now();
-            eprintln!(
+            super::console::err(&format!(
                 "waiting for the arm to come to rest ({waited:.0} s): theta {:.2} deg, rate {:.2} deg/s",
                 theta.to_degrees(),
                 rate.to_degrees()
-            );
+            ));
         }
     }
-    fn run_ended(&mut self, why: Option<&str>) {
+    fn run_ended(&mut self, why: Option<&str>, fault: bool) {
         match why {
-            Some(w) => eprintln!("{}: stopped: {w}", self.label),
-            None => eprintln!("{}: done", self.label),
+            Some(w) if fault => super::console::err(&format!("{}: FAULT: {w}", self.label)),
+            Some(w) => super::console::err(&format!("{}: stopped: {w}", self.label)),
+            None => super::console::err(&format!("{}: done", self.label)),
         }
     }
     fn close(&mut self) {}

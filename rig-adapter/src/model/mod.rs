@@ -59,6 +59,9 @@ pub struct RigOutputs {
     /// Steps whose telemetry sample was older than three telemetry periods (routine
     /// jitter within comm_timeout: the outputs hold, the step succeeds).
     pub stale_steps: i32,
+    /// How late the last step's wall-clock deadline already was when its command had gone
+    /// out, s (0 when on time or not paced).
+    pub lateness: f64,
 }
 
 /// The duplicated port handle for emergency stops, registered with the exit guard (the
@@ -485,6 +488,7 @@ impl RigAdapter {
         self.outputs.u_applied = clamped;
         if self.params.realtime {
             let late = self.pacer.wait_until(t + h, self.params.realtime_factor);
+            self.outputs.lateness = late;
             if late > 1e-3 {
                 self.outputs.late_steps += 1;
             }
