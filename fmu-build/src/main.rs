@@ -139,9 +139,9 @@ struct RunArgs {
     /// Reading of Eq. 37 (the controller's rvi_form items).
     #[arg(long, default_value = "recursive", value_parser = item_parser(run::presets::RviForm::names()))]
     rvi_form: String,
-    /// Master algorithm.
-    #[arg(long, value_enum, default_value = "gauss-seidel")]
-    master: run::cosim::Master,
+    /// Master algorithm [default: gauss-seidel; the rig-like plant model runs jacobi].
+    #[arg(long, value_enum)]
+    master: Option<run::cosim::Master>,
     /// The plant: the AeroPendulum model, or the rig through RigAdapter.
     #[arg(long, value_enum, default_value = "model")]
     plant: PlantChoice,
@@ -179,8 +179,8 @@ struct RunArgs {
     /// Folder of the packaged FMUs.
     #[arg(long, default_value = "dist")]
     dist: PathBuf,
-    /// Length of each experiment, s.
-    #[arg(long, default_value_t = run::DURATION, value_parser = parse_duration)]
+    /// Length of each experiment, s (at least one 2 ms step).
+    #[arg(long, default_value_t = run::DURATION, value_parser = parse_duration, allow_negative_numbers = true)]
     duration: f64,
     /// Which FMUs: FMI 2.0 (dist/) or FMI 3.0 (dist/fmi3/); the same models, the same
     /// master and ordering.
@@ -277,8 +277,17 @@ fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOption
         dist,
         fmi: master::Fmi::V2,
         duration: run::DURATION,
+        overrides: overrides(&[], &m.controller_set),
         realtime: None,
     })
+}
+
+/// The user's start values as the record of a run lists them: `plant.NAME=VALUE`, `controller.NAME=VALUE`.
+fn overrides(plant: &[(String, String)], controller: &[(String, String)]) -> Vec<String> {
+    let each = |prefix: &str, pairs: &[(String, String)]| {
+        pairs.iter().map(|(k, v)| format!("{prefix}.{k}={v}")).collect::<Vec<_>>()
+    };
+    [each("plant", plant), each("controller", controller)].concat()
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -341,6 +350,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 threshold: a.threshold,
             };
             let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
+            if a.fair && a.no_compare {
+                return Err("--fair tunes an LQI for the A-F comparison, which --no-compare skips: drop one".into());
+            }
             tune::tune(&base, limits, &out, !a.no_compare, a.fair)
         }
         Cmd::Linearize { fmu, at, free, out } => {
@@ -375,6 +387,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 dist,
                 fmi: master::Fmi::V2,
                 duration: run::DURATION,
+                overrides: vec![],
                 realtime: None,
             };
             let out = if out.is_absolute() { out } else { root.join(out) };
@@ -412,14 +425,34 @@ fn start_values<M: vtol_fmi::fmu::FmuModel>(pairs: &[(String, String)]) -> Resul
     pairs.iter().map(|(k, v)| vtol_fmi::fmu::enumeration::start_value::<M>(k, v).map(|x| (k.clone(), x))).collect()
 }
 
-/// A run's length: a positive, finite number of seconds.
+/// A run's length: a positive, finite number of seconds, at least one step, at most
+/// `MAX_STEPS` steps (checked before anything is allocated or written).
 fn parse_duration(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
-        Ok(d) if d.is_finite() && d > 0.0 => Ok(d),
+        Ok(d) if d.is_finite() && d > 0.0 => {
+            let steps = (d / run::STEP).round();
+            if d < run::STEP * (1.0 - 1e-9) {
+                Err(format!("{d} s is shorter than one {} ms step", run::STEP * 1e3))
+            } else if steps > MAX_STEPS {
+                Err(format!(
+                    "{d} s is {steps:.0} steps, more than {MAX_STEPS:.0} ({:.0} days; each run's CSV would take about \
+                     {:.0} GB)",
+                    MAX_STEPS * run::STEP / 86400.0,
+                    steps * CSV_BYTES_PER_ROW / 1e9
+                ))
+            } else {
+                Ok(d)
+            }
+        }
         Ok(d) => Err(format!("{d} is not a positive, finite number of seconds")),
         Err(e) => Err(format!("'{s}': {e}")),
     }
 }
+
+/// The longest run: a billion steps (23 days at 500 Hz).
+const MAX_STEPS: f64 = 1e9;
+/// About what a row of the run's CSV takes.
+const CSV_BYTES_PER_ROW: f64 = 380.0;
 
 /// A real-time factor: a positive, finite number of simulated seconds per second.
 fn parse_factor(s: &str) -> Result<f64, String> {
@@ -433,7 +466,7 @@ fn parse_factor(s: &str) -> Result<f64, String> {
 fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     use run::presets::Controller;
     use vtol_fmi::scenario::ScenarioId;
-    let scenarios = if args.scenario.eq_ignore_ascii_case("all") {
+    let scenarios: Vec<ScenarioId> = if args.scenario.eq_ignore_ascii_case("all") {
         ScenarioId::ALL.to_vec()
     } else {
         args.scenario
@@ -441,6 +474,23 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
             .map(|s| ScenarioId::from_letter(s.trim()).ok_or_else(|| format!("unknown scenario '{s}' (A..F or all)")))
             .collect::<Result<_, _>>()?
     };
+    if let Some(twice) = scenarios.iter().enumerate().find(|(i, s)| scenarios[..*i].contains(s)).map(|(_, s)| s) {
+        return Err(format!("--scenario names {} twice: each scenario runs once", twice.letter()));
+    }
+    if args.port.is_some() && args.plant != PlantChoice::Rig {
+        return Err("--port is the rig's serial device: it needs --plant rig".into());
+    }
+    if args.plant_model == run::presets::PlantModel::RigLike && args.master == Some(run::cosim::Master::GaussSeidel) {
+        return Err("--plant-model rig-like has one sample of delay, which is the Jacobi master's: it cannot run \
+                    --master gauss-seidel (drop --master)"
+            .into());
+    }
+    if args.plant == PlantChoice::Rig && args.plant_model != run::presets::PlantModel::Linear {
+        return Err("--plant-model chooses the model's options: the rig (--plant rig) has its own physics".into());
+    }
+    for w in run::config::ignored_settings(&args.controller_set) {
+        run::console::err(&format!("fmu-build: warning: {w}"));
+    }
     let controllers = match args.controller {
         ControllerChoice::Lqi => vec![Controller::Lqi],
         ControllerChoice::Lqrvi => vec![Controller::LqRvi],
@@ -461,7 +511,7 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         controllers,
         preset: args.preset,
         rvi_form: item(&args.rvi_form)?,
-        master: args.master,
+        master: args.master.unwrap_or(run::cosim::Master::GaussSeidel),
         plant_fmu,
         plant_model: args.plant_model,
         plant_extra: match args.plant {
@@ -474,6 +524,7 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         dist,
         fmi: args.fmi,
         duration: args.duration,
+        overrides: overrides(&args.plant_set, &args.controller_set),
         realtime: args.realtime,
     };
     let suite = run::suite::SuiteOptions { view: args.view, rest_timeout: args.rest_timeout };

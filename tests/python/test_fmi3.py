@@ -8,6 +8,7 @@ FMI 2.0 twin bit for bit (same code, same calls); directional derivatives agains
 differences at 1e-6 relative.
 """
 
+import json
 import pathlib
 import subprocess
 import zipfile
@@ -260,7 +261,13 @@ def test_run_a_to_f_through_fmi3_equals_fmi2_bit_for_bit(tmp_path, args):
     for fmi in ("2", "3"):
         subprocess.run([str(exe), "run", "--fmi", fmi, "--out", str(tmp_path / fmi), *args], check=True,
                        capture_output=True, text=True, cwd=ROOT)
-    assert (tmp_path / "2" / "metrics.json").read_bytes() == (tmp_path / "3" / "metrics.json").read_bytes()
+    # The metrics bit for bit; the run's record differs exactly where the standards do.
+    m2, m3 = (json.loads((tmp_path / f / "metrics.json").read_text()) for f in ("2", "3"))
+    c2, c3 = m2.pop("config"), m3.pop("config")
+    assert json.dumps(m2) == json.dumps(m3)
+    assert (c2["fmi"], c3["fmi"]) == ("FMI 2.0", "FMI 3.0")
+    assert {k: v for k, v in c2.items() if k not in ("fmi", "fmus")} == {k: v for k, v in c3.items()
+                                                                        if k not in ("fmi", "fmus")}
     for csv in sorted((tmp_path / "2").glob("*/*.csv")):
         assert csv.read_bytes() == (tmp_path / "3" / csv.relative_to(tmp_path / "2")).read_bytes(), csv
     report = (tmp_path / "3" / "report.md").read_text()

@@ -95,6 +95,11 @@ impl Archive {
         self.vrs.get(name).map(|(vr, _)| *vr)
     }
 
+    /// The modelIdentifier.
+    pub fn identifier(&self) -> &str {
+        &self.identifier
+    }
+
     /// The GUID of its modelDescription.
     pub fn guid(&self) -> &str {
         &self.builder.model_description.guid

@@ -249,6 +249,11 @@ impl Archive {
         self.vrs.get(name)
     }
 
+    /// The instantiationToken of its modelDescription.
+    pub fn token(&self) -> String {
+        self.token.to_string_lossy().into_owned()
+    }
+
     /// The modelIdentifier.
     pub fn identifier(&self) -> &str {
         &self.identifier

@@ -79,6 +79,14 @@ impl Archive {
         }
     }
 
+    /// (modelIdentifier, GUID or instantiationToken): which FMU ran, exactly.
+    pub fn identity(&self) -> (String, String) {
+        match self {
+            Archive::V2(a) => (a.identifier().to_string(), a.guid().to_string()),
+            Archive::V3(a) => (a.identifier().to_string(), a.token()),
+        }
+    }
+
     /// A new Co-Simulation instance.
     pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
         self.instantiate_with(name, true)

@@ -1,6 +1,7 @@
 //! `fmu-build run`: the article's experiments A-F through the packaged FMUs.
 
 pub mod article;
+pub mod config;
 pub mod console;
 pub mod cosim;
 pub mod live;
@@ -64,6 +65,9 @@ pub struct RunOptions {
     pub fmi: Fmi,
     /// Length of each run, s.
     pub duration: f64,
+    /// The user's start values as given, `plant.NAME=VALUE` / `controller.NAME=VALUE` (for
+    /// the record of the run).
+    pub overrides: Vec<String>,
     /// Pace the master to the wall clock at this many simulated seconds per second (the
     /// model runs as the rig would; the rig adapter paces itself). None: as fast as it goes.
     pub realtime: Option<f64>,
@@ -115,6 +119,8 @@ pub struct RunResult {
     pub end: End,
     /// max and RMS |theta - theta_model| (rig runs, with the model run beside them).
     pub vs_model: Option<record::VsModel>,
+    /// The gains the controller reported after its initialisation.
+    pub gains: Option<config::Gains>,
 }
 
 /// The FMUs a run loads, unzipped once.
@@ -137,6 +143,15 @@ impl Archives {
             plant: Archive::open(&opts.plant_fmu)?,
             model,
         })
+    }
+
+    /// (modelIdentifier, GUID) of every FMU a run loads.
+    pub fn identities(&self) -> Vec<(String, String)> {
+        [Some(&self.signals), Some(&self.controller), Some(&self.plant), self.model.as_ref()]
+            .into_iter()
+            .flatten()
+            .map(Archive::identity)
+            .collect()
     }
 
     /// The rig adapter (when the plant is the rig).
@@ -220,7 +235,7 @@ pub fn run_one(
     let cols = ["t", "theta_ref", "theta", "u"].map(|c| trace.column(c));
     let samples = Samples { t: &cols[0][..n], r: &cols[1][..n], theta: &cols[2][..n], u: &cols[3][..n] };
     let metrics = compute(&samples, &scenario.events());
-    Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None })
+    Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None, gains: None })
 }
 
 /// The columns of a rig run beside which the model runs: theta_model after theta's.
@@ -262,8 +277,10 @@ pub fn run_recorded(
     let columns =
         if shadow_loop.is_some() { with_model_column(closed_loop.columns()) } else { closed_loop.columns().to_vec() };
     let mut recorder = Recorder::create(csv, &columns, &scenario.events())?;
+    let mut gains = None;
     let end = match closed_loop.initialize(master) {
         Ok(()) => {
+            gains = reported_gains(&i.ctrl);
             let mut sink = Observed { recorder: &mut recorder, on_row };
             let end = drive(&closed_loop, shadow_loop.as_ref(), master, n, &mut sink, opts.realtime, &mut |_| {});
             closed_loop.terminate();
@@ -289,7 +306,17 @@ pub fn run_recorded(
         trace: std::mem::take(&mut recorder.plot.trace),
         end,
         vs_model: recorder.vs_model,
+        gains,
     })
+}
+
+/// The gains the controller reports (its calculated parameters), after initialisation.
+fn reported_gains(ctrl: &Instance) -> Option<config::Gains> {
+    let names = ["gain_th", "gain_thd", "gain_thdd", "gain_eps", "riccati_residual"];
+    let vrs: Vec<u32> = names.iter().map(|n| ctrl.vr(n)).collect::<Result<_, _>>().ok()?;
+    let mut v = [0.0; 5];
+    ctrl.get(&vrs, &mut v).ok()?;
+    Some(config::Gains { k: [v[0], v[1], v[2], v[3]], residual: v[4] })
 }
 
 /// A recorder whose every row is also shown.

@@ -127,14 +127,16 @@ pub fn notes(r: &RunResult) -> String {
     out
 }
 
-/// metrics.json: {scenario: {controller: {metric: value}}}, null where not settled; a run
+/// metrics.json: {scenario: {controller: {metric: value}}}, null where not settled, and
+/// "config": the record of the run (`config::RunConfig`); a run
 /// cut short also has `"partial": true`, `"t_end"` (s) and `"stopped"` (why), and a rig run
 /// `theta_vs_model_max` and `theta_vs_model_rms` (rad).
-pub fn metrics_json(results: &[RunResult]) -> String {
+pub fn metrics_json(results: &[RunResult], config: &super::config::RunConfig) -> String {
     use serde_json::{json, Map, Value};
-    let mut all: BTreeMap<&str, BTreeMap<&str, Map<String, Value>>> = BTreeMap::new();
+    let mut all: BTreeMap<&str, Value> = BTreeMap::new();
+    let mut runs: BTreeMap<&str, BTreeMap<&str, Map<String, Value>>> = BTreeMap::new();
     for r in results {
-        let entry = all.entry(r.scenario.letter()).or_default().entry(r.controller.name()).or_default();
+        let entry = runs.entry(r.scenario.letter()).or_default().entry(r.controller.name()).or_default();
         for metric in metrics_of(r.scenario) {
             entry.insert(metric.key().to_string(), json!(value(&r.metrics, metric)));
         }
@@ -148,5 +150,10 @@ pub fn metrics_json(results: &[RunResult]) -> String {
             entry.insert("theta_vs_model_rms".into(), json!(vs.rms()));
         }
     }
+    for (scenario, controllers) in runs {
+        all.insert(scenario, json!(controllers));
+    }
+    // The record of the run beside the scenarios (its key sorts after their letters).
+    all.insert("config", config.json());
     serde_json::to_string_pretty(&all).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }

@@ -37,14 +37,16 @@ pub fn label(c: Controller) -> &'static str {
 
 type Panel<'a> = (&'a str, &'a str, f64);
 
-/// Draws `path` from the runs of one scenario.
-pub fn plot(path: &Path, title: &str, runs: &[&RunResult]) -> Result<(), String> {
+/// Draws `path` from the runs of one scenario, with a title and a subtitle saying what ran.
+pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Result<(), String> {
     fonts();
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let root = BitMapBackend::new(path, (1100, 1000)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (top, rest) = root.split_vertically(40);
-    top.titled(title, ("sans-serif", 20)).map_err(|e| err(&e))?;
+    let (top, rest) = root.split_vertically(60);
+    let (head, sub) = top.split_vertically(34);
+    head.titled(&title.0, ("sans-serif", 20)).map_err(|e| err(&e))?;
+    sub.titled(&title.1, ("sans-serif", 14)).map_err(|e| err(&e))?;
     let areas = rest.split_evenly((3, 1));
     let panels: [Panel; 3] =
         [("theta", "theta [deg]", 1f64.to_degrees()), ("u", "u [V]", 1.0), ("eps", "eps [deg s]", 1f64.to_degrees())];

@@ -4,51 +4,11 @@ use std::fs;
 use std::path::Path;
 use std::time::Instant;
 
+use super::config::RunConfig;
 use super::console;
-use super::cosim::Master;
 use super::record::Recorder;
 use super::view::{self, ViewChoice};
 use super::{output, plot, report, run_recorded, Archives, End, RunOptions, RunResult};
-
-/// Why simulation and hardware differ (SPEC.md sections 2-5), appended to the report.
-pub const KNOWN_REASONS: &str = "## Why rows differ from the article\n\n\
-- The article's numbers are hardware measurements; the plant here is the linear model of Eq. 10 \
-  with no stiction, Coulomb friction, dead zone, sensor noise, or propeller dynamics. LQ-RVI's \
-  modulator was tuned on the rig, largely against stiction (Section 3): without it, much of its \
-  advantage has nothing to act on.\n\
-- Table 1 cannot hold 60 deg within 12 V (DC gain 0.0302 rad/V: 34.7 V needed). The `calibrated` \
-  preset makes the actuator 7.14x stronger and divides the gains by 7.14, so theta(t) is that of \
-  Table 1 with the published gains; the factor is fitted to one number (LQI U_ms in test A).\n\
-- The published gains do not follow from the published Q and R (the ARE forces |k_eps| = 6.67, \
-  11.24 is printed), and their sign is reversed (SPEC.md section 1); we use them sign-corrected.\n\
-- The LQ-RVI modulator m = sech(alpha edot^2) has alpha close to alpha_max = 36.8 once the \
-  reference is constant, so it suppresses the integral whenever the arm moves (edot = -thetadot). \
-  The integral carries the holding voltage, so in simulation the arm sags and creeps to the \
-  reference; disturbances (D, E) make it drop further. This is what SPEC.md section 3 means by \
-  the printed law behaving badly in simulation.\n\
-- Eq. 37 is ambiguous. The recursive form as printed multiplies the running integral by m every \
-  sample, so any sustained edot bleeds the integral away; `--rvi-form output-modulation` is the \
-  other reading. thd_max and thdd_max are not given (defaults 1 rad/s and 10 rad/s^2).\n\
-- Added mass (B): the lever arm is not given (0.10 m assumed). Payload (E): modelled as the \
-  static moment at the operating point from 30 s. Noise (C): one held Gaussian sequence, not the \
-  rig's noise.\n\
-- Settling and recovery use a 2 % band on sampled data (SPEC.md section 5); the article does not \
-  define its band. U_ms excludes the D pulses (they are added after the controller).\n";
-
-fn header(opts: &RunOptions) -> String {
-    let master = match opts.plant_model.master(opts.master) {
-        Master::GaussSeidel => "gauss-seidel",
-        Master::Jacobi => "jacobi",
-    };
-    format!(
-        "preset {}, plant model {}, master {master}, rvi form {}, plant {}, {}",
-        opts.preset.name(),
-        opts.plant_model.name(),
-        opts.rvi_form.name(),
-        opts.plant_fmu.file_name().map_or("?".into(), |f| f.to_string_lossy().into_owned()),
-        opts.fmi.label()
-    )
-}
 
 /// The fair study's verdict and a link to it, when `fmu-build study` has written one beside
 /// this report (out/study/study.json); else nothing.
@@ -137,20 +97,21 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     view.close();
     drop(view);
     let simulated = started.elapsed();
-    let header = header(opts);
+    let config = RunConfig::new(opts, &results, archives.identities());
+    let header = config.header();
     let ran: Vec<_> = opts.scenarios.iter().copied().filter(|id| results.iter().any(|r| r.scenario == *id)).collect();
     // The files first: the console may be gone (SIGHUP), the files are what count.
     for &id in &ran {
         let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id).collect();
-        let title = format!("Scenario {}: {} ({}, {:?})", id.letter(), id.what(), opts.preset.name(), opts.rvi_form);
+        let title = config.title(id.letter(), id.what());
         plot::plot(&out.join(id.letter()).join("plot.png"), &title, &runs)?;
     }
     let write = |name: &str, text: String| {
         let p = out.join(name);
         fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
     };
-    write("metrics.json", output::metrics_json(&results))?;
-    let mut md = report::report(&results, &header, &ran, KNOWN_REASONS, opts.source());
+    write("metrics.json", output::metrics_json(&results, &config))?;
+    let mut md = report::report(&results, &config, &ran);
     md.push_str(&study_link(out));
     write("report.md", md)?;
     for &id in &ran {

@@ -89,6 +89,7 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
         dist: dist.to_path_buf(),
         fmi: crate::master::Fmi::V2,
         duration: crate::tune::cost::TRIAL_SECONDS,
+        overrides: vec![],
         realtime: None,
     }
 }

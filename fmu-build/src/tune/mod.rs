@@ -103,7 +103,9 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         opts.scenarios = ScenarioId::ALL.to_vec();
         opts.controllers = vec![Controller::Lqi, Controller::LqRvi];
         opts.duration = crate::run::DURATION;
-        opts.lqrvi_extra.extend(cost::lqrvi_values(base.preset.kt(), &best.params));
+        let tuned = cost::lqrvi_values(base.preset.kt(), &best.params);
+        opts.overrides.extend(tuned.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")));
+        opts.lqrvi_extra.extend(tuned);
         let label = if fair {
             let lqi = cost::Tuning {
                 controller: Controller::Lqi,
@@ -119,7 +121,9 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
                 best.cost,
                 100.0 * (1.0 - best.cost / b.cost)
             );
-            opts.lqi_extra.extend(cost::lqrvi_values(base.preset.kt(), &b.params));
+            let tuned = cost::lqrvi_values(base.preset.kt(), &b.params);
+            opts.overrides.extend(tuned.iter().map(|(k, v)| format!("lqi.{k}={v} (tuned)")));
+            opts.lqi_extra.extend(tuned);
             "LQI and LQ-RVI both tuned (same search, same budget, same cost)".to_string()
         } else {
             "the tuned LQ-RVI against the preset's LQI (not tuned: use --fair to tune it too)".to_string()

@@ -1,0 +1,156 @@
+"""Issue 23, first items: every output of `fmu-build run` says exactly what ran, from one
+record of the run (metrics.json's "config"), and settings that do nothing or cannot run are
+refused or warned about with the reason. Through the CLI, as a user calls it."""
+
+import json
+import re
+import subprocess
+
+import pytest
+
+from conftest import DIST, ROOT
+
+RUNNER = ROOT / "target" / "release" / "fmu-build"
+
+
+def run(tmp_path, *args, ok=True, duration="6"):
+    r = subprocess.run([str(RUNNER), "run", "--dist", str(DIST), "--out", str(tmp_path), "--duration", duration, *args],
+                       capture_output=True, text=True)
+    if ok:
+        assert r.returncode == 0, r.stderr
+    return r
+
+
+def outputs(tmp_path):
+    return (json.loads((tmp_path / "metrics.json").read_text()), (tmp_path / "report.md").read_text())
+
+
+CASES = {
+    "linear": ([], "the linear model of Eq. 10"),
+    "rig-like": (["--plant-model", "rig-like"], "SPEC.md section 3's rig-like model"),
+    "jacobi": (["--master", "jacobi"], "the linear model of Eq. 10"),
+    "increment": (["--rvi-form", "increment"], "the linear model of Eq. 10"),
+    "lqi only": (["--controller", "lqi"], "the linear model of Eq. 10"),
+    "gravity sin, Riccati": (["--plant-set", "gravity=sin", "--controller-set", "gain_source=riccati"],
+                             "the linear model of Eq. 10 (with the overrides plant.gravity=sin)"),
+}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_the_report_and_the_record_say_what_ran(tmp_path, name):
+    args, plant_sentence = CASES[name]
+    r = run(tmp_path, "--scenario", "A,C", *args)
+    metrics, report = outputs(tmp_path)
+    cfg = metrics["config"]
+    # The record.
+    assert cfg["preset"] == "calibrated" and cfg["duration_s"] == 6.0 and cfg["fmi"] == "FMI 2.0"
+    assert cfg["plant"] == "model" and cfg["plant_fmu"] == "AeroPendulum.fmu"
+    assert cfg["plant_model"] == ("rig-like" if "rig-like" in args else "linear")
+    assert cfg["master"] == ("jacobi" if {"--master", "rig-like"} & set(args) else "gauss-seidel")
+    assert cfg["reading"] == ("increment" if "increment" in args else "recursive")
+    assert cfg["overrides"] == [f"{'plant' if a == '--plant-set' else 'controller'}.{v}"
+                                for a, v in zip(args, args[1:]) if a in ("--plant-set", "--controller-set")]
+    assert {f["identifier"] for f in cfg["fmus"]} == {"ScenarioSignals", "LqRviController", "AeroPendulum"}
+    assert all(re.fullmatch(r"\{[0-9a-f-]{36}\}", f["guid"]) for f in cfg["fmus"])
+    lqi_only = "lqi" in args
+    assert set(cfg["gains"]) == ({"lqi"} if lqi_only else {"lqi", "lqrvi"})
+    riccati = "gain_source=riccati" in args
+    k = cfg["gains"]["lqi"]
+    if riccati:
+        assert cfg["gain_source"] == "Riccati design" and k["riccati_residual"] < 1e-9
+        assert k["k_th"] != pytest.approx(9.57 / 7.14)
+    else:
+        assert k["k_th"] == pytest.approx(9.57 / 7.14) and k["k_eps"] == pytest.approx(-11.24 / 7.14)
+    # The console header and the report quote it; the sentences that depend on it follow it.
+    header = re.search(r"Scenario A: \+60 deg step  \[(.*)\]", r.stdout).group(1)
+    assert f"master {cfg['master']}" in header and f"plant the {cfg['plant_model']} model" in header
+    assert f"Run: {header}." in report
+    assert plant_sentence in report
+    if name != "linear":
+        assert "with no stiction" not in report or "rig-like" not in args
+    if "rig-like" in args:
+        assert "the linear model of Eq. 10" not in report
+    if lqi_only:
+        assert "LQ-RVI not run" in report and "not comparable" not in report
+        assert "rvi-form" not in report and "modulator" not in report
+        assert "| E_ss [deg] | " in report and re.search(r"\| E_ss \[deg\] \| [\d.]+ \| - \|", report)
+    else:
+        others = [f for f in ("recursive", "output_modulation", "increment") if f != cfg["reading"]]
+        assert f"this run uses the {cfg['reading']} reading" in report
+        for f in others:
+            assert f"`--rvi-form {f}`" in report
+        assert f"`--rvi-form {cfg['reading']}`" not in report
+        # The spellings the report suggests are the command line's.
+        for f in others:
+            assert subprocess.run([str(RUNNER), "run", "--rvi-form", f, "--help"], capture_output=True).returncode == 0
+    if riccati:
+        assert "The gains of this run are not the published ones (Riccati design)" in report
+        assert "this run uses them sign-corrected" not in report
+    else:
+        assert "this run uses them sign-corrected" in report
+    # Scenario-specific sentences only for the scenarios that ran.
+    assert "Noise (C)" in report and "Added mass (B)" not in report and "Payload (E)" not in report
+    # E_ss defined.
+    assert "**E_ss** [deg]: the RMS of the tracking error" in report
+    # The plot says what ran (its title is drawn from the same record: checked in Rust).
+    assert (tmp_path / "A" / "plot.png").exists()
+
+
+def test_the_rig_is_described_as_the_rig(tmp_path):
+    from test_hardware_day import RIG_SETTINGS, Rig
+    emu = Rig("emulator", tmp_path)
+    try:
+        r = run(tmp_path / "out", "--plant", "rig", "--port", emu.port, "--scenario", "A", "--controller", "lqi",
+                "--view", "lines", *RIG_SETTINGS, duration="1")
+    finally:
+        emu.close()
+    metrics, report = outputs(tmp_path / "out")
+    assert metrics["config"]["plant"] == "rig" and metrics["config"]["plant_model"] is None
+    assert "plant the rig (RigAdapter.fmu)" in r.stdout and "plant model linear" not in r.stdout
+    assert "The plant here is the rig through RigAdapter.fmu" in report
+    assert "linear model of Eq. 10" not in report
+    assert {f["identifier"] for f in metrics["config"]["fmus"]} == {
+        "ScenarioSignals", "LqRviController", "RigAdapter", "AeroPendulum"}
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--duration", "-5"], "-5 is not a positive, finite number of seconds"),
+    (["--duration", "0.001"], "shorter than one 2 ms step"),
+    (["--duration", "1e9"], "more than 1000000000"),
+    (["--duration", "1e308"], "more than 1000000000"),
+    (["--scenario", "A,A"], "names A twice"),
+    (["--port", "/dev/ttyACM0"], "it needs --plant rig"),
+    (["--plant-model", "rig-like", "--master", "gauss-seidel"], "cannot run --master gauss-seidel"),
+    (["--plant", "rig", "--plant-model", "rig-like"], "the rig (--plant rig) has its own physics"),
+])
+def test_what_cannot_run_is_refused_before_anything_runs(tmp_path, args, says):
+    r = subprocess.run([str(RUNNER), "run", "--dist", str(DIST), "--out", str(tmp_path), *args],
+                       capture_output=True, text=True, timeout=30)
+    assert r.returncode != 0
+    assert says in r.stderr, r.stderr
+    assert "panicked" not in r.stderr and "memory allocation" not in r.stderr
+    assert not (tmp_path / "metrics.json").exists()
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--controller-set", "q_th=1000"], "q_th=1000 does nothing: the preset's gains are explicit"),
+    (["--controller-set", "R=0"], "R=0 does nothing: the preset's gains are explicit"),
+    (["--controller-set", "gain_source=riccati", "--controller-set", "k_th=3"],
+     "k_th=3 does nothing: gain_source = riccati designs the gains"),
+])
+def test_settings_that_do_nothing_are_warned_about_everywhere(tmp_path, args, says):
+    r = run(tmp_path, "--scenario", "A", "--controller", "lqi", *args)
+    metrics, report = outputs(tmp_path)
+    assert says in r.stderr
+    assert any(says in w for w in metrics["config"]["ignored_settings"])
+    assert says in report
+
+
+def test_tune_refuses_fair_without_compare():
+    r = subprocess.run([str(RUNNER), "tune", "--fair", "--no-compare"], capture_output=True, text=True, timeout=30)
+    assert r.returncode != 0 and "--no-compare skips" in r.stderr
+
+
+def test_one_run_is_one_run(tmp_path):
+    r = run(tmp_path, "--scenario", "A", "--controller", "lqi")
+    assert "1 run of 6 s" in r.stdout and "1 runs" not in r.stdout
