@@ -1,9 +1,13 @@
-//! One PNG per scenario, like the article's figures: reference and both controllers' theta,
-//! the voltage u, and the integral eps.
+//! One PNG per scenario, like the article's figures: the reference and both controllers'
+//! theta (with the 2 % settling band, and a rig run's model twin), the voltage u (with u_max
+//! when it comes near), the integral eps, and the disturbances the scenario applies on an
+//! axis of their own. The title and subtitle say what ran (`config::RunConfig::title`); the
+//! legends sit in a margin right of the data.
 
 use std::path::Path;
 use std::sync::Once;
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -35,91 +39,164 @@ pub fn label(c: Controller) -> &'static str {
     }
 }
 
-type Panel<'a> = (&'a str, &'a str, f64);
+/// The controllers' saturation, V (the presets' u_max).
+const U_MAX: f64 = 12.0;
+/// Width of the legend margin, px.
+const LEGEND: u32 = 150;
+
+/// One line of a panel: points, colour, width, dashed, legend label.
+struct Line {
+    points: Vec<(f64, f64)>,
+    colour: RGBAColor,
+    width: u32,
+    dashed: bool,
+    label: String,
+}
 
 /// Draws `path` from the runs of one scenario, with a title and a subtitle saying what ran.
 pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Result<(), String> {
     fonts();
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (1100, 1000)).into_drawing_area();
+    let disturbed = runs.first().map(|r| disturbances(&r.trace)).unwrap_or_default();
+    let height = if disturbed.is_empty() { 1000 } else { 1250 };
+    let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (top, rest) = root.split_vertically(60);
     let (head, sub) = top.split_vertically(34);
     head.titled(&title.0, ("sans-serif", 20)).map_err(|e| err(&e))?;
     sub.titled(&title.1, ("sans-serif", 14)).map_err(|e| err(&e))?;
-    let areas = rest.split_evenly((3, 1));
-    let panels: [Panel; 3] =
-        [("theta", "theta [deg]", 1f64.to_degrees()), ("u", "u [V]", 1.0), ("eps", "eps [deg s]", 1f64.to_degrees())];
-    for (area, (col, ylabel, scale)) in areas.iter().zip(panels) {
-        let series: Vec<(Controller, Vec<(f64, f64)>)> =
-            runs.iter().map(|r| (r.controller, xy(&r.trace, col, scale))).collect();
-        let mut all: Vec<f64> = series.iter().flat_map(|(_, s)| s.iter().map(|p| p.1)).collect();
-        let reference = runs.first().map(|r| xy(&r.trace, "theta_ref", scale)).filter(|_| col == "theta");
-        // A rig run's model twin (the same scenario and controller on the model, stepped beside it).
-        let models: Vec<(Controller, Vec<(f64, f64)>)> = if col == "theta" {
-            runs.iter()
-                .map(|r| (r.controller, xy(&r.trace, "theta_model", scale)))
-                .filter(|(_, s)| !s.is_empty())
-                .collect()
-        } else {
-            vec![]
+    let areas = rest.split_evenly((if disturbed.is_empty() { 3 } else { 4 }, 1));
+    let t_end = runs.iter().filter_map(|r| r.trace.last()).map(|r| r[0]).fold(0.0, f64::max).max(1e-3);
+    let deg = 1f64.to_degrees();
+    // theta: the controllers, the model twins of a rig run, then the reference and its band on top.
+    let mut theta: Vec<Line> = runs
+        .iter()
+        .map(|r| line(&r.trace, "theta", deg, colour(r.controller).into(), 2, label(r.controller)))
+        .collect();
+    for r in runs {
+        let twin = line(
+            &r.trace,
+            "theta_model",
+            deg,
+            colour(r.controller).mix(0.5),
+            1,
+            &format!("{} model", label(r.controller)),
+        );
+        if !twin.points.is_empty() {
+            theta.push(Line { dashed: true, ..twin });
+        }
+    }
+    if let Some(r) = runs.first() {
+        let reference = line(&r.trace, "theta_ref", deg, BLACK.into(), 1, "reference");
+        let band = |sign: f64| Line {
+            points: reference.points.iter().map(|&(t, v)| (t, v * (1.0 + sign * 0.02))).collect(),
+            colour: RGBColor(120, 120, 120).into(),
+            width: 1,
+            dashed: true,
+            label: if sign > 0.0 { "2 % band".into() } else { String::new() },
         };
-        all.extend(models.iter().flat_map(|(_, s)| s.iter().map(|p| p.1)));
-        if let Some(r) = &reference {
-            all.extend(r.iter().map(|p| p.1));
-        }
-        let (lo, hi) = all
-            .iter()
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-        // Nothing finite to draw (a run that failed at once): a unit range, not an endless axis.
-        let (lo, hi) = if lo <= hi { (lo, hi) } else { (-1.0, 1.0) };
-        let pad = ((hi - lo) * 0.05).max(1e-3);
-        let t_end = runs.iter().filter_map(|r| r.trace.last()).map(|r| r[0]).fold(0.0, f64::max).max(1e-3);
-        let mut chart = ChartBuilder::on(area)
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
-            .map_err(|e| err(&e))?;
-        chart.configure_mesh().x_desc("t [s]").y_desc(ylabel).draw().map_err(|e| err(&e))?;
-        if let Some(r) = reference {
-            chart
-                .draw_series(LineSeries::new(r, BLACK.stroke_width(1)))
-                .map_err(|e| err(&e))?
-                .label("reference")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-        }
-        for (c, s) in models {
-            let colour = colour(c).mix(0.45);
-            chart
-                .draw_series(LineSeries::new(s, colour.stroke_width(1)))
-                .map_err(|e| err(&e))?
-                .label(format!("{} model", label(c)))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1)));
-        }
-        for (c, s) in series {
-            let colour = colour(c);
-            chart
-                .draw_series(LineSeries::new(s, colour.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(label(c))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| err(&e))?;
+        theta.push(band(1.0));
+        theta.push(band(-1.0));
+        theta.push(reference);
+    }
+    panel(&areas[0], "theta [deg]", t_end, theta, None).map_err(|e| err(&e))?;
+    let u: Vec<Line> =
+        runs.iter().map(|r| line(&r.trace, "u", 1.0, colour(r.controller).into(), 2, label(r.controller))).collect();
+    let near = u.iter().flat_map(|l| l.points.iter()).any(|p| p.1.abs() > 0.8 * U_MAX);
+    panel(&areas[1], "u [V]", t_end, u, near.then_some(U_MAX)).map_err(|e| err(&e))?;
+    let eps: Vec<Line> =
+        runs.iter().map(|r| line(&r.trace, "eps", deg, colour(r.controller).into(), 2, label(r.controller))).collect();
+    panel(&areas[2], "eps [deg s]", t_end, eps, None).map_err(|e| err(&e))?;
+    if !disturbed.is_empty() {
+        panel(&areas[3], "disturbance", t_end, disturbed, None).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
 }
 
-/// (t, scale * column), thinned to at most ~3000 points for drawing.
-fn xy(trace: &Trace, col: &str, scale: f64) -> Vec<(f64, f64)> {
+/// The scenario's disturbances that are not zero throughout, each in its own unit.
+fn disturbances(trace: &Trace) -> Vec<Line> {
+    [
+        ("u_dist", "u_dist [V]", 1.0, RGBColor(148, 103, 189)),
+        ("tau_d", "tau_d [N m]", 1.0, RGBColor(140, 86, 75)),
+        ("e_noise", "e_noise [deg]", 1f64.to_degrees(), RGBColor(44, 160, 44)),
+    ]
+    .into_iter()
+    .map(|(col, name, scale, c)| line(trace, col, scale, c.into(), 2, name))
+    .filter(|l| l.points.iter().any(|p| p.1 != 0.0))
+    .collect()
+}
+
+/// (t, scale * column) of a trace, thinned to at most ~3000 points (the trace is already
+/// evenly thinned, so the points stay evenly spaced and a line through them is unbroken).
+fn line(trace: &Trace, col: &str, scale: f64, colour: RGBAColor, width: u32, label: &str) -> Line {
     let t = trace.column("t");
     let v = trace.column(col);
     let every = (t.len() / 3000).max(1);
-    t.iter().zip(v).step_by(every).map(|(&t, v)| (t, v * scale)).collect()
+    let points = t.iter().zip(v).step_by(every).map(|(&t, v)| (t, v * scale)).collect();
+    Line { points, colour, width, dashed: false, label: label.to_string() }
+}
+
+type Err = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+
+/// One panel: the lines over [0, t_end], a ±`limit` line when given, the legend right of it.
+fn panel(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    ylabel: &str,
+    t_end: f64,
+    lines: Vec<Line>,
+    limit: Option<f64>,
+) -> Result<(), Err> {
+    let mut values: Vec<f64> =
+        lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)).filter(|v| v.is_finite()).collect();
+    if let Some(m) = limit {
+        // The limit on the side(s) the signal reaches towards.
+        let sides: Vec<f64> = [m, -m].into_iter().filter(|v| values.iter().any(|x| x.signum() == v.signum())).collect();
+        values.extend(sides);
+    }
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    // Nothing finite to draw (a run that failed at once): a unit range, not an endless axis.
+    let (lo, hi) = if lo <= hi { (lo, hi) } else { (-1.0, 1.0) };
+    let pad = ((hi - lo) * 0.05).max(1e-3);
+    let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))?;
+    chart.configure_mesh().x_desc("t [s]").y_desc(ylabel).draw()?;
+    let mut legend: Vec<(String, RGBAColor, u32, bool)> = Vec::new();
+    if let Some(m) = limit {
+        for v in [m, -m] {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(0.0, v), (t_end, v)],
+                6,
+                4,
+                RGBColor(230, 120, 0).stroke_width(1),
+            ))?;
+        }
+        legend.push((format!("±u_max ({m} V)"), RGBColor(230, 120, 0).into(), 1, true));
+    }
+    for l in lines {
+        let style = l.colour.stroke_width(l.width);
+        if l.dashed {
+            chart.draw_series(DashedLineSeries::new(l.points, 6, 4, style))?;
+        } else {
+            chart.draw_series(LineSeries::new(l.points, style))?;
+        }
+        if !l.label.is_empty() {
+            legend.push((l.label, l.colour, l.width, l.dashed));
+        }
+    }
+    for (i, (text, c, w, dashed)) in legend.iter().enumerate() {
+        let y = 20 + 18 * i as i32;
+        let style = c.stroke_width(*w);
+        if *dashed {
+            legend_area.draw(&PathElement::new(vec![(5, y), (11, y)], style))?;
+            legend_area.draw(&PathElement::new(vec![(15, y), (21, y)], style))?;
+        } else {
+            legend_area.draw(&PathElement::new(vec![(5, y), (21, y)], style))?;
+        }
+        legend_area.draw(&Text::new(text.clone(), (27, y - 7), ("sans-serif", 13).into_font()))?;
+    }
+    Ok(())
 }
