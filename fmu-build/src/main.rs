@@ -169,6 +169,10 @@ struct RunArgs {
     /// Extra plant start values, NAME=VALUE, repeatable (e.g. arm_delay=0.05 for the emulator).
     #[arg(long = "plant-set", value_parser = parse_assignment)]
     plant_set: Vec<(String, String)>,
+    /// A tuned LQ-RVI: the best.json `fmu-build tune` writes (its Q, R, Ka, alpha_max,
+    /// delta_max, with the Riccati design), for the LQ-RVI runs; the LQI keeps the preset.
+    #[arg(long)]
+    controller_params: Option<PathBuf>,
     /// Extra start values of both controllers, NAME=VALUE, repeatable (e.g. the design model
     /// `fmu-build linearize` prints, with gain_source=riccati).
     #[arg(long = "controller-set", value_parser = parse_assignment)]
@@ -497,6 +501,10 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         ControllerChoice::Both => vec![Controller::Lqi, Controller::LqRvi],
     };
     let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
+    let tuned = match &args.controller_params {
+        Some(p) => tune::tuned_values(&rel(p.clone()), args.preset.kt())?,
+        None => vec![],
+    };
     let dist = rel(args.dist);
     let fmus = args.fmi.dir(&dist);
     let (plant_fmu, plant_strings) = match args.plant {
@@ -519,12 +527,17 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
             PlantChoice::Rig => start_values::<rig_adapter::model::RigAdapter>(&args.plant_set)?,
         },
         plant_strings,
-        lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
+        lqrvi_extra: [start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?, tuned.clone()]
+            .concat(),
         lqi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
         dist,
         fmi: args.fmi,
         duration: args.duration,
-        overrides: overrides(&args.plant_set, &args.controller_set),
+        overrides: [
+            overrides(&args.plant_set, &args.controller_set),
+            tuned.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")).collect(),
+        ]
+        .concat(),
         realtime: args.realtime,
     };
     let suite = run::suite::SuiteOptions { view: args.view, rest_timeout: args.rest_timeout };

@@ -154,3 +154,26 @@ def test_tune_refuses_fair_without_compare():
 def test_one_run_is_one_run(tmp_path):
     r = run(tmp_path, "--scenario", "A", "--controller", "lqi")
     assert "1 run of 6 s" in r.stdout and "1 runs" not in r.stdout
+
+
+def test_a_tuned_controller_runs_from_its_best_json_and_says_so(tmp_path):
+    t = subprocess.run([str(RUNNER), "tune", "--k-max", "20", "--coarse", "8", "--no-compare", "--dist", str(DIST),
+                        "--out", str(tmp_path / "tune")], capture_output=True, text=True, timeout=300)
+    assert t.returncode == 0, t.stderr
+    best = json.loads((tmp_path / "tune" / "best.json").read_text())
+    assert best["tuned_on"]["plant_model"] == "linear" and best["tuned_on"]["reading"] == "recursive"
+    assert set(best["designed_gains"]) == {"k_th", "k_thd", "k_thdd", "k_eps", "riccati_residual"}
+    assert isinstance(best["on_range_bound"], list)
+    tune_md = (tmp_path / "tune" / "tune.md").read_text()
+    assert "Tuned on: preset calibrated, plant model linear, reading recursive" in tune_md
+    assert "On a range bound:" in tune_md and "--controller-params" in tune_md
+    r = run(tmp_path / "run", "--scenario", "A", "--controller-params", str(tmp_path / "tune" / "best.json"))
+    cfg = json.loads((tmp_path / "run" / "metrics.json").read_text())["config"]
+    # The LQ-RVI that ran designed exactly the gains best.json says; the LQI kept the preset.
+    for k in ("k_th", "k_thd", "k_thdd", "k_eps"):
+        assert cfg["gains"]["lqrvi"][k] == pytest.approx(best["designed_gains"][k], rel=1e-12)
+    assert cfg["gains"]["lqi"]["k_th"] == pytest.approx(9.57 / 7.14)
+    assert "LQ-RVI Riccati design from tuned Q and R" in r.stdout
+    assert any(o.startswith("lqrvi.alpha_max=") and o.endswith("(tuned)") for o in cfg["overrides"])
+    bad = run(tmp_path / "bad", "--controller-params", str(tmp_path / "run" / "metrics.json"), ok=False)
+    assert bad.returncode != 0 and "no \"best\" parameters" in bad.stderr

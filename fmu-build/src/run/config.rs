@@ -138,17 +138,18 @@ impl RunConfig {
             })
         });
         let explicit_changed = self.overrides.iter().any(|o| o.contains(".k_"));
-        if riccati {
-            let tuned = self.overrides.iter().any(|o| o.ends_with("(tuned)"));
-            if tuned {
-                "Riccati design from tuned Q and R".into()
-            } else {
-                "Riccati design".into()
-            }
+        let tuned = |who: &str| self.overrides.iter().any(|o| o.starts_with(who) && o.ends_with("(tuned)"));
+        let preset = format!("the {} preset's (sign-corrected published)", self.preset.name());
+        if tuned("lqrvi.") && !tuned("lqi.") {
+            format!("LQI {preset}, LQ-RVI Riccati design from tuned Q and R")
+        } else if tuned("lqi.") {
+            "Riccati design from tuned Q and R".into()
+        } else if riccati {
+            "Riccati design".into()
         } else if explicit_changed {
             "explicit, overridden".into()
         } else {
-            format!("the {} preset's (sign-corrected published)", self.preset.name())
+            preset
         }
     }
 

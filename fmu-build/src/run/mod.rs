@@ -226,6 +226,7 @@ pub fn run_one(
     let mut trace = Trace::new(closed_loop.columns().to_vec());
     trace.data.reserve((n + 1) * trace.columns.len());
     closed_loop.initialize(master)?;
+    let gains = reported_gains(&i.ctrl);
     let mut on_step = on_step;
     let result = drive(&closed_loop, None, master, n, &mut trace, None, &mut on_step);
     closed_loop.terminate();
@@ -235,7 +236,7 @@ pub fn run_one(
     let cols = ["t", "theta_ref", "theta", "u"].map(|c| trace.column(c));
     let samples = Samples { t: &cols[0][..n], r: &cols[1][..n], theta: &cols[2][..n], u: &cols[3][..n] };
     let metrics = compute(&samples, &scenario.events());
-    Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None, gains: None })
+    Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None, gains })
 }
 
 /// The columns of a rig run beside which the model runs: theta_model after theta's.

@@ -70,6 +70,48 @@ pub fn modulator_off_warning(p: &[f64; 8]) -> Option<String> {
     })
 }
 
+/// The LQ-RVI start values of a best.json `tune` wrote (Q, R, Ka, alpha_max, delta_max and
+/// the Riccati design on the preset's Kt), for `run --controller-params`.
+pub fn tuned_values(path: &Path, kt: f64) -> Result<Vec<(String, f64)>, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
+    let doc: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
+    let best = doc["best"].as_object().ok_or_else(|| {
+        format!(
+            "--controller-params {}: no \"best\" parameters (is it a best.json of `fmu-build tune`?)",
+            path.display()
+        )
+    })?;
+    let mut p = [0.0; 8];
+    for (i, name) in NAMES.iter().enumerate() {
+        p[i] = best
+            .get(*name)
+            .and_then(serde_json::Value::as_f64)
+            .ok_or_else(|| format!("--controller-params {}: \"best\" has no number {name}", path.display()))?;
+    }
+    Ok(cost::lqrvi_values(kt, &p))
+}
+
+/// What a tuning ran on, for best.json.
+fn tuned_on(base: &RunOptions) -> serde_json::Value {
+    serde_json::json!({
+        "preset": base.preset.name(),
+        "plant_model": base.plant_model.name(),
+        "reading": base.rvi_form.name(),
+        "master": "gauss-seidel",
+        "trial": format!("experiment A, {} s", cost::TRIAL_SECONDS),
+        "overrides": base.overrides,
+        "fmi": base.fmi.label(),
+    })
+}
+
+/// The gains the controller designs from the tuned parameters (a trial's initialisation).
+fn designed_gains(base: &RunOptions, p: &[f64; 8]) -> Option<crate::run::config::Gains> {
+    let opts = cost::trial_options_for(base, Controller::LqRvi, p);
+    let archives = crate::run::Archives::open(&opts).ok()?;
+    crate::run::run_one(&archives, &opts, ScenarioId::A, Controller::LqRvi, |_| {}).ok()?.gains
+}
+
 /// Runs the search, writes the history and the best parameters, then (if `compare`) runs
 /// A-F with the tuned LQ-RVI against the preset's LQI, or (with `fair`) against an LQI tuned
 /// by the same search with the same budget, in the Table 2 format, and says which.
@@ -91,12 +133,46 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
     write(&out.join("tune.md"), &text)?;
     let params: serde_json::Map<String, serde_json::Value> =
         NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), serde_json::json!(v))).collect();
+    // What the optimum is: the gains its Q and R design, which parameters sit on a range
+    // bound (an optimum there may lie outside the range), and what it was tuned on.
+    let on_bound = space::Space::article().on_bound(&best.params);
+    let gains = designed_gains(base, &best.params);
     let json = serde_json::json!({
         "best": params, "J_e": best.cost, "J_e_start": outcome.j0, "threshold": outcome.threshold,
-        "trials": outcome.trials.len(), "stopped": outcome.stopped, "preset": base.preset.name(),
+        "trials": outcome.trials.len(), "stopped": outcome.stopped,
+        "controller": "lqrvi",
+        "tuned_on": tuned_on(base),
+        "designed_gains": gains.map(|g| serde_json::json!({"k_th": g.k[0], "k_thd": g.k[1], "k_thdd": g.k[2], "k_eps": g.k[3], "riccati_residual": g.residual})),
+        "on_range_bound": on_bound,
         "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
+        "use": "fmu-build run --controller-params best.json (the tuned LQ-RVI against the preset's LQI)",
     });
     write(&out.join("best.json"), &format!("{json:#}\n"))?;
+    let mut record = format!(
+        "\nTuned on: preset {}, plant model {}, reading {}, master gauss-seidel, experiment A ({} s), overrides: {}.\n",
+        base.preset.name(),
+        base.plant_model.name(),
+        base.rvi_form.name(),
+        cost::TRIAL_SECONDS,
+        if base.overrides.is_empty() { "none".to_string() } else { base.overrides.join(" ") }
+    );
+    if let Some(g) = gains {
+        let _ = writeln!(
+            record,
+            "Designed gains (Riccati, from the tuned Q and R): k_th {:.6}, k_thd {:.6}, k_thdd {:.6}, k_eps {:.6}.",
+            g.k[0], g.k[1], g.k[2], g.k[3]
+        );
+    }
+    let _ = writeln!(
+        record,
+        "On a range bound: {}.",
+        if on_bound.is_empty() { "none".to_string() } else { on_bound.join(", ") }
+    );
+    let _ = writeln!(record, "Run it: `fmu-build run --controller-params {}`.", out.join("best.json").display());
+    print!("{record}");
+    let mut tune_md = fs::read_to_string(out.join("tune.md")).unwrap_or_default();
+    tune_md.push_str(&record);
+    write(&out.join("tune.md"), &tune_md)?;
     println!("wrote {}/{{history.csv, history.png, tune.md, best.json}}", out.display());
     if compare {
         let mut opts = base.clone();
