@@ -177,3 +177,30 @@ def test_a_tuned_controller_runs_from_its_best_json_and_says_so(tmp_path):
     assert any(o.startswith("lqrvi.alpha_max=") and o.endswith("(tuned)") for o in cfg["overrides"])
     bad = run(tmp_path / "bad", "--controller-params", str(tmp_path / "run" / "metrics.json"), ok=False)
     assert bad.returncode != 0 and "no \"best\" parameters" in bad.stderr
+
+
+def test_a_broken_binary_and_a_damaged_archive_are_named(tmp_path):
+    import shutil
+    import zipfile
+    for fmu in DIST.glob("*.fmu"):
+        shutil.copy(fmu, tmp_path / fmu.name)
+    # A garbage binary inside an otherwise good AeroPendulum.fmu.
+    src = DIST / "AeroPendulum.fmu"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(tmp_path / "AeroPendulum.fmu", "w") as zout:
+        for info in zin.infolist():
+            data = b"garbage" if info.filename.endswith(".so") else zin.read(info)
+            zout.writestr(info, data)
+    r = subprocess.run([str(RUNNER), "run", "--dist", str(tmp_path), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True)
+    assert r.returncode != 0
+    assert "AeroPendulum.fmu: its binary binaries/linux64/AeroPendulum.so cannot be loaded:" in r.stderr, r.stderr
+    assert "dlopen failed" not in r.stderr
+    # One flipped byte in the middle of LqRviController.fmu.
+    shutil.copy(src, tmp_path / "AeroPendulum.fmu")
+    data = bytearray((DIST / "LqRviController.fmu").read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (tmp_path / "LqRviController.fmu").write_bytes(bytes(data))
+    r = subprocess.run([str(RUNNER), "run", "--dist", str(tmp_path), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True)
+    assert r.returncode != 0
+    assert "LqRviController.fmu:" in r.stderr and "damaged" in r.stderr and "rebuild it" in r.stderr, r.stderr

@@ -50,6 +50,10 @@ impl Archive {
             ));
         }
         let builder = FMU2Builder::new(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        if let Some(cs) = builder.model_description.coSimulation.as_ref() {
+            let inside = format!("binaries/linux64/{}.so", cs.modelIdentifier);
+            super::check_binary(path, &builder.unzipdir.path().join(&inside), &inside)?;
+        }
         let md = &builder.model_description;
         let vrs = md
             .modelVariables

@@ -173,7 +173,10 @@ impl Archive {
         let so = dir.path().join("binaries").join("x86_64-linux").join(format!("{}.so", d.identifier));
         // SAFETY: loading the FMU's binary runs its initialisers; it is the FMU the user asked
         // to run, as any master does.
-        let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
+        let lib = unsafe { Library::new(&so) }.map_err(|e| {
+            let why = std::error::Error::source(&e).map_or_else(|| e.to_string(), |s| s.to_string());
+            format!("{}: its binary binaries/x86_64-linux/{}.so cannot be loaded: {why}", path.display(), d.identifier)
+        })?;
         let who = d.identifier.clone();
         macro_rules! sym {
             ($name:literal) => {

@@ -44,6 +44,39 @@ impl Fmi {
     }
 }
 
+/// Reads every entry of the archive (each checked against its CRC-32), so that a damaged
+/// FMU is named with the entry that is damaged, not with an unzip tool's generic failure.
+pub fn check_archive(path: &Path) -> Result<(), String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| {
+        format!("{}: not a readable FMU (zip) archive: {e}; rebuild it (fmu-build build)", path.display())
+    })?;
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).map_err(|e| {
+            format!("{}: entry {i} of the archive is damaged: {e}; rebuild it (fmu-build build)", path.display())
+        })?;
+        let name = entry.name().map(|n| n.into_owned()).unwrap_or_else(|_| format!("entry {i}"));
+        std::io::copy(&mut entry, &mut std::io::sink()).map_err(|e| {
+            format!("{}: {name} in the archive is damaged ({e}); rebuild it (fmu-build build)", path.display())
+        })?;
+    }
+    Ok(())
+}
+
+/// Loads `binary` (an unzipped FMU's shared library) once, so that one that cannot load is
+/// named with the FMU and the loader's own reason.
+pub fn check_binary(fmu: &Path, binary: &Path, inside: &str) -> Result<(), String> {
+    // SAFETY: loading the FMU's binary runs its initialisers; it is the FMU the user asked to run.
+    match unsafe { libloading::Library::new(binary) } {
+        Ok(_) => Ok(()),
+        Err(e) => {
+            // libloading says "dlopen failed" and keeps the loader's reason as the source.
+            let why = std::error::Error::source(&e).map_or_else(|| e.to_string(), |s| s.to_string());
+            Err(format!("{}: its binary {inside} cannot be loaded: {why}", fmu.display()))
+        }
+    }
+}
+
 /// The fmiVersion of a packaged FMU, read from its modelDescription.xml.
 fn version_of(path: &Path) -> Result<Fmi, String> {
     let file = std::fs::File::open(path).map_err(|e| {
@@ -73,7 +106,9 @@ pub enum Archive {
 impl Archive {
     /// Unzips and reads `path`, FMI 2.0 or 3.0 as its modelDescription says.
     pub fn open(path: &Path) -> Result<Archive, String> {
-        match version_of(path)? {
+        let version = version_of(path)?;
+        check_archive(path)?;
+        match version {
             Fmi::V2 => fmi2::Archive::open(path).map(|a| Archive::V2(Box::new(a))),
             Fmi::V3 => fmi3::Archive::open(path).map(|a| Archive::V3(Box::new(a))),
         }
