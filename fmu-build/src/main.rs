@@ -57,6 +57,9 @@ enum Cmd {
         /// Steps of each of the four rig runs measuring the live view's cost (0 skips).
         #[arg(long, default_value_t = 15_000)]
         live_view_steps: usize,
+        /// Only the live view's cost: replace that section of the report, keep the rest.
+        #[arg(long)]
+        live_view_only: bool,
         /// Python with pythonfmu and fmpy for the baselines [default: .venv/bin/python, else python3].
         #[arg(long)]
         python: Option<PathBuf>,
@@ -374,7 +377,7 @@ fn run(cli: Cli) -> Result<(), String> {
             tune::sensitivity(&base, tune::nominal([a.ka, a.alpha_max, a.delta_max]), &out)
         }
         Cmd::BenchPythonChild { pythonfmu, ours, steps } => bench::python_child(&pythonfmu, &ours, steps),
-        Cmd::Bench { steps, rig_steps, live_view_steps, python, no_python, out } => {
+        Cmd::Bench { steps, rig_steps, live_view_steps, live_view_only, python, no_python, out } => {
             let dist = root.join("dist");
             let opts = run::RunOptions {
                 scenarios: vtol_fmi::scenario::ScenarioId::ALL.to_vec(),
@@ -396,7 +399,8 @@ fn run(cli: Cli) -> Result<(), String> {
             };
             let out = if out.is_absolute() { out } else { root.join(out) };
             let python = (!no_python).then(|| bench::default_python(&root, python));
-            let bo = bench::BenchOptions { steps, rig_steps, live_view_steps, python, root: root.clone() };
+            let bo =
+                bench::BenchOptions { steps, rig_steps, live_view_steps, live_view_only, python, root: root.clone() };
             bench::bench(&opts, &bo, &out)
         }
         Cmd::Doc => {

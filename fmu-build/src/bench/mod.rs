@@ -51,6 +51,8 @@ pub struct BenchOptions {
     pub rig_steps: u64,
     /// Steps of each rig run with and without the live view (0: skip).
     pub live_view_steps: usize,
+    /// Measure only the live view's cost and replace that section of the report.
+    pub live_view_only: bool,
     /// The Python with pythonfmu and fmpy (None: skip the Python baselines).
     pub python: Option<PathBuf>,
     /// The workspace root.
@@ -65,6 +67,15 @@ pub fn default_python(root: &Path, explicit: Option<PathBuf>) -> PathBuf {
 /// Runs the benchmarks and writes `out` (BENCHMARKS.md).
 pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), String> {
     let steps = bo.steps;
+    if bo.live_view_only {
+        let old = std::fs::read_to_string(out).unwrap_or_default();
+        let kept = old.split("\n## The live view's cost on a rig run").next().unwrap_or("").trim_end().to_string();
+        let runs = live_view::cost(opts, bo.live_view_steps.max(1), 3)?;
+        let md = format!("{kept}\n{}", live_view::section(&runs));
+        std::fs::write(out, &md).map_err(|e| format!("{}: {e}", out.display()))?;
+        print!("{}", live_view::section(&runs));
+        return Ok(());
+    }
     let mut md = String::new();
     let _ = writeln!(md, "# Benchmarks\n");
     let _ = writeln!(
@@ -273,8 +284,8 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
         }
     }
     if bo.live_view_steps > 0 {
-        eprintln!("bench: the live view's cost, 2 x 2 rig runs of {} steps", bo.live_view_steps);
-        match live_view::cost(opts, bo.live_view_steps, 2) {
+        eprintln!("bench: the live view's cost, 3 x 2 rig runs of {} steps", bo.live_view_steps);
+        match live_view::cost(opts, bo.live_view_steps, 3) {
             Ok(runs) => md.push_str(&live_view::section(&runs)),
             Err(e) => md.push_str(&format!("\n## The live view's cost on a rig run\n\nfailed: {e}\n")),
         }

@@ -31,8 +31,25 @@ const WINDOW: f64 = 20.0;
 /// Rows between two chart points (500 Hz rows, 50 Hz points).
 const EVERY: usize = 10;
 
+/// The columns the view shows: t, the four charted, then the link's health.
+const SHOWN: [&str; 13] = [
+    "t",
+    "theta_ref",
+    "theta",
+    "u",
+    "eps",
+    "lateness",
+    "late_steps",
+    "sample_age",
+    "rtt",
+    "stale_steps",
+    "lost_telemetry",
+    "rig_rx_errors",
+    "crc_errors",
+];
+
 /// What the drawing thread shows; written by the stepping thread.
-#[derive(Default)]
+#[derive(Default, Clone)]
 struct Shared {
     label: String,
     run: (usize, usize),
@@ -41,7 +58,8 @@ struct Shared {
     t: f64,
     started: Option<Instant>,
     series: [VecDeque<(f64, f64)>; 4],
-    health: Vec<(&'static str, String)>,
+    /// The latest values of `SHOWN`.
+    latest: [f64; SHOWN.len()],
     resting: Option<(f64, f64, f64)>,
     ended: Option<String>,
     log: VecDeque<String>,
@@ -53,9 +71,10 @@ struct Shared {
 pub struct Live {
     shared: Arc<Mutex<Shared>>,
     thread: Option<JoinHandle<Vec<String>>>,
-    rig: bool,
     /// It owns the process's terminal (not an in-memory one, as the benchmark's).
     owns_terminal: bool,
+    /// Where `SHOWN` are in this run's rows.
+    index: Option<[Option<usize>; SHOWN.len()]>,
 }
 
 fn restore_terminal() {
@@ -103,7 +122,7 @@ impl Live {
             .name("live-view".into())
             .spawn(move || draw_loop(terminal, s, rx, rig, owns_terminal))
             .map_err(|e| format!("cannot start the live view: {e}"))?;
-        Ok(Live { shared, thread: Some(thread), rig, owns_terminal })
+        Ok(Live { shared, thread: Some(thread), owns_terminal, index: None })
     }
 
     fn with(&self, f: impl FnOnce(&mut Shared)) {
@@ -115,6 +134,7 @@ impl Live {
 
 impl View for Live {
     fn run_started(&mut self, label: &str, n: usize, index: usize, total: usize) {
+        self.index = None;
         self.with(|s| {
             s.label = label.to_string();
             s.run = (index + 1, total);
@@ -123,7 +143,7 @@ impl View for Live {
             s.t = 0.0;
             s.started = Some(Instant::now());
             s.series.iter_mut().for_each(VecDeque::clear);
-            s.health.clear();
+            s.latest = [f64::NAN; SHOWN.len()];
             s.resting = None;
             s.ended = None;
             s.rows = 0;
@@ -131,30 +151,23 @@ impl View for Live {
     }
 
     fn row(&mut self, rec: &Recorder) {
-        let rig = self.rig;
-        let at = |name: &str| column(rec, name).and_then(|i| rec.latest.get(i).copied()).unwrap_or(f64::NAN);
+        // The stepping thread only copies numbers (the drawing thread formats them); the
+        // columns are looked up once per run.
+        let index = *self.index.get_or_insert_with(|| SHOWN.map(|name| column(rec, name)));
+        let values = index.map(|i| i.and_then(|i| rec.latest.get(i).copied()).unwrap_or(f64::NAN));
         self.with(|s| {
             s.phase = Some(Phase::Running);
             s.rows += 1;
-            s.t = at("t");
+            s.t = values[0];
+            s.latest = values;
             if s.rows % EVERY == 1 {
                 let t = s.t;
-                let values = [at("theta_ref").to_degrees(), at("theta").to_degrees(), at("u"), at("eps").to_degrees()];
-                for (series, v) in s.series.iter_mut().zip(values) {
+                let points = [values[1].to_degrees(), values[2].to_degrees(), values[3], values[4].to_degrees()];
+                for (series, v) in s.series.iter_mut().zip(points) {
                     series.push_back((t, v));
                     while series.front().is_some_and(|(t0, _)| *t0 < t - WINDOW) {
                         series.pop_front();
                     }
-                }
-                if rig {
-                    s.health = vec![
-                        ("lateness", format!("{:.2} ms ({} late steps)", at("lateness") * 1e3, at("late_steps"))),
-                        ("sample age", format!("{:.1} ms", at("sample_age") * 1e3)),
-                        ("round trip", format!("{:.2} ms", at("rtt") * 1e3)),
-                        ("stale steps", format!("{}", at("stale_steps"))),
-                        ("lost telemetry", format!("{}", at("lost_telemetry"))),
-                        ("rx errors", format!("{} (rig) {} (host)", at("rig_rx_errors"), at("crc_errors"))),
-                    ];
                 }
             }
         });
@@ -225,10 +238,10 @@ fn draw_loop<B: Backend>(
                 }
             }
         }
-        let (quit, drawn) = match shared.lock() {
-            Ok(s) => (s.quit, terminal.draw(|f| draw(f, &s, rig)).is_ok()),
-            Err(_) => (true, false),
-        };
+        // A copy under the lock, drawn outside it: the stepping thread never waits for a draw.
+        let Some(snapshot) = shared.lock().ok().map(|s| s.clone()) else { return all };
+        let quit = snapshot.quit;
+        let drawn = terminal.draw(|f| draw(f, &snapshot, rig)).is_ok();
         if quit {
             return all;
         }
@@ -300,8 +313,19 @@ fn draw(f: &mut Frame, s: &Shared, rig: bool) {
         .direction(Direction::Horizontal)
         .constraints([Constraint::Length(44), Constraint::Min(20)])
         .split(rows[2]);
+    let v = &s.latest;
     let health: Vec<Line> = if rig {
-        s.health.iter().map(|(k, v)| Line::from(format!("{k:<15} {v}"))).collect()
+        [
+            ("lateness", format!("{:.2} ms ({} late steps)", v[5] * 1e3, v[6])),
+            ("sample age", format!("{:.1} ms", v[7] * 1e3)),
+            ("round trip", format!("{:.2} ms", v[8] * 1e3)),
+            ("stale steps", format!("{}", v[9])),
+            ("lost telemetry", format!("{}", v[10])),
+            ("rx errors", format!("{} (rig) {} (host)", v[11], v[12])),
+        ]
+        .iter()
+        .map(|(k, v)| Line::from(format!("{k:<15} {v}")))
+        .collect()
     } else {
         vec![Line::from("the model (no link)")]
     };

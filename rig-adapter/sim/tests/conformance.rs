@@ -41,14 +41,19 @@ fn names(s: u8) -> String {
     }
 }
 
+/// The watchdog the script asks for while it commands the rig (the rig clamps to 20-500 ms).
+const WATCHDOG_MS: u16 = 400;
+
 fn play(path: &str) -> Record {
     let mut h = Host::open(path);
     let wait = Duration::from_secs(1);
     std::thread::sleep(Duration::from_millis(100));
     // 1. ARM before any HELLO: refused.
     h.cmds_for(Duration::from_millis(300), ARM, 1000, 1000);
-    // 2. HELLO.
-    let mut acks = vec![h.hello_ack(100, 2000, None, wait)];
+    // 2. HELLO, with a 400 ms watchdog: the phases below must not trip it when this host
+    // pauses (a busy 2-core machine deschedules it for over 100 ms now and then; with the
+    // 100 ms watchdog the script once saw a WDT the firmware and the emulator did not share).
+    let mut acks = vec![h.hello_ack(WATCHDOG_MS, 2000, None, wait)];
     // 3. Arm: off pulses until ARMED.
     let t0 = Instant::now();
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait), "never armed");
@@ -69,9 +74,9 @@ fn play(path: &str) -> Record {
     h.cmd(ESTOP, 1000, 1000);
     h.cmds_for(Duration::from_millis(100), ARM, 1500, 1500);
     // 7. A new HELLO clears it; arm again, then go silent until the watchdog trips.
-    acks.push(h.hello_ack(100, 2000, None, wait));
+    acks.push(h.hello_ack(WATCHDOG_MS, 2000, None, wait));
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait), "never re-armed");
-    std::thread::sleep(Duration::from_millis(300));
+    std::thread::sleep(Duration::from_millis(2 * u64::from(WATCHDOG_MS)));
     // 8. A 65 ms telemetry period (33 ticks, 66000 us, which wrapped a u16 before): the rig gives its longest, 64 ms.
     acks.push(h.hello_ack(100, 65_000, None, wait));
     let n = h.telemetry().len();
