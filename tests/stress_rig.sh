@@ -17,7 +17,9 @@ failed_rounds=0
 failures=()
 for i in $(seq 1 "$rounds"); do
   log=$(cargo test --release --locked -q -p rig-adapter -p rig-sim 2>&1)
-  if [ $? -ne 0 ]; then
+  rc=$?
+  printf '%s\n' "$log" > "target/stress-round-$i.log"
+  if [ $rc -ne 0 ]; then
     failed_rounds=$((failed_rounds + 1))
     failures+=("round $i: $(grep -E '^ {4}[a-z_:]+$|^test .* FAILED' <<<"$log" | tr '\n' ' ')")
   fi

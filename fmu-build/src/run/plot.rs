@@ -126,13 +126,24 @@ fn disturbances(trace: &Trace) -> Vec<Line> {
     .collect()
 }
 
-/// (t, scale * column) of a trace, thinned to at most ~3000 points (the trace is already
-/// evenly thinned, so the points stay evenly spaced and a line through them is unbroken).
+/// (t, scale * column) of a trace, at most ~3000 buckets: each bucket of samples gives its
+/// smallest and largest value in the order they came, so a chattering sampled signal is drawn
+/// as its unbroken envelope, not as the dots that taking every Nth sample would leave.
 fn line(trace: &Trace, col: &str, scale: f64, colour: RGBAColor, width: u32, label: &str) -> Line {
     let t = trace.column("t");
     let v = trace.column(col);
     let every = (t.len() / 3000).max(1);
-    let points = t.iter().zip(v).step_by(every).map(|(&t, v)| (t, v * scale)).collect();
+    let mut points = Vec::with_capacity(2 * t.len() / every + 2);
+    for (tb, vb) in t.chunks(every).zip(v.chunks(every)) {
+        let lo = (0..vb.len()).min_by(|&a, &b| vb[a].total_cmp(&vb[b]));
+        let hi = (0..vb.len()).max_by(|&a, &b| vb[a].total_cmp(&vb[b]));
+        let (Some(lo), Some(hi)) = (lo, hi) else { continue };
+        let (first, second) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        points.push((tb[first], vb[first] * scale));
+        if second != first {
+            points.push((tb[second], vb[second] * scale));
+        }
+    }
     Line { points, colour, width, dashed: false, label: label.to_string() }
 }
 

@@ -44,6 +44,17 @@ fn names(s: u8) -> String {
 /// The watchdog the script asks for while it commands the rig (the rig clamps to 20-500 ms).
 const WATCHDOG_MS: u16 = 400;
 
+/// Waits (up to `max`) for telemetry that shows the rig idle: after a HELLO, before arming,
+/// so that the idle state is reported by both rigs whatever the host's scheduling (the
+/// emulator, descheduled, once handled the HELLO and the first ARM commands between two
+/// telemetry frames and never reported idle).
+fn idle(h: &Host, max: Duration) {
+    let until = Instant::now() + max;
+    while h.latest().is_none_or(|t| t.status != 0) && Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
 fn play(path: &str) -> Record {
     let mut h = Host::open(path);
     let wait = Duration::from_secs(1);
@@ -54,6 +65,7 @@ fn play(path: &str) -> Record {
     // pauses (a busy 2-core machine deschedules it for over 100 ms now and then; with the
     // 100 ms watchdog the script once saw a WDT the firmware and the emulator did not share).
     let mut acks = vec![h.hello_ack(WATCHDOG_MS, 2000, None, wait)];
+    idle(&h, wait);
     // 3. Arm: off pulses until ARMED.
     let t0 = Instant::now();
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait), "never armed");
@@ -75,6 +87,7 @@ fn play(path: &str) -> Record {
     h.cmds_for(Duration::from_millis(100), ARM, 1500, 1500);
     // 7. A new HELLO clears it; arm again, then go silent until the watchdog trips.
     acks.push(h.hello_ack(WATCHDOG_MS, 2000, None, wait));
+    idle(&h, wait);
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait), "never re-armed");
     std::thread::sleep(Duration::from_millis(2 * u64::from(WATCHDOG_MS)));
     // 8. A 65 ms telemetry period (33 ticks, 66000 us, which wrapped a u16 before): the rig gives its longest, 64 ms.
