@@ -45,11 +45,13 @@ fn the_rig_adapter_does_not_allocate_per_step() {
     let mut cycle = |k: usize| unsafe {
         let x = [0.5 * ((k as f64) * 0.01).sin()];
         assert_eq!(api::set_real::<RigAdapter>(rig.c, u.as_ptr(), 1, x.as_ptr()), Fmi2Status::Ok);
+        let logged = rig.log_len();
         let status = api::do_step::<RigAdapter>(rig.c, k as f64 * 0.002, 0.002, 1);
-        // A stale-telemetry warning is possible on a loaded machine; it allocates its message.
+        // A step that logs (a stale-telemetry report on a loaded machine, at most one every 5 s)
+        // allocates its message: such a step is not a clean one.
         assert!(matches!(status, Fmi2Status::Ok | Fmi2Status::Warning), "step {k}: {}", rig.log_text());
         assert_eq!(api::get_real::<RigAdapter>(rig.c, outs.as_ptr(), outs.len(), y.as_mut_ptr()), Fmi2Status::Ok);
-        status == Fmi2Status::Ok
+        status == Fmi2Status::Ok && rig.log_len() == logged
     };
     for k in 0..100 {
         cycle(k);

@@ -98,6 +98,11 @@ impl<M: FmuModel> Inst<M> {
         self.sink.lock().unwrap().iter().map(|(_, _, m)| m.as_str()).collect::<Vec<_>>().join("\n")
     }
 
+    /// Messages logged so far (no allocation: a step's count before and after).
+    pub fn log_len(&self) -> usize {
+        self.sink.lock().map(|s| s.len()).unwrap_or(0)
+    }
+
     pub fn clear_log(&self) {
         self.sink.lock().unwrap().clear();
     }

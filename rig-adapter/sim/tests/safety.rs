@@ -174,7 +174,9 @@ fn time_never_jumps_back_and_arming_takes_200_ms_at_any_command_phase() {
         rng
     };
     for _ in 0..12 {
-        assert!(h.hello_ack(100, 2000, None, Duration::from_secs(1)).is_some());
+        // A 400 ms watchdog: this test is about the arming dwell, and a host paused for over
+        // 100 ms on a busy machine would trip a 100 ms one mid-arming (seen under stress-ng).
+        assert!(h.hello_ack(400, 2000, None, Duration::from_secs(1)).is_some());
         // Bursts of ARM commands at random phases of the 2 ms tick (50-1950 us apart).
         let since = std::time::Instant::now();
         while h.latest().is_none_or(|t| t.status & status::ARMED == 0) && since.elapsed() < Duration::from_secs(1) {
