@@ -377,7 +377,16 @@ fn draw_status(f: &mut Frame, area: Rect, s: &Shared, rig: bool) {
 type Series<'a> = (&'a str, &'a VecDeque<(f64, f64)>, Color);
 
 fn chart(f: &mut Frame, area: Rect, title: &str, series: &[Series], t: f64) {
-    let data: Vec<Vec<(f64, f64)>> = series.iter().map(|(_, s, _)| s.iter().copied().collect()).collect();
+    // No more points than the chart has braille columns (two per cell): the drawing thread's
+    // work, on a 2-core machine shared with the rig loop, stays small.
+    let columns = usize::from(area.width.max(1)) * 2;
+    let data: Vec<Vec<(f64, f64)>> = series
+        .iter()
+        .map(|(_, s, _)| {
+            let every = s.len().div_ceil(columns).max(1);
+            s.iter().step_by(every).copied().collect()
+        })
+        .collect();
     let (lo, hi) = data.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
     let (lo, hi) = if lo.is_finite() && hi.is_finite() { (lo, hi) } else { (-1.0, 1.0) };
     let pad = ((hi - lo) * 0.1).max(0.01);

@@ -176,10 +176,15 @@ fn time_never_jumps_back_and_arming_takes_200_ms_at_any_command_phase() {
     for _ in 0..12 {
         // A 400 ms watchdog: this test is about the arming dwell, and a host paused for over
         // 100 ms on a busy machine would trip a 100 ms one mid-arming (seen under stress-ng).
-        assert!(h.hello_ack(400, 2000, None, Duration::from_secs(1)).is_some());
+        // One HELLO per trial, its ack awaited up to 5 s (a loaded machine runs simavr slower
+        // than real time; a resent HELLO would be a trial of its own in the trace).
+        let seq = h.hello(400, 2000, None);
+        assert!(h.ack(seq, Duration::from_secs(5)).is_some());
         // Bursts of ARM commands at random phases of the 2 ms tick (50-1950 us apart).
         let since = std::time::Instant::now();
-        while h.latest().is_none_or(|t| t.status & status::ARMED == 0) && since.elapsed() < Duration::from_secs(1) {
+        // Up to 5 s of wall time: arming is 200 ms of simulated time, and a loaded machine runs
+        // simavr slower than real time (a 1 s limit gave up before the rig could arm).
+        while h.latest().is_none_or(|t| t.status & status::ARMED == 0) && since.elapsed() < Duration::from_secs(5) {
             h.cmd(ARM, 1000, 1000);
             std::thread::sleep(Duration::from_micros(50 + next() % 1900));
         }
