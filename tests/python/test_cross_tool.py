@@ -194,7 +194,7 @@ def test_the_rig_like_plant_is_the_stated_options_under_jacobi(rig_like, control
     """Issue 14.2: `--plant-model rig-like` is exactly SPEC.md section 3's options, set by name
     in fmpy's simulate_ssp (a Jacobi master: the one sample of delay) on the model SSP."""
     out, stdout = rig_like
-    assert "plant model rig-like, master jacobi" in stdout
+    assert "plant the rig-like model (AeroPendulum.fmu), master jacobi" in stdout
     ours = load(out, "A", controller)
     ps = parameters_for("A", controller)
     extra = {"plant.gravity": item("AeroPendulum", "gravity", "sin"), "plant.tau_c": 0.03, "plant.tau_s": 0.05,
