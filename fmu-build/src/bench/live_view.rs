@@ -10,6 +10,7 @@ use std::time::Instant;
 use rig_adapter::emulator::{spawn, EmulatorConfig};
 use vtol_fmi::scenario::ScenarioId;
 
+use super::rig::percentiles;
 use crate::run::live::Live;
 use crate::run::presets::Controller;
 use crate::run::view::View;
@@ -28,15 +29,6 @@ pub struct ViewRun {
     pub row_lateness_us: [f64; 3],
     /// Mean time of the view's per-row call in the stepping thread, ns.
     pub row_ns: f64,
-}
-
-fn percentiles(mut v: Vec<f64>) -> [f64; 3] {
-    if v.is_empty() {
-        return [f64::NAN; 3];
-    }
-    v.sort_by(f64::total_cmp);
-    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize] * 1e6;
-    [at(0.5), at(0.99), at(1.0)]
 }
 
 /// `pairs` times: a run without a view, then one with it, each `steps` long.

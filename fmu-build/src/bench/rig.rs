@@ -29,7 +29,8 @@ pub struct RigFigures {
     pub wall_s: f64,
 }
 
-fn percentiles(mut v: Vec<f64>) -> [f64; 3] {
+/// p50, p99 and max of seconds, in us (NaN for none).
+pub(super) fn percentiles(mut v: Vec<f64>) -> [f64; 3] {
     if v.is_empty() {
         return [f64::NAN; 3];
     }

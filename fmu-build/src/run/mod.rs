@@ -239,10 +239,15 @@ pub fn run_one(
     Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None, gains })
 }
 
-/// The columns of a rig run beside which the model runs: theta_model after theta's.
+/// Where theta_model goes among a loop's columns: right after thref_ddot (at the end if none).
+fn model_column(columns: &[&'static str]) -> usize {
+    columns.iter().position(|n| *n == "thref_ddot").map_or(columns.len(), |i| i + 1)
+}
+
+/// The columns of a rig run beside which the model runs: theta_model after thref_ddot.
 fn with_model_column(columns: &[&'static str]) -> Vec<&'static str> {
     let mut c = columns.to_vec();
-    let at = c.iter().position(|n| *n == "thref_ddot").map_or(c.len(), |i| i + 1);
+    let at = model_column(&c);
     c.insert(at, "theta_model");
     c
 }
@@ -349,7 +354,7 @@ fn drive(
     let mut row = [0.0; MAX_COLUMNS];
     let mut model_row = [0.0; MAX_COLUMNS];
     let mut merged = [0.0; MAX_COLUMNS];
-    let model_at = closed_loop.columns().iter().position(|c| *c == "thref_ddot").map_or(0, |i| i + 1);
+    let model_at = model_column(closed_loop.columns());
     let theta_at = closed_loop.columns().iter().position(|c| *c == "theta").unwrap_or(2);
     let mut shadow_ok = shadow.is_some();
     let started = Instant::now();
