@@ -120,9 +120,15 @@ fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
     let mark = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     signal_hook::flag::register(signal_hook::consts::SIGUSR1, mark.clone())
         .map_err(|e| format!("cannot install the SIGUSR1 handler: {e}"))?;
+    // SIGTERM, SIGINT and SIGHUP end the run at the next slice, so the trace and the report
+    // are complete when a test or a user stops rig-sim before its `--duration`.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGINT, signal_hook::consts::SIGHUP] {
+        signal_hook::flag::register(sig, stop.clone()).map_err(|e| format!("cannot install a signal handler: {e}"))?;
+    }
     let mut last_note = Instant::now();
     let factor = a.realtime_factor;
-    while a.duration.is_none_or(|d| sim.time() < d) {
+    while a.duration.is_none_or(|d| sim.time() < d) && !stop.load(std::sync::atomic::Ordering::SeqCst) {
         if mark.swap(false, std::sync::atomic::Ordering::SeqCst) {
             sim.event(format_args!("mark"));
         }

@@ -49,13 +49,15 @@ fn the_pulses_stay_off_from_boot_until_armed_and_arming_needs_200_ms_of_off_puls
     h.cmds_for(Duration::from_millis(200), ARM, 1500, 1500);
     h.cmds_for(Duration::from_millis(300), ARM, 1000, 1000);
     h.cmds_for(Duration::from_millis(100), ARM, 1500, 1500);
-    assert!(h.hello_ack(100, 2000, None, Duration::from_secs(1)).is_some());
+    // A 400 ms watchdog: the subject is the dwell, and a host paused past a 100 ms one on a
+    // busy machine would latch a fault mid-script.
+    assert!(h.hello_ack(400, 2000, None, Duration::from_secs(5)).is_some());
     // A pulse while disarmed, and an interrupted dwell (150 ms off, then a pulse).
     h.cmds_for(Duration::from_millis(200), ARM, 1500, 1500);
     h.cmds_for(Duration::from_millis(150), ARM, 1000, 1000);
     h.cmds_for(Duration::from_millis(100), ARM, 1500, 1500);
     // Now a full dwell, then a pulse.
-    assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, Duration::from_secs(1)));
+    assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, Duration::from_secs(5)));
     h.cmds_for(Duration::from_millis(200), ARM, 1500, 1300);
     h.cmd(0, 1000, 1000);
     std::thread::sleep(Duration::from_millis(150));
@@ -87,31 +89,45 @@ fn the_pulses_stay_off_from_boot_until_armed_and_arming_needs_200_ms_of_off_puls
 
 #[test]
 fn after_the_host_goes_silent_the_pulses_are_off_within_the_watchdog_and_a_tick() {
-    let sim = RigSim::start("watchdog", &["--duration", "6"]);
+    let sim = RigSim::start("watchdog", &["--duration", "12"]);
     let mut h = Host::open(&sim.path);
+    // The HELLO of each trial that armed (a trial a host pause broke while arming starts over
+    // with a new HELLO; see the check of those below).
+    let mut trials = Vec::new();
     for watchdog_ms in [30u16, 100] {
-        assert!(h.hello_ack(watchdog_ms, 2000, None, Duration::from_secs(1)).is_some());
-        assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, Duration::from_secs(1)));
+        trials.push(h.arm(watchdog_ms, None));
         h.cmds_for(Duration::from_millis(150), ARM, 1600, 1600);
         std::thread::sleep(Duration::from_millis(300));
     }
     drop(h);
     let ev = sim.finish(Duration::from_millis(0));
-    let mut checked = 0;
+    let mut checked = Vec::new();
     let hellos: Vec<&Event> = ev.iter().filter(|e| is_hello(e)).collect();
     for (i, hello) in hellos.iter().enumerate() {
         let watchdog = hello.field("watchdog_ms").expect("watchdog") / 1e3;
         let end = hellos.get(i + 1).map_or(f64::MAX, |e| e.t);
+        let cmds: Vec<&Event> = host_cmds(&ev).filter(|e| e.t > hello.t && e.t < end).collect();
+        if !hello.field("seq").is_some_and(|s| trials.contains(&(s as u16))) {
+            // A broken trial: the firmware latched its watchdog fault because the host really
+            // was silent for longer than the watchdog (in simulated time) while arming.
+            let gap = cmds.windows(2).map(|w| w[1].t - w[0].t).fold(0.0, f64::max);
+            eprintln!("watchdog {watchdog} s: a trial broken by a {gap:.4} s host pause, started over");
+            assert!(gap > watchdog, "a trial failed to arm with no host pause over the watchdog ({gap:.4} s)");
+            assert!(first(&ev, hello.t, is_on).is_none_or(|e| e.t > end), "pulses in a trial that never armed");
+            continue;
+        }
         let on = first(&ev, hello.t, is_on).expect("motors on");
-        let last_cmd = host_cmds(&ev).filter(|e| e.t > hello.t && e.t < end).last().expect("commands");
         let off = first(&ev, on.t, |e| e.pulses_at(1000.0)).expect("off");
+        // The host's last command before the pulses went off: the end of the script's commands,
+        // or the start of a pause a busy machine put in them (the watchdog is just as due then).
+        let last_cmd = cmds.iter().rfind(|e| e.t < off.t).expect("commands");
         let after = off.t - last_cmd.t;
         eprintln!("watchdog {watchdog} s: pulses off {after:.4} s after the last command");
         assert!(after > watchdog, "off before the watchdog ran out ({after:.4} s)");
         assert!(after <= watchdog + TICK + PWM_PERIOD, "off {after:.4} s after the last command");
-        checked += 1;
+        checked.push(watchdog);
     }
-    assert_eq!(checked, 2);
+    assert_eq!(checked, [0.03, 0.1]);
     assert_in_range(&ev);
 }
 
@@ -119,9 +135,12 @@ fn after_the_host_goes_silent_the_pulses_are_off_within_the_watchdog_and_a_tick(
 fn estop_and_the_angle_limit_latch_the_off_pulse_until_a_new_hello() {
     let sim = RigSim::start("latch", &["--duration", "8"]);
     let mut h = Host::open(&sim.path);
-    let wait = Duration::from_secs(1);
+    let wait = Duration::from_secs(5);
+    // A 400 ms watchdog throughout: the subject is the latches, and a host paused past a
+    // shorter one on a busy machine would latch the watchdog's fault instead.
+    let mut acked = Vec::new();
     // ESTOP while running, then ARM commands with a pulse: nothing moves.
-    assert!(h.hello_ack(100, 2000, None, wait).is_some());
+    acked.extend(h.hello_ack(400, 2000, None, wait).map(|a| a.seq));
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait));
     h.cmds_for(Duration::from_millis(100), ARM, 1100, 1000);
     h.cmd(ESTOP, 1000, 1000);
@@ -131,19 +150,25 @@ fn estop_and_the_angle_limit_latch_the_off_pulse_until_a_new_hello() {
     // An angle limit of 40 counts (6 deg) from where the arm rests; full thrust on one motor
     // swings the arm through it.
     let zero = h.latest().expect("telemetry").enc_count;
-    assert!(h.hello_ack(100, 2000, Some((40, zero)), wait).is_some());
+    acked.extend(h.hello_ack(400, 2000, Some((40, zero)), wait).map(|a| a.seq));
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait));
     assert!(h.cmds_until(ARM, 2000, 1000, status::FAULT_ANGLE, Duration::from_secs(2)), "the limit never tripped");
     h.cmds_for(Duration::from_millis(300), ARM, 2000, 1000);
     h.cmds_for(Duration::from_millis(300), ARM, 1000, 1000);
     h.cmds_for(Duration::from_millis(100), ARM, 2000, 1000);
     // A new HELLO clears the latch, and arming starts over (nothing moves without it).
-    assert!(h.hello_ack(100, 2000, None, wait).is_some());
+    acked.extend(h.hello_ack(400, 2000, None, wait).map(|a| a.seq));
+    assert_eq!(acked.len(), 3, "a HELLO went unanswered");
     h.cmds_for(Duration::from_millis(100), ARM, 1400, 1000);
     drop(h);
     let ev = sim.finish(Duration::from_millis(0));
     let estop = host_cmds(&ev).find(|e| e.field("flags") == Some(2.0)).expect("estop");
-    let hellos: Vec<f64> = ev.iter().filter(|e| is_hello(e)).map(|e| e.t).collect();
+    // The HELLOs that were answered (one more is sent only if an answer took over a second).
+    let hellos: Vec<f64> = ev
+        .iter()
+        .filter(|e| is_hello(e) && e.field("seq").is_some_and(|s| acked.contains(&(s as u16))))
+        .map(|e| e.t)
+        .collect();
     assert_eq!(hellos.len(), 3);
     let off = first(&ev, estop.t, |e| e.pulses_at(1000.0)).expect("off after ESTOP");
     assert!(off.t - estop.t <= PWM_PERIOD + 1e-3, "off {:.4} s after ESTOP", off.t - estop.t);
@@ -164,7 +189,7 @@ fn estop_and_the_angle_limit_latch_the_off_pulse_until_a_new_hello() {
 
 #[test]
 fn time_never_jumps_back_and_arming_takes_200_ms_at_any_command_phase() {
-    let sim = RigSim::start("phases", &["--duration", "12", "--seed", "7"]);
+    let sim = RigSim::start("phases", &["--duration", "30", "--seed", "7"]);
     let mut h = Host::open(&sim.path);
     let mut rng = 0x2545_F491_4F6C_DD1Du64;
     let mut next = move || {
@@ -173,42 +198,41 @@ fn time_never_jumps_back_and_arming_takes_200_ms_at_any_command_phase() {
         rng ^= rng << 17;
         rng
     };
+    // The HELLO of each trial that armed; a trial a host pause broke starts over (checked below).
+    let mut trials = Vec::new();
     for _ in 0..12 {
-        // A 400 ms watchdog: this test is about the arming dwell, and a host paused for over
-        // 100 ms on a busy machine would trip a 100 ms one mid-arming (seen under stress-ng).
-        // One HELLO per trial, its ack awaited up to 5 s (a loaded machine runs simavr slower
-        // than real time; a resent HELLO would be a trial of its own in the trace).
-        let seq = h.hello(400, 2000, None);
-        assert!(h.ack(seq, Duration::from_secs(5)).is_some());
-        // Bursts of ARM commands at random phases of the 2 ms tick (50-1950 us apart).
-        let since = std::time::Instant::now();
-        // Up to 5 s of wall time: arming is 200 ms of simulated time, and a loaded machine runs
-        // simavr slower than real time (a 1 s limit gave up before the rig could arm).
-        while h.latest().is_none_or(|t| t.status & status::ARMED == 0) && since.elapsed() < Duration::from_secs(5) {
-            h.cmd(ARM, 1000, 1000);
-            std::thread::sleep(Duration::from_micros(50 + next() % 1900));
-        }
+        // A 400 ms watchdog: the subject is the arming dwell. Bursts of ARM commands at random
+        // phases of the 2 ms tick (50-1950 us apart), for up to 5 s of wall time (arming is
+        // 200 ms of simulated time, and a loaded machine runs simavr slower than real time).
+        let mut gap = || Duration::from_micros(50 + next() % 1900);
+        let seq = (0..5).find_map(|_| h.try_arm(400, None, Duration::from_secs(5), &mut gap));
+        trials.push(seq.expect("the rig did not arm in five trials"));
         h.cmds_for(Duration::from_millis(20), 0, 1000, 1000);
     }
     drop(h);
     let ev = sim.finish(Duration::from_millis(0));
-    let hellos: Vec<f64> = ev.iter().filter(|e| is_hello(e)).map(|e| e.t).collect();
-    assert_eq!(hellos.len(), 12);
-    for (i, &t) in hellos.iter().enumerate() {
-        let end = hellos.get(i + 1).copied().unwrap_or(f64::MAX);
-        let first_arm = host_cmds(&ev).find(|e| e.t > t && e.t < end && e.field("flags") == Some(1.0)).expect("arm");
-        let armed = ev
-            .iter()
-            .find(|e| {
-                e.kind == "rig"
-                    && e.t > t
-                    && e.t < end
-                    && e.field("status").is_some_and(|s| s as u8 & status::ARMED != 0)
-            })
-            .expect("armed");
-        let dwell = armed.t - first_arm.t;
+    let hellos: Vec<&Event> = ev.iter().filter(|e| is_hello(e)).collect();
+    let mut checked = 0;
+    for (i, hello) in hellos.iter().enumerate() {
+        let (t, end) = (hello.t, hellos.get(i + 1).map_or(f64::MAX, |e| e.t));
+        let cmds: Vec<&Event> = host_cmds(&ev).filter(|e| e.t > t && e.t < end).collect();
+        let armed = ev.iter().find(|e| {
+            e.kind == "rig" && e.t > t && e.t < end && e.field("status").is_some_and(|s| s as u8 & status::ARMED != 0)
+        });
+        if !hello.field("seq").is_some_and(|s| trials.contains(&(s as u16))) {
+            // Broken by the host: silent for longer than the watchdog, and never armed.
+            let gap = cmds.windows(2).map(|w| w[1].t - w[0].t).fold(0.0, f64::max);
+            eprintln!("a trial broken by a {gap:.4} s host pause, started over");
+            assert!(gap > 0.4, "trial {i} failed to arm with no host pause over the watchdog ({gap:.4} s)");
+            assert!(armed.is_none(), "trial {i} armed and was still started over");
+            continue;
+        }
+        let first_arm = cmds.iter().find(|e| e.field("flags") == Some(1.0)).expect("arm");
+        let dwell = armed.expect("armed").t - first_arm.t;
         assert!(dwell >= 0.2, "trial {i}: armed {dwell:.5} s after the first ARM");
+        checked += 1;
     }
+    assert_eq!(checked, 12);
     // The firmware's clock in telemetry only moves forward, one tick at a time (read after
     // the tick's flag, so late by up to one loop iteration: measured up to ~250 us).
     let t_us: Vec<f64> = ev.iter().filter(|e| e.kind == "rig").filter_map(|e| e.field("t_us")).collect();

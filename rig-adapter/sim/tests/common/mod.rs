@@ -8,7 +8,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
-use rig_adapter::protocol::{flags, Cmd, Deframer, Frame, Hello, HelloAck, Tlm};
+use rig_adapter::protocol::{flags, status, Cmd, Deframer, Frame, Hello, HelloAck, Tlm};
 use serialport::SerialPort;
 
 /// The firmware ELF, built once per test binary by `firmware/build_avr.sh` (the script the
@@ -68,17 +68,27 @@ impl RigSim {
         RigSim { child, path, trace, report }
     }
 
-    /// Stops rig-sim (SIGTERM would lose the trace's buffer: it is asked to stop by its
-    /// `--duration`; here it is killed only if it outlives `wait`).
+    /// Stops rig-sim: SIGTERM if it is still running after `wait` (it ends at its next slice
+    /// with the trace flushed), SIGKILL only if it has not exited 10 s later.
     pub fn finish(mut self, wait: Duration) -> Vec<Event> {
-        let until = Instant::now() + wait;
-        while Instant::now() < until {
-            if let Ok(Some(_)) = self.child.try_wait() {
-                break;
+        let exited = |c: &mut Child, within: Duration| {
+            let until = Instant::now() + within;
+            loop {
+                if let Ok(Some(_)) = c.try_wait() {
+                    return true;
+                }
+                if Instant::now() >= until {
+                    return false;
+                }
+                std::thread::sleep(Duration::from_millis(20));
             }
-            std::thread::sleep(Duration::from_millis(20));
+        };
+        if !exited(&mut self.child, wait) {
+            let _ = Command::new("kill").arg("-TERM").arg(self.child.id().to_string()).status();
+            if !exited(&mut self.child, Duration::from_secs(10)) {
+                let _ = self.child.kill();
+            }
         }
-        let _ = self.child.kill();
         let _ = self.child.wait();
         read_trace(&self.trace)
     }
@@ -192,7 +202,9 @@ impl Host {
         self.seq
     }
 
-    /// Sends a HELLO every 100 ms (as RigAdapter does) until its HELLO_ACK arrives.
+    /// Sends a HELLO until its HELLO_ACK arrives (RigAdapter resends every 100 ms; here once a
+    /// second, since a loaded machine can run simavr slower than real time and a resent HELLO
+    /// is a trial of its own in the trace).
     pub fn hello_ack(
         &mut self,
         watchdog_ms: u16,
@@ -203,11 +215,49 @@ impl Host {
         let since = Instant::now();
         while since.elapsed() < max {
             let seq = self.hello(watchdog_ms, tlm_period_us, zero);
-            if let Some(a) = self.ack(seq, Duration::from_millis(100)) {
+            if let Some(a) = self.ack(seq, Duration::from_secs(1).min(max)) {
                 return Some(a);
             }
         }
         None
+    }
+
+    /// One arming trial: a single HELLO (its ack awaited up to 5 s), then off-pulse ARM
+    /// commands `gap()` apart until telemetry that reports on them says ARMED, for up to `max`
+    /// of wall time. The HELLO's seq, or None when the rig latched a fault instead (a host
+    /// paused past the watchdog, which a busy machine does) or did not arm in time.
+    pub fn try_arm(
+        &mut self,
+        watchdog_ms: u16,
+        zero: Option<(u32, i32)>,
+        max: Duration,
+        mut gap: impl FnMut() -> Duration,
+    ) -> Option<u16> {
+        let hello = self.hello(watchdog_ms, 2000, zero);
+        self.ack(hello, Duration::from_secs(5))?;
+        let first = self.cmd(ARM, 1000, 1000);
+        let since = Instant::now();
+        while since.elapsed() < max {
+            std::thread::sleep(gap());
+            if let Some(t) = self.latest_since(first) {
+                if t.status & status::ARMED != 0 {
+                    return Some(hello);
+                }
+                if t.status & (status::FAULT_WDT | status::FAULT_ANGLE | status::FAULT_ESTOP) != 0 {
+                    return None;
+                }
+            }
+            self.cmd(ARM, 1000, 1000);
+        }
+        None
+    }
+
+    /// Arms the rig with a 2 ms command period, starting over with a new HELLO (up to five
+    /// trials) when a host pause broke a trial; the HELLO's seq of the trial that armed.
+    pub fn arm(&mut self, watchdog_ms: u16, zero: Option<(u32, i32)>) -> u16 {
+        (0..5)
+            .find_map(|_| self.try_arm(watchdog_ms, zero, Duration::from_secs(5), || Duration::from_millis(2)))
+            .expect("the rig did not arm in five trials")
     }
 
     /// Sends one CMD.
@@ -227,15 +277,17 @@ impl Host {
         }
     }
 
-    /// Sends ARM commands with the given pulses until telemetry shows `bit` set (or `max`).
+    /// Sends commands with the given pulses until telemetry that reports on them shows `bit`
+    /// set (or `max`).
     pub fn cmds_until(&mut self, flags: u8, a: u16, b: u16, bit: u8, max: Duration) -> bool {
         let since = Instant::now();
+        let first = self.cmd(flags, a, b);
         while since.elapsed() < max {
-            self.cmd(flags, a, b);
             std::thread::sleep(Duration::from_millis(2));
-            if self.latest().is_some_and(|t| t.status & bit != 0) {
+            if self.latest_since(first).is_some_and(|t| t.status & bit != 0) {
                 return true;
             }
+            self.cmd(flags, a, b);
         }
         false
     }
@@ -262,6 +314,12 @@ impl Host {
             Frame::Tlm(t) => Some(*t),
             _ => None,
         })
+    }
+
+    /// The newest telemetry if it reports on command `seq` or a later one: a frame the rig
+    /// sent before it handled `seq` says nothing about it, and a loaded host reads frames late.
+    pub fn latest_since(&self, seq: u16) -> Option<Tlm> {
+        self.latest().filter(|t| t.ack_seq.wrapping_sub(seq) < 0x8000)
     }
 
     /// Every telemetry frame so far.
