@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{08392598-f685-5aa9-b5d3-fc771ee1aee3}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="AeroPendulum" guid="{37420813-e209-56ef-b56f-9f89171a98f5}" description="VTOL aero-pendulum pitch plant (DC motor and arm, Eq. 10 of the article) with optional sin gravity, Coulomb friction, stiction, motor dead zone, added mass and disturbance inputs. Exact zero-order hold when linear, RK4 otherwise." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="AeroPendulum" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="AeroPendulum" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -101,7 +101,7 @@
       <Real unit="A"/>
     </ScalarVariable>
     <ScalarVariable name="Kt" valueReference="7" description="Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/A" start="0.029"/>
+      <Real unit="N.m/A" min="0" start="0.029"/>
     </ScalarVariable>
     <ScalarVariable name="J" valueReference="8" description="Arm inertia" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.058"/>

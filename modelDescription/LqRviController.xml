@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{6b405ee7-deb7-5e49-805d-33cd173d838b}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{2c92f690-c148-561c-a8c0-a388efe3b75f}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="LqRviController" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -164,37 +164,37 @@
       <Enumeration declaredType="GainSource" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="q_th" valueReference="20" description="Q weight of theta (Riccati design)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="65.82"/>
+      <Real min="0" start="65.82"/>
     </ScalarVariable>
     <ScalarVariable name="q_thd" valueReference="21" description="Q weight of thetadot" causality="parameter" variability="fixed" initial="exact">
-      <Real start="8.66"/>
+      <Real min="0" start="8.66"/>
     </ScalarVariable>
     <ScalarVariable name="q_thdd" valueReference="22" description="Q weight of thetaddot" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.15"/>
+      <Real min="0" start="2.15"/>
     </ScalarVariable>
     <ScalarVariable name="q_eps" valueReference="23" description="Q weight of the error integral" causality="parameter" variability="fixed" initial="exact">
-      <Real start="50.74"/>
+      <Real min="0" start="50.74"/>
     </ScalarVariable>
     <ScalarVariable name="R" valueReference="24" description="Input weight R (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.14"/>
+      <Real min="0" start="1.14"/>
     </ScalarVariable>
     <ScalarVariable name="Kt" valueReference="25" description="Design model torque constant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/A" start="0.029"/>
+      <Real unit="N.m/A" min="0" start="0.029"/>
     </ScalarVariable>
     <ScalarVariable name="J" valueReference="26" description="Design model inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.058"/>
+      <Real unit="kg.m2" min="0" start="0.058"/>
     </ScalarVariable>
     <ScalarVariable name="B" valueReference="27" description="Design model viscous friction" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" start="0.041"/>
+      <Real unit="N.m.s/rad" min="0" start="0.041"/>
     </ScalarVariable>
     <ScalarVariable name="K" valueReference="28" description="Design model stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m/rad" start="0.32"/>
+      <Real unit="N.m/rad" min="0" start="0.32"/>
     </ScalarVariable>
     <ScalarVariable name="Rm" valueReference="29" description="Design model resistance" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="3"/>
+      <Real unit="Ohm" min="0" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="Lm" valueReference="30" description="Design model inductance" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.06"/>
+      <Real unit="H" min="0" start="0.06"/>
     </ScalarVariable>
     <ScalarVariable name="k_th" valueReference="31" description="Explicit gain on theta (gain_source = explicit)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V/rad" start="9.57"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{8c792305-1ed6-5969-99d4-29684096d4ac}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{3f73df4b-c924-5996-bbbd-500dadad8d6f}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -133,17 +133,17 @@
     <Enumeration name="controller" valueReference="17" description="Control law: lqi or lqrvi" causality="parameter" variability="fixed" initial="exact" declaredType="ControllerKind" start="2"/>
     <Enumeration name="rvi_form" valueReference="18" description="Reading of Eq. 37: recursive (as printed), output modulation or increment" causality="parameter" variability="fixed" initial="exact" declaredType="RviForm" start="1"/>
     <Enumeration name="gain_source" valueReference="19" description="Where K comes from: riccati design or explicit gains" causality="parameter" variability="fixed" initial="exact" declaredType="GainSource" start="1"/>
-    <Float64 name="q_th" valueReference="20" description="Q weight of theta (Riccati design)" causality="parameter" variability="fixed" initial="exact" start="65.82"/>
-    <Float64 name="q_thd" valueReference="21" description="Q weight of thetadot" causality="parameter" variability="fixed" initial="exact" start="8.66"/>
-    <Float64 name="q_thdd" valueReference="22" description="Q weight of thetaddot" causality="parameter" variability="fixed" initial="exact" start="2.15"/>
-    <Float64 name="q_eps" valueReference="23" description="Q weight of the error integral" causality="parameter" variability="fixed" initial="exact" start="50.74"/>
-    <Float64 name="R" valueReference="24" description="Input weight R (&gt; 0)" causality="parameter" variability="fixed" initial="exact" start="1.14"/>
-    <Float64 name="Kt" valueReference="25" description="Design model torque constant" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/A" start="0.029"/>
-    <Float64 name="J" valueReference="26" description="Design model inertia" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" start="0.058"/>
-    <Float64 name="B" valueReference="27" description="Design model viscous friction" causality="parameter" variability="fixed" initial="exact" declaredType="N.m.s/rad" start="0.041"/>
-    <Float64 name="K" valueReference="28" description="Design model stiffness" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/rad" start="0.32"/>
-    <Float64 name="Rm" valueReference="29" description="Design model resistance" causality="parameter" variability="fixed" initial="exact" declaredType="Ohm" start="3"/>
-    <Float64 name="Lm" valueReference="30" description="Design model inductance" causality="parameter" variability="fixed" initial="exact" declaredType="H" start="0.06"/>
+    <Float64 name="q_th" valueReference="20" description="Q weight of theta (Riccati design)" causality="parameter" variability="fixed" initial="exact" min="0" start="65.82"/>
+    <Float64 name="q_thd" valueReference="21" description="Q weight of thetadot" causality="parameter" variability="fixed" initial="exact" min="0" start="8.66"/>
+    <Float64 name="q_thdd" valueReference="22" description="Q weight of thetaddot" causality="parameter" variability="fixed" initial="exact" min="0" start="2.15"/>
+    <Float64 name="q_eps" valueReference="23" description="Q weight of the error integral" causality="parameter" variability="fixed" initial="exact" min="0" start="50.74"/>
+    <Float64 name="R" valueReference="24" description="Input weight R (&gt; 0)" causality="parameter" variability="fixed" initial="exact" min="0" start="1.14"/>
+    <Float64 name="Kt" valueReference="25" description="Design model torque constant" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/A" min="0" start="0.029"/>
+    <Float64 name="J" valueReference="26" description="Design model inertia" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" min="0" start="0.058"/>
+    <Float64 name="B" valueReference="27" description="Design model viscous friction" causality="parameter" variability="fixed" initial="exact" declaredType="N.m.s/rad" min="0" start="0.041"/>
+    <Float64 name="K" valueReference="28" description="Design model stiffness" causality="parameter" variability="fixed" initial="exact" declaredType="N.m/rad" min="0" start="0.32"/>
+    <Float64 name="Rm" valueReference="29" description="Design model resistance" causality="parameter" variability="fixed" initial="exact" declaredType="Ohm" min="0" start="3"/>
+    <Float64 name="Lm" valueReference="30" description="Design model inductance" causality="parameter" variability="fixed" initial="exact" declaredType="H" min="0" start="0.06"/>
     <Float64 name="k_th" valueReference="31" description="Explicit gain on theta (gain_source = explicit)" causality="parameter" variability="fixed" initial="exact" declaredType="V/rad" start="9.57"/>
     <Float64 name="k_thd" valueReference="32" description="Explicit gain on thetadot" causality="parameter" variability="fixed" initial="exact" declaredType="V.s/rad" start="3.26"/>
     <Float64 name="k_thdd" valueReference="33" description="Explicit gain on thetaddot" causality="parameter" variability="fixed" initial="exact" declaredType="V.s2/rad" start="1.08"/>

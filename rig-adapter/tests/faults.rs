@@ -315,10 +315,16 @@ fn a_nan_stop_is_latched_and_never_re_armed() {
         }
         std::thread::sleep(Duration::from_millis(50));
         let after = emu.last_frames(1_000_000);
-        let armed_after: Vec<_> = after[before..]
+        // From the stop the NaN sent (the first command without ARM): `before` can count too
+        // few frames on a loaded machine (the last commands before the NaN still on their way
+        // to the emulator), so the stop frame, not the count, marks where "after" begins.
+        let is_arm =
+            |f: &Frame| matches!(f, Frame::Cmd(Cmd { flags, .. }) if flags & rig_adapter::protocol::flags::ARM != 0);
+        let stop = after[before..]
             .iter()
-            .filter(|f| matches!(f, Frame::Cmd(Cmd { flags, .. }) if flags & rig_adapter::protocol::flags::ARM != 0))
-            .collect();
+            .position(|f| matches!(f, Frame::Cmd(_)) && !is_arm(f))
+            .expect("a stop command after the NaN");
+        let armed_after: Vec<_> = after[before + stop..].iter().filter(|f| is_arm(f)).collect();
         assert!(armed_after.is_empty(), "ARM sent after the NaN stop: {armed_after:?}");
         drop(rig);
         assert_last_frames_stop(emu);

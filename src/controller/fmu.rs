@@ -99,17 +99,17 @@ static VARS: &[Variable<LqRviController>] = &[
     enum_var!(C, "gain_source", GainSource, params.gain_source)
         .parameter()
         .describe("Where K comes from: riccati design or explicit gains"),
-    real_var!(C, "q_th", params.weights.q[0]).parameter().describe("Q weight of theta (Riccati design)"),
-    real_var!(C, "q_thd", params.weights.q[1]).parameter().describe("Q weight of thetadot"),
-    real_var!(C, "q_thdd", params.weights.q[2]).parameter().describe("Q weight of thetaddot"),
-    real_var!(C, "q_eps", params.weights.q[3]).parameter().describe("Q weight of the error integral"),
-    real_var!(C, "R", params.weights.r).parameter().describe("Input weight R (> 0)"),
-    real_var!(C, "Kt", params.design.kt).parameter().unit("N.m/A").describe("Design model torque constant"),
-    real_var!(C, "J", params.design.j).parameter().unit("kg.m2").describe("Design model inertia"),
-    real_var!(C, "B", params.design.b).parameter().unit("N.m.s/rad").describe("Design model viscous friction"),
-    real_var!(C, "K", params.design.k).parameter().unit("N.m/rad").describe("Design model stiffness"),
-    real_var!(C, "Rm", params.design.rm).parameter().unit("Ohm").describe("Design model resistance"),
-    real_var!(C, "Lm", params.design.lm).parameter().unit("H").describe("Design model inductance"),
+    real_var!(C, "q_th", params.weights.q[0]).parameter().min(0.0).describe("Q weight of theta (Riccati design)"),
+    real_var!(C, "q_thd", params.weights.q[1]).parameter().min(0.0).describe("Q weight of thetadot"),
+    real_var!(C, "q_thdd", params.weights.q[2]).parameter().min(0.0).describe("Q weight of thetaddot"),
+    real_var!(C, "q_eps", params.weights.q[3]).parameter().min(0.0).describe("Q weight of the error integral"),
+    real_var!(C, "R", params.weights.r).parameter().min(0.0).describe("Input weight R (> 0)"),
+    real_var!(C, "Kt", params.design.kt).parameter().min(0.0).unit("N.m/A").describe("Design model torque constant"),
+    real_var!(C, "J", params.design.j).parameter().min(0.0).unit("kg.m2").describe("Design model inertia"),
+    real_var!(C, "B", params.design.b).parameter().min(0.0).unit("N.m.s/rad").describe("Design model viscous friction"),
+    real_var!(C, "K", params.design.k).parameter().min(0.0).unit("N.m/rad").describe("Design model stiffness"),
+    real_var!(C, "Rm", params.design.rm).parameter().min(0.0).unit("Ohm").describe("Design model resistance"),
+    real_var!(C, "Lm", params.design.lm).parameter().min(0.0).unit("H").describe("Design model inductance"),
     real_var!(C, "k_th", params.explicit_k[0])
         .parameter()
         .unit("V/rad")

@@ -111,6 +111,15 @@ impl ControllerParams {
                 return Err(format!("parameter {name} = {v} must be > 0"));
             }
         }
+        if self.gain_source == GainSource::Riccati {
+            let d = &self.design;
+            let design = [("Kt", d.kt), ("J", d.j), ("Rm", d.rm), ("Lm", d.lm), ("R", self.weights.r)];
+            for (name, v) in design {
+                if v.is_nan() || v <= 0.0 {
+                    return Err(format!("parameter {name} = {v} must be > 0 for the Riccati design"));
+                }
+            }
+        }
         if self.gain_source == GainSource::Explicit {
             if let Some(i) = self.explicit_k.iter().position(|k| !k.is_finite()) {
                 return Err(format!("parameter {} is not finite", ["k_th", "k_thd", "k_thdd", "k_eps"][i]));

@@ -55,6 +55,7 @@ static VARS: &[Variable<AeroPendulum>] = &[
     real_var!(P, "Kt", params.arm.kt)
         .parameter()
         .unit("N.m/A")
+        .min(0.0)
         .describe("Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)"),
     real_var!(P, "J", params.arm.j).parameter().unit("kg.m2").min(0.0).describe("Arm inertia"),
     real_var!(P, "B", params.arm.b).parameter().unit("N.m.s/rad").min(0.0).describe("Viscous friction coefficient"),

@@ -97,8 +97,13 @@ impl PlantParams {
     /// Checks what the declared bounds cannot: strict positivity and consistent options.
     /// The error names the parameter.
     pub fn validate(&self) -> Result<(), String> {
-        let positive =
-            [("J", self.arm.j), ("Lm", self.arm.lm), ("Rm", self.arm.rm), ("rk4_max_substep", self.rk4_max_substep)];
+        let positive = [
+            ("Kt", self.arm.kt),
+            ("J", self.arm.j),
+            ("Lm", self.arm.lm),
+            ("Rm", self.arm.rm),
+            ("rk4_max_substep", self.rk4_max_substep),
+        ];
         for (name, v) in positive {
             if v.is_nan() || v <= 0.0 {
                 return Err(format!("parameter {name} = {v} must be > 0"));

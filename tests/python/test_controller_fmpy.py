@@ -76,8 +76,8 @@ def test_riccati_gains_and_residual():
 
 
 @pytest.mark.parametrize("params,name", [
-    ({"q_th": -1.0}, "q_th"), ({"q_thdd": -0.5}, "q_thdd"), ({"R": 0.0}, "R = 0"), ({"R": -1.0}, "R = -1"),
-    ({"Kt": 0.0}, "Kt = 0"), ({"q_eps": 0.0}, "q_eps = 0"), ({"T": 0.0}, "T = 0"),
+    ({"R": 0.0}, "R = 0"), ({"Kt": 0.0}, "Kt = 0"), ({"J": 0.0}, "J = 0"), ({"Lm": 0.0}, "Lm = 0"),
+    ({"q_eps": 0.0}, "q_eps = 0"), ({"T": 0.0}, "T = 0"),
 ])
 def test_impossible_designs_fail_initialisation_naming_the_parameter(params, name):
     s = Slave("LqRviController", "bad")
@@ -86,6 +86,19 @@ def test_impossible_designs_fail_initialisation_naming_the_parameter(params, nam
         s.fmu.exitInitializationMode()
     text = " | ".join(m[2] for m in s.messages)
     assert "fmi2ExitInitializationMode" in text and name in text, text
+    s.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", ["q_th", "q_thdd", "R", "Kt", "J", "Rm", "Lm", "B", "K"])
+def test_negative_design_values_are_refused_by_their_declared_minimum(name):
+    # The declared min = 0 (modelDescription.xml) refuses them at fmi2SetReal, in any master.
+    s = Slave("LqRviController", "bad")
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    with pytest.raises(FMICallException):
+        s.fmu.setReal([s.vrs[name]], [-1.0])
+    text = " | ".join(m[2] for m in s.messages)
+    assert name in text and "-1" in text, text
     s.fmu.freeInstance()
 
 
