@@ -17,7 +17,7 @@ struct Record {
     /// The status byte of every telemetry frame, consecutive repeats removed.
     states: Vec<u8>,
     rx_err: u8,
-    /// From the first ARM command after a HELLO to the first telemetry that says ARMED.
+    /// From the first ARM command after a HELLO to the first telemetry that says ARMED (rig clock).
     arming: Duration,
     /// The telemetry period after HELLO asked for 65 ms, from the frames' t_us.
     slow_period_us: Option<u32>,
@@ -55,6 +55,18 @@ fn idle(h: &Host, max: Duration) {
     }
 }
 
+/// From the last telemetry sent before the rig handled the first ARM command to the first
+/// that says ARMED, on the rig's own clock (t_us): a host's wall clock is no measure of
+/// simulated time on a loaded machine, where simavr runs behind real time and then catches
+/// up. The first frame is stamped before the command arrived, so 200 ms is a strict bound.
+fn arming_time(tlm: &[Tlm], first_arm: u16) -> Duration {
+    let since = |t: &Tlm| t.ack_seq.wrapping_sub(first_arm) < 0x8000;
+    let at = tlm.iter().position(since).expect("telemetry after the first ARM");
+    let from = tlm[..at].last().expect("telemetry before the first ARM").t_us;
+    let armed = tlm[at..].iter().find(|t| t.status & status::ARMED != 0).expect("ARMED").t_us;
+    Duration::from_micros(u64::from(armed.wrapping_sub(from)))
+}
+
 fn play(path: &str) -> Record {
     let mut h = Host::open(path);
     let wait = Duration::from_secs(1);
@@ -67,9 +79,9 @@ fn play(path: &str) -> Record {
     let mut acks = vec![h.hello_ack(WATCHDOG_MS, 2000, None, wait)];
     idle(&h, wait);
     // 3. Arm: off pulses until ARMED.
-    let t0 = Instant::now();
+    let first_arm = h.cmd(ARM, 1000, 1000);
     assert!(h.cmds_until(ARM, 1000, 1000, status::ARMED, wait), "never armed");
-    let arming = t0.elapsed();
+    let arming = arming_time(&h.telemetry(), first_arm);
     // 4. Pulses, then out of range ones (clamped by the rig).
     h.cmds_for(Duration::from_millis(100), ARM, 1500, 1200);
     h.cmds_for(Duration::from_millis(50), ARM, 2500, 500);
@@ -141,7 +153,8 @@ fn the_emulator_and_the_firmware_in_simavr_answer_one_script_alike() {
     // stamps the wall clock from a loop that polls the pty every 1 ms: within 1.5 ms.
     assert!(f.slow_period_us.is_some_and(|p| p.abs_diff(64_000) <= 40), "firmware {:?}", f.slow_period_us);
     assert!(e.slow_period_us.is_some_and(|p| p.abs_diff(64_000) <= 1500), "emulator {:?}", e.slow_period_us);
-    // Arming needs 200 ms of off pulses on both; the host's loop and the pty add up to ~60 ms.
+    // Arming needs 200 ms of off pulses on both (on the rig's clock, see arming_time); the
+    // host's loop and the pty add up to ~60 ms.
     for (who, r) in [("emulator", &e), ("firmware", &f)] {
         assert!(r.arming >= Duration::from_millis(200), "{who} armed after {:?}", r.arming);
         assert!(r.arming <= Duration::from_millis(300), "{who} armed after {:?}", r.arming);
