@@ -173,7 +173,8 @@ struct RunArgs {
     #[arg(long = "plant-set", value_parser = parse_assignment)]
     plant_set: Vec<(String, String)>,
     /// A tuned LQ-RVI: the best.json `fmu-build tune` writes (its Q, R, Ka, alpha_max,
-    /// delta_max, with the Riccati design), for the LQ-RVI runs; the LQI keeps the preset.
+    /// delta_max, with the Riccati design), for the LQ-RVI runs, the LQI keeping the preset;
+    /// or a tuned pair `fmu-build study` writes (pairs/PLANT-READING.json), both tuned.
     #[arg(long)]
     controller_params: Option<PathBuf>,
     /// Extra start values of both controllers, NAME=VALUE, repeatable (e.g. the design model
@@ -507,7 +508,7 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
     let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
     let tuned = match &args.controller_params {
         Some(p) => tune::tuned_values(&rel(p.clone()), args.preset.kt())?,
-        None => vec![],
+        None => tune::TunedValues::default(),
     };
     let dist = rel(args.dist);
     let fmus = args.fmi.dir(&dist);
@@ -531,15 +532,20 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
             PlantChoice::Rig => start_values::<rig_adapter::model::RigAdapter>(&args.plant_set)?,
         },
         plant_strings,
-        lqrvi_extra: [start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?, tuned.clone()]
+        lqrvi_extra: [
+            start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
+            tuned.lqrvi.clone(),
+        ]
+        .concat(),
+        lqi_extra: [start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?, tuned.lqi.clone()]
             .concat(),
-        lqi_extra: start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
         dist,
         fmi: args.fmi,
         duration: args.duration,
         overrides: [
             overrides(&args.plant_set, &args.controller_set),
-            tuned.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")).collect(),
+            tuned.lqi.iter().map(|(k, v)| format!("lqi.{k}={v} (tuned)")).collect(),
+            tuned.lqrvi.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")).collect(),
         ]
         .concat(),
         realtime: args.realtime,

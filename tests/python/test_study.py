@@ -109,3 +109,48 @@ def test_the_main_commands_report_quotes_the_studys_verdict(study):
     report = (out.parent / "report.md").read_text()
     assert "[study/study.md](study/study.md)" in report
     assert doc["conclusion"][-1]["text"] in report
+
+
+def guid(name):
+    import re
+    text = (ROOT / "modelDescription" / f"{name}.xml").read_text()
+    return re.search(r'guid="([^"]+)"', text).group(1)
+
+
+def test_study_json_records_what_ran_and_each_search_its_plant_reading_and_gains(study):
+    """Issue 23.3: the configuration record, the designed gains, the range bounds."""
+    _, doc = study
+    config = doc["config"]
+    assert config["preset"] == "calibrated" and config["fmi"] == "FMI 2.0" and config["version"]
+    assert {f["identifier"]: f["guid"] for f in config["fmus"]} == {
+        n: guid(n) for n in ["ScenarioSignals", "LqRviController", "AeroPendulum"]}
+    for plant, master in [("linear", "gauss-seidel"), ("rig-like", "jacobi")]:
+        for form in FORMS:
+            s = doc["plants"][plant]["readings"][form]["lqrvi_eq40"]
+            assert s["tuned_on"]["plant_model"] == plant and s["tuned_on"]["reading"] == form
+            assert s["tuned_on"]["master"] == master
+            g = s["designed_gains"]
+            assert g["riccati_residual"] < 1e-9 and g["k_eps"] < 0, g
+            assert isinstance(s["on_bound"], list)
+
+
+@pytest.mark.parametrize("plant", ["linear", "rig-like"])
+def test_a_tuned_pair_runs_as_the_study_tuned_it(study, plant, tmp_path):
+    """Issue 23.3: `run --controller-params pairs/PLANT-READING.json` runs the tuned LQI against
+    the tuned LQ-RVI without retyping a value; the gains the run's controllers report are the
+    ones the pair file says the tuned Q and R design, and the run's record says "tuned"."""
+    out, doc = study
+    entry = doc["plants"][plant]["readings"]["recursive"]
+    pair = json.loads((out / entry["pair"]).read_text())
+    assert pair["best"] == entry["lqrvi_eq40"]["params"]
+    assert set(pair["lqi"]) == {"q_th", "q_thd", "q_thdd", "q_eps", "R"}
+    r = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--controller-params", str(out / entry["pair"]),
+                        "--plant-model", plant, "--scenario", "A", "--duration", "5", "--dist", str(DIST),
+                        "--out", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "Riccati design from tuned Q and R" in r.stdout
+    ran = json.loads((tmp_path / "metrics.json").read_text())["config"]
+    for c in ["lqi", "lqrvi"]:
+        for k in ["k_th", "k_thd", "k_thdd", "k_eps"]:
+            assert abs(ran["gains"][c][k] - pair["designed_gains"][c][k]) < 1e-9, (c, k)
+    assert ran["master"] == pair["tuned_on"]["master"]

@@ -23,6 +23,7 @@ use crate::run::{run_one, Archives, RunOptions};
 use crate::tune::cost::{lqrvi_values, CostKind, Tuning};
 use crate::tune::search::{search_with, Limits};
 use crate::tune::space::{Space, NAMES, QR, RVI, START};
+use crate::tune::{designed_gains, gains_json};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -94,6 +95,49 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
     }
 }
 
+/// What every search ran on: the project's version and the FMUs (identifier and GUID), the
+/// preset, FMI version and trial (per search, its plant model, reading and master, which the
+/// plant model sets, are in its own "tuned_on").
+fn config(dist: &Path) -> Result<Value, String> {
+    let b = base(dist, PlantModel::Linear, RviForm::Recursive, None);
+    let fmus = Archives::open(&b)?.identities();
+    Ok(json!({
+        "version": crate::run::config::VERSION,
+        "fmus": fmus.iter().map(|(id, guid)| json!({"identifier": id, "guid": guid})).collect::<Vec<_>>(),
+        "preset": b.preset.name(),
+        "fmi": b.fmi.label(),
+        "trial": format!("experiment A, {} s", crate::tune::cost::TRIAL_SECONDS),
+        "overrides": b.overrides,
+    }))
+}
+
+/// Writes out/study/pairs/PLANT-READING.json: the tuned LQI and LQ-RVI (J_e searches) of one
+/// plant and reading, which `fmu-build run --controller-params` runs as they are; returns
+/// the file's path as study.json records it.
+fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Searched, rvi: &Searched) -> Result<String, String> {
+    let dir = out.join("pairs");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let name = format!("pairs/{}-{}.json", plant.name(), form.name());
+    let path = out.join(&name);
+    let mut lqi_params = lqi.json["params"].clone();
+    if let Some(o) = lqi_params.as_object_mut() {
+        // An LQI has no RVI terms: the search left them at 0, and the file leaves them out.
+        o.retain(|k, _| !["Ka", "alpha_max", "delta_max"].contains(&k.as_str()));
+    }
+    let doc = json!({
+        "best": rvi.json["params"],
+        "lqi": lqi_params,
+        "J_e": {"lqi": lqi.cost, "lqrvi": rvi.cost},
+        "tuned_on": rvi.json["tuned_on"],
+        "designed_gains": {"lqi": lqi.json["designed_gains"], "lqrvi": rvi.json["designed_gains"]},
+        "on_range_bound": {"lqi": lqi.json["on_bound"], "lqrvi": rvi.json["on_bound"]},
+        "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
+        "use": format!("fmu-build run --controller-params {} --plant-model {} --rvi-form {} (tuned LQI against tuned LQ-RVI)", path.display(), plant.name(), form.name()),
+    });
+    std::fs::write(&path, format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(name)
+}
+
 /// The outcome of one search: its best parameters and cost, and the record study.json keeps.
 struct Searched {
     params: [f64; 8],
@@ -115,6 +159,8 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
         "start_cost": o.j0,
         "trials": o.trials.len(),
         "on_bound": tuning.space.on_bound(&best.params),
+        "tuned_on": crate::tune::tuned_on(base),
+        "designed_gains": gains_json(designed_gains(base, tuning.controller, &best.params)),
         "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
         "given": given,
     });
@@ -217,6 +263,7 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
         );
         let (lqi, lqi_so) = (lqi?, lqi_so?);
         let (lqi_p, j_lqi, s_lqi) = (lqi.params, lqi.cost, lqi_so.cost);
+        let lqi = &lqi;
         let per_reading: Vec<Result<(String, Value), String>> = forms
             .par_iter()
             .map(|&form| {
@@ -226,6 +273,7 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
                 let only = searched(&b, budget.main, &rvi_only_tuning(&lqi_p), &bar)?;
                 let j_only = only.cost.min(j_lqi);
                 let table = table2(&b, &lqi_p, &rvi.params, &budget.scenarios)?;
+                let pair = pair_file(out, plant, form, lqi, &rvi)?;
                 Ok((
                     form.name().to_string(),
                     json!({
@@ -236,6 +284,7 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
                         "improvement_so_pct": improvement(s_lqi, rvi_so.cost),
                         "rvi_only_removed_pct": improvement(j_lqi, j_only),
                         "table2": table,
+                        "pair": pair,
                     }),
                 ))
             })
@@ -295,6 +344,7 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
         forms.iter().zip(&removed).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
     sweep.insert("rvi_only_removed_pct".into(), Value::Object(removed));
     let mut doc = json!({
+        "config": config(&opts.dist)?,
         "quick": opts.quick,
         "seconds": started.elapsed().as_secs_f64(),
         "budget": {

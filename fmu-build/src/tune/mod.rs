@@ -70,46 +70,88 @@ pub fn modulator_off_warning(p: &[f64; 8]) -> Option<String> {
     })
 }
 
-/// The LQ-RVI start values of a best.json `tune` wrote (Q, R, Ka, alpha_max, delta_max and
-/// the Riccati design on the preset's Kt), for `run --controller-params`.
-pub fn tuned_values(path: &Path, kt: f64) -> Result<Vec<(String, f64)>, String> {
+/// The start values of a tuned controller pair, for `run --controller-params`.
+#[derive(Debug, Clone, Default)]
+pub struct TunedValues {
+    /// The LQ-RVI's (Q, R, Ka, alpha_max, delta_max and the Riccati design on the preset's Kt).
+    pub lqrvi: Vec<(String, f64)>,
+    /// The LQI's (Q and R with the Riccati design), when the file holds a tuned LQI too.
+    pub lqi: Vec<(String, f64)>,
+}
+
+/// The eight parameters of `key` in a tuned-parameters file, if it has that key.
+fn parameters(doc: &serde_json::Value, key: &str, path: &Path) -> Result<Option<[f64; 8]>, String> {
+    let Some(found) = doc.get(key) else { return Ok(None) };
+    let obj = found
+        .as_object()
+        .ok_or_else(|| format!("--controller-params {}: \"{key}\" is not an object", path.display()))?;
+    let mut p = [0.0; 8];
+    for (i, name) in NAMES.iter().enumerate() {
+        // An LQI's file leaves the RVI terms out (they do nothing there).
+        p[i] = match obj.get(*name) {
+            Some(v) => v
+                .as_f64()
+                .ok_or_else(|| format!("--controller-params {}: \"{key}\".{name} is not a number", path.display()))?,
+            None if key == "lqi" && i >= 5 => 0.0,
+            None => return Err(format!("--controller-params {}: \"{key}\" has no number {name}", path.display())),
+        };
+    }
+    Ok(Some(p))
+}
+
+/// The start values of a best.json `tune` wrote ("best": the tuned LQ-RVI) or of a tuned
+/// pair `study` wrote (also "lqi": the LQI tuned by the same search), on the preset's Kt.
+pub fn tuned_values(path: &Path, kt: f64) -> Result<TunedValues, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
     let doc: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
-    let best = doc["best"].as_object().ok_or_else(|| {
+    let best = parameters(&doc, "best", path)?.ok_or_else(|| {
         format!(
-            "--controller-params {}: no \"best\" parameters (is it a best.json of `fmu-build tune`?)",
+            "--controller-params {}: no \"best\" parameters (is it a best.json of `fmu-build tune` or a \
+             pair of `fmu-build study`?)",
             path.display()
         )
     })?;
-    let mut p = [0.0; 8];
-    for (i, name) in NAMES.iter().enumerate() {
-        p[i] = best
-            .get(*name)
-            .and_then(serde_json::Value::as_f64)
-            .ok_or_else(|| format!("--controller-params {}: \"best\" has no number {name}", path.display()))?;
-    }
-    Ok(cost::lqrvi_values(kt, &p))
+    let lqi = parameters(&doc, "lqi", path)?;
+    Ok(TunedValues {
+        lqrvi: cost::lqrvi_values(kt, &best),
+        lqi: lqi.map_or_else(Vec::new, |p| cost::lqrvi_values(kt, &p)[..7].to_vec()),
+    })
 }
 
-/// What a tuning ran on, for best.json.
-fn tuned_on(base: &RunOptions) -> serde_json::Value {
+/// The master a tuning's trials ran (the rig-like plant's delay is Jacobi's).
+fn master_name(base: &RunOptions) -> &'static str {
+    match base.plant_model.master(base.master) {
+        crate::run::cosim::Master::GaussSeidel => "gauss-seidel",
+        crate::run::cosim::Master::Jacobi => "jacobi",
+    }
+}
+
+/// What a tuning ran on, for best.json and the study's records.
+pub fn tuned_on(base: &RunOptions) -> serde_json::Value {
     serde_json::json!({
         "preset": base.preset.name(),
         "plant_model": base.plant_model.name(),
         "reading": base.rvi_form.name(),
-        "master": "gauss-seidel",
+        "master": master_name(base),
         "trial": format!("experiment A, {} s", cost::TRIAL_SECONDS),
         "overrides": base.overrides,
         "fmi": base.fmi.label(),
     })
 }
 
-/// The gains the controller designs from the tuned parameters (a trial's initialisation).
-fn designed_gains(base: &RunOptions, p: &[f64; 8]) -> Option<crate::run::config::Gains> {
-    let opts = cost::trial_options_for(base, Controller::LqRvi, p);
+/// The gains `controller` designs from the tuned parameters (a trial's initialisation).
+pub fn designed_gains(base: &RunOptions, controller: Controller, p: &[f64; 8]) -> Option<crate::run::config::Gains> {
+    let opts = cost::trial_options_for(base, controller, p);
     let archives = crate::run::Archives::open(&opts).ok()?;
-    crate::run::run_one(&archives, &opts, ScenarioId::A, Controller::LqRvi, |_| {}).ok()?.gains
+    crate::run::run_one(&archives, &opts, ScenarioId::A, controller, |_| {}).ok()?.gains
+}
+
+/// Designed gains as the records write them.
+pub fn gains_json(g: Option<crate::run::config::Gains>) -> serde_json::Value {
+    g.map_or(serde_json::Value::Null, |g| {
+        serde_json::json!({"k_th": g.k[0], "k_thd": g.k[1], "k_thdd": g.k[2], "k_eps": g.k[3], "riccati_residual": g.residual})
+    })
 }
 
 /// Runs the search, writes the history and the best parameters, then (if `compare`) runs
@@ -136,23 +178,24 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
     // What the optimum is: the gains its Q and R design, which parameters sit on a range
     // bound (an optimum there may lie outside the range), and what it was tuned on.
     let on_bound = space::Space::article().on_bound(&best.params);
-    let gains = designed_gains(base, &best.params);
+    let gains = designed_gains(base, Controller::LqRvi, &best.params);
     let json = serde_json::json!({
         "best": params, "J_e": best.cost, "J_e_start": outcome.j0, "threshold": outcome.threshold,
         "trials": outcome.trials.len(), "stopped": outcome.stopped,
         "controller": "lqrvi",
         "tuned_on": tuned_on(base),
-        "designed_gains": gains.map(|g| serde_json::json!({"k_th": g.k[0], "k_thd": g.k[1], "k_thdd": g.k[2], "k_eps": g.k[3], "riccati_residual": g.residual})),
+        "designed_gains": gains_json(gains),
         "on_range_bound": on_bound,
         "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
         "use": "fmu-build run --controller-params best.json (the tuned LQ-RVI against the preset's LQI)",
     });
     write(&out.join("best.json"), &format!("{json:#}\n"))?;
     let mut record = format!(
-        "\nTuned on: preset {}, plant model {}, reading {}, master gauss-seidel, experiment A ({} s), overrides: {}.\n",
+        "\nTuned on: preset {}, plant model {}, reading {}, master {}, experiment A ({} s), overrides: {}.\n",
         base.preset.name(),
         base.plant_model.name(),
         base.rvi_form.name(),
+        master_name(base),
         cost::TRIAL_SECONDS,
         if base.overrides.is_empty() { "none".to_string() } else { base.overrides.join(" ") }
     );
