@@ -19,7 +19,7 @@ struct Record {
     rx_err: u8,
     /// From the first ARM command after a HELLO to the first telemetry that says ARMED (rig clock).
     arming: Duration,
-    /// The telemetry period after HELLO asked for 65 ms, from the frames' t_us.
+    /// The telemetry period after HELLO asked for 65 ms, from the frames' t_us (the median).
     slow_period_us: Option<u32>,
 }
 
@@ -105,9 +105,13 @@ fn play(path: &str) -> Record {
     // 8. A 65 ms telemetry period (33 ticks, 66000 us, which wrapped a u16 before): the rig gives its longest, 64 ms.
     acks.push(h.hello_ack(100, 65_000, None, wait));
     let n = h.telemetry().len();
-    std::thread::sleep(Duration::from_millis(300));
+    std::thread::sleep(Duration::from_millis(600));
     let slow: Vec<Tlm> = h.telemetry()[n..].to_vec();
-    let slow_period_us = slow.windows(2).last().map(|w| w[1].t_us.wrapping_sub(w[0].t_us));
+    // The median period: one frame the emulator's thread sent late on a loaded machine moves
+    // one difference (seen: 62.3 ms), not the rig's period.
+    let mut periods: Vec<u32> = slow.windows(2).map(|w| w[1].t_us.wrapping_sub(w[0].t_us)).collect();
+    periods.sort_unstable();
+    let slow_period_us = periods.get(periods.len() / 2).copied();
     // 9. An angle limit of 10 counts around a zero 500 counts away: the arm is outside it.
     acks.push(h.hello_ack(100, 2000, Some((10, 500)), wait));
     h.cmds_for(Duration::from_millis(300), ARM, 1000, 1000);
