@@ -112,7 +112,12 @@ timeout -k 30 300 bash rig-adapter/firmware/fuzz/run.sh 60
 step "hardening: valgrind over full runs, fuzzing (tests/hardening.sh prints the summary)"
 timeout -k 30 2400 bash tests/hardening.sh
 
-step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap)"
+step "mdbook (the book in docs/book; tests/python/test_book.py builds it and runs its blocks)"
+[ -x target/tools/bin/mdbook ] ||
+  timeout -k 30 1200 cargo install -q --locked mdbook --version 0.5.4 --no-default-features --root target/tools
+export MDBOOK="$ROOT/target/tools/bin/mdbook"
+
+step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap, the book)"
 cd tests/python
 set +e
 timeout -k 30 1800 "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider --timeout=300 2>&1 | tee "$ROOT/target/pytest.log"

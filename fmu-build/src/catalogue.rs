@@ -20,7 +20,7 @@ pub struct FmuSpec {
     pub lib_name: &'static str,
     /// Generates its modelDescription.xml from the model's declaration.
     pub xml: fn() -> String,
-    /// Generates the README table of its variables from the same declaration.
+    /// Generates the reference table of its variables from the same declaration.
     pub doc: fn() -> String,
     /// Generates its `documentation/index.html` from the same declaration.
     pub html: fn() -> String,
@@ -116,6 +116,24 @@ pub fn all() -> Vec<FmuSpec> {
     ]
 }
 
+/// The book's reference page of an FMU, relative to the workspace root.
+pub fn reference_page(identifier: &str) -> String {
+    format!("docs/book/src/reference/{identifier}.md")
+}
+
+/// The variable table of an FMU between its markers, as the reference page carries it.
+pub fn table_block(s: &FmuSpec) -> String {
+    format!("<!-- variables:{} -->\n{}<!-- /variables -->", s.identifier, (s.doc)())
+}
+
+/// `page` with the table between the FMU's markers replaced by the generated one.
+pub fn with_table(page: &str, s: &FmuSpec) -> Option<String> {
+    let open = format!("<!-- variables:{} -->", s.identifier);
+    let start = page.find(&open)?;
+    let end = start + page[start..].find("<!-- /variables -->")? + "<!-- /variables -->".len();
+    Some(format!("{}{}{}", &page[..start], table_block(s), &page[end..]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,10 +143,9 @@ mod tests {
         std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
     }
 
-    /// The committed modelDescription/ and the README's tables are what the code generates.
+    /// The committed modelDescription/ and the book's variable tables are what the code generates.
     #[test]
-    fn committed_descriptions_and_readme_tables_do_not_drift() {
-        let readme = root_file("README.md");
+    fn committed_descriptions_and_reference_tables_do_not_drift() {
         for s in all() {
             let generated = (s.xml)();
             assert!(
@@ -146,8 +163,12 @@ mod tests {
                 let committed = root_file(&format!("modelDescription/fmi3/{}.terminalsAndIcons.xml", s.identifier));
                 assert!(committed == t, "the terminalsAndIcons.xml of {} drifted", s.identifier);
             }
-            let block = format!("<!-- variables:{} -->\n{}<!-- /variables -->", s.identifier, (s.doc)());
-            assert!(readme.contains(&block), "README.md's table of {} drifted: paste `fmu-build doc`", s.identifier);
+            let page = root_file(&reference_page(s.identifier));
+            assert!(
+                page.contains(&table_block(&s)),
+                "{}'s table drifted: run `cargo run --release -p fmu-build -- doc --write`",
+                reference_page(s.identifier)
+            );
         }
     }
 

@@ -43,8 +43,13 @@ enum Cmd {
         #[arg(long)]
         portable: bool,
     },
-    /// Print the markdown tables of every FMU's variables (as in the README).
-    Doc,
+    /// Print the markdown tables of every FMU's variables (the book's FMU reference), or with
+    /// `--write` put them into docs/book/src/reference/<Name>.md.
+    Doc {
+        /// Rewrite each reference page's table (between its `<!-- variables -->` markers).
+        #[arg(long)]
+        write: bool,
+    },
     /// Measure per-step cost, the suite (ours and fmpy), the PythonFMU baseline, instance
     /// scaling and the rig loop on the emulator; write BENCHMARKS.md.
     Bench {
@@ -404,9 +409,18 @@ fn run(cli: Cli) -> Result<(), String> {
                 bench::BenchOptions { steps, rig_steps, live_view_steps, live_view_only, python, root: root.clone() };
             bench::bench(&opts, &bo, &out)
         }
-        Cmd::Doc => {
+        Cmd::Doc { write } => {
             for s in &specs {
-                println!("<!-- variables:{} -->\n{}<!-- /variables -->\n", s.identifier, (s.doc)());
+                if write {
+                    let page = root.join(catalogue::reference_page(s.identifier));
+                    let text = std::fs::read_to_string(&page).map_err(|e| format!("{}: {e}", page.display()))?;
+                    let text = catalogue::with_table(&text, s)
+                        .ok_or_else(|| format!("{}: no <!-- variables:{} --> markers", page.display(), s.identifier))?;
+                    std::fs::write(&page, text).map_err(|e| format!("{}: {e}", page.display()))?;
+                    eprintln!("wrote {}", page.display());
+                } else {
+                    println!("{}\n", catalogue::table_block(s));
+                }
             }
             Ok(())
         }

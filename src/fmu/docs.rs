@@ -1,5 +1,5 @@
-//! A model's documentation generated from the same declaration as the XML: the README's
-//! markdown table of its variables (a test compares them, so the README cannot drift from
+//! A model's documentation generated from the same declaration as the XML: the book's
+//! markdown table of its variables (a test compares them, so the reference cannot drift from
 //! the code) and the FMU's `documentation/index.html` (FMI 2.0 section 2.4).
 
 use quick_xml::escape::escape;
@@ -65,7 +65,7 @@ pub fn variable_rows<M: FmuModel>() -> Vec<VariableRow> {
         .collect()
 }
 
-/// The README table of `M`'s variables: name, causality, type or unit, start, meaning.
+/// The reference table of `M`'s variables: name, causality, type or unit, start, meaning.
 pub fn variable_table<M: FmuModel>() -> String {
     let mut out = String::from("| variable | causality | unit / type | start | meaning |\n|---|---|---|---|---|\n");
     for r in variable_rows::<M>() {

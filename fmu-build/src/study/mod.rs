@@ -362,8 +362,9 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     figure::plot(&out.join("study.png"), &doc)?;
     let md = report::markdown(&doc, &conclusion);
     std::fs::write(out.join("study.md"), &md).map_err(|e| format!("{}: {e}", out.display()))?;
-    // The summary as README carries it (the figure copied to docs/study.png).
-    let readme = report::summary(&doc, &conclusion, "docs/study.png");
+    // The summary as the book's study chapter carries it (the figure copied to
+    // docs/book/src/study/study.png).
+    let readme = report::summary(&doc, &conclusion, "study/study.png");
     std::fs::write(out.join("study-readme.md"), readme).map_err(|e| format!("{}: {e}", out.display()))?;
     std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;
     print!("{md}");

@@ -38,7 +38,7 @@ fn bounds(v: &Value) -> String {
 }
 
 /// The study's summary (what was compared, the conclusion, the tuned-against-tuned tables, the
-/// friction sweep), with the figure at `figure`; README carries it.
+/// friction sweep), with the figure at `figure`; the book's study chapter carries it.
 pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Does the rate-varying integral help? Tuned LQI against tuned LQ-RVI\n");
