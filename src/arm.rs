@@ -3,6 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Standard gravity, m/s^2: the added mass's stiffness m g l (plant) and torque (scenario B).
+pub const GRAVITY: f64 = 9.81;
+
 /// Torque constant, inertia, friction, stiffness and the motor's armature.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MotorArm {

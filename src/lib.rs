@@ -6,6 +6,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod fmu;
 pub mod plant;
+pub mod prefilter;
 pub mod units;
 
 #[doc(hidden)]

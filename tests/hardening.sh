@@ -80,12 +80,16 @@ else
 fi
 
 # 3. cargo fuzz (libFuzzer + ASan) on the stable toolchain: RUSTC_BOOTSTRAP lets it use the
-#    sanitizer flags. The committed corpus is under fuzz/corpus/.
+#    sanitizer flags. The committed corpus under fuzz/corpus/ is read only: libFuzzer writes
+#    the inputs it finds into its first corpus folder, here target/fuzz-corpus/<target>, so a
+#    run leaves the checkout as it found it (and the grown corpus survives between runs).
 if ! command -v cargo-fuzz >/dev/null; then
   timeout -k 10 1200 cargo install cargo-fuzz --locked --version 0.13.2 -q
 fi
 for target in protocol_decode fmi_value_access; do
-  if (cd fuzz && RUSTC_BOOTSTRAP=1 timeout -k 10 1200 cargo fuzz run "$target" "corpus/$target" -- \
+  mkdir -p "$ROOT/target/fuzz-corpus/$target"
+  if (cd fuzz && RUSTC_BOOTSTRAP=1 timeout -k 10 1200 cargo fuzz run "$target" "$ROOT/target/fuzz-corpus/$target" \
+        "corpus/$target" -- \
         -max_total_time="$FUZZ_SECONDS" -timeout=10 -max_len=256 -print_final_stats=1) > "$tmp/fuzz-$target.log" 2>&1; then
     execs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$tmp/fuzz-$target.log" | grep -Eo '[0-9]+$' || echo "?")
     row "cargo fuzz: $target (${FUZZ_SECONDS} s)" pass "$execs runs, no crash"

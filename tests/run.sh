@@ -39,6 +39,10 @@ watch_stuck &
 watcher=$!
 trap 'kill "$watcher" 2>/dev/null || true' EXIT
 
+# The checkout must be left as the suite found it (every file a test writes goes under the
+# ignored target/, out/, dist/ or a temporary folder).
+checkout_before=$(git status --porcelain --untracked-files=all 2>/dev/null || true)
+
 step "system packages"
 missing=()
 command -v xmllint >/dev/null || missing+=(libxml2-utils)
@@ -106,6 +110,15 @@ else
   rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-test.log" | awk '{s+=$4} END {print s+0}')
 fi
 
+# mdbook (for the book's test) compiles on one core while the fuzzing and valgrind steps below,
+# mostly single-threaded, use the other: about 3 minutes of compile that no step waits for.
+mkdir -p target
+if [ ! -x target/tools/bin/mdbook ]; then
+  (timeout -k 30 1500 cargo install -q --locked -j 1 mdbook --version 0.5.4 --no-default-features \
+    --root target/tools > target/mdbook-install.log 2>&1) &
+  mdbook_install=$!
+fi
+
 step "firmware: the protocol decoder under libFuzzer (clang, ASan, UBSan), 60 s"
 timeout -k 30 300 bash rig-adapter/firmware/fuzz/run.sh 60
 
@@ -113,9 +126,11 @@ step "hardening: valgrind over full runs, fuzzing (tests/hardening.sh prints the
 timeout -k 30 2400 bash tests/hardening.sh
 
 step "mdbook (the book in docs/book; tests/python/test_book.py builds it and runs its blocks)"
-[ -x target/tools/bin/mdbook ] ||
-  timeout -k 30 1200 cargo install -q --locked mdbook --version 0.5.4 --no-default-features --root target/tools
+if [ -n "${mdbook_install:-}" ] && ! wait "$mdbook_install"; then
+  echo "cargo install mdbook failed:"; tail -30 target/mdbook-install.log; exit 1
+fi
 export MDBOOK="$ROOT/target/tools/bin/mdbook"
+"$MDBOOK" --version
 
 step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap, the book)"
 cd tests/python
@@ -126,6 +141,13 @@ set -e
 [ "$rc" = 0 ] || { echo "pytest failed (exit $rc)"; exit 1; }
 cd "$ROOT"
 py_passed=$(grep -Eo '[0-9]+ passed' target/pytest.log | tail -1 | awk '{print $1}')
+
+checkout_after=$(git status --porcelain --untracked-files=all 2>/dev/null || true)
+if [ "$checkout_before" != "$checkout_after" ]; then
+  echo "the suite changed the checkout (files a test wrote beside the sources):"
+  diff <(printf '%s\n' "$checkout_before") <(printf '%s\n' "$checkout_after") | head -20
+  exit 1
+fi
 
 echo "Rust tests: $rust_passed passed; Python tests: ${py_passed:-0} passed"
 echo "summary: $((rust_passed + ${py_passed:-0})) passed, 0 failed"

@@ -20,6 +20,8 @@ pub struct FmuSpec {
     pub lib_name: &'static str,
     /// Generates its modelDescription.xml from the model's declaration.
     pub xml: fn() -> String,
+    /// Checks the declaration's cross-references (names, states, derivatives) first.
+    pub check: fn() -> Result<usize, String>,
     /// Generates the reference table of its variables from the same declaration.
     pub doc: fn() -> String,
     /// Generates its `documentation/index.html` from the same declaration.
@@ -53,6 +55,15 @@ fn fmi3_of<M: FmuModel>(package: &'static str, lib_name: &'static str) -> Fmi3Sp
     }
 }
 
+/// Every FMU's declaration checked (`xml`, `doc` and `build` refuse to write from one that
+/// names a variable it does not have).
+pub fn check_all(specs: &[FmuSpec]) -> Result<(), String> {
+    for s in specs {
+        (s.check)().map_err(|e| format!("the declaration of {}: {e}", s.identifier))?;
+    }
+    Ok(())
+}
+
 /// `dist/catalogue.json`: identifier and rig flag of every FMU, for the tests.
 pub fn manifest(specs: &[FmuSpec]) -> String {
     let entries: Vec<serde_json::Value> =
@@ -74,6 +85,7 @@ pub fn all() -> Vec<FmuSpec> {
             package: "aero-pendulum-fmu",
             lib_name: "aero_pendulum",
             xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
+            check: vtol_fmi::fmu::declaration::check_declaration::<vtol_fmi::plant::AeroPendulum>,
             doc: variable_table::<vtol_fmi::plant::AeroPendulum>,
             html: html_page::<vtol_fmi::plant::AeroPendulum>,
             icon: Icon::Arm,
@@ -85,6 +97,7 @@ pub fn all() -> Vec<FmuSpec> {
             package: "lq-rvi-controller-fmu",
             lib_name: "lq_rvi_controller",
             xml: xml_of::<vtol_fmi::controller::LqRviController>,
+            check: vtol_fmi::fmu::declaration::check_declaration::<vtol_fmi::controller::LqRviController>,
             doc: variable_table::<vtol_fmi::controller::LqRviController>,
             html: html_page::<vtol_fmi::controller::LqRviController>,
             icon: Icon::Controller,
@@ -96,6 +109,7 @@ pub fn all() -> Vec<FmuSpec> {
             package: "scenario-signals-fmu",
             lib_name: "scenario_signals",
             xml: xml_of::<vtol_fmi::scenario::ScenarioSignals>,
+            check: vtol_fmi::fmu::declaration::check_declaration::<vtol_fmi::scenario::ScenarioSignals>,
             doc: variable_table::<vtol_fmi::scenario::ScenarioSignals>,
             html: html_page::<vtol_fmi::scenario::ScenarioSignals>,
             icon: Icon::Signals,
@@ -107,6 +121,7 @@ pub fn all() -> Vec<FmuSpec> {
             package: "rig-adapter-fmu",
             lib_name: "rig_adapter_fmu",
             xml: xml_of::<rig_adapter::model::RigAdapter>,
+            check: vtol_fmi::fmu::declaration::check_declaration::<rig_adapter::model::RigAdapter>,
             doc: variable_table::<rig_adapter::model::RigAdapter>,
             html: html_page::<rig_adapter::model::RigAdapter>,
             icon: Icon::Rig,
@@ -170,6 +185,18 @@ mod tests {
                 reference_page(s.identifier)
             );
         }
+    }
+
+    #[test]
+    fn every_declaration_names_only_its_own_variables() {
+        // The counts are the cross-references each declaration makes (units, derivatives,
+        // dependencies, continuous states): a change in one is a change to its ModelStructure.
+        let counts: Vec<(&str, usize)> = all()
+            .iter()
+            .map(|s| (s.identifier, (s.check)().unwrap_or_else(|e| panic!("{}: {e}", s.identifier))))
+            .collect();
+        assert!(counts.iter().all(|(_, n)| *n > 0), "{counts:?}");
+        check_all(&all()).expect("every declaration checks");
     }
 
     #[test]

@@ -12,6 +12,7 @@ mod run;
 mod ssp;
 mod study;
 mod tune;
+mod value_refs;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -129,6 +130,10 @@ enum Cmd {
         /// Overwrite modelDescription/<Name>.xml with the generated XML.
         #[arg(long)]
         write: bool,
+        /// With --write: accept a change of existing variables' value references (a master's
+        /// saved connections and parameter sets use them; the GUID changes with them).
+        #[arg(long, requires = "write")]
+        renumber: bool,
     },
 }
 
@@ -334,6 +339,9 @@ fn run(cli: Cli) -> Result<(), String> {
     let root = cli.root.unwrap_or_else(default_root);
     let root = root.canonicalize().map_err(|e| format!("workspace root {}: {e}", root.display()))?;
     let specs = catalogue::all();
+    if matches!(cli.command, Cmd::Build { .. } | Cmd::Xml { .. } | Cmd::Doc { .. }) {
+        catalogue::check_all(&specs)?;
+    }
     match cli.command {
         Cmd::Build { out, portable } => {
             let dist = if out.is_absolute() { out } else { root.join(out) };
@@ -424,10 +432,10 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Cmd::Xml { write } => {
+        Cmd::Xml { write, renumber } => {
             let layout = Layout { dist: root.join("dist"), root };
             if write {
-                package::write_committed_xml(&layout, &specs)
+                package::write_committed_xml(&layout, &specs, renumber)
             } else {
                 for s in &specs {
                     print!("{}", (s.xml)());

@@ -139,12 +139,28 @@ fn same_as_committed(path: &Path, generated: &str) -> Result<String, String> {
 }
 
 /// Writes the generated XML of every FMU to modelDescription/.
-pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec]) -> Result<(), String> {
+pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec], renumber: bool) -> Result<(), String> {
     for spec in specs {
         let mut files = vec![
             (layout.committed_xml(spec.identifier), (spec.xml)()),
             (layout.committed_xml3(spec.identifier), (spec.fmi3.xml)()),
         ];
+        // A value reference is a variable's position in its declaration: refuse a reordering
+        // that would renumber variables a master already knows, unless asked to.
+        for (path, text) in &files {
+            let Ok(committed) = fs::read_to_string(path) else { continue };
+            let moved = crate::value_refs::renumbered(&committed, text)?;
+            if !moved.is_empty() && !renumber {
+                return Err(format!(
+                    "{} would change the value reference of {} existing variable(s): {}; masters' saved \
+                     connections and parameter sets use them. Append new variables last, or pass --renumber \
+                     to accept (the GUID changes with the interface)",
+                    path.display(),
+                    moved.len(),
+                    moved.join(", ")
+                ));
+            }
+        }
         if let Some(t) = (spec.fmi3.terminals)() {
             files.push((layout.committed_terminals3(spec.identifier), t));
         }

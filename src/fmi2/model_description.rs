@@ -130,7 +130,11 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>], states: &[&
         w.create_element("Outputs").write_inner_content(|w| {
             for &i in &outputs {
                 let v = &vars[i];
-                unknown(w, i, &indices(&positions(vars, &mut v.state_depends_on.iter().chain(v.depends_on).copied())))?;
+                unknown(
+                    w,
+                    i,
+                    &indices(&positions(vars, &mut v.state_depends_on.iter().chain(v.depends_on).copied())?),
+                )?;
             }
             Ok(())
         })?;
@@ -139,7 +143,7 @@ fn write_structure<M>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>], states: &[&
         w.create_element("Derivatives").write_inner_content(|w| {
             for s in states {
                 if let Some(i) = vars.iter().position(|v| v.derivative_of == Some(*s)) {
-                    unknown(w, i, &indices(&positions(vars, &mut vars[i].derivative_depends_on.iter().copied())))?;
+                    unknown(w, i, &indices(&positions(vars, &mut vars[i].derivative_depends_on.iter().copied())?))?;
                 }
             }
             Ok(())

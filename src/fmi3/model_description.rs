@@ -201,11 +201,11 @@ fn write_structure<M: FmuModel>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -
             .map(|_| ())
     };
     for (i, v) in vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
-        unknown(w, "Output", i, &refs(&positions(vars, &mut v.state_depends_on.iter().chain(v.depends_on).copied())))?;
+        unknown(w, "Output", i, &refs(&positions(vars, &mut v.state_depends_on.iter().chain(v.depends_on).copied())?))?;
     }
     for s in states {
         if let Some(i) = vars.iter().position(|v| v.derivative_of == Some(*s)) {
-            let deps = positions(vars, &mut vars[i].derivative_depends_on.iter().copied());
+            let deps = positions(vars, &mut vars[i].derivative_depends_on.iter().copied())?;
             unknown(w, "ContinuousStateDerivative", i, &refs(&deps))?;
         }
     }

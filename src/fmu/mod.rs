@@ -4,7 +4,9 @@
 //! ends over it (their C types, state machines and modelDescription.xml).
 
 pub mod access;
+pub mod boundary;
 pub mod c_args;
+pub mod declaration;
 pub mod dependencies;
 pub mod docs;
 pub mod enumeration;

@@ -100,12 +100,21 @@ pub fn start_text<M>(v: &Variable<M>, template: &M) -> String {
 }
 
 /// The positions (value references) of the variables `names`, sorted, without duplicates:
-/// the knowns of a ModelStructure entry.
-pub fn positions<M>(vars: &[Variable<M>], names: &mut dyn Iterator<Item = &str>) -> Vec<usize> {
-    let mut idx: Vec<usize> = names.filter_map(|n| vars.iter().position(|x| x.name == n)).collect();
+/// the knowns of a ModelStructure entry. A name that is not a variable is an error (a
+/// dependency silently dropped would tell masters an algebraic loop is not there);
+/// `declaration::check_declaration` reports it with the variable that names it.
+pub fn positions<M>(vars: &[Variable<M>], names: &mut dyn Iterator<Item = &str>) -> std::io::Result<Vec<usize>> {
+    let mut idx = Vec::new();
+    for n in names {
+        let i = vars
+            .iter()
+            .position(|x| x.name == n)
+            .ok_or_else(|| std::io::Error::other(format!("ModelStructure names '{n}', which is not a variable")))?;
+        idx.push(i);
+    }
     idx.sort_unstable();
     idx.dedup();
-    idx
+    Ok(idx)
 }
 
 /// The initial unknowns with the positions of the knowns they depend on in initialisation

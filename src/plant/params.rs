@@ -4,8 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::arm::MotorArm;
 
-/// Gravitational acceleration used for the added mass and the payload, m/s^2.
-pub const GRAVITY: f64 = 9.81;
+/// Standard gravity, m/s^2 (declared with the arm parameters, which scenario B also uses).
+pub use crate::arm::GRAVITY;
 
 crate::fmi_enum! {
     /// How gravity acts on the arm.

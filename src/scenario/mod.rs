@@ -4,8 +4,8 @@ mod fmu;
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::estimators::Prefilter;
-use crate::plant::params::GRAVITY;
+use crate::arm::GRAVITY;
+use crate::prefilter::Prefilter;
 
 /// The scenario C noise (golden/noise_C.csv, copied verbatim so the FMU is self-contained;
 /// a test checks the copy against the golden file): value i holds on [i, i + 1) s.

@@ -165,7 +165,7 @@ def test_errors_are_not_logged_when_logging_is_off():
     s = Slave("LqRviController", "quiet", logging_on=False)
     s.fmu.setupExperiment(startTime=0.0)
     s.fmu.enterInitializationMode()
-    s.set({"R": -1.0})
+    s.set({"R": 0.0})
     with pytest.raises(FMICallException):
         s.fmu.exitInitializationMode()
     assert s.messages == []
@@ -175,7 +175,7 @@ def test_errors_are_not_logged_when_logging_is_off():
     t.fmu.setDebugLogging(False, ["logStatusError"])
     t.fmu.setupExperiment(startTime=0.0)
     t.fmu.enterInitializationMode()
-    t.set({"R": -1.0})
+    t.set({"R": 0.0})
     with pytest.raises(FMICallException):
         t.fmu.exitInitializationMode()
     assert not [m for m in t.messages if m[0] == ERROR], t.messages

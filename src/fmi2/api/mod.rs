@@ -2,14 +2,12 @@
 //! an `extern "C"` symbol. Every body runs under `catch_unwind` (FMI-EXPORT.md item 6): a
 //! panic that reached the C boundary would abort the master's process.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::slice;
 
 use super::ffi::*;
 use super::instance::{Instance, INSTANCE_MAGIC};
 use super::lifecycle::{Call, LifeState};
 use crate::fmu::model::FmuModel;
-use crate::fmu::registry::{self, Kind};
 use crate::fmu::variables::Variable;
 
 /// What an argument check returns: a status, or a reason logged with fmi2Error.
@@ -17,9 +15,49 @@ pub(super) type CallResult = Result<Fmi2Status, String>;
 
 pub(super) use crate::fmu::c_args::{c_str, panic_message};
 
-/// Runs `body` on the instance behind `c` when `call` is legal in its state (section
-/// 4.2.4). An argument error is logged and returns fmi2Error with the instance unchanged;
-/// a panic is logged and leaves the instance in the Error state.
+impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
+    type Status = Fmi2Status;
+    type Call = Call;
+    const ERROR: Fmi2Status = Fmi2Status::Error;
+    const MAGIC: u64 = INSTANCE_MAGIC;
+    fn magic(&self) -> u64 {
+        self.magic
+    }
+    fn call_name(call: Call) -> &'static str {
+        call.name()
+    }
+    fn wrong_interface(&self, call: Call) -> Option<String> {
+        // A Model Exchange function on a Co-Simulation instance, or a Co-Simulation-only one
+        // on a Model Exchange instance (FMI 2.0 sections 3.2.3, 4.2.4).
+        let wrong = match self.interface {
+            super::instance::Interface::CoSimulation => call.is_model_exchange(),
+            super::instance::Interface::ModelExchange => call.is_co_simulation_only(),
+        };
+        wrong.then(|| format!("a {:?} instance", self.interface))
+    }
+    fn wrong_state(&self, call: Call) -> Option<(String, &'static str)> {
+        let why = if call == Call::CancelStep {
+            " (fmi2DoStep is synchronous here: there is never a step in progress to cancel)"
+        } else {
+            ""
+        };
+        (!call.allowed_in(self.state)).then(|| (format!("state {:?}", self.state), why))
+    }
+    fn log_error(&mut self, msg: &str) {
+        self.logger.log(Fmi2Status::Error, msg);
+    }
+    fn emergency_stop(&mut self) {
+        self.run.model.emergency_stop();
+    }
+    fn enter_error_state(&mut self) {
+        self.state = LifeState::Error;
+    }
+}
+
+/// Runs `body` on the instance behind `c` when `call` is legal in its interface and state
+/// (sections 3.2.3 and 4.2.4), through the one boundary of both standards
+/// (`fmu::boundary::with_instance`): an argument error is logged and returns fmi2Error with
+/// the instance unchanged; a panic is logged and leaves the instance in the Error state.
 ///
 /// # Safety
 /// `c` must be null or a handle returned by `instantiate::<M>` and not yet freed.
@@ -28,66 +66,8 @@ pub(super) unsafe fn with_instance<M: FmuModel>(
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> Fmi2Status {
-    if c.is_null() {
-        return Fmi2Status::Error;
-    }
-    if !registry::is_live(c as usize, Kind::Instance) {
-        // Freed, foreign or garbage: never dereferenced.
-        return Fmi2Status::Error;
-    }
-    let ptr = c as *mut Instance<M>;
-    // SAFETY: a live handle made by `instantiate::<M>` of this binary (registry above).
-    let inst = unsafe { &mut *ptr };
-    if inst.magic != INSTANCE_MAGIC {
-        return Fmi2Status::Error;
-    }
-    // A Model Exchange function on a Co-Simulation instance, or a Co-Simulation-only one on a
-    // Model Exchange instance, is refused whatever the state (FMI 2.0 sections 3.2.3, 4.2.4).
-    let wrong_interface = match inst.interface {
-        super::instance::Interface::CoSimulation => call.is_model_exchange(),
-        super::instance::Interface::ModelExchange => call.is_co_simulation_only(),
-    };
-    if wrong_interface {
-        inst.logger.log(
-            Fmi2Status::Error,
-            &format!("{}: Illegal call sequence. (a {:?} instance)", call.name(), inst.interface),
-        );
-        return Fmi2Status::Error;
-    }
-    if !call.allowed_in(inst.state) {
-        let why = if call == Call::CancelStep {
-            " (fmi2DoStep is synchronous here: there is never a step in progress to cancel)"
-        } else {
-            ""
-        };
-        inst.logger
-            .log(Fmi2Status::Error, &format!("{}: Illegal call sequence.{why} (state {:?})", call.name(), inst.state));
-        return Fmi2Status::Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(inst))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(reason)) => {
-            // SAFETY: same pointer as above; the closure's borrow has ended.
-            let inst = unsafe { &mut *ptr };
-            inst.logger.log(Fmi2Status::Error, &format!("{}: {reason}", call.name()));
-            Fmi2Status::Error
-        }
-        Err(payload) => {
-            // SAFETY: as above. The model may be half-updated, hence the Error state.
-            let inst = unsafe { &mut *ptr };
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.run.model.emergency_stop()));
-            inst.state = LifeState::Error;
-            inst.logger.log(
-                Fmi2Status::Error,
-                &format!(
-                    "{}: internal error (contained panic: {}); reset or free the instance",
-                    call.name(),
-                    panic_message(payload.as_ref())
-                ),
-            );
-            Fmi2Status::Error
-        }
-    }
+    // SAFETY: the caller's contract, which the boundary checks as far as it can.
+    unsafe { crate::fmu::boundary::with_instance::<Instance<M>>(c.cast(), call, body) }
 }
 
 /// Checks an array argument pair and views it as slices (the values read-only).

@@ -2,7 +2,6 @@
 //! in an `extern "C"` symbol. Every body runs under `catch_unwind`: a panic that reached the
 //! C boundary would abort the master's process.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::slice;
 
 use super::ffi::*;
@@ -15,9 +14,42 @@ use crate::fmu::registry::{self, Kind};
 /// What an argument check returns: a status, or a reason logged with fmi3Error.
 pub(super) type CallResult = Result<Fmi3Status, String>;
 
+impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
+    type Status = Fmi3Status;
+    type Call = Call;
+    const ERROR: Fmi3Status = Fmi3Status::Error;
+    const MAGIC: u64 = INSTANCE_MAGIC;
+    fn magic(&self) -> u64 {
+        self.magic
+    }
+    fn call_name(call: Call) -> &'static str {
+        call.name()
+    }
+    fn wrong_interface(&self, call: Call) -> Option<String> {
+        let wrong = match self.interface {
+            Interface::CoSimulation => call.is_model_exchange(),
+            Interface::ModelExchange => call.is_co_simulation_only(),
+        };
+        wrong.then(|| format!("a {:?} instance", self.interface))
+    }
+    fn wrong_state(&self, call: Call) -> Option<(String, &'static str)> {
+        (!call.allowed_in(self.state)).then(|| (format!("state {:?}", self.state), ""))
+    }
+    fn log_error(&mut self, msg: &str) {
+        self.logger.log(Fmi3Status::Error, msg);
+    }
+    fn emergency_stop(&mut self) {
+        self.run.model.emergency_stop();
+    }
+    fn enter_error_state(&mut self) {
+        self.state = LifeState::Error;
+    }
+}
+
 /// Runs `body` on the instance behind `c` when `call` is legal for its interface and state
-/// (FMI 3.0 section 2.3.1). An argument error is logged and returns fmi3Error with the
-/// instance unchanged; a panic is logged and leaves the instance in the Error state.
+/// (FMI 3.0 section 2.3.1), through the one boundary of both standards
+/// (`fmu::boundary::with_instance`): an argument error is logged and returns fmi3Error with
+/// the instance unchanged; a panic is logged and leaves the instance in the Error state.
 ///
 /// # Safety
 /// `c` must be null or a handle returned by this binary's instantiate and not yet freed
@@ -27,53 +59,8 @@ pub(super) unsafe fn with_instance<M: FmuModel>(
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> Fmi3Status {
-    if c.is_null() || !registry::is_live(c as usize, Kind::Instance) {
-        // Null, freed, foreign or garbage: never dereferenced.
-        return Fmi3Status::Error;
-    }
-    let ptr = c as *mut Instance<M>;
-    // SAFETY: a live handle made by instantiate::<M> of this binary (registry above).
-    let inst = unsafe { &mut *ptr };
-    if inst.magic != INSTANCE_MAGIC {
-        return Fmi3Status::Error;
-    }
-    let wrong_interface = match inst.interface {
-        Interface::CoSimulation => call.is_model_exchange(),
-        Interface::ModelExchange => call.is_co_simulation_only(),
-    };
-    if wrong_interface || !call.allowed_in(inst.state) {
-        let why = if wrong_interface {
-            format!("a {:?} instance", inst.interface)
-        } else {
-            format!("state {:?}", inst.state)
-        };
-        inst.logger.log(Fmi3Status::Error, &format!("{}: Illegal call sequence. ({why})", call.name()));
-        return Fmi3Status::Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(inst))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(reason)) => {
-            // SAFETY: same pointer as above; the closure's borrow has ended.
-            let inst = unsafe { &mut *ptr };
-            inst.logger.log(Fmi3Status::Error, &format!("{}: {reason}", call.name()));
-            Fmi3Status::Error
-        }
-        Err(payload) => {
-            // SAFETY: as above. The model may be half-updated, hence the Error state.
-            let inst = unsafe { &mut *ptr };
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.run.model.emergency_stop()));
-            inst.state = LifeState::Error;
-            inst.logger.log(
-                Fmi3Status::Error,
-                &format!(
-                    "{}: internal error (contained panic: {}); reset or free the instance",
-                    call.name(),
-                    panic_message(payload.as_ref())
-                ),
-            );
-            Fmi3Status::Error
-        }
-    }
+    // SAFETY: the caller's contract, which the boundary checks as far as it can.
+    unsafe { crate::fmu::boundary::with_instance::<Instance<M>>(c.cast(), call, body) }
 }
 
 /// Views a counted input array; a null pointer is accepted only with n = 0 (section 2.2.2).

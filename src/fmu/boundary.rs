@@ -1,0 +1,93 @@
+//! The C boundary's safety path, written once for both standards (issue 24.2): a handle is
+//! checked (null, live in the registry, magic) before it is read, a call is refused when the
+//! instance's interface or state does not allow it (FMI 2.0 sections 3.2.3 and 4.2.4, FMI 3.0
+//! section 2.3.1), and the body runs under `catch_unwind`, a panic stopping the model and
+//! leaving the instance in the Error state. Each front end (`fmi2`, `fmi3`) says what its
+//! status, state and interface are through [`Guarded`].
+
+use std::ffi::c_void;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::c_args::panic_message;
+use super::registry::{self, Kind};
+
+/// What the boundary needs of one standard's instance.
+pub trait Guarded {
+    /// The standard's status type (fmi2Status, fmi3Status).
+    type Status: Copy;
+    /// The standard's enumeration of its functions.
+    type Call: Copy;
+    /// The status of a refused or failed call.
+    const ERROR: Self::Status;
+    /// The value every live instance of this binary carries in its header.
+    const MAGIC: u64;
+    /// The header's magic value, as found.
+    fn magic(&self) -> u64;
+    /// The C name of `call` (for the log).
+    fn call_name(call: Self::Call) -> &'static str;
+    /// The instance's interface, if `call` is not one of its functions ("a CoSimulation
+    /// instance"): refused whatever the state.
+    fn wrong_interface(&self, call: Self::Call) -> Option<String>;
+    /// The instance's state, if `call` is illegal in it ("state Instantiated"), with the
+    /// standard's note on why, if it has one.
+    fn wrong_state(&self, call: Self::Call) -> Option<(String, &'static str)>;
+    /// Logs an error with the standard's logger (as its categories and filters say).
+    fn log_error(&mut self, msg: &str);
+    /// After a contained panic: the model's `emergency_stop` (motors commanded off).
+    fn emergency_stop(&mut self);
+    /// After a contained panic: the standard's Error state (only reset or free leave it).
+    fn enter_error_state(&mut self);
+}
+
+/// Runs `body` on the instance behind `c` when `call` is legal for its interface and state.
+/// An argument error (`Err(reason)`) is logged and returns the error status with the instance
+/// unchanged; a panic is logged and leaves the instance in the Error state.
+///
+/// # Safety
+/// `c` must be null or a handle this binary's instantiate returned for an `I` and not yet freed
+/// (anything else is refused by the registry without being read).
+pub unsafe fn with_instance<I: Guarded>(
+    c: *mut c_void,
+    call: I::Call,
+    body: impl FnOnce(&mut I) -> Result<I::Status, String>,
+) -> I::Status {
+    if c.is_null() || !registry::is_live(c as usize, Kind::Instance) {
+        // Null, freed, foreign or garbage: never dereferenced.
+        return I::ERROR;
+    }
+    let ptr = c.cast::<I>();
+    // SAFETY: a live handle made by this binary's instantiate for an `I` (registry above).
+    let inst = unsafe { &mut *ptr };
+    if inst.magic() != I::MAGIC {
+        return I::ERROR;
+    }
+    let refused = match inst.wrong_interface(call) {
+        Some(interface) => Some(format!(" ({interface})")),
+        None => inst.wrong_state(call).map(|(state, why)| format!("{why} ({state})")),
+    };
+    if let Some(why) = refused {
+        inst.log_error(&format!("{}: Illegal call sequence.{why}", I::call_name(call)));
+        return I::ERROR;
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(inst))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(reason)) => {
+            // SAFETY: same pointer as above; the closure's borrow has ended.
+            let inst = unsafe { &mut *ptr };
+            inst.log_error(&format!("{}: {reason}", I::call_name(call)));
+            I::ERROR
+        }
+        Err(payload) => {
+            // SAFETY: as above. The model may be half-updated, hence the Error state.
+            let inst = unsafe { &mut *ptr };
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.emergency_stop()));
+            inst.enter_error_state();
+            inst.log_error(&format!(
+                "{}: internal error (contained panic: {}); reset or free the instance",
+                I::call_name(call),
+                panic_message(payload.as_ref())
+            ));
+            I::ERROR
+        }
+    }
+}
