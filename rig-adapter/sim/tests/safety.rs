@@ -14,6 +14,12 @@ use rig_adapter::protocol::status;
 /// effect at the next period, 400 Hz): the latency from a decision to the pin.
 const TICK: f64 = 0.002;
 const PWM_PERIOD: f64 = 0.0025;
+/// From the trace's stamp of a command to the firmware handling it: the trace stamps a frame
+/// when rig-sim hands its last byte to the simulated UART, which clocks the bytes it was handed
+/// at once in at 40 us each (250 kbaud; a CMD frame is about 12 bytes on the wire), and the main loop takes
+/// the frame up to one iteration later (~250 us). Seen: a watchdog off 104.7 ms after the stamp
+/// with 100 ms + TICK + PWM_PERIOD = 104.5 ms.
+const RX_LATENCY: f64 = 12.0 * 40e-6 + 250e-6;
 
 fn host_cmds(ev: &[Event]) -> impl Iterator<Item = &Event> {
     ev.iter().filter(|e| e.kind == "host" && e.detail.starts_with("cmd "))
@@ -83,7 +89,7 @@ fn the_pulses_stay_off_from_boot_until_armed_and_arming_needs_200_ms_of_off_puls
     // Disarm (ARM = 0) turns the pulses off within a tick and a PWM period.
     let disarm = host_cmds(&ev).find(|e| e.field("flags") == Some(0.0) && e.t > on.t).expect("the disarm");
     let off = first(&ev, on.t, |e| e.pulses_at(1000.0)).expect("off again");
-    assert!(off.t - disarm.t <= TICK + PWM_PERIOD, "off {:.4} s after the disarm", off.t - disarm.t);
+    assert!(off.t - disarm.t <= RX_LATENCY + TICK + PWM_PERIOD, "off {:.4} s after the disarm", off.t - disarm.t);
     assert_in_range(&ev);
 }
 
@@ -124,7 +130,7 @@ fn after_the_host_goes_silent_the_pulses_are_off_within_the_watchdog_and_a_tick(
         let after = off.t - last_cmd.t;
         eprintln!("watchdog {watchdog} s: pulses off {after:.4} s after the last command");
         assert!(after > watchdog, "off before the watchdog ran out ({after:.4} s)");
-        assert!(after <= watchdog + TICK + PWM_PERIOD, "off {after:.4} s after the last command");
+        assert!(after <= watchdog + RX_LATENCY + TICK + PWM_PERIOD, "off {after:.4} s after the last command");
         checked.push(watchdog);
     }
     assert_eq!(checked, [0.03, 0.1]);
