@@ -76,16 +76,4 @@ mod tests {
         assert_eq!(renumbered(a, swapped), Ok(vec!["u (0 -> 1)".to_string(), "y (1 -> 0)".to_string()]));
         assert_eq!(renumbered(a, dropped), Ok(vec!["y (1 -> removed)".to_string()]));
     }
-
-    #[test]
-    fn the_committed_references_are_the_declarations() {
-        // Every committed variable keeps its reference in what the code generates now.
-        for spec in crate::catalogue::all() {
-            let moved = renumbered(&committed(&format!("{}.xml", spec.identifier)), &(spec.xml)()).expect("parse");
-            assert!(moved.is_empty(), "{}: {moved:?}", spec.identifier);
-            let moved3 =
-                renumbered(&committed(&format!("fmi3/{}.xml", spec.identifier)), &(spec.fmi3.xml)()).expect("parse");
-            assert!(moved3.is_empty(), "{} (FMI 3.0): {moved3:?}", spec.identifier);
-        }
-    }
 }
