@@ -15,6 +15,15 @@ pub struct Fault {
     pub stop: bool,
 }
 
+/// The port is gone, seen by the reader (hang-up, EOF) or by a failed write: one fault, one
+/// wording, whichever side noticed first.
+pub fn link_broke(detail: &str) -> RigFault {
+    RigFault::Error(format!(
+        "the rig link broke ({detail}): unplugged? STOP could not be sent; the rig's watchdog or \
+         signal-loss failsafe turns the motors off"
+    ))
+}
+
 fn stop(fault: RigFault) -> Fault {
     Fault { fault, stop: true }
 }
@@ -29,14 +38,7 @@ pub fn check_link(
     broken: impl Fn() -> String,
 ) -> Result<(Tlm, f64), Fault> {
     if s.broken {
-        return Err(Fault {
-            fault: RigFault::Error(format!(
-                "the rig link broke ({}): unplugged? STOP could not be sent; the rig's watchdog or \
-                 signal-loss failsafe turns the motors off",
-                broken()
-            )),
-            stop: false,
-        });
+        return Err(Fault { fault: link_broke(&broken()), stop: false });
     }
     if s.consecutive_bad >= u32::try_from(p.max_consecutive_bad.max(1)).unwrap_or(10) {
         return Err(stop(RigFault::Error(format!(

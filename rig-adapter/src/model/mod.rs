@@ -482,9 +482,7 @@ impl RigAdapter {
         }
         let (a, b) = self.params.pulses(clamped);
         let flag = if self.armed { protocol::flags::ARM } else { 0 };
-        self.link()?
-            .command(flag, a, b)
-            .map_err(|e| RigFault::Error(format!("{e}: unplugged? STOP was not possible")))?;
+        self.link()?.command(flag, a, b).map_err(|e| faults::link_broke(&e))?;
         self.outputs.u_applied = clamped;
         if self.params.realtime {
             let late = self.pacer.wait_until(t + h, self.params.realtime_factor);
