@@ -10,7 +10,13 @@ FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 tmp=$(mktemp -d)
 trap 'pkill -f "rig-emulator --duration" 2>/dev/null || true; rm -rf "$tmp"' EXIT
 rows=()
-row() { rows+=("$(printf '| %-44s | %-8s | %s |' "$1" "$2" "$3")"); }
+# Each row carries the wall time since the previous one, so the table shows where the suite's
+# minutes go.
+last=$SECONDS
+row() {
+  rows+=("$(printf '| %-44s | %-8s | %5s s | %s |' "$1" "$2" "$((SECONDS - last))" "$3")")
+  last=$SECONDS
+}
 
 # 1. Misuse, 10,000 cycles, threads (Rust, dlopen of every packaged FMU).
 if timeout -k 10 900 cargo test --release --locked -q --test hardening -- --nocapture > "$tmp/hardening.log" 2>&1; then
@@ -98,6 +104,6 @@ for target in protocol_decode fmi_value_access; do
   fi
 done
 
-printf '\n| %-44s | %-8s | %s |\n|---|---|---|\n' "check" "result" "figures"
+printf '\n| %-44s | %-8s | %7s | %s |\n|---|---|---|---|\n' "check" "result" "time" "figures"
 printf '%s\n' "${rows[@]}"
 exit "${fail:-0}"

@@ -9,14 +9,8 @@ use crate::fmu::run::Run;
 /// Marks a live instance; cleared on free so a stale handle is refused, not trusted.
 pub(crate) const INSTANCE_MAGIC: u64 = 0x5654_4f4c_2d46_4d55; // "VTOL-FMU"
 
-/// Which interface an instance runs (fmi2Instantiate's fmuType).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interface {
-    /// Co-Simulation: the FMU integrates itself (fmi2DoStep).
-    CoSimulation,
-    /// Model Exchange: the master integrates the continuous states.
-    ModelExchange,
-}
+/// Which interface an instance runs (one enumeration for both standards).
+pub use crate::fmu::boundary::Interface;
 
 /// Everything behind an fmi2Component.
 pub struct Instance<M: FmuModel> {

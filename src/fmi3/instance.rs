@@ -9,14 +9,8 @@ use crate::fmu::run::Run;
 /// Marks a live instance; cleared on free so a stale handle is refused, not trusted.
 pub(crate) const INSTANCE_MAGIC: u64 = 0x5654_4f4c_2d46_4d33; // "VTOL-FM3"
 
-/// Which interface an instance runs (which fmi3Instantiate* made it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interface {
-    /// fmi3InstantiateCoSimulation.
-    CoSimulation,
-    /// fmi3InstantiateModelExchange.
-    ModelExchange,
-}
+/// Which interface an instance runs (one enumeration for both standards).
+pub use crate::fmu::boundary::Interface;
 
 /// Everything behind an fmi3Instance.
 pub struct Instance<M: FmuModel> {

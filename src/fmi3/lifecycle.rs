@@ -212,3 +212,15 @@ impl Call {
         self.allowed_states() & state.bit() != 0
     }
 }
+
+impl crate::fmu::boundary::CallKind for Call {
+    fn name(self) -> &'static str {
+        Call::name(self)
+    }
+    fn is_model_exchange(self) -> bool {
+        Call::is_model_exchange(self)
+    }
+    fn is_co_simulation_only(self) -> bool {
+        Call::is_co_simulation_only(self)
+    }
+}

@@ -11,23 +11,52 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use super::c_args::panic_message;
 use super::registry::{self, Kind};
 
+/// Which interface an instance runs: the same two in both standards (fmi2Instantiate's
+/// fmuType; which fmi3Instantiate* made it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Co-Simulation: the FMU integrates itself (fmi2DoStep, fmi3DoStep).
+    CoSimulation,
+    /// Model Exchange: the master integrates the continuous states.
+    ModelExchange,
+}
+
+/// One standard's enumeration of its C functions, as far as the boundary's rules need it.
+pub trait CallKind: Copy {
+    /// The C name (for the log).
+    fn name(self) -> &'static str;
+    /// A function of the Model Exchange interface only.
+    fn is_model_exchange(self) -> bool;
+    /// A function of the Co-Simulation interface only.
+    fn is_co_simulation_only(self) -> bool;
+}
+
+impl Interface {
+    /// Whether an instance of this interface has `call` at all: a Model Exchange function on a
+    /// Co-Simulation instance, or a Co-Simulation one on a Model Exchange instance, is refused
+    /// whatever the state (FMI 2.0 sections 3.2.3 and 4.2.4, FMI 3.0 section 2.3.1).
+    pub fn has(self, call: impl CallKind) -> bool {
+        match self {
+            Interface::CoSimulation => !call.is_model_exchange(),
+            Interface::ModelExchange => !call.is_co_simulation_only(),
+        }
+    }
+}
+
 /// What the boundary needs of one standard's instance.
 pub trait Guarded {
     /// The standard's status type (fmi2Status, fmi3Status).
     type Status: Copy;
     /// The standard's enumeration of its functions.
-    type Call: Copy;
+    type Call: CallKind;
     /// The status of a refused or failed call.
     const ERROR: Self::Status;
     /// The value every live instance of this binary carries in its header.
     const MAGIC: u64;
     /// The header's magic value, as found.
     fn magic(&self) -> u64;
-    /// The C name of `call` (for the log).
-    fn call_name(call: Self::Call) -> &'static str;
-    /// The instance's interface, if `call` is not one of its functions ("a CoSimulation
-    /// instance"): refused whatever the state.
-    fn wrong_interface(&self, call: Self::Call) -> Option<String>;
+    /// The interface the instance was made for.
+    fn interface(&self) -> Interface;
     /// The instance's state, if `call` is illegal in it ("state Instantiated"), with the
     /// standard's note on why, if it has one.
     fn wrong_state(&self, call: Self::Call) -> Option<(String, &'static str)>;
@@ -61,12 +90,14 @@ pub unsafe fn with_instance<I: Guarded>(
     if inst.magic() != I::MAGIC {
         return I::ERROR;
     }
-    let refused = match inst.wrong_interface(call) {
-        Some(interface) => Some(format!(" ({interface})")),
-        None => inst.wrong_state(call).map(|(state, why)| format!("{why} ({state})")),
+    let interface = inst.interface();
+    let refused = if interface.has(call) {
+        inst.wrong_state(call).map(|(state, why)| format!("{why} ({state})"))
+    } else {
+        Some(format!(" (a {interface:?} instance)"))
     };
     if let Some(why) = refused {
-        inst.log_error(&format!("{}: Illegal call sequence.{why}", I::call_name(call)));
+        inst.log_error(&format!("{}: Illegal call sequence.{why}", call.name()));
         return I::ERROR;
     }
     match catch_unwind(AssertUnwindSafe(|| body(inst))) {
@@ -74,7 +105,7 @@ pub unsafe fn with_instance<I: Guarded>(
         Ok(Err(reason)) => {
             // SAFETY: same pointer as above; the closure's borrow has ended.
             let inst = unsafe { &mut *ptr };
-            inst.log_error(&format!("{}: {reason}", I::call_name(call)));
+            inst.log_error(&format!("{}: {reason}", call.name()));
             I::ERROR
         }
         Err(payload) => {
@@ -84,7 +115,7 @@ pub unsafe fn with_instance<I: Guarded>(
             inst.enter_error_state();
             inst.log_error(&format!(
                 "{}: internal error (contained panic: {}); reset or free the instance",
-                I::call_name(call),
+                call.name(),
                 panic_message(payload.as_ref())
             ));
             I::ERROR

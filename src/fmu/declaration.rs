@@ -16,7 +16,8 @@ fn lookup<'v, M>(vars: &'v [Variable<M>], owner: &str, role: &str, name: &str) -
 /// Checks every name a declaration refers to: each is a variable of the right causality
 /// (dependencies of outputs and derivatives are inputs or continuous states, `derivative_of`
 /// names a continuous Real state), each state has exactly one derivative, names and units are
-/// declared once. Returns how many references were checked.
+/// declared once; with an exact Jacobian, no nonzero partial derivative is undeclared
+/// (`sparsity::check_no_hidden_dependency`). Returns how many references were checked.
 pub fn check_declaration<M: FmuModel>() -> Result<usize, String> {
     let vars = M::variables();
     let mut checked = check_variables(vars, M::info().units)?;
@@ -28,6 +29,9 @@ pub fn check_declaration<M: FmuModel>() -> Result<usize, String> {
             }
             checked += 1;
         }
+    }
+    if M::provides_directional_derivative() {
+        checked += super::sparsity::check_no_hidden_dependency::<M>()?;
     }
     Ok(checked)
 }

@@ -15,6 +15,7 @@ pub mod logging;
 pub mod model;
 pub mod registry;
 pub mod run;
+pub mod sparsity;
 pub mod state_bytes;
 pub mod variables;
 pub mod xml;

@@ -23,17 +23,8 @@ impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
     fn magic(&self) -> u64 {
         self.magic
     }
-    fn call_name(call: Call) -> &'static str {
-        call.name()
-    }
-    fn wrong_interface(&self, call: Call) -> Option<String> {
-        // A Model Exchange function on a Co-Simulation instance, or a Co-Simulation-only one
-        // on a Model Exchange instance (FMI 2.0 sections 3.2.3, 4.2.4).
-        let wrong = match self.interface {
-            super::instance::Interface::CoSimulation => call.is_model_exchange(),
-            super::instance::Interface::ModelExchange => call.is_co_simulation_only(),
-        };
-        wrong.then(|| format!("a {:?} instance", self.interface))
+    fn interface(&self) -> crate::fmu::boundary::Interface {
+        self.interface
     }
     fn wrong_state(&self, call: Call) -> Option<(String, &'static str)> {
         let why = if call == Call::CancelStep {

@@ -22,15 +22,8 @@ impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
     fn magic(&self) -> u64 {
         self.magic
     }
-    fn call_name(call: Call) -> &'static str {
-        call.name()
-    }
-    fn wrong_interface(&self, call: Call) -> Option<String> {
-        let wrong = match self.interface {
-            Interface::CoSimulation => call.is_model_exchange(),
-            Interface::ModelExchange => call.is_co_simulation_only(),
-        };
-        wrong.then(|| format!("a {:?} instance", self.interface))
+    fn interface(&self) -> crate::fmu::boundary::Interface {
+        self.interface
     }
     fn wrong_state(&self, call: Call) -> Option<(String, &'static str)> {
         (!call.allowed_in(self.state)).then(|| (format!("state {:?}", self.state), ""))
