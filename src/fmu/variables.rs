@@ -360,3 +360,33 @@ pub struct UnitDef {
     /// Display units with their factor (display = factor * value).
     pub display: &'static [(&'static str, f64)],
 }
+
+/// The value reference (position) of the variable `name` in `vars`, evaluated at compile time
+/// where a model needs a reference by name: `const THETA: usize = vr_of(VARS, "theta");` fails
+/// the build when no variable has that name (a typed constant, not a string matched at run time).
+pub const fn vr_of<M>(vars: &[Variable<M>], name: &str) -> usize {
+    let mut i = 0;
+    while i < vars.len() {
+        if str_eq(vars[i].name, name) {
+            return i;
+        }
+        i += 1;
+    }
+    panic!("vr_of: no variable of that name")
+}
+
+/// `a == b` in a const context (`PartialEq` is not const).
+const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}

@@ -92,12 +92,21 @@ static VARS: &[Variable<AeroPendulum>] = &[
 
 /// The continuous states under Model Exchange, in the order of x.
 const STATES: [&str; 3] = ["theta", "thetadot", "I"];
-/// The knowns of the Jacobian (exchange::jacobian's columns), by variable name.
-const KNOWNS: [&str; 6] = ["theta", "thetadot", "I", "u", "u_dist", "tau_d"];
-
-fn index(name: &str) -> Option<usize> {
-    VARS.iter().position(|v| v.name == name)
+/// Value references by name, resolved when the crate compiles (a misspelt name fails the build).
+mod vr {
+    use super::VARS;
+    use crate::fmu::variables::vr_of;
+    pub const THETA: usize = vr_of(VARS, "theta");
+    pub const THETADOT: usize = vr_of(VARS, "thetadot");
+    pub const THETADDOT: usize = vr_of(VARS, "thetaddot");
+    pub const I: usize = vr_of(VARS, "I");
+    pub const DER_I: usize = vr_of(VARS, "der(I)");
+    pub const U: usize = vr_of(VARS, "u");
+    pub const U_DIST: usize = vr_of(VARS, "u_dist");
+    pub const TAU_D: usize = vr_of(VARS, "tau_d");
 }
+/// The knowns of the Jacobian (exchange::jacobian's columns), by value reference.
+const KNOWNS: [usize; 6] = [vr::THETA, vr::THETADOT, vr::I, vr::U, vr::U_DIST, vr::TAU_D];
 
 impl FmuModel for AeroPendulum {
     fn info() -> &'static ModelInfo {
@@ -172,15 +181,15 @@ impl FmuModel for AeroPendulum {
     /// Outputs and state derivatives against states and inputs: the rows of the Jacobian
     /// (theta and I are states: their rows are unit vectors).
     fn partial_derivative(&self, unknown: usize, known: usize) -> Option<f64> {
-        let k = KNOWNS.iter().position(|n| index(n) == Some(known))?;
+        let k = KNOWNS.iter().position(|&n| n == known)?;
         let row = |i: usize| Some(self.jacobian()[i][k]);
         let unit = |state: usize| Some(if k == state { 1.0 } else { 0.0 });
-        match VARS.get(unknown)?.name {
-            "theta" => unit(0),
-            "thetadot" => row(0),
-            "thetaddot" => row(1),
-            "I" => unit(2),
-            "der(I)" => row(2),
+        match unknown {
+            vr::THETA => unit(0),
+            vr::THETADOT => row(0),
+            vr::THETADDOT => row(1),
+            vr::I => unit(2),
+            vr::DER_I => row(2),
             _ => None,
         }
     }
