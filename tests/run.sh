@@ -90,13 +90,17 @@ step "Rust tests (models, FMI layer, packaged FMUs through the fmi-rs importer)"
 # a test stuck past .config/nextest.toml's limit and names it; plain cargo test otherwise.
 if cargo nextest --version >/dev/null 2>&1; then
   set +e
-  timeout -k 30 1800 cargo nextest run --release --locked --workspace --profile ci 2>&1 |
+  # (The misuse suites, tests/hardening.rs and tests/fmi3_hardening.rs, run once, in the
+  # hardening step below, which prints their table.)
+  timeout -k 30 1800 cargo nextest run --release --locked --workspace --profile ci \
+    -E 'not (binary(hardening) | binary(fmi3_hardening))' 2>&1 |
     tee "$ROOT/target/cargo-test.log" | grep --line-buffered -E '^ +(PASS|FAIL|FLAKY|SLOW|TIMEOUT|TRY|SIGSEGV|SIGABRT|ABORT)|Summary|^error|^warning|panicked'
   rc=${PIPESTATUS[0]}
   set -e
   if [ "$rc" != 0 ]; then
     echo "cargo nextest failed (exit $rc)"; tail -80 "$ROOT/target/cargo-test.log"; exit 1
   fi
+  nextest_run=1
   rust_passed=$(grep -Eo 'tests run: [0-9]+ passed' "$ROOT/target/cargo-test.log" | tail -1 | grep -Eo '[0-9]+ passed' | grep -Eo '[0-9]+')
 else
   set +e
@@ -123,7 +127,10 @@ step "firmware: the protocol decoder under libFuzzer (clang, ASan, UBSan), 60 s"
 timeout -k 30 300 bash rig-adapter/firmware/fuzz/run.sh 60
 
 step "hardening: valgrind over full runs, fuzzing (tests/hardening.sh prints the summary)"
-timeout -k 30 2400 bash tests/hardening.sh
+timeout -k 30 2400 bash tests/hardening.sh | tee target/hardening.log
+hardening_passed=$(grep -Eo '\| [0-9]+ passed \|' target/hardening.log | grep -Eo '[0-9]+' | awk '{s+=$1} END {print s+0}')
+# nextest left them to this step; plain cargo test ran them already.
+[ -z "${nextest_run:-}" ] || rust_passed=$((rust_passed + hardening_passed))
 
 step "mdbook (the book in docs/book; tests/python/test_book.py builds it and runs its blocks)"
 if [ -n "${mdbook_install:-}" ] && ! wait "$mdbook_install"; then
@@ -149,5 +156,5 @@ if [ "$checkout_before" != "$checkout_after" ]; then
   exit 1
 fi
 
-echo "Rust tests: $rust_passed passed; Python tests: ${py_passed:-0} passed"
+echo "Rust tests: $rust_passed passed (the misuse suites' $hardening_passed among them); Python tests: ${py_passed:-0} passed"
 echo "summary: $((rust_passed + ${py_passed:-0})) passed, 0 failed"
