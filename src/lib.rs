@@ -13,6 +13,7 @@ pub mod units;
 pub use postcard;
 pub mod controller;
 pub mod metrics;
+pub mod models;
 pub mod project;
 pub mod scenario;
 pub mod time;

@@ -11,12 +11,12 @@ use std::sync::Mutex;
 
 use common::counting::{allocations_in, Counting};
 use common::inproc::{vr, Inst};
-use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmi2::api;
 use vtol_fmi::fmi2::ffi::Fmi2Status;
-use vtol_fmi::fmu::FmuModel;
+use vtol_fmi::fmu::variables::Access;
+use vtol_fmi::fmu::{Causality, FmuModel};
+use vtol_fmi::models::{visit_all, EachModel};
 use vtol_fmi::plant::AeroPendulum;
-use vtol_fmi::scenario::ScenarioSignals;
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -60,25 +60,42 @@ fn allocations_per_1000_steps<M: FmuModel>(params: &[(&str, f64)], inputs: &[&st
     .1
 }
 
-#[test]
-fn the_plant_does_not_allocate_per_step() {
-    let outs = ["theta", "thetadot", "thetaddot", "I"];
-    // Linear (exact ZOH) and nonlinear (RK4 with sin gravity) paths.
-    assert_eq!(allocations_per_1000_steps::<AeroPendulum>(&[], &["u", "u_dist", "tau_d"], &outs), 0);
-    assert_eq!(allocations_per_1000_steps::<AeroPendulum>(&[("tau_c", 0.01)], &["u", "u_dist", "tau_d"], &outs), 0);
+/// The Real inputs and outputs of `M`'s declaration: every input varies, every output is read.
+fn real_ports<M: FmuModel>() -> (Vec<&'static str>, Vec<&'static str>) {
+    let real = |c: Causality| -> Vec<&'static str> {
+        M::variables()
+            .iter()
+            .filter(|v| v.causality == c && matches!(v.access, Access::Real { .. }))
+            .map(|v| v.name)
+            .collect()
+    };
+    (real(Causality::Input), real(Causality::Output))
+}
+
+/// Every model of the crate's list, in its default configuration, all its ports in use.
+struct NoAllocation(Vec<&'static str>);
+
+impl EachModel for NoAllocation {
+    fn visit<M: FmuModel>(&mut self) {
+        let (ins, outs) = real_ports::<M>();
+        assert!(!outs.is_empty(), "{}", M::info().identifier);
+        assert_eq!(allocations_per_1000_steps::<M>(&[], &ins, &outs), 0, "{}", M::info().identifier);
+        self.0.push(M::info().identifier);
+    }
 }
 
 #[test]
-fn the_controller_does_not_allocate_per_step() {
-    let ins = ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"];
-    let outs = ["u", "e", "eps", "m", "alpha", "delta", "brk", "thref_dot", "thref_ddot"];
-    assert_eq!(allocations_per_1000_steps::<LqRviController>(&[], &ins, &outs), 0);
+fn no_model_allocates_per_step() {
+    let mut seen = NoAllocation(Vec::new());
+    visit_all(&mut seen);
+    assert_eq!(seen.0.len(), 3, "{:?}", seen.0);
 }
 
 #[test]
-fn the_signals_do_not_allocate_per_step() {
-    let outs = ["theta_ref", "u_dist", "tau_d", "e_noise"];
-    assert_eq!(allocations_per_1000_steps::<ScenarioSignals>(&[], &[], &outs), 0);
+fn the_nonlinear_plant_does_not_allocate_per_step() {
+    // RK4 with friction, beside the linear plant's exact ZOH above.
+    let (ins, outs) = real_ports::<AeroPendulum>();
+    assert_eq!(allocations_per_1000_steps::<AeroPendulum>(&[("tau_c", 0.01)], &ins, &outs), 0);
 }
 
 #[test]

@@ -5,15 +5,37 @@ use vtol_fmi::controller::law::{ControllerKind, RviForm};
 use vtol_fmi::controller::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmu::enumeration::check_round_trip;
+use vtol_fmi::fmu::variables::Access;
+use vtol_fmi::fmu::FmuModel;
+use vtol_fmi::models::{visit_all, EachModel};
 use vtol_fmi::plant::params::{GravityModel, Integrator};
-use vtol_fmi::plant::AeroPendulum;
-use vtol_fmi::scenario::{ScenarioId, ScenarioSignals};
+use vtol_fmi::scenario::ScenarioId;
+
+/// Round-trips every model's enumerations; the count to expect is every item of every
+/// Enumeration variable the declaration has (so a variable skipped is a failure).
+struct RoundTrip(Vec<&'static str>);
+
+impl EachModel for RoundTrip {
+    fn visit<M: FmuModel>(&mut self) {
+        let expected: usize = M::variables()
+            .iter()
+            .filter_map(|v| match &v.access {
+                Access::Enumeration { type_name, .. } => M::info().enumeration(type_name).map(|t| t.items.len()),
+                _ => None,
+            })
+            .sum();
+        // Every model of this crate has enumeration parameters (gravity, controller, scenario).
+        assert!(expected > 0, "{}: no enumeration found", M::info().identifier);
+        assert_eq!(check_round_trip::<M>(), Ok(expected), "{}", M::info().identifier);
+        self.0.push(M::info().identifier);
+    }
+}
 
 #[test]
 fn every_enumeration_variable_round_trips_every_item() {
-    assert_eq!(check_round_trip::<LqRviController>(), Ok(2 + 3 + 2 + 3 + 3));
-    assert_eq!(check_round_trip::<AeroPendulum>(), Ok(2 + 3));
-    assert_eq!(check_round_trip::<ScenarioSignals>(), Ok(6));
+    let mut all = RoundTrip(Vec::new());
+    visit_all(&mut all);
+    assert_eq!(all.0.len(), 3, "every model visited: {:?}", all.0);
 }
 
 macro_rules! both_ways {

@@ -11,11 +11,17 @@ use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmu::dependencies::observed_initial_inputs;
 use vtol_fmi::fmu::xml::initial_inputs;
 use vtol_fmi::fmu::FmuModel;
-use vtol_fmi::plant::AeroPendulum;
+use vtol_fmi::models::{visit_all, EachModel};
 use vtol_fmi::scenario::ScenarioSignals;
 
-/// Observed input dependencies of each output, united over `configs`, against the declared ones.
+/// Observed input dependencies of each output, united over `configs`, against the declared
+/// ones: each observed one is declared and, when the configurations are `complete` (cover
+/// every mode), each declared one is observed.
 fn check<M: FmuModel>(configs: &[&dyn Fn(&mut M)]) {
+    check_configs::<M>(configs, true)
+}
+
+fn check_configs<M: FmuModel>(configs: &[&dyn Fn(&mut M)], complete: bool) {
     for v in M::variables().iter().filter(|v| v.causality == vtol_fmi::fmu::Causality::Output) {
         let declared: BTreeSet<&str> = initial_inputs(v).iter().copied().collect();
         let mut seen = BTreeSet::new();
@@ -32,18 +38,38 @@ fn check<M: FmuModel>(configs: &[&dyn Fn(&mut M)]) {
                 seen.insert(*i);
             }
         }
-        assert_eq!(seen, declared, "{}.{}: declared but never observed", M::info().identifier, v.name);
+        if complete {
+            assert_eq!(seen, declared, "{}.{}: declared but never observed", M::info().identifier, v.name);
+        }
+    }
+}
+
+/// Every model of the crate's list in its default configuration: nothing moves an output
+/// undeclared (that every declared input moves it needs each model's modes: below).
+struct DefaultConfiguration(Vec<&'static str>);
+
+impl EachModel for DefaultConfiguration {
+    fn visit<M: FmuModel>(&mut self) {
+        check_configs::<M>(&[&|_| {}], false);
+        self.0.push(M::info().identifier);
     }
 }
 
 #[test]
+fn every_models_initial_dependencies_are_the_true_ones() {
+    let mut seen = DefaultConfiguration(Vec::new());
+    visit_all(&mut seen);
+    assert_eq!(seen.0.len(), 3, "{:?}", seen.0);
+}
+
+#[test]
 fn plant_initial_dependencies_are_the_true_ones() {
-    check::<AeroPendulum>(&[&|_| {}]);
+    check::<vtol_fmi::plant::AeroPendulum>(&[&|_| {}]);
 }
 
 #[test]
 fn signals_have_no_input() {
-    check::<ScenarioSignals>(&[&|_| {}]);
+    assert!(ScenarioSignals::variables().iter().all(|v| v.causality != vtol_fmi::fmu::Causality::Input));
 }
 
 #[test]

@@ -1,8 +1,9 @@
 //! The FMUs this project ships, listed once: where each binary comes from, its
 //! modelDescription, docs and icon, and whether it drives hardware. `fmu-build` iterates it,
 //! and `build` writes it to `dist/catalogue.json`, which the hardening tests, the drift
-//! tests and the Python tests read. Adding an FMU: the model, one `export_fmu!` line in its
-//! crate, one entry here.
+//! tests and the Python tests read. Adding an FMU: the model, its two one-line crates
+//! (`fmus/fmi2/<kebab-id>/`, `fmus/fmi3/<kebab-id>/`, whose package and library names follow
+//! from the identifier), one entry here.
 
 use vtol_fmi::fmi2::model_description::model_description;
 use vtol_fmi::fmu::docs::{html_page, variable_table};
@@ -12,12 +13,8 @@ use crate::icon::Icon;
 
 /// One FMU to build and package.
 pub struct FmuSpec {
-    /// modelIdentifier, also the archive and binary name.
+    /// modelIdentifier, also the archive and binary name (the model's `info().identifier`).
     pub identifier: &'static str,
-    /// The Cargo package of its cdylib.
-    pub package: &'static str,
-    /// The cdylib's library name (`lib<name>.so` in the target directory).
-    pub lib_name: &'static str,
     /// Generates its modelDescription.xml from the model's declaration.
     pub xml: fn() -> String,
     /// Checks the declaration's cross-references (names, states, derivatives) first.
@@ -30,26 +27,85 @@ pub struct FmuSpec {
     pub icon: Icon,
     /// Whether it drives hardware (the tests cannot initialise it without a rig).
     pub rig: bool,
+    /// Whether it also runs as Model Exchange (its binaries export both interfaces).
+    pub model_exchange: bool,
     /// The same model as an FMI 3.0 FMU.
     pub fmi3: Fmi3Spec,
 }
 
 /// The FMI 3.0 binary and descriptions of an FMU (`dist/fmi3/<identifier>.fmu`).
 pub struct Fmi3Spec {
-    /// The Cargo package of its cdylib.
-    pub package: &'static str,
-    /// The cdylib's library name.
-    pub lib_name: &'static str,
     /// Generates its FMI 3.0 modelDescription.xml from the model's declaration.
     pub xml: fn() -> String,
     /// Generates its terminalsAndIcons.xml (None: the model has no terminal).
     pub terminals: fn() -> Option<String>,
 }
 
-fn fmi3_of<M: FmuModel>(package: &'static str, lib_name: &'static str) -> Fmi3Spec {
+/// The standard of one of an FMU's two binaries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    /// FMI 2.0: `fmus/fmi2/<kebab-id>/`, package `<kebab-id>-fmu`.
+    Fmi2,
+    /// FMI 3.0: `fmus/fmi3/<kebab-id>/`, package `<kebab-id>-fmi3`.
+    Fmi3,
+}
+
+impl Standard {
+    fn suffix(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "fmu",
+            Standard::Fmi3 => "fmi3",
+        }
+    }
+}
+
+/// "LqRviController" -> ["lq", "rvi", "controller"]: the identifier's words.
+fn words(identifier: &str) -> Vec<String> {
+    let mut words: Vec<String> = Vec::new();
+    for c in identifier.chars() {
+        match words.last_mut() {
+            Some(w) if !c.is_ascii_uppercase() => w.push(c),
+            _ => words.push(c.to_ascii_lowercase().to_string()),
+        }
+    }
+    words
+}
+
+impl FmuSpec {
+    /// The crate folder of its binary for `standard`, relative to the workspace root.
+    pub fn crate_dir(&self, standard: Standard) -> String {
+        let std = if standard == Standard::Fmi2 { "fmi2" } else { "fmi3" };
+        format!("fmus/{std}/{}", words(self.identifier).join("-"))
+    }
+
+    /// The Cargo package of its binary for `standard` ("lq-rvi-controller-fmu").
+    pub fn package(&self, standard: Standard) -> String {
+        format!("{}-{}", words(self.identifier).join("-"), standard.suffix())
+    }
+
+    /// The cdylib's library name (`lib<name>.so` in the target directory): "lq_rvi_controller_fmu".
+    pub fn lib_name(&self, standard: Standard) -> String {
+        format!("{}_{}", words(self.identifier).join("_"), standard.suffix())
+    }
+}
+
+/// The catalogue entry of `M`: everything but its icon and rig flag follows from the model.
+fn spec<M: FmuModel>(icon: Icon, rig: bool) -> FmuSpec {
+    FmuSpec {
+        identifier: M::info().identifier,
+        xml: model_description::<M>,
+        check: vtol_fmi::fmu::declaration::check_declaration::<M>,
+        doc: variable_table::<M>,
+        html: html_page::<M>,
+        icon,
+        rig,
+        model_exchange: M::model_exchange(),
+        fmi3: fmi3_of::<M>(),
+    }
+}
+
+fn fmi3_of<M: FmuModel>() -> Fmi3Spec {
     Fmi3Spec {
-        package,
-        lib_name,
         xml: vtol_fmi::fmi3::model_description::model_description::<M>,
         terminals: vtol_fmi::fmi3::model_description::terminals_and_icons::<M>,
     }
@@ -64,70 +120,24 @@ pub fn check_all(specs: &[FmuSpec]) -> Result<(), String> {
     Ok(())
 }
 
-/// `dist/catalogue.json`: identifier and rig flag of every FMU, for the tests.
+/// `dist/catalogue.json`: identifier, rig and Model Exchange flags of every FMU, for the tests.
 pub fn manifest(specs: &[FmuSpec]) -> String {
-    let entries: Vec<serde_json::Value> =
-        specs.iter().map(|s| serde_json::json!({"identifier": s.identifier, "rig": s.rig})).collect();
+    let entries: Vec<serde_json::Value> = specs
+        .iter()
+        .map(|s| serde_json::json!({"identifier": s.identifier, "rig": s.rig, "model_exchange": s.model_exchange}))
+        .collect();
     let mut text = serde_json::to_string_pretty(&entries).unwrap_or_else(|_| "[]".into());
     text.push('\n');
     text
 }
 
-fn xml_of<M: FmuModel>() -> String {
-    model_description::<M>()
-}
-
 /// Every FMU, in build order.
 pub fn all() -> Vec<FmuSpec> {
     vec![
-        FmuSpec {
-            identifier: "AeroPendulum",
-            package: "aero-pendulum-fmu",
-            lib_name: "aero_pendulum",
-            xml: xml_of::<vtol_fmi::plant::AeroPendulum>,
-            check: vtol_fmi::fmu::declaration::check_declaration::<vtol_fmi::plant::AeroPendulum>,
-            doc: variable_table::<vtol_fmi::plant::AeroPendulum>,
-            html: html_page::<vtol_fmi::plant::AeroPendulum>,
-            icon: Icon::Arm,
-            rig: false,
-            fmi3: fmi3_of::<vtol_fmi::plant::AeroPendulum>("aero-pendulum-fmi3", "aero_pendulum_fmi3"),
-        },
-        FmuSpec {
-            identifier: "LqRviController",
-            package: "lq-rvi-controller-fmu",
-            lib_name: "lq_rvi_controller",
-            xml: xml_of::<vtol_fmi::controller::LqRviController>,
-            check: vtol_fmi::fmu::declaration::check_declaration::<vtol_fmi::controller::LqRviController>,
-            doc: variable_table::<vtol_fmi::controller::LqRviController>,
-            html: html_page::<vtol_fmi::controller::LqRviController>,
-            icon: Icon::Controller,
-            rig: false,
-            fmi3: fmi3_of::<vtol_fmi::controller::LqRviController>("lq-rvi-controller-fmi3", "lq_rvi_controller_fmi3"),
-        },
-        FmuSpec {
-            identifier: "ScenarioSignals",
-            package: "scenario-signals-fmu",
-            lib_name: "scenario_signals",
-            xml: xml_of::<vtol_fmi::scenario::ScenarioSignals>,
-            check: vtol_fmi::fmu::declaration::check_declaration::<vtol_fmi::scenario::ScenarioSignals>,
-            doc: variable_table::<vtol_fmi::scenario::ScenarioSignals>,
-            html: html_page::<vtol_fmi::scenario::ScenarioSignals>,
-            icon: Icon::Signals,
-            rig: false,
-            fmi3: fmi3_of::<vtol_fmi::scenario::ScenarioSignals>("scenario-signals-fmi3", "scenario_signals_fmi3"),
-        },
-        FmuSpec {
-            identifier: "RigAdapter",
-            package: "rig-adapter-fmu",
-            lib_name: "rig_adapter_fmu",
-            xml: xml_of::<rig_adapter::model::RigAdapter>,
-            check: vtol_fmi::fmu::declaration::check_declaration::<rig_adapter::model::RigAdapter>,
-            doc: variable_table::<rig_adapter::model::RigAdapter>,
-            html: html_page::<rig_adapter::model::RigAdapter>,
-            icon: Icon::Rig,
-            rig: true,
-            fmi3: fmi3_of::<rig_adapter::model::RigAdapter>("rig-adapter-fmi3", "rig_adapter_fmi3"),
-        },
+        spec::<vtol_fmi::plant::AeroPendulum>(Icon::Arm, false),
+        spec::<vtol_fmi::controller::LqRviController>(Icon::Controller, false),
+        spec::<vtol_fmi::scenario::ScenarioSignals>(Icon::Signals, false),
+        spec::<rig_adapter::model::RigAdapter>(Icon::Rig, true),
     ]
 }
 
@@ -197,6 +207,50 @@ mod tests {
             .collect();
         assert!(counts.iter().all(|(_, n)| *n > 0), "{counts:?}");
         check_all(&all()).expect("every declaration checks");
+    }
+
+    /// Each FMU's two crates are where the catalogue looks, named as it derives, with the
+    /// shared strip script, a description that says which interfaces the binary exports, and
+    /// the one export line of the model; and no crate under fmus/ is missing from the catalogue.
+    #[test]
+    fn every_fmu_crate_is_named_and_placed_as_the_catalogue_derives() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let mut expected = Vec::new();
+        for s in all() {
+            for (standard, label, export) in
+                [(Standard::Fmi2, "FMI 2.0", "export_fmu!"), (Standard::Fmi3, "FMI 3.0", "export_fmi3!")]
+            {
+                let dir = s.crate_dir(standard);
+                expected.push(dir.clone());
+                let toml = root_file(&format!("{dir}/Cargo.toml"));
+                let interfaces = if s.model_exchange { "Co-Simulation and Model Exchange" } else { "Co-Simulation" };
+                for line in [
+                    format!("name = \"{}\"", s.package(standard)),
+                    format!("name = \"{}\"", s.lib_name(standard)),
+                    format!("description = \"The {} FMU binary ({label} {interfaces})\"", s.identifier),
+                    "build = \"../../strip_symbols.rs\"".to_string(),
+                    "crate-type = [\"cdylib\"]".to_string(),
+                ] {
+                    assert!(toml.lines().any(|l| l == line), "{dir}/Cargo.toml lacks the line {line}");
+                }
+                // The FMI 2.0 Model Exchange functions come with `export_fmu_me!`.
+                let export = if s.model_exchange && standard == Standard::Fmi2 { "export_fmu_me!" } else { export };
+                let lib = root_file(&format!("{dir}/src/lib.rs"));
+                let line = lib.lines().find(|l| l.contains(export)).unwrap_or_else(|| panic!("{dir}: no {export}"));
+                assert!(line.ends_with(&format!("::{});", s.identifier)), "{dir} exports {line}");
+            }
+        }
+        let mut found = Vec::new();
+        for std in ["fmi2", "fmi3"] {
+            for e in std::fs::read_dir(root.join("fmus").join(std)).expect("fmus/") {
+                let name = e.expect("entry").file_name().to_string_lossy().into_owned();
+                found.push(format!("fmus/{std}/{name}"));
+            }
+        }
+        expected.sort();
+        found.sort();
+        assert_eq!(found, expected, "the crates under fmus/ and the catalogue's FMUs differ");
+        assert_eq!(words("LqRviController"), ["lq", "rvi", "controller"]);
     }
 
     #[test]

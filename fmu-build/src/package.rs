@@ -12,7 +12,7 @@ use std::process::Command;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
-use crate::catalogue::FmuSpec;
+use crate::catalogue::{FmuSpec, Standard};
 
 /// Where things are.
 pub struct Layout {
@@ -87,7 +87,7 @@ pub fn cargo_build(layout: &Layout, specs: &[FmuSpec], build: Build) -> Result<(
         }
     }
     for s in specs {
-        cmd.args(["-p", s.package, "-p", s.fmi3.package]);
+        cmd.args(["-p", &s.package(Standard::Fmi2), "-p", &s.package(Standard::Fmi3)]);
     }
     // Cargo reports on stderr; keep our stdout for results.
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
@@ -177,8 +177,9 @@ pub fn write_committed_xml(layout: &Layout, specs: &[FmuSpec], renumber: bool) -
 
 /// Packs one FMU archive and returns its path.
 pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str, build: Build) -> Result<PathBuf, String> {
-    let so = layout.binary(spec.lib_name, build);
-    let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let so = layout.binary(&spec.lib_name(Standard::Fmi2), build);
+    let binary = fs::read(&so)
+        .map_err(|e| format!("cannot read {} (the build of {}): {e}", so.display(), spec.crate_dir(Standard::Fmi2)))?;
     fs::create_dir_all(&layout.dist).map_err(|e| format!("cannot create {}: {e}", layout.dist.display()))?;
     let out = layout.dist.join(format!("{}.fmu", spec.identifier));
     let html = (spec.html)();
@@ -197,8 +198,9 @@ pub fn pack(layout: &Layout, spec: &FmuSpec, xml: &str, build: Build) -> Result<
 /// binary under `binaries/x86_64-linux/`, the icon and terminals under `terminalsAndIcons/`)
 /// and returns its path.
 pub fn pack3(layout: &Layout, spec: &FmuSpec, d: &Descriptions, build: Build) -> Result<PathBuf, String> {
-    let so = layout.binary(spec.fmi3.lib_name, build);
-    let binary = fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let so = layout.binary(&spec.lib_name(Standard::Fmi3), build);
+    let binary = fs::read(&so)
+        .map_err(|e| format!("cannot read {} (the build of {}): {e}", so.display(), spec.crate_dir(Standard::Fmi3)))?;
     let dir = layout.dist.join("fmi3");
     fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let out = dir.join(format!("{}.fmu", spec.identifier));
