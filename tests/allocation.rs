@@ -99,6 +99,76 @@ fn the_nonlinear_plant_does_not_allocate_per_step() {
 }
 
 #[test]
+fn no_fmi3_get_allocates() {
+    // The plant as FMI 3.0 Model Exchange, in Continuous-Time Mode: fmi3GetFloat64 with its
+    // outputs, time and the event indicators, the state derivatives, and both products of
+    // the Jacobian, 1,000 times each (the getters' scratch space is on the stack).
+    use std::ffi::CString;
+    use vtol_fmi::fmi3::api as api3;
+    use vtol_fmi::fmi3::ffi::Fmi3Status as S3;
+    use vtol_fmi::fmi3::lifecycle::Call as C3;
+    use vtol_fmi::fmi3::model_description::{event_indicator_vr, instantiation_token, time_vr};
+    type M = AeroPendulum;
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let name = CString::new("alloc3").expect("name");
+    let token = CString::new(instantiation_token::<M>()).expect("token");
+    let c = unsafe {
+        api3::instantiate_model_exchange::<M>(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            0,
+            0,
+            std::ptr::null_mut(),
+            None,
+        )
+    };
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(api3::enter_initialization_mode::<M>(c, 0, 0.0, 0.0, 0, 0.0), S3::Ok);
+        assert_eq!(api3::exit_initialization_mode::<M>(c), S3::Ok);
+        assert_eq!(api3::enter_continuous_time_mode::<M>(c), S3::Ok);
+    }
+    let (_, outs) = real_ports::<M>();
+    let mut vrs: Vec<u32> = outs.iter().map(|n| vr::<M>(n)).collect();
+    vrs.push(time_vr::<M>());
+    vrs.extend((0..M::number_of_event_indicators()).map(event_indicator_vr::<M>));
+    let (unknowns, knowns) = ([vr::<M>("thetaddot"), vr::<M>("der(I)")], [vr::<M>("theta"), vr::<M>("u")]);
+    let mut y = vec![0.0; vrs.len()];
+    let mut dx = [0.0; 3];
+    let (mut fwd, mut adj) = ([0.0; 2], [0.0; 2]);
+    let cycle = |y: &mut [f64], dx: &mut [f64], fwd: &mut [f64], adj: &mut [f64]| unsafe {
+        assert_eq!(api3::get_float64::<M>(c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr(), y.len()), S3::Ok);
+        assert_eq!(api3::get_derivatives::<M>(c, dx.as_mut_ptr(), dx.len()), S3::Ok);
+        for (call, out) in [(C3::GetDirectionalDerivative, fwd), (C3::GetAdjointDerivative, adj)] {
+            let seed = [1.0, 0.5];
+            let st = api3::get_derivative::<M>(
+                c,
+                call,
+                unknowns.as_ptr(),
+                2,
+                knowns.as_ptr(),
+                2,
+                seed.as_ptr(),
+                2,
+                out.as_mut_ptr(),
+                2,
+            );
+            assert_eq!(st, S3::Ok);
+        }
+    };
+    cycle(&mut y, &mut dx, &mut fwd, &mut adj);
+    let (_, n) = allocations_in(|| {
+        for _ in 0..1000 {
+            cycle(&mut y, &mut dx, &mut fwd, &mut adj);
+        }
+    });
+    assert!(M::number_of_event_indicators() > 0 && fwd.iter().any(|v| *v != 0.0), "{fwd:?}");
+    unsafe { api3::free_instance::<M>(c) };
+    assert_eq!(n, 0, "allocations in 1,000 rounds of FMI 3.0 gets");
+}
+
+#[test]
 fn the_counter_sees_an_allocation() {
     // The instrument itself: a boxed value inside the counting window is counted.
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());

@@ -147,7 +147,7 @@ pub fn check_integer<M: FmuModel>(v: &Variable<M>, vr: u32, x: i64) -> Result<()
 
 /// dvUnknown = (d unknown / d known) dvKnown at the model's current time, states and inputs,
 /// from its exact partials (FMI 2.0 section 2.1.9, FMI 3.0 section 2.2.11); a pair the model
-/// does not provide is an error naming it. No side effects.
+/// does not provide is an error naming it. No side effects, and no allocation (it is a get).
 pub fn directional_derivative<M: FmuModel>(
     model: &M,
     unknowns: &[u32],
@@ -155,9 +155,10 @@ pub fn directional_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    let partials = partials_of(model, unknowns, knowns, seed)?;
-    for (i, slot) in out.iter_mut().enumerate() {
-        *slot = (0..knowns.len()).map(|j| partials[i * knowns.len() + j] * seed[j]).sum();
+    check_pairs(model, unknowns, knowns, seed)?;
+    let d = |ui: u32, ki: u32| model.partial_derivative(ui as usize, ki as usize).unwrap_or(0.0);
+    for (slot, &ui) in out.iter_mut().zip(unknowns) {
+        *slot = knowns.iter().zip(seed).map(|(&ki, s)| d(ui, ki) * s).sum();
     }
     Ok(())
 }
@@ -171,32 +172,32 @@ pub fn adjoint_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    let partials = partials_of(model, unknowns, knowns, seed)?;
-    for (j, slot) in out.iter_mut().enumerate() {
-        *slot = (0..unknowns.len()).map(|i| seed[i] * partials[i * knowns.len() + j]).sum();
+    check_pairs(model, unknowns, knowns, seed)?;
+    let d = |ui: u32, ki: u32| model.partial_derivative(ui as usize, ki as usize).unwrap_or(0.0);
+    for (slot, &ki) in out.iter_mut().zip(knowns) {
+        *slot = unknowns.iter().zip(seed).map(|(&ui, s)| s * d(ui, ki)).sum();
     }
     Ok(())
 }
 
-/// The partials d unknowns[i] / d knowns[j], row-major, once the seed is known to be finite.
-fn partials_of<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Result<Vec<f64>, String> {
+/// Every seed finite and every pair d unknowns[i] / d knowns[j] one the model provides, checked
+/// before any output is written (so a refused call leaves the master's buffer as it was).
+fn check_pairs<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Result<(), String> {
     if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
         return Err(format!("a seed = {s} is not finite"));
     }
-    let mut partials = Vec::with_capacity(unknowns.len() * knowns.len());
     for &ui in unknowns {
         let uv = lookup::<M>(ui)?;
         for &ki in knowns {
             let kv = lookup::<M>(ki)?;
-            let p = model.partial_derivative(ui as usize, ki as usize).ok_or_else(|| {
-                format!(
+            if model.partial_derivative(ui as usize, ki as usize).is_none() {
+                return Err(format!(
                     "d {} / d {} is not provided (unknowns: outputs and state derivatives; knowns: inputs and \
                      continuous states)",
                     uv.name, kv.name
-                )
-            })?;
-            partials.push(p);
+                ));
+            }
         }
     }
-    Ok(partials)
+    Ok(())
 }
