@@ -126,15 +126,14 @@ impl Drop for Host {
 }
 
 fn measure(
-    dist: &Path,
+    archive: &Archive,
     id: &'static str,
     inputs: &[&str],
     loop_outputs: &[&str],
     n: u64,
     direct: f64,
 ) -> Result<HostCost, String> {
-    let archive = Archive::open(&dist.join(format!("{id}.fmu")))?;
-    let host = Host::open(&archive, archive.dir(), id)?;
+    let host = Host::open(archive, archive.dir(), id)?;
     let vrs = |names: &[&str]| -> Result<Vec<Vr>, String> {
         names.iter().map(|v| archive.vr(v).ok_or(format!("{id}: no {v}"))).collect()
     };
@@ -145,14 +144,26 @@ fn measure(
     Ok(HostCost { name: id, loop_outputs: loop_ns, every_output: every_ns, direct })
 }
 
-/// The plant and the controller, from a C host's side.
-pub fn costs(dist: &Path, n: u64) -> Result<Vec<HostCost>, String> {
+/// The plant and the controller, from a C host's side (the FMI 2.0 archives the bench opened).
+pub fn costs(archives: &crate::run::Archives, n: u64) -> Result<Vec<HostCost>, String> {
+    fn fmi2<'a>(id: &str, m: &'a crate::master::Archive) -> Result<&'a Archive, String> {
+        m.as_fmi2().ok_or_else(|| format!("the C host measures the FMI 2.0 {id}"))
+    }
+    let (plant, controller) =
+        (fmi2("AeroPendulum", archives.plant())?, fmi2("LqRviController", archives.controller())?);
     let plant_direct = super::steps::plant_direct(n, MotorArm::TABLE1, 0.01)?;
     let controller_direct = super::steps::controller_direct(n, 0.01)?;
     Ok(vec![
-        measure(dist, "AeroPendulum", &["u", "u_dist", "tau_d"], &["theta", "thetadot", "thetaddot"], n, plant_direct)?,
         measure(
-            dist,
+            plant,
+            "AeroPendulum",
+            &["u", "u_dist", "tau_d"],
+            &["theta", "thetadot", "thetaddot"],
+            n,
+            plant_direct,
+        )?,
+        measure(
+            controller,
             "LqRviController",
             &["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"],
             &["u"],

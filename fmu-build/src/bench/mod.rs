@@ -85,8 +85,10 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
     let _ = writeln!(md, "whose venv has pythonfmu and fmpy). Machine: {}.", machine());
     let _ = writeln!(md, "Every figure is from this one run; per-step figures are medians of 5 repetitions.\n");
 
+    // Each FMU unzipped and read once, for every measurement below.
+    let archives = crate::run::Archives::open(opts)?;
     eprintln!("bench: per-step cost");
-    let costs = steps::step_costs(&opts.dist, steps)?;
+    let costs = steps::step_costs(&archives, steps)?;
     let _ = writeln!(md, "## Cost of one co-simulation step\n");
     let _ = writeln!(
         md,
@@ -110,7 +112,7 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
         );
     }
     eprintln!("bench: per-step cost from a C host");
-    let host = c_host::costs(&opts.dist, steps)?;
+    let host = c_host::costs(&archives, steps)?;
     let _ = writeln!(md, "\n### From a C host\n");
     let _ = writeln!(
         md,
@@ -144,7 +146,7 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
     );
 
     eprintln!("bench: the suite in our runner");
-    let suite_time = steps::suite(opts)?;
+    let suite_time = steps::suite(&archives, opts)?;
     let py = match &bo.python {
         Some(p) => {
             eprintln!("bench: PythonFMU baseline and the fmpy suite ({})", p.display());
@@ -208,7 +210,7 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
     }
 
     eprintln!("bench: scaling");
-    let scale = steps::scaling(&opts.dist, &[1, 10, 100, 1000], 2000)?;
+    let scale = steps::scaling(&archives, &[1, 10, 100, 1000], 2000)?;
     let _ = writeln!(md, "\n## Scaling with the number of plant instances stepped together\n");
     let _ = writeln!(md, "| instances | ns per instance-step |\n|---|---|");
     for (n, ns) in &scale {

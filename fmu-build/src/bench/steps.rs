@@ -1,7 +1,6 @@
 //! Per-step cost through the C ABI against the same arithmetic called directly, the whole
 //! suite in our runner, and scaling with the number of instances stepped together.
 
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 use vtol_fmi::arm::MotorArm;
@@ -11,7 +10,7 @@ use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::{Scenario, ScenarioId, ScenarioSignals};
 
 use super::ns_per;
-use crate::master::{Archive, Instance};
+use crate::master::Instance;
 use crate::run::presets::Controller;
 use crate::run::{run_one, Archives, RunOptions};
 
@@ -87,11 +86,10 @@ pub fn controller_direct(n: u64, x: f64) -> Result<f64, String> {
 }
 
 /// The per-step cost of each FMU against its direct floor.
-pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
+pub fn step_costs(archives: &Archives, n: u64) -> Result<Vec<StepCost>, String> {
     let mut rows = Vec::new();
     // Plant: u in, theta/thetadot/thetaddot out.
-    let a = Archive::open(&dist.join("AeroPendulum.fmu"))?;
-    let i = a.instantiate("bench")?;
+    let i = archives.plant().instantiate("bench")?;
     i.initialize(0.0, None, &[("Kt", 0.20706)])?;
     let ins = [i.vr("u")?];
     let outs = [i.vr("theta")?, i.vr("thetadot")?, i.vr("thetaddot")?];
@@ -99,8 +97,7 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let direct = plant_direct(n, MotorArm::CALIBRATED, 0.5)?;
     rows.push(StepCost { name: "AeroPendulum", c_abi, direct });
     // Controller: five inputs in, u out.
-    let a = Archive::open(&dist.join("LqRviController.fmu"))?;
-    let i = a.instantiate("bench")?;
+    let i = archives.controller().instantiate("bench")?;
     i.initialize(0.0, None, &[])?;
     let ins: Vec<u32> =
         ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
@@ -109,8 +106,7 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
     let direct = controller_direct(n, 0.5)?;
     rows.push(StepCost { name: "LqRviController", c_abi, direct });
     // Signals: no input, four outputs.
-    let a = Archive::open(&dist.join("ScenarioSignals.fmu"))?;
-    let i = a.instantiate("bench")?;
+    let i = archives.signals().instantiate("bench")?;
     i.initialize(0.0, None, &[])?;
     let outs: Vec<u32> =
         ["theta_ref", "u_dist", "tau_d", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
@@ -133,8 +129,8 @@ pub fn step_costs(dist: &Path, n: u64) -> Result<Vec<StepCost>, String> {
 }
 
 /// ns per instance-step with `counts` plant instances stepped together.
-pub fn scaling(dist: &Path, counts: &[usize], steps: u64) -> Result<Vec<(usize, f64)>, String> {
-    let a = Archive::open(&dist.join("AeroPendulum.fmu"))?;
+pub fn scaling(archives: &Archives, counts: &[usize], steps: u64) -> Result<Vec<(usize, f64)>, String> {
+    let a = archives.plant();
     let mut out = Vec::new();
     for &n in counts {
         let insts: Vec<Instance> = (0..n).map(|k| a.instantiate(&format!("p{k}"))).collect::<Result<_, _>>()?;
@@ -159,12 +155,11 @@ pub fn scaling(dist: &Path, counts: &[usize], steps: u64) -> Result<Vec<(usize, 
 }
 
 /// Wall time of scenarios A-F, both controllers, in our runner.
-pub fn suite(opts: &RunOptions) -> Result<Duration, String> {
-    let archives = Archives::open(opts)?;
+pub fn suite(archives: &Archives, opts: &RunOptions) -> Result<Duration, String> {
     let start = Instant::now();
     for &id in ScenarioId::ALL {
         for c in [Controller::Lqi, Controller::LqRvi] {
-            run_one(&archives, opts, id, c, |_| {})?;
+            run_one(archives, opts, id, c, |_| {})?;
         }
     }
     Ok(start.elapsed())

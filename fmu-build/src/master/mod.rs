@@ -114,6 +114,14 @@ impl Archive {
         }
     }
 
+    /// The FMI 2.0 archive, if this is one (for the C host's benchmark, which dlopens it).
+    pub fn as_fmi2(&self) -> Option<&fmi2::Archive> {
+        match self {
+            Archive::V2(a) => Some(a),
+            Archive::V3(_) => None,
+        }
+    }
+
     /// (modelIdentifier, GUID or instantiationToken): which FMU ran, exactly.
     pub fn identity(&self) -> (String, String) {
         match self {

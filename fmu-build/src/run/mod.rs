@@ -145,6 +145,21 @@ impl Archives {
         })
     }
 
+    /// The signal source.
+    pub fn signals(&self) -> &Archive {
+        &self.signals
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &Archive {
+        &self.controller
+    }
+
+    /// The plant (the model, or the rig's adapter).
+    pub fn plant(&self) -> &Archive {
+        &self.plant
+    }
+
     /// (modelIdentifier, GUID) of every FMU a run loads.
     pub fn identities(&self) -> Vec<(String, String)> {
         [Some(&self.signals), Some(&self.controller), Some(&self.plant), self.model.as_ref()]
