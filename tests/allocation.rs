@@ -132,7 +132,7 @@ fn no_fmi3_get_allocates() {
     let (_, outs) = real_ports::<M>();
     let mut vrs: Vec<u32> = outs.iter().map(|n| vr::<M>(n)).collect();
     vrs.push(time_vr::<M>());
-    vrs.extend((0..M::number_of_event_indicators()).map(event_indicator_vr::<M>));
+    vrs.extend((0..M::capabilities().number_of_event_indicators()).map(event_indicator_vr::<M>));
     let (unknowns, knowns) = ([vr::<M>("thetaddot"), vr::<M>("der(I)")], [vr::<M>("theta"), vr::<M>("u")]);
     let mut y = vec![0.0; vrs.len()];
     let mut dx = [0.0; 3];
@@ -163,7 +163,7 @@ fn no_fmi3_get_allocates() {
             cycle(&mut y, &mut dx, &mut fwd, &mut adj);
         }
     });
-    assert!(M::number_of_event_indicators() > 0 && fwd.iter().any(|v| *v != 0.0), "{fwd:?}");
+    assert!(M::capabilities().number_of_event_indicators() > 0 && fwd.iter().any(|v| *v != 0.0), "{fwd:?}");
     unsafe { api3::free_instance::<M>(c) };
     assert_eq!(n, 0, "allocations in 1,000 rounds of FMI 3.0 gets");
 }

@@ -43,7 +43,6 @@ static PROBE_INFO: ModelInfo = ModelInfo {
         name: "Mode",
         items: &[EnumItem { name: "a", description: "" }, EnumItem { name: "b", description: "" }],
     }],
-    can_get_and_set_state: true,
     documentation: "",
 };
 
@@ -99,8 +98,12 @@ impl FmuModel for Probe {
         }
     }
 
-    vtol_fmi::serde_fmu_state!();
+    fn capabilities() -> vtol_fmi::fmu::Capabilities<Self> {
+        vtol_fmi::fmu::Capabilities::co_simulation().with_state()
+    }
 }
+
+vtol_fmi::serde_fmu_state!(Probe);
 
 const X: u32 = 0;
 const BEHAVIOUR: u32 = 1;
@@ -564,7 +567,6 @@ static FRAGILE_INFO: ModelInfo = ModelInfo {
     default_experiment: (0.0, 1.0, 0.1),
     units: UNITS,
     enumerations: &[],
-    can_get_and_set_state: false,
     documentation: "",
 };
 
@@ -587,6 +589,10 @@ impl FmuModel for Fragile {
 
     fn do_step(&mut self, _t: f64, _h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
         Ok(())
+    }
+
+    fn capabilities() -> vtol_fmi::fmu::Capabilities<Self> {
+        vtol_fmi::fmu::Capabilities::co_simulation()
     }
 }
 

@@ -60,5 +60,5 @@ fn the_build_check_evaluates_the_plants_jacobian() {
     // in src/fmu/sparsity.rs): here it evaluates the plant's pairs and finds nothing hidden.
     let n = vtol_fmi::fmu::declaration::check_declaration::<AeroPendulum>().expect("the plant's declaration");
     assert!(n > 8 * 6, "the Jacobian pairs were evaluated ({n} checks)");
-    assert!(AeroPendulum::provides_directional_derivative());
+    assert!(AeroPendulum::capabilities().provides_directional_derivative());
 }

@@ -114,6 +114,15 @@ else
   rust_passed=$(grep -Eo '^test result: ok\. [0-9]+ passed' "$ROOT/target/cargo-test.log" | awk '{s+=$4} END {print s+0}')
 fi
 
+# The doc tests (nextest does not run them): among them the compile-fail proof that a model
+# claiming Model Exchange without implementing it does not build.
+if ! timeout -k 30 600 cargo test --release --locked --doc -p vtol-fmi -q > "$ROOT/target/doc-test.log" 2>&1; then
+  echo "doc tests failed"; tail -40 "$ROOT/target/doc-test.log"; exit 1
+fi
+doc_passed=$(grep -Eo '[0-9]+ passed' "$ROOT/target/doc-test.log" | awk '{s+=$1} END {print s+0}')
+echo "doc tests: $doc_passed passed"
+[ -z "${nextest_run:-}" ] || rust_passed=$((rust_passed + doc_passed))
+
 # mdbook (for the book's test) compiles on one core while the fuzzing and valgrind steps below,
 # mostly single-threaded, use the other: about 3 minutes of compile that no step waits for.
 mkdir -p target

@@ -99,7 +99,7 @@ fn spec<M: FmuModel>(icon: Icon, rig: bool) -> FmuSpec {
         html: html_page::<M>,
         icon,
         rig,
-        model_exchange: M::model_exchange(),
+        model_exchange: M::capabilities().model_exchange(),
         fmi3: fmi3_of::<M>(),
     }
 }

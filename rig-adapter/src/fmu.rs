@@ -17,7 +17,6 @@ static INFO: ModelInfo = ModelInfo {
     default_experiment: vtol_fmi::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[EscMode::TYPE],
-    can_get_and_set_state: false,
     documentation: include_str!("documentation.html"),
 };
 
@@ -202,5 +201,11 @@ impl FmuModel for RigAdapter {
 
     fn emergency_stop(&mut self) {
         RigAdapter::emergency_stop(self);
+    }
+
+    /// Co-Simulation only: the rig runs in real time, so it has no states a master could set
+    /// or integrate, and no state to save (the arm's position is physical).
+    fn capabilities() -> vtol_fmi::fmu::Capabilities<Self> {
+        vtol_fmi::fmu::Capabilities::co_simulation()
     }
 }

@@ -23,7 +23,6 @@ static INFO: ModelInfo = ModelInfo {
         MeasuredDerivative::TYPE,
         ReferenceDerivative::TYPE,
     ],
-    can_get_and_set_state: true,
     documentation: include_str!("documentation.html"),
 };
 
@@ -219,9 +218,16 @@ impl FmuModel for LqRviController {
         }
     }
 
-    fn model_exchange() -> bool {
-        true
+    fn capabilities() -> crate::fmu::Capabilities<Self> {
+        crate::fmu::Capabilities::co_simulation().with_model_exchange().with_state()
     }
+}
+
+/// Sampled: its ticks are time events, and it has no continuous state.
+impl crate::fmu::ModelExchange for LqRviController {
+    crate::no_continuous_states!();
+
+    fn start_model_exchange(&mut self) {}
 
     fn set_time(&mut self, t: f64) {
         self.exchange_time = t;
@@ -234,6 +240,6 @@ impl FmuModel for LqRviController {
         }
         Ok(crate::fmu::EventUpdate { next_event_time: Some(next), ..Default::default() })
     }
-
-    crate::serde_fmu_state!();
 }
+
+crate::serde_fmu_state!(LqRviController);

@@ -237,7 +237,7 @@ macro_rules! export_fmu {
                 dv_known: *const f64,
                 dv_unknown: *mut f64,
             ) -> Fmi2Status {
-                if <M as $crate::fmu::FmuModel>::provides_directional_derivative() {
+                if <M as $crate::fmu::FmuModel>::capabilities().provides_directional_derivative() {
                     unsafe {
                         api::get_directional_derivative::<M>(
                             c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
@@ -337,8 +337,8 @@ macro_rules! export_fmu {
     };
 }
 
-/// Exports the FMI 2.0 Co-Simulation and Model Exchange C APIs (44 symbols) for a model with
-/// continuous states (`FmuModel::continuous_states` not empty).
+/// Exports the FMI 2.0 Co-Simulation and Model Exchange C APIs (44 symbols) for a model that
+/// implements `ModelExchange` (a model that does not is a compile error here).
 #[macro_export]
 macro_rules! export_fmu_me {
     ($model:ty) => {
@@ -347,6 +347,9 @@ macro_rules! export_fmu_me {
             use $crate::fmi2::api;
             use $crate::fmi2::ffi::*;
             type M = $model;
+            // The capability this macro exports, required of the model by the compiler.
+            const fn requires_model_exchange<T: $crate::fmu::ModelExchange>() {}
+            requires_model_exchange::<M>();
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {

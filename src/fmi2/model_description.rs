@@ -32,7 +32,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-    let can_state = if info.can_get_and_set_state { "true" } else { "false" };
+    let can_state = if M::capabilities().can_get_and_set_state() { "true" } else { "false" };
     let _ = w
         .create_element("fmiModelDescription")
         .with_attributes([
@@ -44,10 +44,10 @@ fn write<M: FmuModel>(guid: &str) -> String {
             ("generationTool", GENERATION_TOOL),
             ("generationDateAndTime", info.interface_date),
             ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", M::number_of_event_indicators().to_string().as_str()),
+            ("numberOfEventIndicators", M::capabilities().number_of_event_indicators().to_string().as_str()),
         ])
         .write_inner_content(|w| {
-            let directional = if M::provides_directional_derivative() { "true" } else { "false" };
+            let directional = if M::capabilities().provides_directional_derivative() { "true" } else { "false" };
             // What both interface elements declare, after their own attributes.
             let common = [
                 ("canBeInstantiatedOnlyOncePerProcess", "false"),
@@ -63,7 +63,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
                 a
             };
             // XSD order: ModelExchange before CoSimulation (one binary, one modelIdentifier).
-            if M::model_exchange() {
+            if M::capabilities().model_exchange() {
                 w.create_element("ModelExchange")
                     .with_attributes(element(&[("completedIntegratorStepNotNeeded", "true")]))
                     .write_empty()?;
@@ -98,7 +98,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
                 Ok(())
             })?;
             w.create_element("ModelStructure")
-                .write_inner_content(|w| write_structure(w, vars, M::continuous_states()))?;
+                .write_inner_content(|w| write_structure(w, vars, M::capabilities().continuous_states()))?;
             Ok(())
         });
     let mut xml = String::from_utf8_lossy(&w.into_inner()).into_owned();

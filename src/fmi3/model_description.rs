@@ -57,8 +57,8 @@ fn write<M: FmuModel>(token: &str) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail, so the io::Results below are ignored on purpose.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-    let can_state = flag(info.can_get_and_set_state);
-    let derivatives = flag(M::provides_directional_derivative());
+    let can_state = flag(M::capabilities().can_get_and_set_state());
+    let derivatives = flag(M::capabilities().provides_directional_derivative());
     let _ = w
         .create_element("fmiModelDescription")
         .with_attributes([
@@ -88,7 +88,7 @@ fn write<M: FmuModel>(token: &str) -> String {
                 a.extend_from_slice(own);
                 a
             };
-            if M::model_exchange() {
+            if M::capabilities().model_exchange() {
                 w.create_element("ModelExchange")
                     .with_attributes(element(&[
                         ("needsCompletedIntegratorStep", "false"),
@@ -142,7 +142,7 @@ fn write<M: FmuModel>(token: &str) -> String {
                 for (vr, v) in vars.iter().enumerate() {
                     write_variable(w, vr, v, &template, vars)?;
                 }
-                for i in 0..M::number_of_event_indicators() {
+                for i in 0..M::capabilities().number_of_event_indicators() {
                     w.create_element("Float64")
                         .with_attributes([
                             ("name", event_indicator_name(i).as_str()),
@@ -192,7 +192,7 @@ fn unit_types<M>(vars: &[Variable<M>]) -> Vec<(String, &'static str, Option<&'st
 /// reference, in the XSD's order: Output, ContinuousStateDerivative, InitialUnknown,
 /// EventIndicator.
 fn write_structure<M: FmuModel>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -> std::io::Result<()> {
-    let states = if M::model_exchange() { M::continuous_states() } else { &[] };
+    let states = if M::capabilities().model_exchange() { M::capabilities().continuous_states() } else { &[] };
     let refs = |p: &[usize]| p.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ");
     let unknown = |w: &mut Writer<Vec<u8>>, tag: &str, vr: usize, deps: &str| {
         w.create_element(tag)
@@ -212,8 +212,8 @@ fn write_structure<M: FmuModel>(w: &mut Writer<Vec<u8>>, vars: &[Variable<M>]) -
     for (i, deps) in initial_unknowns(vars, !states.is_empty()) {
         unknown(w, "InitialUnknown", i, &refs(&deps))?;
     }
-    if M::model_exchange() {
-        for i in 0..M::number_of_event_indicators() {
+    if M::capabilities().model_exchange() {
+        for i in 0..M::capabilities().number_of_event_indicators() {
             w.create_element("EventIndicator")
                 .with_attribute(("valueReference", event_indicator_vr::<M>(i).to_string().as_str()))
                 .write_empty()?;

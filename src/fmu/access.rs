@@ -115,7 +115,9 @@ pub fn check_real_set<M: FmuModel>(
 /// none is set (fmiXSetContinuousStates).
 pub fn check_states<M: FmuModel>(x: &[f64]) -> Result<(), String> {
     match x.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(format!("state {} = {} is not finite; nothing set", M::continuous_states()[i], x[i])),
+        Some(i) => {
+            Err(format!("state {} = {} is not finite; nothing set", M::capabilities().continuous_states()[i], x[i]))
+        }
         None => Ok(()),
     }
 }
@@ -155,8 +157,8 @@ pub fn directional_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    check_pairs(model, unknowns, knowns, seed)?;
-    let d = |ui: u32, ki: u32| model.partial_derivative(ui as usize, ki as usize).unwrap_or(0.0);
+    let partial = check_pairs(model, unknowns, knowns, seed)?;
+    let d = |ui: u32, ki: u32| partial(model, ui as usize, ki as usize).unwrap_or(0.0);
     for (slot, &ui) in out.iter_mut().zip(unknowns) {
         *slot = knowns.iter().zip(seed).map(|(&ki, s)| d(ui, ki) * s).sum();
     }
@@ -172,8 +174,8 @@ pub fn adjoint_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    check_pairs(model, unknowns, knowns, seed)?;
-    let d = |ui: u32, ki: u32| model.partial_derivative(ui as usize, ki as usize).unwrap_or(0.0);
+    let partial = check_pairs(model, unknowns, knowns, seed)?;
+    let d = |ui: u32, ki: u32| partial(model, ui as usize, ki as usize).unwrap_or(0.0);
     for (slot, &ki) in out.iter_mut().zip(knowns) {
         *slot = unknowns.iter().zip(seed).map(|(&ui, s)| s * d(ui, ki)).sum();
     }
@@ -182,7 +184,16 @@ pub fn adjoint_derivative<M: FmuModel>(
 
 /// Every seed finite and every pair d unknowns[i] / d knowns[j] one the model provides, checked
 /// before any output is written (so a refused call leaves the master's buffer as it was).
-fn check_pairs<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Result<(), String> {
+/// Returns the model's partial-derivative function.
+fn check_pairs<M: FmuModel>(
+    model: &M,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+) -> Result<crate::fmu::model::Partial<M>, String> {
+    let partial = M::capabilities()
+        .jacobian
+        .ok_or_else(|| format!("{} provides no partial derivatives", M::info().identifier))?;
     if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
         return Err(format!("a seed = {s} is not finite"));
     }
@@ -190,7 +201,7 @@ fn check_pairs<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32], seed: &
         let uv = lookup::<M>(ui)?;
         for &ki in knowns {
             let kv = lookup::<M>(ki)?;
-            if model.partial_derivative(ui as usize, ki as usize).is_none() {
+            if partial(model, ui as usize, ki as usize).is_none() {
                 return Err(format!(
                     "d {} / d {} is not provided (unknowns: outputs and state derivatives; knowns: inputs and \
                      continuous states)",
@@ -199,5 +210,5 @@ fn check_pairs<M: FmuModel>(model: &M, unknowns: &[u32], knowns: &[u32], seed: &
             }
         }
     }
-    Ok(())
+    Ok(partial)
 }

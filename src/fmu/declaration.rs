@@ -22,15 +22,15 @@ pub fn check_declaration<M: FmuModel>() -> Result<usize, String> {
     let vars = M::variables();
     let mut checked = check_variables(vars, M::info().units)?;
     // The states Model Exchange exposes, in their order: each with its derivative.
-    if M::model_exchange() {
-        for s in M::continuous_states() {
+    if M::capabilities().model_exchange() {
+        for s in M::capabilities().continuous_states() {
             if !vars.iter().any(|v| v.derivative_of == Some(*s)) {
                 return Err(format!("continuous state '{s}' has no derivative variable"));
             }
             checked += 1;
         }
     }
-    if M::provides_directional_derivative() {
+    if M::capabilities().provides_directional_derivative() {
         checked += super::sparsity::check_no_hidden_dependency::<M>()?;
     }
     Ok(checked)

@@ -20,5 +20,8 @@ pub mod state_bytes;
 pub mod variables;
 pub mod xml;
 
-pub use model::{EventUpdate, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Severity};
+pub use model::{
+    Capabilities, EventUpdate, ExactJacobian, FmuModel, ModelEnv, ModelError, ModelExchange, ModelInfo, ModelLog,
+    SavedState, Severity,
+};
 pub use variables::{Causality, EnumItem, EnumType, Phase, UnitDef, Variability, Variable};

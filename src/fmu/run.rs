@@ -81,8 +81,9 @@ impl<M: FmuModel> Run<M> {
             return Err(e);
         }
         if model_exchange {
-            self.model.start_model_exchange();
-            self.model.set_time(self.start_time);
+            let ex = M::capabilities().exchange().map_err(ModelError::error)?;
+            (ex.start)(&mut self.model);
+            (ex.set_time)(&mut self.model, self.start_time);
         }
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
@@ -108,7 +109,8 @@ impl<M: FmuModel> Run<M> {
 
     /// An event iteration (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
     pub fn event_update(&mut self) -> Result<EventUpdate, ModelError> {
-        self.model.event_update(&mut self.log)
+        let ex = M::capabilities().exchange().map_err(ModelError::error)?;
+        (ex.event_update)(&mut self.model, &mut self.log)
     }
 
     /// Terminate: the model releases what it holds.
@@ -138,14 +140,14 @@ impl<M: FmuModel> Run<M> {
             self.stop_time,
             self.last_successful_time,
             self.terminate_requested,
-            self.model.save_state()?,
+            (state_fns::<M>()?.save)(&self.model)?,
         )
         .encode()
     }
 
     /// Restores the model and times of a decoded snapshot; on error nothing changes.
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), String> {
-        self.model.restore_state(&snap.model)?;
+        (state_fns::<M>()?.restore)(&mut self.model, &snap.model)?;
         self.time = snap.time;
         self.start_time = snap.start_time;
         self.stop_time = snap.stop_time;
@@ -153,4 +155,9 @@ impl<M: FmuModel> Run<M> {
         self.terminate_requested = snap.terminate_requested;
         Ok(())
     }
+}
+
+/// The model's FMU-state functions, or the error a state call on a model without them gets.
+fn state_fns<M: FmuModel>() -> Result<crate::fmu::model::StateFns<M>, String> {
+    M::capabilities().state.ok_or_else(|| format!("{} cannot save or restore its state", M::info().identifier))
 }

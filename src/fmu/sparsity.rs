@@ -23,7 +23,7 @@ fn knowns<M: FmuModel>() -> Vec<usize> {
     (0..vars.len())
         .filter(|&i| {
             let v = &vars[i];
-            M::continuous_states().contains(&v.name)
+            M::capabilities().continuous_states().contains(&v.name)
                 || (v.causality == Causality::Input && matches!(v.access, Access::Real { .. }))
         })
         .collect()
@@ -73,27 +73,32 @@ pub fn observed<M: FmuModel>(configure: &dyn Fn(&mut M), points: usize) -> Resul
         configure(&mut m);
         let mut log = ModelLog::default();
         m.initialize(0.0, &mut log).map_err(|e| format!("initialize: {e}"))?;
-        m.start_model_exchange();
-        let mut x = vec![0.0; M::continuous_states().len()];
+        let caps = M::capabilities();
+        let ex = caps.exchange()?;
+        let partial = caps.jacobian.ok_or("no exact Jacobian")?;
+        (ex.start)(&mut m);
+        let mut x = vec![0.0; M::capabilities().continuous_states().len()];
         for (j, &k) in known.iter().enumerate() {
             let value = operating_value(p, j);
-            if let Some(s) = M::continuous_states().iter().position(|s| *s == vars[k].name) {
+            if let Some(s) = M::capabilities().continuous_states().iter().position(|s| *s == vars[k].name) {
                 x[s] = value;
             } else if let Access::Real { set: Some(set), .. } = &vars[k].access {
                 set(&mut m, value);
             }
         }
-        m.set_continuous_states(&x);
+        (ex.set_continuous_states)(&mut m, &x);
         for _ in 0..10 {
-            if !m.event_update(&mut log).map_err(|e| format!("event update: {e}"))?.new_discrete_states_needed {
+            if !(ex.event_update)(&mut m, &mut log)
+                .map_err(|e| format!("event update: {e}"))?
+                .new_discrete_states_needed
+            {
                 break;
             }
         }
         for u in &mut out {
             let row = vars.iter().position(|v: &Variable<M>| v.name == u.name).unwrap_or(usize::MAX);
             for &k in &known {
-                let d = m
-                    .partial_derivative(row, k)
+                let d = partial(&m, row, k)
                     .ok_or_else(|| format!("no partial derivative d {} / d {}", u.name, vars[k].name))?;
                 if d != 0.0 && !u.knowns.contains(&vars[k].name) {
                     u.knowns.push(vars[k].name);
@@ -127,7 +132,7 @@ pub fn check_no_hidden_dependency<M: FmuModel>() -> Result<usize, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmu::{ModelError, ModelInfo};
+    use crate::fmu::{Capabilities, ExactJacobian, ModelError, ModelExchange, ModelInfo};
 
     /// dx/dt = -x + u, y = 2 x + u: a toy whose declaration is given per test.
     #[derive(Default)]
@@ -143,7 +148,6 @@ mod tests {
         default_experiment: (0.0, 1.0, 0.1),
         units: &[],
         enumerations: &[],
-        can_get_and_set_state: false,
         documentation: "",
     };
 
@@ -171,15 +175,39 @@ mod tests {
         fn do_step(&mut self, _t: f64, _h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
             Ok(())
         }
+        fn capabilities() -> Capabilities<Self> {
+            Capabilities::co_simulation().with_jacobian()
+        }
+    }
+
+    impl ModelExchange for Toy {
         fn continuous_states() -> &'static [&'static str] {
             &["x"]
         }
-        fn provides_directional_derivative() -> bool {
-            true
+        fn number_of_event_indicators() -> usize {
+            0
+        }
+        fn start_model_exchange(&mut self) {}
+        fn set_time(&mut self, _t: f64) {}
+        fn get_continuous_states(&self, x: &mut [f64]) {
+            x[0] = self.x;
         }
         fn set_continuous_states(&mut self, x: &[f64]) {
             self.x = x[0];
         }
+        fn get_derivatives(&self, dx: &mut [f64]) {
+            dx[0] = -self.x + self.u;
+        }
+        fn get_event_indicators(&self, _z: &mut [f64]) {}
+        fn get_nominals(&self, n: &mut [f64]) {
+            n.fill(1.0);
+        }
+        fn event_update(&mut self, _log: &mut ModelLog) -> Result<crate::fmu::EventUpdate, ModelError> {
+            Ok(crate::fmu::EventUpdate::default())
+        }
+    }
+
+    impl ExactJacobian for Toy {
         fn partial_derivative(&self, unknown: usize, known: usize) -> Option<f64> {
             Some(match (unknown, known) {
                 (2, 1) => -1.0,

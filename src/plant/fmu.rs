@@ -3,7 +3,9 @@
 
 use super::params::{GravityModel, Integrator};
 use super::AeroPendulum;
-use crate::fmu::{self, FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
+use crate::fmu::{
+    self, Capabilities, ExactJacobian, FmuModel, ModelEnv, ModelError, ModelExchange, ModelInfo, ModelLog, Variable,
+};
 use crate::units::UNITS;
 use crate::{enum_var, real_var};
 
@@ -16,7 +18,6 @@ static INFO: ModelInfo = ModelInfo {
     default_experiment: crate::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[GravityModel::TYPE, Integrator::TYPE],
-    can_get_and_set_state: true,
     documentation: include_str!("documentation.html"),
 };
 
@@ -132,6 +133,12 @@ impl FmuModel for AeroPendulum {
         self.step(h).map_err(ModelError::error)
     }
 
+    fn capabilities() -> Capabilities<Self> {
+        Capabilities::co_simulation().with_jacobian().with_state()
+    }
+}
+
+impl ModelExchange for AeroPendulum {
     fn continuous_states() -> &'static [&'static str] {
         &STATES
     }
@@ -140,12 +147,15 @@ impl FmuModel for AeroPendulum {
         super::exchange::EVENT_INDICATORS
     }
 
-    fn provides_directional_derivative() -> bool {
-        true
-    }
-
     fn start_model_exchange(&mut self) {
         self.start_exchange();
+    }
+
+    /// The plant's derivatives do not depend on time (the inputs are held by the master).
+    fn set_time(&mut self, _t: f64) {}
+
+    fn get_nominals(&self, nominals: &mut [f64]) {
+        nominals.fill(1.0);
     }
 
     fn get_continuous_states(&self, x: &mut [f64]) {
@@ -177,7 +187,9 @@ impl FmuModel for AeroPendulum {
             ..Default::default()
         })
     }
+}
 
+impl ExactJacobian for AeroPendulum {
     /// Outputs and state derivatives against states and inputs: the rows of the Jacobian
     /// (theta and I are states: their rows are unit vectors).
     fn partial_derivative(&self, unknown: usize, known: usize) -> Option<f64> {
@@ -193,6 +205,6 @@ impl FmuModel for AeroPendulum {
             _ => None,
         }
     }
-
-    crate::serde_fmu_state!();
 }
+
+crate::serde_fmu_state!(AeroPendulum);

@@ -15,7 +15,6 @@ static INFO: ModelInfo = ModelInfo {
     default_experiment: crate::project::DEFAULT_EXPERIMENT,
     units: UNITS,
     enumerations: &[ScenarioId::TYPE],
-    can_get_and_set_state: true,
     documentation: include_str!("documentation.html"),
 };
 
@@ -85,9 +84,16 @@ impl FmuModel for ScenarioSignals {
         Ok(())
     }
 
-    fn model_exchange() -> bool {
-        true
+    fn capabilities() -> crate::fmu::Capabilities<Self> {
+        crate::fmu::Capabilities::co_simulation().with_model_exchange().with_state()
     }
+}
+
+/// Sampled: its ticks are time events, and it has no continuous state.
+impl crate::fmu::ModelExchange for ScenarioSignals {
+    crate::no_continuous_states!();
+
+    fn start_model_exchange(&mut self) {}
 
     fn set_time(&mut self, t: f64) {
         self.set_exchange_time(t);
@@ -97,6 +103,6 @@ impl FmuModel for ScenarioSignals {
         let next = self.exchange_event().map_err(ModelError::error)?;
         Ok(crate::fmu::EventUpdate { next_event_time: next, ..Default::default() })
     }
-
-    crate::serde_fmu_state!();
 }
+
+crate::serde_fmu_state!(ScenarioSignals);

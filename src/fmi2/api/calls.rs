@@ -58,7 +58,7 @@ pub unsafe fn instantiate<M: FmuModel>(
         }
         let interface = match fmu_type {
             FMI2_CO_SIMULATION => Interface::CoSimulation,
-            FMI2_MODEL_EXCHANGE if M::model_exchange() => Interface::ModelExchange,
+            FMI2_MODEL_EXCHANGE if M::capabilities().model_exchange() => Interface::ModelExchange,
             FMI2_MODEL_EXCHANGE => {
                 return refuse(format!(
                     "{} is a Co-Simulation FMU (no <ModelExchange> in its modelDescription); fmuType \

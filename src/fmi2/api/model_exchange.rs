@@ -5,7 +5,7 @@
 use std::slice;
 
 use super::*;
-use crate::fmu::model::EventUpdate;
+use crate::fmu::model::{EventUpdate, Exchange};
 
 /// fmi2EventInfo (FMI 2.0 section 3.2.2), as the C header lays it out.
 #[repr(C)]
@@ -26,7 +26,11 @@ pub struct Fmi2EventInfo {
 }
 
 fn nx<M: FmuModel>() -> usize {
-    M::continuous_states().len()
+    M::capabilities().continuous_states().len()
+}
+
+fn nz<M: FmuModel>() -> usize {
+    M::capabilities().number_of_event_indicators()
 }
 
 /// Checks an array pointer and its length against the model's count.
@@ -144,7 +148,7 @@ pub unsafe fn set_time<M: FmuModel>(c: Fmi2Component, t: f64) -> Fmi2Status {
                 return Err(format!("time {t} is not finite"));
             }
             inst.run.time = t;
-            inst.run.model.set_time(t);
+            (M::capabilities().exchange()?.set_time)(&mut inst.run.model, t);
             Ok(Fmi2Status::Ok)
         })
     }
@@ -162,11 +166,14 @@ pub unsafe fn set_continuous_states<M: FmuModel>(c: Fmi2Component, x: *const f64
             // SAFETY: non-null with n elements (checked above; the master's contract).
             let x = if n == 0 { &[][..] } else { slice::from_raw_parts(x, n) };
             crate::fmu::access::check_states::<M>(x)?;
-            inst.run.model.set_continuous_states(x);
+            (M::capabilities().exchange()?.set_continuous_states)(&mut inst.run.model, x);
             Ok(Fmi2Status::Ok)
         })
     }
 }
+
+/// Which of the model's Model Exchange array functions a getter calls.
+type Selector<M> = fn(&Exchange<M>) -> fn(&M, &mut [f64]);
 
 /// One of the array getters of Model Exchange: checks the count, fills the array.
 unsafe fn get_array<M: FmuModel>(
@@ -175,7 +182,7 @@ unsafe fn get_array<M: FmuModel>(
     out: *mut f64,
     n: usize,
     want: fn() -> usize,
-    fill: fn(&M, &mut [f64]),
+    fill: Selector<M>,
 ) -> Fmi2Status {
     // SAFETY: the handle is checked by with_instance; out is checked for null and length.
     unsafe {
@@ -186,7 +193,7 @@ unsafe fn get_array<M: FmuModel>(
             }
             // SAFETY: non-null with n writable elements (checked above; the master's contract).
             let out = slice::from_raw_parts_mut(out, n);
-            fill(&inst.run.model, out);
+            fill(&M::capabilities().exchange()?)(&inst.run.model, out);
             if out.iter().all(|v| v.is_finite()) {
                 Ok(Fmi2Status::Ok)
             } else {
@@ -203,7 +210,7 @@ unsafe fn get_array<M: FmuModel>(
 /// See `with_instance`; `dx` holds `n` writable values.
 pub unsafe fn get_derivatives<M: FmuModel>(c: Fmi2Component, dx: *mut f64, n: usize) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_array::<M>(c, Call::GetDerivatives, dx, n, nx::<M>, |m, o| m.get_derivatives(o)) }
+    unsafe { get_array::<M>(c, Call::GetDerivatives, dx, n, nx::<M>, |e| e.get_derivatives) }
 }
 
 /// fmi2GetEventIndicators.
@@ -212,11 +219,7 @@ pub unsafe fn get_derivatives<M: FmuModel>(c: Fmi2Component, dx: *mut f64, n: us
 /// See `with_instance`; `z` holds `n` writable values.
 pub unsafe fn get_event_indicators<M: FmuModel>(c: Fmi2Component, z: *mut f64, n: usize) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe {
-        get_array::<M>(c, Call::GetEventIndicators, z, n, M::number_of_event_indicators, |m, o| {
-            m.get_event_indicators(o)
-        })
-    }
+    unsafe { get_array::<M>(c, Call::GetEventIndicators, z, n, nz::<M>, |e| e.get_event_indicators) }
 }
 
 /// fmi2GetContinuousStates.
@@ -225,7 +228,7 @@ pub unsafe fn get_event_indicators<M: FmuModel>(c: Fmi2Component, z: *mut f64, n
 /// See `with_instance`; `x` holds `n` writable values.
 pub unsafe fn get_continuous_states<M: FmuModel>(c: Fmi2Component, x: *mut f64, n: usize) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_array::<M>(c, Call::GetContinuousStates, x, n, nx::<M>, |m, o| m.get_continuous_states(o)) }
+    unsafe { get_array::<M>(c, Call::GetContinuousStates, x, n, nx::<M>, |e| e.get_continuous_states) }
 }
 
 /// fmi2GetNominalsOfContinuousStates.
@@ -234,7 +237,7 @@ pub unsafe fn get_continuous_states<M: FmuModel>(c: Fmi2Component, x: *mut f64, 
 /// See `with_instance`; `x` holds `n` writable values.
 pub unsafe fn get_nominals<M: FmuModel>(c: Fmi2Component, x: *mut f64, n: usize) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_array::<M>(c, Call::GetNominalsOfContinuousStates, x, n, nx::<M>, |m, o| m.get_nominals(o)) }
+    unsafe { get_array::<M>(c, Call::GetNominalsOfContinuousStates, x, n, nx::<M>, |e| e.get_nominals) }
 }
 
 /// fmi2GetDirectionalDerivative (FMI 2.0 section 2.1.9): dvUnknown = (d unknown / d known)
@@ -255,7 +258,7 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
     // SAFETY: the handle is checked by with_instance; every array for null before use.
     unsafe {
         with_instance::<M>(c, Call::GetDirectionalDerivative, |inst| {
-            if !M::provides_directional_derivative() {
+            if !M::capabilities().provides_directional_derivative() {
                 return Err(format!("{} has providesDirectionalDerivative=\"false\"", M::info().identifier));
             }
             if (n_unknown > 0 && (unknown.is_null() || dv_unknown.is_null()))

@@ -8,7 +8,7 @@ use crate::fmi2::lifecycle::Call;
 use crate::fmu::model::FmuModel;
 
 fn require_state_support<M: FmuModel>() -> Result<(), String> {
-    if M::info().can_get_and_set_state {
+    if M::capabilities().can_get_and_set_state() {
         Ok(())
     } else {
         Err(format!(

@@ -46,7 +46,7 @@ pub(super) unsafe fn instantiate<M: FmuModel>(
         if let Some(why) = refuse_reason {
             return refuse(why);
         }
-        if interface == Interface::ModelExchange && !M::model_exchange() {
+        if interface == Interface::ModelExchange && !M::capabilities().model_exchange() {
             return refuse(format!(
                 "{} is a Co-Simulation FMU (no <ModelExchange> in its modelDescription)",
                 M::info().identifier

@@ -4,10 +4,14 @@
 
 use super::*;
 use crate::fmu::access::{adjoint_derivative, directional_derivative};
-use crate::fmu::model::EventUpdate;
+use crate::fmu::model::{EventUpdate, Exchange};
 
 fn nx<M: FmuModel>() -> usize {
-    M::continuous_states().len()
+    M::capabilities().continuous_states().len()
+}
+
+fn nz<M: FmuModel>() -> usize {
+    M::capabilities().number_of_event_indicators()
 }
 
 /// fmi3UpdateDiscreteStates: one event iteration; every out-parameter written.
@@ -109,7 +113,7 @@ pub unsafe fn set_time<M: FmuModel>(c: Fmi3Instance, t: f64) -> Fmi3Status {
                 return Err(format!("time {t} is not finite"));
             }
             inst.run.time = t;
-            inst.run.model.set_time(t);
+            (M::capabilities().exchange()?.set_time)(&mut inst.run.model, t);
             Ok(Fmi3Status::Ok)
         })
     }
@@ -128,11 +132,14 @@ pub unsafe fn set_continuous_states<M: FmuModel>(c: Fmi3Instance, x: *const f64,
             }
             let x = input(x, n, "continuousStates")?;
             crate::fmu::access::check_states::<M>(x)?;
-            inst.run.model.set_continuous_states(x);
+            (M::capabilities().exchange()?.set_continuous_states)(&mut inst.run.model, x);
             Ok(Fmi3Status::Ok)
         })
     }
 }
+
+/// Which of the model's Model Exchange array functions a getter calls.
+type Selector<M> = fn(&Exchange<M>) -> fn(&M, &mut [f64]);
 
 /// One of the array getters of Model Exchange: checks the count, fills the array.
 ///
@@ -144,7 +151,7 @@ unsafe fn get_array<M: FmuModel>(
     out: *mut f64,
     n: usize,
     want: fn() -> usize,
-    fill: fn(&M, &mut [f64]),
+    fill: Selector<M>,
 ) -> Fmi3Status {
     // SAFETY: the handle is checked by with_instance; out by its count and output.
     unsafe {
@@ -153,7 +160,7 @@ unsafe fn get_array<M: FmuModel>(
                 return Err(format!("n = {n}, but {} has {}", M::info().identifier, want()));
             }
             let out = output(out, n, "the array")?;
-            fill(&inst.run.model, out);
+            fill(&M::capabilities().exchange()?)(&inst.run.model, out);
             if out.iter().all(|v| v.is_finite()) {
                 Ok(Fmi3Status::Ok)
             } else {
@@ -170,7 +177,7 @@ unsafe fn get_array<M: FmuModel>(
 /// See `with_instance`; `dx` holds `n` writable values.
 pub unsafe fn get_derivatives<M: FmuModel>(c: Fmi3Instance, dx: *mut f64, n: usize) -> Fmi3Status {
     // SAFETY: forwarded contract.
-    unsafe { get_array::<M>(c, Call::GetContinuousStateDerivatives, dx, n, nx::<M>, |m, o| m.get_derivatives(o)) }
+    unsafe { get_array::<M>(c, Call::GetContinuousStateDerivatives, dx, n, nx::<M>, |e| e.get_derivatives) }
 }
 
 /// fmi3GetEventIndicators.
@@ -179,11 +186,7 @@ pub unsafe fn get_derivatives<M: FmuModel>(c: Fmi3Instance, dx: *mut f64, n: usi
 /// See `with_instance`; `z` holds `n` writable values.
 pub unsafe fn get_event_indicators<M: FmuModel>(c: Fmi3Instance, z: *mut f64, n: usize) -> Fmi3Status {
     // SAFETY: forwarded contract.
-    unsafe {
-        get_array::<M>(c, Call::GetEventIndicators, z, n, M::number_of_event_indicators, |m, o| {
-            m.get_event_indicators(o)
-        })
-    }
+    unsafe { get_array::<M>(c, Call::GetEventIndicators, z, n, nz::<M>, |e| e.get_event_indicators) }
 }
 
 /// fmi3GetContinuousStates.
@@ -192,7 +195,7 @@ pub unsafe fn get_event_indicators<M: FmuModel>(c: Fmi3Instance, z: *mut f64, n:
 /// See `with_instance`; `x` holds `n` writable values.
 pub unsafe fn get_continuous_states<M: FmuModel>(c: Fmi3Instance, x: *mut f64, n: usize) -> Fmi3Status {
     // SAFETY: forwarded contract.
-    unsafe { get_array::<M>(c, Call::GetContinuousStates, x, n, nx::<M>, |m, o| m.get_continuous_states(o)) }
+    unsafe { get_array::<M>(c, Call::GetContinuousStates, x, n, nx::<M>, |e| e.get_continuous_states) }
 }
 
 /// fmi3GetNominalsOfContinuousStates.
@@ -201,7 +204,7 @@ pub unsafe fn get_continuous_states<M: FmuModel>(c: Fmi3Instance, x: *mut f64, n
 /// See `with_instance`; `x` holds `n` writable values.
 pub unsafe fn get_nominals<M: FmuModel>(c: Fmi3Instance, x: *mut f64, n: usize) -> Fmi3Status {
     // SAFETY: forwarded contract.
-    unsafe { get_array::<M>(c, Call::GetNominalsOfContinuousStates, x, n, nx::<M>, |m, o| m.get_nominals(o)) }
+    unsafe { get_array::<M>(c, Call::GetNominalsOfContinuousStates, x, n, nx::<M>, |e| e.get_nominals) }
 }
 
 /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
@@ -209,7 +212,11 @@ pub unsafe fn get_nominals<M: FmuModel>(c: Fmi3Instance, x: *mut f64, n: usize) 
 /// # Safety
 /// See `with_instance`; `n` writable.
 pub unsafe fn get_number_of<M: FmuModel>(c: Fmi3Instance, call: Call, n: *mut usize) -> Fmi3Status {
-    let count = if call == Call::GetNumberOfContinuousStates { nx::<M>() } else { M::number_of_event_indicators() };
+    let count = if call == Call::GetNumberOfContinuousStates {
+        nx::<M>()
+    } else {
+        M::capabilities().number_of_event_indicators()
+    };
     // SAFETY: the handle is checked by with_instance; n by put.
     unsafe {
         with_instance::<M>(c, call, |_| {
@@ -243,7 +250,7 @@ pub unsafe fn get_derivative<M: FmuModel>(
     // SAFETY: the handle is checked by with_instance; the arrays by their counts.
     unsafe {
         with_instance::<M>(c, call, |inst| {
-            if !M::provides_directional_derivative() {
+            if !M::capabilities().provides_directional_derivative() {
                 return Err(format!("{} provides no partial derivatives", M::info().identifier));
             }
             let (want_seed, want_out) = if adjoint { (n_unknowns, n_knowns) } else { (n_knowns, n_unknowns) };

@@ -5,7 +5,7 @@ use super::*;
 use crate::fmu::state_bytes::{free_live_blob, live_blob, new_live_blob, Snapshot};
 
 fn require_state_support<M: FmuModel>() -> Result<(), String> {
-    if M::info().can_get_and_set_state {
+    if M::capabilities().can_get_and_set_state() {
         Ok(())
     } else {
         Err(format!(

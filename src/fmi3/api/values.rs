@@ -59,7 +59,7 @@ pub unsafe fn get_float64<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, Call::GetFloat64, |inst| {
             let (vrs, out) = counted_output(vr, nvr, values, n_values)?;
-            let nz = M::number_of_event_indicators();
+            let nz = M::capabilities().number_of_event_indicators();
             // The indicators, computed once if any is asked for, on the stack (a get does not
             // allocate); a model with more than STACK indicators would take the heap.
             const STACK: usize = 16;
@@ -76,7 +76,7 @@ pub unsafe fn get_float64<M: FmuModel>(
                             heap.resize(nz, 0.0);
                             &mut heap[..]
                         };
-                        inst.run.model.get_event_indicators(z);
+                        (M::capabilities().exchange()?.get_event_indicators)(&inst.run.model, z);
                     }
                     z[(r - event_indicator_vr::<M>(0)) as usize]
                 } else {
@@ -192,7 +192,7 @@ fn settable_lookup<M: FmuModel>(r: Fmi3ValueReference) -> Result<&'static Variab
     if r == time_vr::<M>() {
         return Err(format!("value reference {r} is 'time', the independent variable: set it with fmi3SetTime"));
     }
-    if r > time_vr::<M>() && (r - time_vr::<M>()) as usize <= M::number_of_event_indicators() {
+    if r > time_vr::<M>() && (r - time_vr::<M>()) as usize <= M::capabilities().number_of_event_indicators() {
         return Err(format!("value reference {r} is an event indicator, which the FMU computes"));
     }
     lookup::<M>(r)
