@@ -6,6 +6,12 @@
 //! symbols for backtraces and valgrind.
 
 fn main() {
+    // FMU_KEEP_SYMBOLS=1 keeps them, for a profile that names functions (BENCHMARKS.md's
+    // callgrind breakdown): `FMU_KEEP_SYMBOLS=1 cargo run --release -p fmu-build -- build`.
+    println!("cargo:rerun-if-env-changed=FMU_KEEP_SYMBOLS");
+    if std::env::var_os("FMU_KEEP_SYMBOLS").is_some_and(|v| v != "0") {
+        return;
+    }
     // The linker's own flag (ld, rust-lld, zig's lld): it drops .symtab and the debug sections.
     // (Not the driver's -s: through gcc with -fuse-ld=lld, rustc's default linker, it leaves
     // .symtab in place.)

@@ -10,9 +10,11 @@ use libloading::Library;
 use vtol_fmi::arm::MotorArm;
 use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION};
 
+use super::inputs::Trajectory;
 use super::ns_per;
 use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
 use crate::master::fmi2::Archive;
+use crate::run::Archives;
 
 type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, c_int) -> Fmi2Status;
 
@@ -30,8 +32,35 @@ pub struct HostCost {
     pub loop_outputs: f64,
     /// Set the inputs, fmi2DoStep, get every output (what an SSP master records).
     pub every_output: f64,
-    /// The same arithmetic called directly in Rust (the floor).
+    /// The same arithmetic called directly in Rust.
     pub direct: f64,
+    /// The floor FMU (fmu-build/bench/floor_fmu.c) with the same inputs and loop outputs,
+    /// set, stepped and read the same way; Err: why it was not measured (no C compiler).
+    pub floor: Result<f64, String>,
+    /// How many inputs and loop outputs.
+    pub shape: (usize, usize),
+}
+
+/// The floor FMU's source, compiled by the bench (`cc -O2`) for each shape it measures.
+const FLOOR_SOURCE: &str = include_str!("../../bench/floor_fmu.c");
+
+/// Compiles the floor FMU with `nin` inputs and `nout` outputs into `dir`.
+fn build_floor(dir: &Path, nin: usize, nout: usize) -> Result<std::path::PathBuf, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let src = dir.join("floor_fmu.c");
+    std::fs::write(&src, FLOOR_SOURCE).map_err(|e| format!("{}: {e}", src.display()))?;
+    let so = dir.join(format!("floor_{nin}_{nout}.so"));
+    let out = std::process::Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".into()))
+        .args(["-O2", "-shared", "-fPIC", &format!("-DNIN={nin}"), &format!("-DNOUT={nout}"), "-o"])
+        .arg(&so)
+        .arg(&src)
+        .arg("-lm")
+        .output()
+        .map_err(|e| format!("no C compiler (cc: {e})"))?;
+    if !out.status.success() {
+        return Err(format!("cc failed: {}", String::from_utf8_lossy(&out.stderr).trim()));
+    }
+    Ok(so)
 }
 
 struct Host {
@@ -45,9 +74,14 @@ struct Host {
 
 impl Host {
     fn open(archive: &Archive, dir: &Path, id: &str) -> Result<Host, String> {
-        let so = dir.join(format!("binaries/linux64/{id}.so"));
-        // SAFETY: our own FMU binary; loading it runs no initialiser with side effects.
-        let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
+        Host::load(&dir.join(format!("binaries/linux64/{id}.so")), archive.guid(), id)
+    }
+
+    /// An initialised Co-Simulation instance of the FMI 2.0 binary `so`.
+    fn load(so: &Path, guid: &str, id: &str) -> Result<Host, String> {
+        // SAFETY: our own FMU binary (or the floor FMU the bench compiled); loading it runs
+        // no initialiser with side effects.
+        let lib = unsafe { Library::new(so) }.map_err(|e| format!("{}: {e}", so.display()))?;
         let sym = |name: &[u8]| symbol(&lib, name, id);
         // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
         let (instantiate, setup, enter, exit, set, get, step, free) = unsafe {
@@ -76,7 +110,7 @@ impl Host {
             component_environment: std::ptr::null_mut(),
         }));
         let name = CString::new(format!("bench-{id}")).map_err(|e| e.to_string())?;
-        let guid = CString::new(archive.guid()).map_err(|e| e.to_string())?;
+        let guid = CString::new(guid).map_err(|e| e.to_string())?;
         // SAFETY: valid C strings and callbacks that outlive the instance (leaked above).
         let c =
             unsafe { instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), callbacks, 0, 0) };
@@ -93,14 +127,24 @@ impl Host {
         Ok(Host { _lib: lib, c, set, get, step, free })
     }
 
-    /// ns per set, step, get cycle (median of 5 runs of `n`).
-    fn cycle(&self, inputs: &[Vr], outputs: &[Vr], n: u64, t0: f64, h: f64) -> Result<(f64, f64), String> {
-        let vals = vec![0.01; inputs.len()];
+    /// ns per set, step, get cycle (median of 5 runs of `n`), step k setting row k of `feed`.
+    fn cycle(
+        &self,
+        inputs: &[Vr],
+        feed: &Trajectory,
+        outputs: &[Vr],
+        n: u64,
+        t0: f64,
+        h: f64,
+    ) -> Result<(f64, f64), String> {
         let mut out = vec![0.0; outputs.len()];
         let mut t = t0;
         let mut failed = false;
+        let mut k = 0;
         let ns = ns_per(n, 5, || {
             for _ in 0..n {
+                let vals = feed.row(k);
+                k += 1;
                 // SAFETY: a live instance; the arrays hold as many elements as passed.
                 let ok = unsafe {
                     (self.set)(self.c, inputs.as_ptr(), inputs.len(), vals.as_ptr() as *mut f64) == Fmi2Status::Ok
@@ -128,47 +172,53 @@ impl Drop for Host {
 fn measure(
     archive: &Archive,
     id: &'static str,
-    inputs: &[&str],
+    feed: &Trajectory,
     loop_outputs: &[&str],
     n: u64,
     direct: f64,
+    floor_dir: &Path,
 ) -> Result<HostCost, String> {
     let host = Host::open(archive, archive.dir(), id)?;
     let vrs = |names: &[&str]| -> Result<Vec<Vr>, String> {
         names.iter().map(|v| archive.vr(v).ok_or(format!("{id}: no {v}"))).collect()
     };
-    let (ins, outs): (Vec<Vr>, Vec<Vr>) = (vrs(inputs)?, vrs(loop_outputs)?);
+    let (ins, outs): (Vec<Vr>, Vec<Vr>) = (vrs(feed.names)?, vrs(loop_outputs)?);
     let every: Vec<Vr> = archive.outputs();
-    let (loop_ns, t) = host.cycle(&ins, &outs, n, 0.0, 0.002)?;
-    let (every_ns, _) = host.cycle(&ins, &every, n, t, 0.002)?;
-    Ok(HostCost { name: id, loop_outputs: loop_ns, every_output: every_ns, direct })
+    let (loop_ns, t) = host.cycle(&ins, feed, &outs, n, 0.0, 0.002)?;
+    let (every_ns, _) = host.cycle(&ins, feed, &every, n, t, 0.002)?;
+    // The floor with the same shape: inputs at 0.., the loop outputs after them.
+    let (nin, nout) = (ins.len(), outs.len());
+    let floor = build_floor(floor_dir, nin, nout).and_then(|so| {
+        let floor = Host::load(&so, "floor", id)?;
+        let fin: Vec<Vr> = (0..nin as Vr).collect();
+        let fout: Vec<Vr> = (nin as Vr..(nin + nout) as Vr).collect();
+        floor.cycle(&fin, feed, &fout, n, 0.0, 0.002).map(|(ns, _)| ns)
+    });
+    Ok(HostCost { name: id, loop_outputs: loop_ns, every_output: every_ns, direct, floor, shape: (nin, nout) })
 }
 
-/// The plant and the controller, from a C host's side (the FMI 2.0 archives the bench opened).
-pub fn costs(archives: &crate::run::Archives, n: u64) -> Result<Vec<HostCost>, String> {
+/// The plant and the controller, from a C host's side (the FMI 2.0 archives the bench opened),
+/// fed the loop's own inputs, beside the floor FMU of the same shape.
+pub fn costs(
+    archives: &Archives,
+    n: u64,
+    plant_in: &Trajectory,
+    controller_in: &Trajectory,
+) -> Result<Vec<HostCost>, String> {
     fn fmi2<'a>(id: &str, m: &'a crate::master::Archive) -> Result<&'a Archive, String> {
         m.as_fmi2().ok_or_else(|| format!("the C host measures the FMI 2.0 {id}"))
     }
     let (plant, controller) =
         (fmi2("AeroPendulum", archives.plant())?, fmi2("LqRviController", archives.controller())?);
-    let plant_direct = super::steps::plant_direct(n, MotorArm::TABLE1, 0.01)?;
-    let controller_direct = super::steps::controller_direct(n, 0.01)?;
-    Ok(vec![
-        measure(
-            plant,
-            "AeroPendulum",
-            &["u", "u_dist", "tau_d"],
-            &["theta", "thetadot", "thetaddot"],
-            n,
-            plant_direct,
-        )?,
-        measure(
-            controller,
-            "LqRviController",
-            &["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"],
-            &["u"],
-            n,
-            controller_direct,
-        )?,
-    ])
+    let plant_direct = super::steps::plant_direct(n, MotorArm::TABLE1, plant_in)?;
+    let controller_direct = super::steps::controller_direct(n, controller_in)?;
+    let floor_dir = std::env::temp_dir().join(format!("fmu-build-floor-{}", std::process::id()));
+    let costs = (|| {
+        Ok(vec![
+            measure(plant, "AeroPendulum", plant_in, &["theta", "thetadot", "thetaddot"], n, plant_direct, &floor_dir)?,
+            measure(controller, "LqRviController", controller_in, &["u"], n, controller_direct, &floor_dir)?,
+        ])
+    })();
+    let _ = std::fs::remove_dir_all(&floor_dir);
+    costs
 }

@@ -4,6 +4,7 @@
 //! ratio compares figures measured in this same run.
 
 mod c_host;
+mod inputs;
 mod live_view;
 mod python;
 mod rig;
@@ -87,8 +88,10 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
 
     // Each FMU unzipped and read once, for every measurement below.
     let archives = crate::run::Archives::open(opts)?;
+    eprintln!("bench: the loop's inputs (A-F, LQ-RVI)");
+    let (plant_in, controller_in) = inputs::loop_inputs(&archives, opts)?;
     eprintln!("bench: per-step cost");
-    let costs = steps::step_costs(&archives, steps)?;
+    let costs = steps::step_costs(&archives, steps, &plant_in, &controller_in)?;
     let _ = writeln!(md, "## Cost of one co-simulation step\n");
     let _ = writeln!(
         md,
@@ -97,7 +100,9 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
     );
     let _ = writeln!(
         md,
-        "dlopen), against the same arithmetic called directly in Rust (the floor); {steps} steps of 2 ms.\n"
+        "dlopen), against the same arithmetic called directly in Rust; {steps} steps of 2 ms, each fed the next row of\n\
+         the inputs the A-F loop gave that FMU ({} rows: every scenario once with LQ-RVI).\n",
+        plant_in.rows()
     );
     let _ = writeln!(md, "| FMU | C ABI ns/step | direct ns/step | ratio | target |\n|---|---|---|---|---|");
     for c in &costs {
@@ -112,30 +117,39 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
         );
     }
     eprintln!("bench: per-step cost from a C host");
-    let host = c_host::costs(&archives, steps)?;
+    let host = c_host::costs(&archives, steps, &plant_in, &controller_in)?;
     let _ = writeln!(md, "\n### From a C host\n");
     let _ = writeln!(
         md,
         "The packaged binary opened with dlopen and its functions called through plain function pointers, as a C\n\
          master does: set the inputs, fmi2DoStep, then get the loop's outputs (the runner's Gauss-Seidel order) or\n\
-         every output (a Jacobi master recording every connector). Direct: the model's step called in Rust.\n"
+         every output (a Jacobi master recording every connector), fed the loop's inputs as above. Direct: the\n\
+         model's step called in Rust on the same inputs. Floor: `fmu-build/bench/floor_fmu.c`, an FMU in C with the\n\
+         same number of inputs and loop outputs that does only what every honest boundary does (handle and state\n\
+         check, value-reference bounds, finite check on set, copies in and out), compiled here with `cc -O2` and\n\
+         called by the same host in the same way. Target: loop <= floor + 1.2 x direct.\n"
     );
     let _ = writeln!(
         md,
-        "| FMU | loop outputs ns/step | every output ns/step | direct ns/step | ratio (loop / direct) | target |\n\
-         |---|---|---|---|---|---|"
+        "| FMU (inputs, loop outputs) | loop outputs ns/step | every output ns/step | direct ns/step | floor ns/step | \
+         floor + 1.2 x direct | target |\n|---|---|---|---|---|---|---|"
     );
     for c in &host {
-        let limit = if c.name == "AeroPendulum" { 60.0 } else { 120.0 };
+        let (floor, limit, target) = match &c.floor {
+            Ok(f) => {
+                let limit = f + 1.2 * c.direct;
+                (
+                    format!("{f:.0}"),
+                    format!("{limit:.0}"),
+                    verdict(c.loop_outputs <= limit, "loop <= floor + 1.2 x direct"),
+                )
+            }
+            Err(e) => (format!("not measured: {e}"), "-".into(), "-".into()),
+        };
         let _ = writeln!(
             md,
-            "| {} | {:.0} | {:.0} | {:.0} | {:.1} | {} |",
-            c.name,
-            c.loop_outputs,
-            c.every_output,
-            c.direct,
-            c.loop_outputs / c.direct.max(1e-9),
-            verdict(c.loop_outputs <= limit, &format!("<= {limit:.0} ns"))
+            "| {} ({}, {}) | {:.0} | {:.0} | {:.0} | {floor} | {limit} | {target} |",
+            c.name, c.shape.0, c.shape.1, c.loop_outputs, c.every_output, c.direct
         );
     }
     let _ = writeln!(

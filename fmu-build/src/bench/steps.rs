@@ -9,6 +9,7 @@ use vtol_fmi::plant::params::PlantParams;
 use vtol_fmi::plant::AeroPendulum;
 use vtol_fmi::scenario::{Scenario, ScenarioId, ScenarioSignals};
 
+use super::inputs::Trajectory;
 use super::ns_per;
 use crate::master::Instance;
 use crate::run::presets::Controller;
@@ -25,92 +26,119 @@ pub struct StepCost {
 }
 
 /// ns per set-inputs, fmi2DoStep, get-outputs cycle of `inst` (median of 5 runs of `n`): the
-/// order FMI 2.0 section 4.2.4 allows after initialisation, which both masters use.
-pub fn c_abi_step(inst: &Instance, inputs: &[u32], outputs: &[u32], n: u64, t0: f64, h: f64) -> Result<f64, String> {
+/// order FMI 2.0 section 4.2.4 allows after initialisation, which both masters use. Step k
+/// sets row k of `rows` (`inputs.len()` values a row, cycled).
+pub fn c_abi_step(
+    inst: &Instance,
+    inputs: &[u32],
+    rows: &[f64],
+    outputs: &[u32],
+    n: u64,
+    t0: f64,
+    h: f64,
+) -> Result<f64, String> {
     let mut out = vec![0.0; outputs.len()];
-    let vals = vec![0.5; inputs.len()];
+    let width = inputs.len();
+    let count = rows.len().checked_div(width).unwrap_or(1);
+    if count == 0 {
+        return Err("no input rows to feed".into());
+    }
     let mut t = t0;
+    let mut k = 0;
     let mut err = Ok(());
     let ns = ns_per(n, 5, || {
         for _ in 0..n {
+            let row = &rows[(k % count) * width..(k % count) * width + width];
             if let Err(e) =
-                inst.set(inputs, &vals).and_then(|_| inst.step(t, h)).and_then(|_| inst.get(outputs, &mut out))
+                inst.set(inputs, row).and_then(|_| inst.step(t, h)).and_then(|_| inst.get(outputs, &mut out))
             {
                 err = Err(e);
                 return;
             }
             t += h;
+            k += 1;
         }
     });
     err.map(|_| ns)
 }
 
-/// ns per step of the plant model called directly (`arm`, every input at `x`): the floor.
-pub fn plant_direct(n: u64, arm: MotorArm, x: f64) -> Result<f64, String> {
+/// ns per step of the plant model called directly (`arm`), fed the loop's rows (u, u_dist,
+/// tau_d): the arithmetic a step must do.
+pub fn plant_direct(n: u64, arm: MotorArm, feed: &Trajectory) -> Result<f64, String> {
     let mut p = AeroPendulum::new(PlantParams { arm, ..Default::default() });
     p.initialize()?;
     let mut acc = 0.0;
+    let mut k = 0;
     let ns = ns_per(n, 5, || {
         for _ in 0..n {
-            p.inputs = vtol_fmi::plant::PlantInputs { u: x, u_dist: x, tau_d: x };
+            let r = feed.row(k);
+            p.inputs = vtol_fmi::plant::PlantInputs { u: r[0], u_dist: r[1], tau_d: r[2] };
             let _ = p.step(0.002);
             acc += p.theta() + p.thetadot() + p.thetaddot();
+            k += 1;
         }
     });
     std::hint::black_box(acc);
     Ok(ns)
 }
 
-/// ns per tick of the default controller called directly (every loop input at `x`).
-pub fn controller_direct(n: u64, x: f64) -> Result<f64, String> {
+/// ns per tick of the default controller called directly, fed the loop's rows (theta_ref,
+/// theta, thetadot, thetaddot, e_noise).
+pub fn controller_direct(n: u64, feed: &Trajectory) -> Result<f64, String> {
     let mut c = LqRviController::default();
     c.initialize(0.0)?;
-    let (mut t, mut acc) = (0.0, 0.0);
+    let (mut t, mut acc, mut k) = (0.0, 0.0, 0);
     let ns = ns_per(n, 5, || {
         for _ in 0..n {
+            let r = feed.row(k);
             c.set_inputs(ControllerInputs {
-                theta_ref: x,
-                theta: x,
-                thetadot: x,
-                thetaddot: x,
-                e_noise: x,
+                theta_ref: r[0],
+                theta: r[1],
+                thetadot: r[2],
+                thetaddot: r[3],
+                e_noise: r[4],
                 ..Default::default()
             });
             c.step(t, 0.002);
             acc += c.output().u;
             t += 0.002;
+            k += 1;
         }
     });
     std::hint::black_box(acc);
     Ok(ns)
 }
 
-/// The per-step cost of each FMU against its direct floor.
-pub fn step_costs(archives: &Archives, n: u64) -> Result<Vec<StepCost>, String> {
+/// The per-step cost of each FMU against its direct floor, both fed the loop's inputs.
+pub fn step_costs(
+    archives: &Archives,
+    n: u64,
+    plant_in: &Trajectory,
+    controller_in: &Trajectory,
+) -> Result<Vec<StepCost>, String> {
     let mut rows = Vec::new();
     // Plant: u in, theta/thetadot/thetaddot out.
     let i = archives.plant().instantiate("bench")?;
     i.initialize(0.0, None, &[("Kt", 0.20706)])?;
-    let ins = [i.vr("u")?];
+    let ins: Vec<u32> = plant_in.names.iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let outs = [i.vr("theta")?, i.vr("thetadot")?, i.vr("thetaddot")?];
-    let c_abi = c_abi_step(&i, &ins, &outs, n, 0.0, 0.002)?;
-    let direct = plant_direct(n, MotorArm::CALIBRATED, 0.5)?;
+    let c_abi = c_abi_step(&i, &ins, &plant_in.values, &outs, n, 0.0, 0.002)?;
+    let direct = plant_direct(n, MotorArm::CALIBRATED, plant_in)?;
     rows.push(StepCost { name: "AeroPendulum", c_abi, direct });
     // Controller: five inputs in, u out.
     let i = archives.controller().instantiate("bench")?;
     i.initialize(0.0, None, &[])?;
-    let ins: Vec<u32> =
-        ["theta_ref", "theta", "thetadot", "thetaddot", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
+    let ins: Vec<u32> = controller_in.names.iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let outs = [i.vr("u")?];
-    let c_abi = c_abi_step(&i, &ins, &outs, n, 0.0, 0.002)?;
-    let direct = controller_direct(n, 0.5)?;
+    let c_abi = c_abi_step(&i, &ins, &controller_in.values, &outs, n, 0.0, 0.002)?;
+    let direct = controller_direct(n, controller_in)?;
     rows.push(StepCost { name: "LqRviController", c_abi, direct });
     // Signals: no input, four outputs.
     let i = archives.signals().instantiate("bench")?;
     i.initialize(0.0, None, &[])?;
     let outs: Vec<u32> =
         ["theta_ref", "u_dist", "tau_d", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
-    let c_abi = c_abi_step(&i, &[], &outs, n, 0.0, 0.002)?;
+    let c_abi = c_abi_step(&i, &[], &[], &outs, n, 0.0, 0.002)?;
     let mut s = ScenarioSignals::default();
     s.scenario = Scenario::new(ScenarioId::D);
     s.initialize(0.0)?;
