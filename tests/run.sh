@@ -17,7 +17,10 @@ watch_stuck() {
   local seen=" " pid age t
   # (sleep without the output pipe: a sleep left behind must not hold the CI log open)
   while sleep 20 </dev/null >/dev/null 2>&1; do
-    for pid in $(pgrep -f 'target/release/(deps/|fmu-build|rig-)|pytest|cargo-fuzz' || true); do
+    # (Not pytest itself, which runs for minutes by design: pytest-timeout dumps the stacks of
+    # a test stuck past --timeout; nor the timeout and tee wrappers of a step.)
+    for pid in $(pgrep -f 'target/release/(deps/|fmu-build|rig-)|cargo-fuzz' || true); do
+      case "$(cat "/proc/$pid/comm" 2>/dev/null)" in timeout | tee) continue ;; esac
       age=$(ps -o etimes= -p "$pid" 2>/dev/null | tr -d ' ')
       [ "${age:-0}" -gt 240 ] && [[ $seen != *" $pid "* ]] || continue
       seen+="$pid "
@@ -151,7 +154,8 @@ export MDBOOK="$ROOT/target/tools/bin/mdbook"
 step "Python tests (fmpy, fmutool, xmllint, cross-master, rig swap, the book)"
 cd tests/python
 set +e
-timeout -k 30 1800 "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider --timeout=300 2>&1 | tee "$ROOT/target/pytest.log"
+timeout -k 30 1800 "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider --timeout=300 --durations=15 2>&1 |
+  tee "$ROOT/target/pytest.log"
 rc=${PIPESTATUS[0]}
 set -e
 [ "$rc" = 0 ] || { echo "pytest failed (exit $rc)"; exit 1; }
