@@ -11,10 +11,12 @@ tmp=$(mktemp -d)
 trap 'pkill -f "rig-emulator --duration" 2>/dev/null || true; rm -rf "$tmp"' EXIT
 rows=()
 # Each row carries the wall time since the previous one, so the table shows where the suite's
-# minutes go.
+# minutes go ("(above)": measured within the row above, as the cycles are in the misuse suite).
 last=$SECONDS
 row() {
-  rows+=("$(printf '| %-44s | %-8s | %5s s | %s |' "$1" "$2" "$((SECONDS - last))" "$3")")
+  local took="$((SECONDS - last)) s"
+  [ -z "${4:-}" ] || took=$4
+  rows+=("$(printf '| %-44s | %-8s | %7s | %s |' "$1" "$2" "$took" "$3")")
   last=$SECONDS
 }
 
@@ -26,7 +28,7 @@ else
 fi
 while read -r line; do
   name=${line%%:*}
-  row "10000 cycles: $name" pass "${line#*: 10000 cycles, }"
+  row "10000 cycles: $name" pass "${line#*: 10000 cycles, }" "(above)"
 done < <(grep -Eo '[A-Za-z]+: 10000 cycles.*' "$tmp/hardening.log" || true)
 
 # 1b. The same over the FMI 3.0 binaries (dist/fmi3/): both interfaces' state tables, bad
@@ -38,7 +40,7 @@ else
 fi
 while read -r line; do
   name=${line%%:*}
-  row "10000 FMI 3.0 cycles: $name" pass "${line#*: 10000 FMI 3.0 cycles, }"
+  row "10000 FMI 3.0 cycles: $name" pass "${line#*: 10000 FMI 3.0 cycles, }" "(above)"
 done < <(grep -Eo '[A-Za-z]+: 10000 FMI 3.0 cycles.*' "$tmp/fmi3.log" || true)
 
 # 2. valgrind memcheck over full runs: the three simulation FMUs (scenario C, both
