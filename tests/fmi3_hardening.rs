@@ -9,13 +9,14 @@
 
 mod common;
 
-use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ffi::{c_char, c_void, CStr};
 use std::sync::Mutex;
 
-use common::dl3::{record, Fmu, Inst, InstCs, InstMe, Simple, Sink};
+use common::dl3::{record, Fmu, Inst, Simple, Sink};
 use common::fsm3::{expected, is_clock, St};
 use common::{fds, rss_kib};
 use vtol_fmi::fmi3::ffi::*;
+use vtol_fmi::fmi3::functions::*;
 use vtol_fmi::fmi3::Call;
 
 /// The cases count this process's descriptors and memory: one at a time.
@@ -60,32 +61,23 @@ fn invoke(i: &Inst, call: Call) -> Fmi3Status {
     let mut n = 0usize;
     let mut st: Fmi3FmuState = std::ptr::null_mut();
     type Arr<T> = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, T, usize) -> Fmi3Status;
-    type Arr4<T> = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, T) -> Fmi3Status;
-    type Count = unsafe extern "C" fn(Fmi3Instance, *mut usize) -> Fmi3Status;
-    type Vec3 = unsafe extern "C" fn(Fmi3Instance, *mut f64, usize) -> Fmi3Status;
     let nx = if i.me && f.name == "AeroPendulum" { 3 } else { 0 };
     let nz = if i.me && f.name == "AeroPendulum" { 2 } else { 0 };
     unsafe {
         let name = call.name();
         match call {
             C::FreeInstance => unreachable!(),
-            C::SetDebugLogging => f.f::<unsafe extern "C" fn(Fmi3Instance, u8, usize, *const Fmi3String) -> Fmi3Status>(
-                name,
-            )(c, 1, 0, std::ptr::null()),
+            C::SetDebugLogging => f.get(fmi3SetDebugLogging::SYMBOL)(c, 1, 0, std::ptr::null()),
             C::EnterInitializationMode => i.enter_init(),
-            C::GetFloat64 => f.f::<Arr<*mut f64>>(name)(c, &ro, n_ro, r.as_mut_ptr(), n_ro),
-            C::SetFloat64 => f.f::<Arr<*const f64>>(name)(c, &ri, n_ri, [0.1].as_ptr(), n_ri),
-            C::GetBoolean => f.f::<Arr<*mut u8>>(name)(c, std::ptr::null(), 0, b.as_mut_ptr(), 0),
-            C::GetClock => f.f::<Arr4<*mut u8>>(name)(c, std::ptr::null(), 0, b.as_mut_ptr()),
-            C::SetClock => f.f::<Arr4<*const u8>>(name)(c, std::ptr::null(), 0, b.as_ptr()),
+            C::GetFloat64 => f.get(fmi3GetFloat64::SYMBOL)(c, &ro, n_ro, r.as_mut_ptr(), n_ro),
+            C::SetFloat64 => f.get(fmi3SetFloat64::SYMBOL)(c, &ri, n_ri, [0.1].as_ptr(), n_ri),
+            C::GetBoolean => f.get(fmi3GetBoolean::SYMBOL)(c, std::ptr::null(), 0, b.as_mut_ptr(), 0),
+            C::GetClock => f.get(fmi3GetClock::SYMBOL)(c, std::ptr::null(), 0, b.as_mut_ptr()),
+            C::SetClock => f.get(fmi3SetClock::SYMBOL)(c, std::ptr::null(), 0, b.as_ptr()),
             C::GetBinary => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *mut usize, *mut Fmi3Binary, usize) -> Fmi3Status>(
-                    name,
-                )(c, std::ptr::null(), 0, std::ptr::null_mut(), std::ptr::null_mut(), 0),
+                .get(fmi3GetBinary::SYMBOL)(c, std::ptr::null(), 0, std::ptr::null_mut(), std::ptr::null_mut(), 0),
             C::SetBinary => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const usize, *const Fmi3Binary, usize) -> Fmi3Status>(
-                    name,
-                )(c, std::ptr::null(), 0, std::ptr::null(), std::ptr::null(), 0),
+                .get(fmi3SetBinary::SYMBOL)(c, std::ptr::null(), 0, std::ptr::null(), std::ptr::null(), 0),
             _ if name.starts_with("fmi3Get")
                 && !name.contains("FMUState")
                 && !is_clock(call)
@@ -107,17 +99,9 @@ fn invoke(i: &Inst, call: Call) -> Fmi3Status {
                 f.f::<Arr<*const c_void>>(name)(c, std::ptr::null(), 0, r.as_ptr() as *const c_void, 0)
             }
             C::GetNumberOfVariableDependencies => {
-                f.f::<unsafe extern "C" fn(Fmi3Instance, u32, *mut usize) -> Fmi3Status>(name)(c, 0, &mut n)
+                f.get(fmi3GetNumberOfVariableDependencies::SYMBOL)(c, 0, &mut n)
             }
-            C::GetVariableDependencies => f.f::<unsafe extern "C" fn(
-                Fmi3Instance,
-                u32,
-                *mut usize,
-                *mut u32,
-                *mut usize,
-                *mut c_int,
-                usize,
-            ) -> Fmi3Status>(name)(
+            C::GetVariableDependencies => f.get(fmi3GetVariableDependencies::SYMBOL)(
                 c,
                 0,
                 std::ptr::null_mut(),
@@ -127,49 +111,39 @@ fn invoke(i: &Inst, call: Call) -> Fmi3Status {
                 0,
             ),
             C::GetFMUState => {
-                let s = f.f::<unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status>(name)(c, &mut st);
+                let s = f.get(fmi3GetFMUState::SYMBOL)(c, &mut st);
                 if !st.is_null() {
-                    f.f::<unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status>("fmi3FreeFMUState")(
+                    f.get(fmi3FreeFMUState::SYMBOL)(
                         c, &mut st,
                     );
                 }
                 s
             }
             C::SetFMUState => {
-                f.f::<unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState) -> Fmi3Status>(name)(c, 0x1000 as *mut c_void)
+                f.get(fmi3SetFMUState::SYMBOL)(c, 0x1000 as *mut c_void)
             }
-            C::FreeFMUState => f.f::<unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status>(name)(c, &mut st),
+            C::FreeFMUState => f.get(fmi3FreeFMUState::SYMBOL)(c, &mut st),
             C::SerializedFMUStateSize => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut usize) -> Fmi3Status>(name)(
+                .get(fmi3SerializedFMUStateSize::SYMBOL)(
                     c,
                     0x1000 as *mut c_void,
                     &mut n,
                 ),
             C::SerializeFMUState => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, Fmi3FmuState, *mut u8, usize) -> Fmi3Status>(name)(
+                .get(fmi3SerializeFMUState::SYMBOL)(
                     c,
                     0x1000 as *mut c_void,
                     b.as_mut_ptr(),
                     0,
                 ),
             C::DeserializeFMUState => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, *const u8, usize, *mut Fmi3FmuState) -> Fmi3Status>(name)(
+                .get(fmi3DeserializeFMUState::SYMBOL)(
                     c,
                     b.as_ptr(),
                     4,
                     &mut st,
                 ),
-            C::GetDirectionalDerivative | C::GetAdjointDerivative => f.f::<unsafe extern "C" fn(
-                Fmi3Instance,
-                *const u32,
-                usize,
-                *const u32,
-                usize,
-                *const f64,
-                usize,
-                *mut f64,
-                usize,
-            ) -> Fmi3Status>(name)(
+            C::GetDirectionalDerivative | C::GetAdjointDerivative => f.get(pick!(name; fmi3GetDirectionalDerivative, fmi3GetAdjointDerivative))(
                 c,
                 std::ptr::null(),
                 0,
@@ -188,15 +162,7 @@ fn invoke(i: &Inst, call: Call) -> Fmi3Status {
                 .f::<unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const c_void, *const c_void) -> Fmi3Status>(
                     name,
                 )(c, std::ptr::null(), 0, null, null),
-            C::UpdateDiscreteStates => f.f::<unsafe extern "C" fn(
-                Fmi3Instance,
-                *mut u8,
-                *mut u8,
-                *mut u8,
-                *mut u8,
-                *mut u8,
-                *mut f64,
-            ) -> Fmi3Status>(name)(
+            C::UpdateDiscreteStates => f.get(fmi3UpdateDiscreteStates::SYMBOL)(
                 c,
                 &mut b[0],
                 &mut b[1],
@@ -206,32 +172,30 @@ fn invoke(i: &Inst, call: Call) -> Fmi3Status {
                 &mut r[0],
             ),
             C::CompletedIntegratorStep => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, u8, *mut u8, *mut u8) -> Fmi3Status>(name)(
+                .get(fmi3CompletedIntegratorStep::SYMBOL)(
                     c,
                     1,
                     &mut b[0],
                     &mut b[1],
                 ),
-            C::SetTime => f.f::<unsafe extern "C" fn(Fmi3Instance, f64) -> Fmi3Status>(name)(c, 0.0),
+            C::SetTime => f.get(fmi3SetTime::SYMBOL)(c, 0.0),
             C::SetContinuousStates => {
                 let mut x = [0.0; 3];
                 if nx > 0 {
-                    f.f::<Vec3>("fmi3GetContinuousStates")(c, x.as_mut_ptr(), nx);
+                    f.get(fmi3GetContinuousStates::SYMBOL)(c, x.as_mut_ptr(), nx);
                 }
-                f.f::<unsafe extern "C" fn(Fmi3Instance, *const f64, usize) -> Fmi3Status>(name)(c, x.as_ptr(), nx)
+                f.get(fmi3SetContinuousStates::SYMBOL)(c, x.as_ptr(), nx)
             }
             C::GetContinuousStateDerivatives | C::GetContinuousStates | C::GetNominalsOfContinuousStates => {
-                f.f::<Vec3>(name)(c, r.as_mut_ptr(), nx)
+                f.get(pick!(name; fmi3GetContinuousStateDerivatives, fmi3GetContinuousStates, fmi3GetNominalsOfContinuousStates))(c, r.as_mut_ptr(), nx)
             }
-            C::GetEventIndicators => f.f::<Vec3>(name)(c, r.as_mut_ptr(), nz),
-            C::GetNumberOfEventIndicators | C::GetNumberOfContinuousStates => f.f::<Count>(name)(c, &mut n),
+            C::GetEventIndicators => f.get(fmi3GetEventIndicators::SYMBOL)(c, r.as_mut_ptr(), nz),
+            C::GetNumberOfEventIndicators | C::GetNumberOfContinuousStates => f.get(pick!(name; fmi3GetNumberOfEventIndicators, fmi3GetNumberOfContinuousStates))(c, &mut n),
             C::GetOutputDerivatives => f
-                .f::<unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const i32, *mut f64, usize) -> Fmi3Status>(
-                    name,
-                )(c, std::ptr::null(), 0, std::ptr::null(), r.as_mut_ptr(), 0),
+                .get(fmi3GetOutputDerivatives::SYMBOL)(c, std::ptr::null(), 0, std::ptr::null(), r.as_mut_ptr(), 0),
             C::DoStep => i.do_step(0.0, 0.002),
             C::ActivateModelPartition => {
-                f.f::<unsafe extern "C" fn(Fmi3Instance, u32, f64) -> Fmi3Status>(name)(c, 0, 0.0)
+                f.get(fmi3ActivateModelPartition::SYMBOL)(c, 0, 0.0)
             }
             // The instance-only functions.
             _ => f.f::<Simple>(name)(c),
@@ -292,8 +256,8 @@ fn instantiation_refuses_wrong_tokens_names_interfaces_and_event_mode() {
         let fmu = Fmu::open(&name);
         let sink: Box<Sink> = Box::default();
         let env = &*sink as *const Sink as *mut c_void;
-        let cs = fmu.f::<InstCs>("fmi3InstantiateCoSimulation");
-        let me = fmu.f::<InstMe>("fmi3InstantiateModelExchange");
+        let cs = fmu.get(fmi3InstantiateCoSimulation::SYMBOL);
+        let me = fmu.get(fmi3InstantiateModelExchange::SYMBOL);
         let wrong = c"{00000000-0000-0000-0000-000000000000}";
         let none: *const u32 = std::ptr::null();
         unsafe {
@@ -307,26 +271,14 @@ fn instantiation_refuses_wrong_tokens_names_interfaces_and_event_mode() {
             // A null logger and a null resource path are allowed.
             let quiet = cs(c"x".as_ptr(), t, std::ptr::null(), 0, 0, 0, 0, none, 0, std::ptr::null_mut(), None, None);
             assert!(!quiet.is_null());
-            fmu.f::<unsafe extern "C" fn(Fmi3Instance)>("fmi3FreeInstance")(quiet);
-            fmu.f::<unsafe extern "C" fn(Fmi3Instance)>("fmi3FreeInstance")(std::ptr::null_mut());
+            fmu.get(fmi3FreeInstance::SYMBOL)(quiet);
+            fmu.get(fmi3FreeInstance::SYMBOL)(std::ptr::null_mut());
             let m = me(c"x".as_ptr(), t, r, 0, 1, env, Some(record));
             assert_eq!(m.is_null(), !fmu.me, "{name}: Model Exchange");
             if !m.is_null() {
-                fmu.f::<unsafe extern "C" fn(Fmi3Instance)>("fmi3FreeInstance")(m);
+                fmu.get(fmi3FreeInstance::SYMBOL)(m);
             }
-            type Se = unsafe extern "C" fn(
-                Fmi3String,
-                Fmi3String,
-                Fmi3String,
-                u8,
-                u8,
-                *mut c_void,
-                Fmi3LogMessageCallback,
-                Option<unsafe extern "C" fn()>,
-                Option<unsafe extern "C" fn()>,
-                Option<unsafe extern "C" fn()>,
-            ) -> Fmi3Instance;
-            let se = fmu.f::<Se>("fmi3InstantiateScheduledExecution");
+            let se = fmu.get(fmi3InstantiateScheduledExecution::SYMBOL);
             assert!(se(c"x".as_ptr(), t, r, 0, 1, env, Some(record), None, None, None).is_null());
         }
         let log: Vec<String> = sink.lock().unwrap().iter().map(|m| m.1.clone()).collect();
@@ -344,9 +296,7 @@ fn bad_arguments_are_refused_and_change_nothing() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let fmu = Fmu::open("AeroPendulum");
     let i = in_state(&fmu, St::S, false);
-    type Set = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const f64, usize) -> Fmi3Status;
-    type Get = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *mut f64, usize) -> Fmi3Status;
-    let (set, get) = (fmu.f::<Set>("fmi3SetFloat64"), fmu.f::<Get>("fmi3GetFloat64"));
+    let (set, get) = (fmu.get(fmi3SetFloat64::SYMBOL), fmu.get(fmi3GetFloat64::SYMBOL));
     let (u, kt, theta) = (fmu.vr("u"), fmu.vr("Kt"), fmu.vr("theta"));
     let time = fmu.vars.len() as u32;
     let mut out = [0.0; 2];
@@ -363,12 +313,10 @@ fn bad_arguments_are_refused_and_change_nothing() {
         assert_eq!(out, [1.0, 0.0], "u kept its last accepted value; time is the instance's");
         assert_eq!(i.do_step(0.0, 0.0), Fmi3Status::Error, "h = 0");
         assert_eq!(i.do_step(0.5, 0.002), Fmi3Status::Error, "not the current time");
-        type Step = unsafe extern "C" fn(Fmi3Instance, f64, f64, u8, *mut u8, *mut u8, *mut u8, *mut f64) -> Fmi3Status;
         let p = std::ptr::null_mut();
-        assert_eq!(fmu.f::<Step>("fmi3DoStep")(i.c, 0.0, 0.002, 1, p, p, p, std::ptr::null_mut()), Fmi3Status::Error);
+        assert_eq!(fmu.get(fmi3DoStep::SYMBOL)(i.c, 0.0, 0.002, 1, p, p, p, std::ptr::null_mut()), Fmi3Status::Error);
         assert_eq!(i.do_step(0.0, 0.002), Fmi3Status::Ok, "the instance is fine after the refusals");
-        type Bool = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const u8, usize) -> Fmi3Status;
-        assert_eq!(fmu.f::<Bool>("fmi3SetBoolean")(i.c, [u].as_ptr(), 1, [1u8].as_ptr(), 1), Fmi3Status::Error);
+        assert_eq!(fmu.get(fmi3SetBoolean::SYMBOL)(i.c, [u].as_ptr(), 1, [1u8].as_ptr(), 1), Fmi3Status::Error);
     }
     let log = i.log();
     for want in ["not finite", "nValues = 2", "unknown value reference 9999", "the independent variable", "not the end"]
@@ -376,7 +324,7 @@ fn bad_arguments_are_refused_and_change_nothing() {
         assert!(log.contains(want), "{want}: {log}");
     }
     // A handle that is not live is refused without being read.
-    assert_eq!(unsafe { fmu.f::<Simple>("fmi3Terminate")(0x1000 as *mut c_void) }, Fmi3Status::Error);
+    assert_eq!(unsafe { fmu.get(fmi3Terminate::SYMBOL)(0x1000 as *mut c_void) }, Fmi3Status::Error);
 }
 
 #[test]
@@ -393,11 +341,10 @@ fn ten_thousand_cycles_leak_neither_memory_nor_descriptors() {
                 assert_eq!(i.init(), Fmi3Status::Ok);
                 assert_eq!(i.do_step(0.0, 0.002), Fmi3Status::Ok);
                 if k % 10 == 0 {
-                    type S = unsafe extern "C" fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status;
                     let mut st: Fmi3FmuState = std::ptr::null_mut();
                     unsafe {
-                        assert_eq!(fmu.f::<S>("fmi3GetFMUState")(i.c, &mut st), Fmi3Status::Ok);
-                        assert_eq!(fmu.f::<S>("fmi3FreeFMUState")(i.c, &mut st), Fmi3Status::Ok);
+                        assert_eq!(fmu.get(fmi3GetFMUState::SYMBOL)(i.c, &mut st), Fmi3Status::Ok);
+                        assert_eq!(fmu.get(fmi3FreeFMUState::SYMBOL)(i.c, &mut st), Fmi3Status::Ok);
                     }
                 }
                 assert_eq!(i.simple("fmi3Terminate"), Fmi3Status::Ok);
@@ -428,10 +375,9 @@ fn strings_are_copied_and_stay_valid_until_the_next_call() {
         assert_eq!(i.set_string(port, &s), Fmi3Status::Ok);
     } // the caller's buffer is gone
     assert_eq!(i.enter_init(), Fmi3Status::Ok);
-    type G = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *mut *const c_char, usize) -> Fmi3Status;
     let mut out = [std::ptr::null::<c_char>()];
     unsafe {
-        assert_eq!(fmu.f::<G>("fmi3GetString")(i.c, &port, 1, out.as_mut_ptr(), 1), Fmi3Status::Ok);
+        assert_eq!(fmu.get(fmi3GetString::SYMBOL)(i.c, &port, 1, out.as_mut_ptr(), 1), Fmi3Status::Ok);
         assert_eq!(CStr::from_ptr(out[0]).to_str().unwrap(), "/dev/ttyFAKE0");
     }
 }

@@ -121,7 +121,7 @@ fn invoke(i: &Inst, call: Call) -> Fmi2Status {
             Call::GetRealOutputDerivatives => (a.get_output_derivatives)(c, null(), 0, null(), null()),
             Call::DoStep => (a.do_step)(c, 0.0, 0.002, 0),
             Call::CancelStep => (a.cancel_step)(c),
-            Call::GetStatus => (a.get_status)(c, status_kind::DO_STEP_STATUS, n.as_mut_ptr()),
+            Call::GetStatus => (a.get_status)(c, status_kind::DO_STEP_STATUS, &mut Fmi2Status::Ok),
             Call::GetRealStatus => (a.get_real_status)(c, status_kind::LAST_SUCCESSFUL_TIME, r.as_mut_ptr()),
             Call::GetIntegerStatus => (a.get_integer_status)(c, status_kind::DO_STEP_STATUS, n.as_mut_ptr()),
             Call::GetBooleanStatus => (a.get_boolean_status)(c, status_kind::TERMINATED, n.as_mut_ptr()),

@@ -8,39 +8,31 @@
 //! The FMU is driven through its C functions (dlopen), as any master would: fmi-rs's
 //! importer has no Model Exchange calls nor fmi2GetDirectionalDerivative.
 
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use fmi_rs::model_description::fmi2::{Causality, SimpleType, VariableType};
-use libloading::Library;
 use serde_json::json;
-use vtol_fmi::fmi2::api::Fmi2EventInfo;
-use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_MODEL_EXCHANGE};
+use vtol_fmi::fmi2::ffi::{
+    Fmi2CallbackFunctions, Fmi2Component, Fmi2EventInfo, Fmi2Status, Fmi2ValueReference as Vr, FMI2_MODEL_EXCHANGE,
+};
+use vtol_fmi::fmi2::functions::*;
 
-use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
+use crate::binary::{fmi2_logger, text, Binary};
 use crate::master::fmi2::Archive;
 
-type IntIo = unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const c_int) -> Fmi2Status;
-type Array = unsafe extern "C" fn(Fmi2Component, *mut f64, usize) -> Fmi2Status;
-type NewDiscrete = unsafe extern "C" fn(Fmi2Component, *mut Fmi2EventInfo) -> Fmi2Status;
-type Directional =
-    unsafe extern "C" fn(Fmi2Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Fmi2Status;
-
-/// Prints the FMU's errors on stderr. Stable Rust cannot define a C-variadic function: this
-/// one takes the fixed arguments the layer passes ("%s" and the message) and is cast to the
-/// variadic type; on x86-64 System V a variadic call passes them exactly as a fixed one.
+/// Prints the FMU's errors on stderr (see `binary::fmi2_logger` for its fixed arguments).
 unsafe extern "C" fn to_stderr(
     _: *mut c_void,
     _: *const c_char,
-    status: c_int,
+    status: c_uint,
     _: *const c_char,
     _: *const c_char,
     msg: *const c_char,
 ) {
-    if status >= 2 && !msg.is_null() {
-        // SAFETY: the layer passes a NUL-terminated message.
-        eprintln!("fmu: {}", unsafe { std::ffi::CStr::from_ptr(msg) }.to_string_lossy());
+    if status >= Fmi2Status::Discard as c_uint && !msg.is_null() {
+        eprintln!("fmu: {}", text(msg));
     }
 }
 
@@ -58,30 +50,32 @@ pub struct LinearizeOptions {
 }
 
 struct Me {
-    _lib: Library,
+    _binary: Binary,
     /// The callbacks outlive the instance (freed after it, in Drop order).
     _callbacks: Box<Fmi2CallbackFunctions>,
     c: Fmi2Component,
-    set_real: RealIo,
-    get_real: RealIo,
-    set_integer: IntIo,
-    set_x: unsafe extern "C" fn(Fmi2Component, *const f64, usize) -> Fmi2Status,
-    get_x: Array,
-    derivatives: Array,
-    directional: Directional,
-    setup: Setup,
-    enter_init: Simple,
-    exit_init: Simple,
-    enter_event: Simple,
-    enter_continuous: Simple,
-    new_discrete: NewDiscrete,
-    free: unsafe extern "C" fn(Fmi2Component),
+    set_real: fmi2SetReal::Type,
+    get_real: fmi2GetReal::Type,
+    set_integer: fmi2SetInteger::Type,
+    set_x: fmi2SetContinuousStates::Type,
+    get_x: fmi2GetContinuousStates::Type,
+    derivatives: fmi2GetDerivatives::Type,
+    directional: fmi2GetDirectionalDerivative::Type,
+    setup: fmi2SetupExperiment::Type,
+    enter_init: fmi2EnterInitializationMode::Type,
+    exit_init: fmi2ExitInitializationMode::Type,
+    enter_event: fmi2EnterEventMode::Type,
+    enter_continuous: fmi2EnterContinuousTimeMode::Type,
+    new_discrete: fmi2NewDiscreteStates::Type,
+    free: fmi2FreeInstance::Type,
 }
 
 impl Drop for Me {
     fn drop(&mut self) {
-        // SAFETY: the instance was made by this library and is freed once.
-        unsafe { (self.free)(self.c) };
+        if !self.c.is_null() {
+            // SAFETY: the instance was made by this library and is freed once.
+            unsafe { (self.free)(self.c) };
+        }
     }
 }
 
@@ -152,66 +146,49 @@ impl Me {
             return Err("the FMU's <ModelExchange> has providesDirectionalDerivative=\"false\"".into());
         }
         let id = me.modelIdentifier.clone();
-        let so = archive.dir().join(format!("binaries/linux64/{id}.so"));
-        // SAFETY: an FMU binary; loading it runs its initialisers, as any master's dlopen does.
-        let lib = unsafe { Library::new(&so) }.map_err(|e| format!("{}: {e}", so.display()))?;
-        let sym = |name: &[u8]| symbol(&lib, name, &id);
-        // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
-        let m = unsafe {
-            let instantiate = std::mem::transmute::<*const c_void, Instantiate>(sym(b"fmi2Instantiate")?);
-            let callbacks = Box::new(Fmi2CallbackFunctions {
-                logger: Some(std::mem::transmute::<
-                    unsafe extern "C" fn(
-                        *mut c_void,
-                        *const c_char,
-                        c_int,
-                        *const c_char,
-                        *const c_char,
-                        *const c_char,
-                    ),
-                    Logger,
-                >(to_stderr)),
+        let inside = format!("binaries/linux64/{id}.so");
+        let binary = Binary::load(&archive.dir().join(&inside), &inside, &id)?;
+        let instantiate = binary.get(fmi2Instantiate::SYMBOL)?;
+        let mut me = Me {
+            c: std::ptr::null_mut(),
+            set_real: binary.get(fmi2SetReal::SYMBOL)?,
+            get_real: binary.get(fmi2GetReal::SYMBOL)?,
+            set_integer: binary.get(fmi2SetInteger::SYMBOL)?,
+            set_x: binary.get(fmi2SetContinuousStates::SYMBOL)?,
+            get_x: binary.get(fmi2GetContinuousStates::SYMBOL)?,
+            derivatives: binary.get(fmi2GetDerivatives::SYMBOL)?,
+            directional: binary.get(fmi2GetDirectionalDerivative::SYMBOL)?,
+            setup: binary.get(fmi2SetupExperiment::SYMBOL)?,
+            enter_init: binary.get(fmi2EnterInitializationMode::SYMBOL)?,
+            exit_init: binary.get(fmi2ExitInitializationMode::SYMBOL)?,
+            enter_event: binary.get(fmi2EnterEventMode::SYMBOL)?,
+            enter_continuous: binary.get(fmi2EnterContinuousTimeMode::SYMBOL)?,
+            new_discrete: binary.get(fmi2NewDiscreteStates::SYMBOL)?,
+            free: binary.get(fmi2FreeInstance::SYMBOL)?,
+            _callbacks: Box::new(Fmi2CallbackFunctions {
+                logger: fmi2_logger(to_stderr),
                 allocate_memory: None,
                 free_memory: None,
                 step_finished: None,
                 component_environment: std::ptr::null_mut(),
-            });
-            let name = CString::new("linearize").map_err(|e| e.to_string())?;
-            let guid = CString::new(archive.guid()).map_err(|e| e.to_string())?;
-            let c = instantiate(name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), std::ptr::null(), &*callbacks, 0, 1);
-            if c.is_null() {
-                return Err(format!("{id}: fmi2Instantiate(fmi2ModelExchange) returned NULL"));
-            }
-            Me {
-                c,
-                set_real: std::mem::transmute::<*const c_void, RealIo>(sym(b"fmi2SetReal")?),
-                get_real: std::mem::transmute::<*const c_void, RealIo>(sym(b"fmi2GetReal")?),
-                set_integer: std::mem::transmute::<*const c_void, IntIo>(sym(b"fmi2SetInteger")?),
-                set_x: std::mem::transmute::<
-                    *const c_void,
-                    unsafe extern "C" fn(Fmi2Component, *const f64, usize) -> Fmi2Status,
-                >(sym(b"fmi2SetContinuousStates")?),
-                get_x: std::mem::transmute::<*const c_void, Array>(sym(b"fmi2GetContinuousStates")?),
-                derivatives: std::mem::transmute::<*const c_void, Array>(sym(b"fmi2GetDerivatives")?),
-                directional: std::mem::transmute::<*const c_void, Directional>(sym(b"fmi2GetDirectionalDerivative")?),
-                setup: std::mem::transmute::<*const c_void, Setup>(sym(b"fmi2SetupExperiment")?),
-                enter_init: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterInitializationMode")?),
-                exit_init: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2ExitInitializationMode")?),
-                enter_event: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterEventMode")?),
-                enter_continuous: std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterContinuousTimeMode")?),
-                new_discrete: std::mem::transmute::<*const c_void, NewDiscrete>(sym(b"fmi2NewDiscreteStates")?),
-                free: std::mem::transmute::<*const c_void, unsafe extern "C" fn(Fmi2Component)>(sym(
-                    b"fmi2FreeInstance",
-                )?),
-                _lib: lib,
-                _callbacks: callbacks,
-            }
+            }),
+            _binary: binary,
         };
-        Ok(m)
+        let name = CString::new("linearize").map_err(|e| e.to_string())?;
+        let guid = CString::new(archive.guid()).map_err(|e| e.to_string())?;
+        // SAFETY: the binary's fmi2Instantiate, with valid strings and callbacks that outlive
+        // the instance (both kept in Me, which frees it on drop).
+        me.c = unsafe {
+            instantiate(name.as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), std::ptr::null(), &*me._callbacks, 0, 1)
+        };
+        if me.c.is_null() {
+            return Err(format!("{id}: fmi2Instantiate(fmi2ModelExchange) returned NULL"));
+        }
+        Ok(me)
     }
 
     /// One of the functions of the instance alone.
-    fn call(&self, f: Simple, what: &str) -> Result<(), String> {
+    fn call(&self, f: fmi2EnterEventMode::Type, what: &str) -> Result<(), String> {
         // SAFETY: a live instance of this library; f is one of its fmi2 (fmi2Component) functions.
         ok(unsafe { f(self.c) }, what)
     }
@@ -222,7 +199,7 @@ impl Me {
             if integer {
                 (self.set_integer)(self.c, &vr, 1, &(x as c_int))
             } else {
-                (self.set_real)(self.c, &vr, 1, &x as *const f64 as *mut f64)
+                (self.set_real)(self.c, &vr, 1, &x)
             }
         };
         ok(s, "fmi2SetReal/Integer")

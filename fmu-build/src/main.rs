@@ -1,7 +1,7 @@
 //! `fmu-build`: builds and packages the project's FMUs.
 
 mod bench;
-mod c_api;
+mod binary;
 mod catalogue;
 mod closed_loop;
 mod icon;

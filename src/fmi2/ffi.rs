@@ -1,8 +1,8 @@
 //! C types of the FMI 2.0 API (fmi2TypesPlatform.h, fmi2FunctionTypes.h).
 //!
 //! Enumerations that the master passes in (fmi2Type, fmi2StatusKind) are received as plain
-//! `c_int` and converted with a range check, because an out-of-range value in a Rust enum
-//! is undefined behaviour.
+//! `c_uint` (the type a C compiler gives these enums) and converted with a range check,
+//! because an out-of-range value in a Rust enum is undefined behaviour.
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
@@ -48,33 +48,39 @@ pub enum Fmi2Status {
     Pending = 5,
 }
 
+/// fmi2Type, received as its integer (see the module documentation).
+pub type Fmi2Type = c_uint;
 /// fmi2ModelExchange as passed to fmi2Instantiate.
-pub const FMI2_MODEL_EXCHANGE: c_int = 0;
+pub const FMI2_MODEL_EXCHANGE: Fmi2Type = 0;
 /// fmi2CoSimulation as passed to fmi2Instantiate.
-pub const FMI2_CO_SIMULATION: c_int = 1;
+pub const FMI2_CO_SIMULATION: Fmi2Type = 1;
+
+/// fmi2StatusKind, received as its integer (see the module documentation).
+pub type Fmi2StatusKind = c_uint;
 
 /// fmi2StatusKind values (FMI 2.0 section 4.2.3).
 pub mod status_kind {
-    use std::ffi::c_int;
+    use super::Fmi2StatusKind;
     /// fmi2DoStepStatus.
-    pub const DO_STEP_STATUS: c_int = 0;
+    pub const DO_STEP_STATUS: Fmi2StatusKind = 0;
     /// fmi2PendingStatus.
-    pub const PENDING_STATUS: c_int = 1;
+    pub const PENDING_STATUS: Fmi2StatusKind = 1;
     /// fmi2LastSuccessfulTime.
-    pub const LAST_SUCCESSFUL_TIME: c_int = 2;
+    pub const LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
     /// fmi2Terminated.
-    pub const TERMINATED: c_int = 3;
+    pub const TERMINATED: Fmi2StatusKind = 3;
 }
 
-/// fmi2CallbackLogger: variadic, printf-style.
+/// fmi2CallbackLogger: variadic, printf-style. The status crosses as the C enum's integer
+/// (`c_uint`), so that a master's callback never holds an out-of-range Rust enum.
 pub type Fmi2CallbackLogger =
-    Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...)>;
+    Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_uint, Fmi2String, Fmi2String, ...)>;
 /// fmi2CallbackAllocateMemory.
 pub type Fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 /// fmi2CallbackFreeMemory.
 pub type Fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 /// fmi2StepFinished.
-pub type Fmi2StepFinished = Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, c_int)>;
+pub type Fmi2StepFinished = Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, c_uint)>;
 
 /// fmi2CallbackFunctions (FMI 2.0 section 2.1.5).
 #[repr(C)]
@@ -90,4 +96,22 @@ pub struct Fmi2CallbackFunctions {
     pub step_finished: Fmi2StepFinished,
     /// Passed back as the first argument of `logger`.
     pub component_environment: Fmi2ComponentEnvironment,
+}
+
+/// fmi2EventInfo (FMI 2.0 section 3.2.2), as the C header lays it out.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Fmi2EventInfo {
+    /// Another iteration is needed.
+    pub new_discrete_states_needed: Fmi2Boolean,
+    /// The model asks to stop.
+    pub terminate_simulation: Fmi2Boolean,
+    /// The nominals changed.
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    /// x was re-initialised.
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    /// Whether next_event_time holds a time event.
+    pub next_event_time_defined: Fmi2Boolean,
+    /// The next time event, absolute.
+    pub next_event_time: f64,
 }

@@ -1,7 +1,7 @@
 //! Messages to the master's logger (FMI 2.0 section 2.1.5), in the categories of
 //! `fmu::logging`.
 
-use std::ffi::{c_int, CString};
+use std::ffi::{c_uint, CString};
 
 use super::ffi::{Fmi2CallbackFunctions, Fmi2Status};
 use crate::fmu::logging::{to_cstring, Categories, Level};
@@ -55,7 +55,7 @@ impl Logger {
             logger(
                 self.callbacks.component_environment,
                 self.instance_name.as_ptr(),
-                status as c_int,
+                status as c_uint,
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 msg.as_ptr(),

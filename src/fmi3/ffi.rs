@@ -4,7 +4,7 @@
 //! passes in is read as a byte and compared with 0, never transmuted into a Rust `bool`,
 //! because any byte other than 0 and 1 in a `bool` is undefined behaviour.
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::{c_char, c_uint, c_void};
 
 /// Opaque instance handle (fmi3Instance).
 pub type Fmi3Instance = *mut c_void;
@@ -46,17 +46,31 @@ pub enum Fmi3Status {
     Fatal = 4,
 }
 
-/// fmi3LogMessageCallback (FMI 3.0 section 2.3.1): the FMU formats the message itself.
-pub type Fmi3LogMessageCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, c_int, Fmi3String, Fmi3String)>;
+/// fmi3LogMessageCallback (FMI 3.0 section 2.3.1): the FMU formats the message itself. The
+/// status crosses as the C enum's integer (`c_uint`), so that a master's callback never
+/// holds an out-of-range Rust enum.
+pub type Fmi3LogMessageCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, c_uint, Fmi3String, Fmi3String)>;
 /// fmi3IntermediateUpdateCallback; never called (providesIntermediateUpdate="false").
-pub type Fmi3IntermediateUpdateCallback = Option<unsafe extern "C" fn()>;
-/// fmi3ClockUpdateCallback, fmi3LockPreemptionCallback, fmi3UnlockPreemptionCallback:
-/// Scheduled Execution only, which these FMUs do not offer.
-pub type Fmi3OpaqueCallback = Option<unsafe extern "C" fn()>;
-/// fmi3DependencyKind, written by fmi3GetVariableDependencies.
-pub type Fmi3DependencyKind = c_int;
-/// fmi3IntervalQualifier, written by the clock interval getters.
-pub type Fmi3IntervalQualifier = c_int;
+pub type Fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        Fmi3InstanceEnvironment,
+        f64,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        *mut Fmi3Boolean,
+        *mut f64,
+    ),
+>;
+/// fmi3ClockUpdateCallback: Scheduled Execution only, which these FMUs do not offer.
+pub type Fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment)>;
+/// fmi3LockPreemptionCallback and fmi3UnlockPreemptionCallback: Scheduled Execution only.
+pub type Fmi3PreemptionCallback = Option<unsafe extern "C" fn()>;
+/// fmi3DependencyKind, written by fmi3GetVariableDependencies (never: refused).
+pub type Fmi3DependencyKind = c_uint;
+/// fmi3IntervalQualifier, written by the clock interval getters (never: refused).
+pub type Fmi3IntervalQualifier = c_uint;
 
 /// Unused pointer argument of a function these FMUs refuse.
 pub type Opaque = *const c_void;

@@ -1,7 +1,7 @@
 //! Messages to the master's fmi3LogMessageCallback (FMI 3.0 section 2.3.1), in the categories
 //! of `fmu::logging`. The FMU formats the message; the callback may be null.
 
-use std::ffi::c_int;
+use std::ffi::c_uint;
 
 use super::ffi::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status};
 use crate::fmu::logging::{to_cstring, Categories, Level};
@@ -56,6 +56,6 @@ impl Logger {
         let msg = to_cstring(&format!("{}: {msg}", self.instance_name));
         // SAFETY: the master's callback with its environment, given at instantiation; both
         // strings live until it returns. Not variadic: nothing in the message is a format.
-        unsafe { callback(self.environment, status as c_int, category.as_ptr(), msg.as_ptr()) };
+        unsafe { callback(self.environment, status as c_uint, category.as_ptr(), msg.as_ptr()) };
     }
 }

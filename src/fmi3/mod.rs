@@ -5,6 +5,7 @@
 pub mod api;
 pub mod export;
 pub mod ffi;
+pub mod functions;
 pub mod instance;
 pub mod lifecycle;
 pub mod logging;

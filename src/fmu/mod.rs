@@ -6,6 +6,7 @@
 pub mod access;
 pub mod boundary;
 pub mod c_args;
+pub mod c_functions;
 pub mod declaration;
 pub mod dependencies;
 pub mod docs;

@@ -5,12 +5,13 @@
 #![allow(clippy::undocumented_unsafe_blocks)]
 #![allow(dead_code)]
 
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_void, CString};
 use std::path::PathBuf;
 
 use fmi_rs::fmi2::builder::FMU2Builder;
 use libloading::Library;
 use vtol_fmi::fmi2::ffi::*;
+use vtol_fmi::fmi2::functions::*;
 
 use super::dist_fmu;
 use super::inproc::{callbacks, Sink};
@@ -18,48 +19,40 @@ use super::inproc::{callbacks, Sink};
 type C = Fmi2Component;
 type Vr = Fmi2ValueReference;
 
-/// The functions, typed.
+/// The functions, typed by the signature table (vtol_fmi::fmi2::functions).
 pub struct Api {
-    pub instantiate: unsafe extern "C" fn(
-        Fmi2String,
-        c_int,
-        Fmi2String,
-        Fmi2String,
-        *const Fmi2CallbackFunctions,
-        c_int,
-        c_int,
-    ) -> C,
-    pub free: unsafe extern "C" fn(C),
-    pub set_debug_logging: unsafe extern "C" fn(C, c_int, usize, *const Fmi2String) -> Fmi2Status,
-    pub setup: unsafe extern "C" fn(C, c_int, f64, f64, c_int, f64) -> Fmi2Status,
-    pub enter: unsafe extern "C" fn(C) -> Fmi2Status,
-    pub exit: unsafe extern "C" fn(C) -> Fmi2Status,
-    pub terminate: unsafe extern "C" fn(C) -> Fmi2Status,
-    pub reset: unsafe extern "C" fn(C) -> Fmi2Status,
-    pub get_real: unsafe extern "C" fn(C, *const Vr, usize, *mut f64) -> Fmi2Status,
-    pub get_integer: unsafe extern "C" fn(C, *const Vr, usize, *mut c_int) -> Fmi2Status,
-    pub get_boolean: unsafe extern "C" fn(C, *const Vr, usize, *mut c_int) -> Fmi2Status,
-    pub get_string: unsafe extern "C" fn(C, *const Vr, usize, *mut Fmi2String) -> Fmi2Status,
-    pub set_real: unsafe extern "C" fn(C, *const Vr, usize, *const f64) -> Fmi2Status,
-    pub set_integer: unsafe extern "C" fn(C, *const Vr, usize, *const c_int) -> Fmi2Status,
-    pub set_boolean: unsafe extern "C" fn(C, *const Vr, usize, *const c_int) -> Fmi2Status,
-    pub set_string: unsafe extern "C" fn(C, *const Vr, usize, *const Fmi2String) -> Fmi2Status,
-    pub get_state: unsafe extern "C" fn(C, *mut Fmi2FmuState) -> Fmi2Status,
-    pub set_state: unsafe extern "C" fn(C, Fmi2FmuState) -> Fmi2Status,
-    pub free_state: unsafe extern "C" fn(C, *mut Fmi2FmuState) -> Fmi2Status,
-    pub state_size: unsafe extern "C" fn(C, Fmi2FmuState, *mut usize) -> Fmi2Status,
-    pub serialize: unsafe extern "C" fn(C, Fmi2FmuState, *mut c_char, usize) -> Fmi2Status,
-    pub deserialize: unsafe extern "C" fn(C, *const c_char, usize, *mut Fmi2FmuState) -> Fmi2Status,
-    pub directional: unsafe extern "C" fn(C, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Fmi2Status,
-    pub set_input_derivatives: unsafe extern "C" fn(C, *const Vr, usize, *const c_int, *const f64) -> Fmi2Status,
-    pub get_output_derivatives: unsafe extern "C" fn(C, *const Vr, usize, *const c_int, *mut f64) -> Fmi2Status,
-    pub do_step: unsafe extern "C" fn(C, f64, f64, c_int) -> Fmi2Status,
-    pub cancel_step: unsafe extern "C" fn(C) -> Fmi2Status,
-    pub get_status: unsafe extern "C" fn(C, c_int, *mut c_int) -> Fmi2Status,
-    pub get_real_status: unsafe extern "C" fn(C, c_int, *mut f64) -> Fmi2Status,
-    pub get_integer_status: unsafe extern "C" fn(C, c_int, *mut c_int) -> Fmi2Status,
-    pub get_boolean_status: unsafe extern "C" fn(C, c_int, *mut c_int) -> Fmi2Status,
-    pub get_string_status: unsafe extern "C" fn(C, c_int, *mut Fmi2String) -> Fmi2Status,
+    pub instantiate: fmi2Instantiate::Type,
+    pub free: fmi2FreeInstance::Type,
+    pub set_debug_logging: fmi2SetDebugLogging::Type,
+    pub setup: fmi2SetupExperiment::Type,
+    pub enter: fmi2EnterInitializationMode::Type,
+    pub exit: fmi2ExitInitializationMode::Type,
+    pub terminate: fmi2Terminate::Type,
+    pub reset: fmi2Reset::Type,
+    pub get_real: fmi2GetReal::Type,
+    pub get_integer: fmi2GetInteger::Type,
+    pub get_boolean: fmi2GetBoolean::Type,
+    pub get_string: fmi2GetString::Type,
+    pub set_real: fmi2SetReal::Type,
+    pub set_integer: fmi2SetInteger::Type,
+    pub set_boolean: fmi2SetBoolean::Type,
+    pub set_string: fmi2SetString::Type,
+    pub get_state: fmi2GetFMUstate::Type,
+    pub set_state: fmi2SetFMUstate::Type,
+    pub free_state: fmi2FreeFMUstate::Type,
+    pub state_size: fmi2SerializedFMUstateSize::Type,
+    pub serialize: fmi2SerializeFMUstate::Type,
+    pub deserialize: fmi2DeSerializeFMUstate::Type,
+    pub directional: fmi2GetDirectionalDerivative::Type,
+    pub set_input_derivatives: fmi2SetRealInputDerivatives::Type,
+    pub get_output_derivatives: fmi2GetRealOutputDerivatives::Type,
+    pub do_step: fmi2DoStep::Type,
+    pub cancel_step: fmi2CancelStep::Type,
+    pub get_status: fmi2GetStatus::Type,
+    pub get_real_status: fmi2GetRealStatus::Type,
+    pub get_integer_status: fmi2GetIntegerStatus::Type,
+    pub get_boolean_status: fmi2GetBooleanStatus::Type,
+    pub get_string_status: fmi2GetStringStatus::Type,
 }
 
 /// An opened FMU: the unzipped archive, the library, its functions, names -> vrs.
@@ -75,9 +68,9 @@ pub struct Fmu {
 }
 
 macro_rules! sym {
-    ($lib:expr, $name:literal) => {
-        // SAFETY: the FMI 2.0 signatures of these symbols are the ones declared in Api.
-        *unsafe { $lib.get($name) }.expect(concat!("symbol ", stringify!($name)))
+    ($lib:expr, $name:ident) => {
+        // SAFETY: the symbol's type is its signature in the table, held to fmi2Functions.h.
+        *unsafe { $lib.get::<$name::Type>($name::SYMBOL.bytes()) }.expect(concat!("symbol ", stringify!($name)))
     };
 }
 
@@ -88,38 +81,38 @@ impl Fmu {
         // SAFETY: our own FMU binary; its initialisers have no side effects.
         let lib = unsafe { Library::new(&so) }.expect("dlopen");
         let api = Api {
-            instantiate: sym!(lib, b"fmi2Instantiate"),
-            free: sym!(lib, b"fmi2FreeInstance"),
-            set_debug_logging: sym!(lib, b"fmi2SetDebugLogging"),
-            setup: sym!(lib, b"fmi2SetupExperiment"),
-            enter: sym!(lib, b"fmi2EnterInitializationMode"),
-            exit: sym!(lib, b"fmi2ExitInitializationMode"),
-            terminate: sym!(lib, b"fmi2Terminate"),
-            reset: sym!(lib, b"fmi2Reset"),
-            get_real: sym!(lib, b"fmi2GetReal"),
-            get_integer: sym!(lib, b"fmi2GetInteger"),
-            get_boolean: sym!(lib, b"fmi2GetBoolean"),
-            get_string: sym!(lib, b"fmi2GetString"),
-            set_real: sym!(lib, b"fmi2SetReal"),
-            set_integer: sym!(lib, b"fmi2SetInteger"),
-            set_boolean: sym!(lib, b"fmi2SetBoolean"),
-            set_string: sym!(lib, b"fmi2SetString"),
-            get_state: sym!(lib, b"fmi2GetFMUstate"),
-            set_state: sym!(lib, b"fmi2SetFMUstate"),
-            free_state: sym!(lib, b"fmi2FreeFMUstate"),
-            state_size: sym!(lib, b"fmi2SerializedFMUstateSize"),
-            serialize: sym!(lib, b"fmi2SerializeFMUstate"),
-            deserialize: sym!(lib, b"fmi2DeSerializeFMUstate"),
-            directional: sym!(lib, b"fmi2GetDirectionalDerivative"),
-            set_input_derivatives: sym!(lib, b"fmi2SetRealInputDerivatives"),
-            get_output_derivatives: sym!(lib, b"fmi2GetRealOutputDerivatives"),
-            do_step: sym!(lib, b"fmi2DoStep"),
-            cancel_step: sym!(lib, b"fmi2CancelStep"),
-            get_status: sym!(lib, b"fmi2GetStatus"),
-            get_real_status: sym!(lib, b"fmi2GetRealStatus"),
-            get_integer_status: sym!(lib, b"fmi2GetIntegerStatus"),
-            get_boolean_status: sym!(lib, b"fmi2GetBooleanStatus"),
-            get_string_status: sym!(lib, b"fmi2GetStringStatus"),
+            instantiate: sym!(lib, fmi2Instantiate),
+            free: sym!(lib, fmi2FreeInstance),
+            set_debug_logging: sym!(lib, fmi2SetDebugLogging),
+            setup: sym!(lib, fmi2SetupExperiment),
+            enter: sym!(lib, fmi2EnterInitializationMode),
+            exit: sym!(lib, fmi2ExitInitializationMode),
+            terminate: sym!(lib, fmi2Terminate),
+            reset: sym!(lib, fmi2Reset),
+            get_real: sym!(lib, fmi2GetReal),
+            get_integer: sym!(lib, fmi2GetInteger),
+            get_boolean: sym!(lib, fmi2GetBoolean),
+            get_string: sym!(lib, fmi2GetString),
+            set_real: sym!(lib, fmi2SetReal),
+            set_integer: sym!(lib, fmi2SetInteger),
+            set_boolean: sym!(lib, fmi2SetBoolean),
+            set_string: sym!(lib, fmi2SetString),
+            get_state: sym!(lib, fmi2GetFMUstate),
+            set_state: sym!(lib, fmi2SetFMUstate),
+            free_state: sym!(lib, fmi2FreeFMUstate),
+            state_size: sym!(lib, fmi2SerializedFMUstateSize),
+            serialize: sym!(lib, fmi2SerializeFMUstate),
+            deserialize: sym!(lib, fmi2DeSerializeFMUstate),
+            directional: sym!(lib, fmi2GetDirectionalDerivative),
+            set_input_derivatives: sym!(lib, fmi2SetRealInputDerivatives),
+            get_output_derivatives: sym!(lib, fmi2GetRealOutputDerivatives),
+            do_step: sym!(lib, fmi2DoStep),
+            cancel_step: sym!(lib, fmi2CancelStep),
+            get_status: sym!(lib, fmi2GetStatus),
+            get_real_status: sym!(lib, fmi2GetRealStatus),
+            get_integer_status: sym!(lib, fmi2GetIntegerStatus),
+            get_boolean_status: sym!(lib, fmi2GetBooleanStatus),
+            get_string_status: sym!(lib, fmi2GetStringStatus),
         };
         let guid = CString::new(builder.model_description.guid.clone()).unwrap();
         let resources = CString::new(format!("file://{}/resources", builder.unzipdir.path().display())).unwrap();

@@ -5,20 +5,21 @@
 #![allow(clippy::undocumented_unsafe_blocks)]
 #![allow(dead_code)]
 
-use std::ffi::{c_int, c_void, CStr, CString};
+use std::ffi::{c_int, c_uint, c_void, CStr, CString};
 use std::io::Read;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
 use libloading::Library;
 use vtol_fmi::fmi3::ffi::*;
+use vtol_fmi::fmi3::functions::*;
 
 pub type Sink = Mutex<Vec<(c_int, String)>>;
 
-pub unsafe extern "C" fn record(env: *mut c_void, status: c_int, _category: Fmi3String, msg: Fmi3String) {
+pub unsafe extern "C" fn record(env: *mut c_void, status: c_uint, _category: Fmi3String, msg: Fmi3String) {
     let sink = unsafe { &*(env as *const Sink) };
     let m = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
-    sink.lock().unwrap().push((status, m));
+    sink.lock().unwrap().push((status as c_int, m));
 }
 
 /// An unzipped FMI 3.0 FMU with its binary loaded.
@@ -74,6 +75,13 @@ impl Fmu {
         self.vars.iter().find(|v| v.3.eq_ignore_ascii_case(causality) && v.2 == ty).map(|v| v.1)
     }
 
+    /// A function by its typed symbol (the signature table's type).
+    pub fn get<F: Copy>(&self, symbol: vtol_fmi::fmu::c_functions::Symbol<F>) -> F {
+        *unsafe { self.lib.get::<F>(symbol.bytes()) }.unwrap_or_else(|e| panic!("{}: {e}", symbol.name()))
+    }
+
+    /// A function by name with a type the caller chooses: only where a test calls a family
+    /// of functions (the typed getters, the clock functions) through one erased type.
     pub fn f<T: Copy>(&self, name: &str) -> T {
         let sym = CString::new(name).unwrap();
         *unsafe { self.lib.get::<T>(sym.as_bytes_with_nul()) }.unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -86,30 +94,18 @@ impl Drop for Fmu {
     }
 }
 
-pub type InstCs = unsafe extern "C" fn(
-    Fmi3String,
-    Fmi3String,
-    Fmi3String,
-    u8,
-    u8,
-    u8,
-    u8,
-    *const u32,
-    usize,
-    *mut c_void,
-    Fmi3LogMessageCallback,
-    Option<unsafe extern "C" fn()>,
-) -> Fmi3Instance;
-pub type InstMe = unsafe extern "C" fn(
-    Fmi3String,
-    Fmi3String,
-    Fmi3String,
-    u8,
-    u8,
-    *mut c_void,
-    Fmi3LogMessageCallback,
-) -> Fmi3Instance;
-pub type Simple = unsafe extern "C" fn(Fmi3Instance) -> Fmi3Status;
+/// The symbol of `name` among functions of one type (`pick!(name; fmi3A, fmi3B)`).
+#[macro_export]
+macro_rules! pick {
+    ($name:expr; $($f:ident),+) => {{
+        let name = $name;
+        $(if name == stringify!($f) { $f::SYMBOL } else)+ { panic!("{name} is none of the functions listed") }
+    }};
+}
+
+pub type InstCs = fmi3InstantiateCoSimulation::Type;
+pub type InstMe = fmi3InstantiateModelExchange::Type;
+pub type Simple = fmi3Terminate::Type;
 
 /// An instance with its log; freed on drop.
 pub struct Inst<'a> {

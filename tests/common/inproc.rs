@@ -4,7 +4,7 @@
 #![allow(clippy::undocumented_unsafe_blocks)]
 #![allow(dead_code)]
 
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_uint, c_void, CStr, CString};
 use std::sync::Mutex;
 
 use vtol_fmi::fmi2::api;
@@ -16,12 +16,12 @@ use vtol_fmi::fmu::FmuModel;
 pub type Sink = Mutex<Vec<(i32, String, String)>>;
 
 type SixArgLogger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char);
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_uint, *const c_char, *const c_char, *const c_char);
 
 unsafe extern "C" fn record(
     env: *mut c_void,
     _name: *const c_char,
-    status: c_int,
+    status: c_uint,
     category: *const c_char,
     format: *const c_char,
     msg: *const c_char,
@@ -31,7 +31,7 @@ unsafe extern "C" fn record(
     assert_eq!(fmt, "%s", "the message must never be the format string");
     let cat = unsafe { CStr::from_ptr(category) }.to_string_lossy().into_owned();
     let m = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
-    sink.lock().unwrap().push((status, cat, m));
+    sink.lock().unwrap().push((status as i32, cat, m));
 }
 
 /// Callbacks whose logger records into `sink`.
@@ -44,7 +44,7 @@ pub fn callbacks(sink: &Sink) -> Fmi2CallbackFunctions {
     let logger = unsafe {
         std::mem::transmute::<
             SixArgLogger,
-            unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...),
+            unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_uint, Fmi2String, Fmi2String, ...),
         >(record)
     };
     Fmi2CallbackFunctions {
@@ -70,14 +70,14 @@ impl<M: FmuModel> Inst<M> {
     }
 
     /// loggingOn = true: every category enabled (FMI 2.0 section 2.1.5).
-    pub fn try_new(name: &str, g: &str, kind: c_int) -> Result<Self, Vec<(i32, String, String)>> {
+    pub fn try_new(name: &str, g: &str, kind: Fmi2Type) -> Result<Self, Vec<(i32, String, String)>> {
         Self::try_new_logging(name, g, kind, true)
     }
 
     pub fn try_new_logging(
         name: &str,
         g: &str,
-        kind: c_int,
+        kind: Fmi2Type,
         logging_on: bool,
     ) -> Result<Self, Vec<(i32, String, String)>> {
         let sink: Box<Sink> = Box::new(Mutex::new(Vec::new()));

@@ -3,26 +3,32 @@
 //! the two call orders FMI 2.0 allows after initialisation, beside the model's own
 //! arithmetic called directly in the same run.
 
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_uint, c_void, CString};
 use std::path::Path;
 
-use libloading::Library;
 use vtol_fmi::arm::MotorArm;
-use vtol_fmi::fmi2::ffi::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION};
+use vtol_fmi::fmi2::ffi::{
+    Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, Fmi2ValueReference as Vr, FMI2_CO_SIMULATION,
+};
+use vtol_fmi::fmi2::functions::*;
 
 use super::inputs::Trajectory;
 use super::ns_per;
-use crate::c_api::{symbol, Instantiate, Logger, RealIo, Setup, Simple, Vr};
+use crate::binary::{fmi2_logger, Binary};
 use crate::master::fmi2::Archive;
 use crate::run::Archives;
 
-type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, c_int) -> Fmi2Status;
-
 /// A logger that drops everything (the instances run with loggingOn = false, so it is
-/// never called). Stable Rust cannot define a C-variadic function: this one takes the fixed
-/// arguments and is cast to the variadic type, which is harmless for a function that never
-/// reads its arguments.
-unsafe extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: c_int, _: *const c_char, _: *const c_char) {}
+/// never called).
+unsafe extern "C" fn quiet(
+    _: *mut c_void,
+    _: *const c_char,
+    _: c_uint,
+    _: *const c_char,
+    _: *const c_char,
+    _: *const c_char,
+) {
+}
 
 /// One FMU's cost per step, ns.
 pub struct HostCost {
@@ -64,12 +70,12 @@ fn build_floor(dir: &Path, nin: usize, nout: usize) -> Result<std::path::PathBuf
 }
 
 struct Host {
-    _lib: Library,
+    _binary: Binary,
     c: Fmi2Component,
-    set: RealIo,
-    get: RealIo,
-    step: DoStep,
-    free: unsafe extern "C" fn(Fmi2Component),
+    set: fmi2SetReal::Type,
+    get: fmi2GetReal::Type,
+    step: fmi2DoStep::Type,
+    free: fmi2FreeInstance::Type,
 }
 
 impl Host {
@@ -79,31 +85,15 @@ impl Host {
 
     /// An initialised Co-Simulation instance of the FMI 2.0 binary `so`.
     fn load(so: &Path, guid: &str, id: &str) -> Result<Host, String> {
-        // SAFETY: our own FMU binary (or the floor FMU the bench compiled); loading it runs
-        // no initialiser with side effects.
-        let lib = unsafe { Library::new(so) }.map_err(|e| format!("{}: {e}", so.display()))?;
-        let sym = |name: &[u8]| symbol(&lib, name, id);
-        // SAFETY: these are the FMI 2.0 signatures of the symbols (fmi2FunctionTypes.h).
-        let (instantiate, setup, enter, exit, set, get, step, free) = unsafe {
-            (
-                std::mem::transmute::<*const c_void, Instantiate>(sym(b"fmi2Instantiate")?),
-                std::mem::transmute::<*const c_void, Setup>(sym(b"fmi2SetupExperiment")?),
-                std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2EnterInitializationMode")?),
-                std::mem::transmute::<*const c_void, Simple>(sym(b"fmi2ExitInitializationMode")?),
-                std::mem::transmute::<*const c_void, RealIo>(sym(b"fmi2SetReal")?),
-                std::mem::transmute::<*const c_void, RealIo>(sym(b"fmi2GetReal")?),
-                std::mem::transmute::<*const c_void, DoStep>(sym(b"fmi2DoStep")?),
-                std::mem::transmute::<*const c_void, unsafe extern "C" fn(Fmi2Component)>(sym(b"fmi2FreeInstance")?),
-            )
-        };
+        let binary = Binary::load(so, &so.display().to_string(), id)?;
+        let instantiate = binary.get(fmi2Instantiate::SYMBOL)?;
+        let setup = binary.get(fmi2SetupExperiment::SYMBOL)?;
+        let enter = binary.get(fmi2EnterInitializationMode::SYMBOL)?;
+        let exit = binary.get(fmi2ExitInitializationMode::SYMBOL)?;
+        let (set, get) = (binary.get(fmi2SetReal::SYMBOL)?, binary.get(fmi2GetReal::SYMBOL)?);
+        let (step, free) = (binary.get(fmi2DoStep::SYMBOL)?, binary.get(fmi2FreeInstance::SYMBOL)?);
         let callbacks = Box::leak(Box::new(Fmi2CallbackFunctions {
-            // SAFETY: see `quiet`.
-            logger: Some(unsafe {
-                std::mem::transmute::<
-                    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
-                    Logger,
-                >(quiet)
-            }),
+            logger: fmi2_logger(quiet),
             allocate_memory: None,
             free_memory: None,
             step_finished: None,
@@ -124,7 +114,7 @@ impl Host {
         if !ok {
             return Err(format!("{id}: initialisation failed"));
         }
-        Ok(Host { _lib: lib, c, set, get, step, free })
+        Ok(Host { _binary: binary, c, set, get, step, free })
     }
 
     /// ns per set, step, get cycle (median of 5 runs of `n`), step k setting row k of `feed`.
@@ -147,7 +137,7 @@ impl Host {
                 k += 1;
                 // SAFETY: a live instance; the arrays hold as many elements as passed.
                 let ok = unsafe {
-                    (self.set)(self.c, inputs.as_ptr(), inputs.len(), vals.as_ptr() as *mut f64) == Fmi2Status::Ok
+                    (self.set)(self.c, inputs.as_ptr(), inputs.len(), vals.as_ptr()) == Fmi2Status::Ok
                         && (self.step)(self.c, t, h, 1) == Fmi2Status::Ok
                         && (self.get)(self.c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()) == Fmi2Status::Ok
                 };

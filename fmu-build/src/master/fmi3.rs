@@ -5,62 +5,32 @@
 //! must build with the Rust toolchain alone; the C types come from `vtol_fmi::fmi3::ffi`.
 
 use std::collections::HashMap;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_uint, c_void, CString};
 use std::path::{Path, PathBuf};
 
-use libloading::Library;
 use quick_xml::events::Event;
 use quick_xml::Reader;
-use vtol_fmi::fmi3::ffi::{
-    Fmi3Boolean, Fmi3Instance, Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status, Fmi3String,
-    Fmi3ValueReference,
-};
+use vtol_fmi::fmi3::ffi::{Fmi3Instance, Fmi3Status, Fmi3String};
+use vtol_fmi::fmi3::functions::*;
 
-type Instantiate = unsafe extern "C" fn(
-    Fmi3String,
-    Fmi3String,
-    Fmi3String,
-    Fmi3Boolean,
-    Fmi3Boolean,
-    Fmi3Boolean,
-    Fmi3Boolean,
-    *const Fmi3ValueReference,
-    usize,
-    Fmi3InstanceEnvironment,
-    Fmi3LogMessageCallback,
-    Option<unsafe extern "C" fn()>,
-) -> Fmi3Instance;
-type Free = unsafe extern "C" fn(Fmi3Instance);
-type Simple = unsafe extern "C" fn(Fmi3Instance) -> Fmi3Status;
-type EnterInit = unsafe extern "C" fn(Fmi3Instance, Fmi3Boolean, f64, f64, Fmi3Boolean, f64) -> Fmi3Status;
-type Values<T> = unsafe extern "C" fn(Fmi3Instance, *const Fmi3ValueReference, usize, T, usize) -> Fmi3Status;
-type DoStep = unsafe extern "C" fn(
-    Fmi3Instance,
-    f64,
-    f64,
-    Fmi3Boolean,
-    *mut Fmi3Boolean,
-    *mut Fmi3Boolean,
-    *mut Fmi3Boolean,
-    *mut f64,
-) -> Fmi3Status;
+use crate::binary::{text, Binary};
 
-/// The functions the runner calls, resolved once.
+/// The functions the runner calls, resolved once (their types from the signature table).
 struct Api {
-    instantiate: Instantiate,
-    free: Free,
-    enter_init: EnterInit,
-    exit_init: Simple,
-    terminate: Simple,
-    set_float64: Values<*const f64>,
-    get_float64: Values<*mut f64>,
-    set_int32: Values<*const i32>,
-    get_int32: Values<*mut i32>,
-    set_int64: Values<*const i64>,
-    get_int64: Values<*mut i64>,
-    set_string: Values<*const Fmi3String>,
-    set_boolean: Values<*const Fmi3Boolean>,
-    do_step: DoStep,
+    instantiate: fmi3InstantiateCoSimulation::Type,
+    free: fmi3FreeInstance::Type,
+    enter_init: fmi3EnterInitializationMode::Type,
+    exit_init: fmi3ExitInitializationMode::Type,
+    terminate: fmi3Terminate::Type,
+    set_float64: fmi3SetFloat64::Type,
+    get_float64: fmi3GetFloat64::Type,
+    set_int32: fmi3SetInt32::Type,
+    get_int32: fmi3GetInt32::Type,
+    set_int64: fmi3SetInt64::Type,
+    get_int64: fmi3GetInt64::Type,
+    set_string: fmi3SetString::Type,
+    set_boolean: fmi3SetBoolean::Type,
+    do_step: fmi3DoStep::Type,
 }
 
 /// The instance environment of an FMU whose events are shown (see the FMI 2.0 importer).
@@ -68,20 +38,12 @@ static SHOW_EVENTS: u8 = 1;
 
 /// The FMUs' messages (`super::messages`), without the models' event messages (as the FMI
 /// 2.0 importer); `env` is `SHOW_EVENTS` for the rig adapter, whose events are shown.
-unsafe extern "C" fn log_to_stderr(env: *mut c_void, status: c_int, category: Fmi3String, message: Fmi3String) {
+unsafe extern "C" fn log_to_stderr(env: *mut c_void, status: c_uint, category: Fmi3String, message: Fmi3String) {
     let show_events = std::ptr::eq(env.cast_const(), std::ptr::from_ref(&SHOW_EVENTS).cast());
-    if status == Fmi3Status::Ok as c_int && !show_events {
+    if status == Fmi3Status::Ok as c_uint && !show_events {
         return;
     }
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: the FMU passes NUL-terminated strings that live for this call.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
-    if status == Fmi3Status::Ok as c_int {
+    if status == Fmi3Status::Ok as c_uint {
         super::messages::emit(format!("[RigAdapter] {}", text(message).trim_end()), false);
     } else {
         super::messages::emit(format!("[status {status}] [{}] {}", text(category), text(message).trim_end()), true);
@@ -92,7 +54,7 @@ unsafe extern "C" fn log_to_stderr(env: *mut c_void, status: c_int, category: Fm
 pub struct Archive {
     _dir: tempfile::TempDir,
     resources: CString,
-    lib: Library,
+    _binary: Binary,
     api: Api,
     token: CString,
     identifier: String,
@@ -171,34 +133,23 @@ impl Archive {
             .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
         let d = read_description(&xml).map_err(|e| format!("{}: {e}", path.display()))?;
         let so = dir.path().join("binaries").join("x86_64-linux").join(format!("{}.so", d.identifier));
-        // SAFETY: loading the FMU's binary runs its initialisers; it is the FMU the user asked
-        // to run, as any master does.
-        let lib = unsafe { Library::new(&so) }.map_err(|e| {
-            let why = std::error::Error::source(&e).map_or_else(|| e.to_string(), |s| s.to_string());
-            format!("{}: its binary binaries/x86_64-linux/{}.so cannot be loaded: {why}", path.display(), d.identifier)
-        })?;
-        let who = d.identifier.clone();
-        macro_rules! sym {
-            ($name:literal) => {
-                // SAFETY: the symbol has the type fmi3FunctionTypes.h gives it (the field's).
-                *unsafe { lib.get($name) }.map_err(|e| format!("{who}: {e}"))?
-            };
-        }
+        let inside = format!("binaries/x86_64-linux/{}.so", d.identifier);
+        let binary = Binary::load(&so, &inside, &path.display().to_string())?;
         let api = Api {
-            instantiate: sym!(b"fmi3InstantiateCoSimulation"),
-            free: sym!(b"fmi3FreeInstance"),
-            enter_init: sym!(b"fmi3EnterInitializationMode"),
-            exit_init: sym!(b"fmi3ExitInitializationMode"),
-            terminate: sym!(b"fmi3Terminate"),
-            set_float64: sym!(b"fmi3SetFloat64"),
-            get_float64: sym!(b"fmi3GetFloat64"),
-            set_int32: sym!(b"fmi3SetInt32"),
-            get_int32: sym!(b"fmi3GetInt32"),
-            set_int64: sym!(b"fmi3SetInt64"),
-            get_int64: sym!(b"fmi3GetInt64"),
-            set_string: sym!(b"fmi3SetString"),
-            set_boolean: sym!(b"fmi3SetBoolean"),
-            do_step: sym!(b"fmi3DoStep"),
+            instantiate: binary.get(fmi3InstantiateCoSimulation::SYMBOL)?,
+            free: binary.get(fmi3FreeInstance::SYMBOL)?,
+            enter_init: binary.get(fmi3EnterInitializationMode::SYMBOL)?,
+            exit_init: binary.get(fmi3ExitInitializationMode::SYMBOL)?,
+            terminate: binary.get(fmi3Terminate::SYMBOL)?,
+            set_float64: binary.get(fmi3SetFloat64::SYMBOL)?,
+            get_float64: binary.get(fmi3GetFloat64::SYMBOL)?,
+            set_int32: binary.get(fmi3SetInt32::SYMBOL)?,
+            get_int32: binary.get(fmi3GetInt32::SYMBOL)?,
+            set_int64: binary.get(fmi3SetInt64::SYMBOL)?,
+            get_int64: binary.get(fmi3GetInt64::SYMBOL)?,
+            set_string: binary.get(fmi3SetString::SYMBOL)?,
+            set_boolean: binary.get(fmi3SetBoolean::SYMBOL)?,
+            do_step: binary.get(fmi3DoStep::SYMBOL)?,
         };
         // resourcePath: an absolute path with a trailing separator (FMI 3.0 section 2.3.1).
         let resources: PathBuf = dir.path().join("resources");
@@ -206,7 +157,7 @@ impl Archive {
         Ok(Archive {
             _dir: dir,
             resources,
-            lib,
+            _binary: binary,
             api,
             token: CString::new(d.token).map_err(|e| e.to_string())?,
             identifier: d.identifier,
@@ -218,7 +169,6 @@ impl Archive {
     /// show its events where the FMU's are shown).
     pub fn instantiate(&self, name: &str, events: bool) -> Result<Instance<'_>, String> {
         let cname = CString::new(name).map_err(|e| e.to_string())?;
-        let _ = &self.lib;
         // SAFETY: the function from this archive's binary, with valid strings and a logger
         // that lives as long as the program.
         let c = unsafe {

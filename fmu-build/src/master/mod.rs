@@ -66,15 +66,7 @@ pub fn check_archive(path: &Path) -> Result<(), String> {
 /// Loads `binary` (an unzipped FMU's shared library) once, so that one that cannot load is
 /// named with the FMU and the loader's own reason.
 pub fn check_binary(fmu: &Path, binary: &Path, inside: &str) -> Result<(), String> {
-    // SAFETY: loading the FMU's binary runs its initialisers; it is the FMU the user asked to run.
-    match unsafe { libloading::Library::new(binary) } {
-        Ok(_) => Ok(()),
-        Err(e) => {
-            // libloading says "dlopen failed" and keeps the loader's reason as the source.
-            let why = std::error::Error::source(&e).map_or_else(|| e.to_string(), |s| s.to_string());
-            Err(format!("{}: its binary {inside} cannot be loaded: {why}", fmu.display()))
-        }
-    }
+    crate::binary::Binary::load(binary, inside, &fmu.display().to_string()).map(|_| ())
 }
 
 /// The fmiVersion of a packaged FMU, read from its modelDescription.xml.

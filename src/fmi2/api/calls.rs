@@ -1,6 +1,6 @@
 //! Instantiation and the lifecycle calls (FMI 2.0 sections 2.1.5 and 4.2.4).
 
-use std::ffi::{c_char, c_int};
+use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::slice;
 
@@ -30,7 +30,7 @@ pub fn version() -> *const c_char {
 /// Pointer arguments must be null or valid for the FMI 2.0 contract.
 pub unsafe fn instantiate<M: FmuModel>(
     instance_name: Fmi2String,
-    fmu_type: c_int,
+    fmu_type: Fmi2Type,
     fmu_guid: Fmi2String,
     resource_location: Fmi2String,
     functions: *const Fmi2CallbackFunctions,

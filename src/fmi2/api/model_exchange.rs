@@ -7,23 +7,7 @@ use std::slice;
 use super::*;
 use crate::fmu::model::{EventUpdate, Exchange};
 
-/// fmi2EventInfo (FMI 2.0 section 3.2.2), as the C header lays it out.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Fmi2EventInfo {
-    /// Another iteration is needed.
-    pub new_discrete_states_needed: Fmi2Boolean,
-    /// The model asks to stop.
-    pub terminate_simulation: Fmi2Boolean,
-    /// The nominals changed.
-    pub nominals_of_continuous_states_changed: Fmi2Boolean,
-    /// x was re-initialised.
-    pub values_of_continuous_states_changed: Fmi2Boolean,
-    /// Whether next_event_time holds a time event.
-    pub next_event_time_defined: Fmi2Boolean,
-    /// The next time event, absolute.
-    pub next_event_time: f64,
-}
+pub use crate::fmi2::ffi::Fmi2EventInfo;
 
 fn nx<M: FmuModel>() -> usize {
     M::capabilities().continuous_states().len()

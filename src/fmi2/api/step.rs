@@ -1,7 +1,5 @@
 //! fmi2DoStep, the status queries and the calls this FMU does not provide (FMI 2.0 section 4.2).
 
-use std::ffi::c_int;
-
 use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmu::model::FmuModel;
@@ -38,7 +36,7 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: f64, h: f64, _no_set_pri
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn status_unsupported<M: FmuModel>(c: Fmi2Component, call: Call, kind: c_int) -> Fmi2Status {
+pub unsafe fn status_unsupported<M: FmuModel>(c: Fmi2Component, call: Call, kind: Fmi2StatusKind) -> Fmi2Status {
     // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
@@ -65,7 +63,7 @@ fn status_not_available<M: FmuModel>(inst: &mut Instance<M>, call: Call, why: St
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut f64) -> Fmi2Status {
     // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
@@ -87,7 +85,11 @@ pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value:
 ///
 /// # Safety
 /// See `with_instance`.
-pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn get_boolean_status<M: FmuModel>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
     // with_instance's: the handle is checked there before use, the arrays hold nvr elements.
     unsafe {
