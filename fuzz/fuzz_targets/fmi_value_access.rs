@@ -10,13 +10,13 @@ use vtol_fmi::fmi2::model_description::guid;
 use vtol_fmi::fmu::FmuModel;
 use vtol_fmi::plant::AeroPendulum;
 
-unsafe extern "C" fn quiet(_: *mut std::ffi::c_void, _: Fmi2String, _: i32, _: Fmi2String, _: Fmi2String, _: Fmi2String) {}
+unsafe extern "C" fn quiet(_: *mut std::ffi::c_void, _: Fmi2String, _: u32, _: Fmi2String, _: Fmi2String, _: Fmi2String) {}
 
 fn callbacks() -> Fmi2CallbackFunctions {
-    type Six = unsafe extern "C" fn(*mut std::ffi::c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String);
+    type Six = unsafe extern "C" fn(*mut std::ffi::c_void, Fmi2String, u32, Fmi2String, Fmi2String, Fmi2String);
     // SAFETY: the layer always calls the logger with ("%s", msg); see tests/common/inproc.rs.
     let logger = unsafe {
-        std::mem::transmute::<Six, unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, i32, Fmi2String, Fmi2String, ...)>(quiet)
+        std::mem::transmute::<Six, unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, u32, Fmi2String, Fmi2String, ...)>(quiet)
     };
     Fmi2CallbackFunctions {
         logger: Some(logger),

@@ -103,8 +103,7 @@ macro_rules! pick {
     }};
 }
 
-pub type InstCs = fmi3InstantiateCoSimulation::Type;
-pub type InstMe = fmi3InstantiateModelExchange::Type;
+/// The type every instance-only function has (fmi3Terminate, fmi3Reset, ...).
 pub type Simple = fmi3Terminate::Type;
 
 /// An instance with its log; freed on drop.
@@ -121,7 +120,7 @@ impl<'a> Inst<'a> {
         let env = &*sink as *const Sink as *mut c_void;
         let c = unsafe {
             if me {
-                fmu.f::<InstMe>("fmi3InstantiateModelExchange")(
+                fmu.get(fmi3InstantiateModelExchange::SYMBOL)(
                     c"m".as_ptr(),
                     fmu.token.as_ptr(),
                     fmu.resources.as_ptr(),
@@ -131,7 +130,7 @@ impl<'a> Inst<'a> {
                     Some(record),
                 )
             } else {
-                fmu.f::<InstCs>("fmi3InstantiateCoSimulation")(
+                fmu.get(fmi3InstantiateCoSimulation::SYMBOL)(
                     c"m".as_ptr(),
                     fmu.token.as_ptr(),
                     fmu.resources.as_ptr(),
@@ -164,8 +163,7 @@ impl<'a> Inst<'a> {
     }
 
     pub fn enter_init(&self) -> Fmi3Status {
-        type F = unsafe extern "C" fn(Fmi3Instance, u8, f64, f64, u8, f64) -> Fmi3Status;
-        unsafe { self.fmu.f::<F>("fmi3EnterInitializationMode")(self.c, 0, 0.0, 0.0, 0, 0.0) }
+        unsafe { self.fmu.get(fmi3EnterInitializationMode::SYMBOL)(self.c, 0, 0.0, 0.0, 0, 0.0) }
     }
 
     pub fn init(&self) -> Fmi3Status {
@@ -174,15 +172,13 @@ impl<'a> Inst<'a> {
     }
 
     pub fn set_string(&self, vr: u32, s: &str) -> Fmi3Status {
-        type F = unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const Fmi3String, usize) -> Fmi3Status;
         let v = CString::new(s).unwrap();
-        unsafe { self.fmu.f::<F>("fmi3SetString")(self.c, &vr, 1, &v.as_ptr(), 1) }
+        unsafe { self.fmu.get(fmi3SetString::SYMBOL)(self.c, &vr, 1, &v.as_ptr(), 1) }
     }
 
     pub fn do_step(&self, t: f64, h: f64) -> Fmi3Status {
-        type F = unsafe extern "C" fn(Fmi3Instance, f64, f64, u8, *mut u8, *mut u8, *mut u8, *mut f64) -> Fmi3Status;
         let (mut a, mut b, mut c, mut d) = (9u8, 9u8, 9u8, -1.0);
-        let s = unsafe { self.fmu.f::<F>("fmi3DoStep")(self.c, t, h, 1, &mut a, &mut b, &mut c, &mut d) };
+        let s = unsafe { self.fmu.get(fmi3DoStep::SYMBOL)(self.c, t, h, 1, &mut a, &mut b, &mut c, &mut d) };
         if s == Fmi3Status::Ok {
             assert_eq!((a, b, c), (0, 0, 0), "every out-parameter written");
             assert!((d - (t + h)).abs() < 1e-12);
@@ -193,6 +189,6 @@ impl<'a> Inst<'a> {
 
 impl Drop for Inst<'_> {
     fn drop(&mut self) {
-        unsafe { self.fmu.f::<unsafe extern "C" fn(Fmi3Instance)>("fmi3FreeInstance")(self.c) };
+        unsafe { self.fmu.get(fmi3FreeInstance::SYMBOL)(self.c) };
     }
 }

@@ -2,6 +2,7 @@
 FMI 2.0 XSD, and exports exactly the 34 FMI 2.0 common and co-simulation functions."""
 
 import pathlib
+import re
 import subprocess
 import sys
 import zipfile
@@ -82,6 +83,9 @@ def test_exports_exactly_the_fmi_functions_of_its_interfaces(name, build, tmp_pa
                        capture_output=True, text=True, check=True)
     symbols = sorted(line.split()[-1] for line in r.stdout.splitlines() if line.strip())
     assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_FUNCTIONS) == 10
+    # The two lists are the standard's header, split by interface (fmpy ships fmi2FunctionTypes.h).
+    header = (pathlib.Path(__import__("fmpy").__file__).parent / "c-code" / "fmi2FunctionTypes.h").read_text()
+    assert set(re.findall(r"(fmi2[A-Z]\w*)TYPE", header)) == set(FMI2_CS_FUNCTIONS + FMI2_ME_FUNCTIONS)
     me = read_model_description(fmu_path(name, build)).modelExchange is not None
     assert symbols == sorted(FMI2_CS_FUNCTIONS + (FMI2_ME_FUNCTIONS if me else []))
     assert me == (name != "RigAdapter")
