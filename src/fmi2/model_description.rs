@@ -16,9 +16,7 @@ use crate::fmu::xml::{
 /// The model's GUID, derived from its interface (a UUID v5 of the description written
 /// without the GUID), so it changes exactly when the interface does.
 pub fn guid<M: FmuModel>() -> String {
-    let canonical = write::<M>("");
-    let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, canonical.as_bytes());
-    format!("{{{}}}", id.hyphenated())
+    crate::fmu::token::cached::<M>("fmi2", || crate::fmu::token::of_description(&write::<M>("")))
 }
 
 /// The complete modelDescription.xml of `M`.

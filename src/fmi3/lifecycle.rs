@@ -213,14 +213,4 @@ impl Call {
     }
 }
 
-impl crate::fmu::boundary::CallKind for Call {
-    fn name(self) -> &'static str {
-        Call::name(self)
-    }
-    fn is_model_exchange(self) -> bool {
-        Call::is_model_exchange(self)
-    }
-    fn is_co_simulation_only(self) -> bool {
-        Call::is_co_simulation_only(self)
-    }
-}
+crate::impl_call_kind!(Call);

@@ -33,9 +33,7 @@ pub fn event_indicator_name(i: usize) -> String {
 /// The instantiation token, derived from the interface (a UUID v5 of the description written
 /// without it), so it changes exactly when the interface does.
 pub fn instantiation_token<M: FmuModel>() -> String {
-    let canonical = write::<M>("");
-    let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, canonical.as_bytes());
-    format!("{{{}}}", id.hyphenated())
+    crate::fmu::token::cached::<M>("fmi3", || crate::fmu::token::of_description(&write::<M>("")))
 }
 
 /// The complete FMI 3.0 modelDescription.xml of `M`.

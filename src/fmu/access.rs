@@ -150,6 +150,8 @@ pub fn check_integer<M: FmuModel>(v: &Variable<M>, vr: u32, x: i64) -> Result<()
 /// dvUnknown = (d unknown / d known) dvKnown at the model's current time, states and inputs,
 /// from its exact partials (FMI 2.0 section 2.1.9, FMI 3.0 section 2.2.11); a pair the model
 /// does not provide is an error naming it. No side effects, and no allocation (it is a get).
+/// Each partial is evaluated once; on an error `out` may be half written, so the callers
+/// compute into a scratch buffer and copy it to the master's only on success.
 pub fn directional_derivative<M: FmuModel>(
     model: &M,
     unknowns: &[u32],
@@ -157,16 +159,21 @@ pub fn directional_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    let partial = check_pairs(model, unknowns, knowns, seed)?;
-    let d = |ui: u32, ki: u32| partial(model, ui as usize, ki as usize).unwrap_or(0.0);
+    let partial = partials(seed)?;
     for (slot, &ui) in out.iter_mut().zip(unknowns) {
-        *slot = knowns.iter().zip(seed).map(|(&ki, s)| d(ui, ki) * s).sum();
+        let uv = lookup::<M>(ui)?;
+        let mut sum = ZERO_SUM;
+        for (&ki, s) in knowns.iter().zip(seed) {
+            sum += provided(model, partial, (ui, uv), ki)? * s;
+        }
+        *slot = sum;
     }
     Ok(())
 }
 
 /// The adjoint product: sensitivity = seed^T (d unknown / d known), one value per known
-/// (FMI 3.0 section 2.2.11, fmi3GetAdjointDerivative).
+/// (FMI 3.0 section 2.2.11, fmi3GetAdjointDerivative); as `directional_derivative`, each
+/// partial evaluated once, unknown by unknown (so the first pair refused is the same one).
 pub fn adjoint_derivative<M: FmuModel>(
     model: &M,
     unknowns: &[u32],
@@ -174,41 +181,46 @@ pub fn adjoint_derivative<M: FmuModel>(
     seed: &[f64],
     out: &mut [f64],
 ) -> Result<(), String> {
-    let partial = check_pairs(model, unknowns, knowns, seed)?;
-    let d = |ui: u32, ki: u32| partial(model, ui as usize, ki as usize).unwrap_or(0.0);
-    for (slot, &ki) in out.iter_mut().zip(knowns) {
-        *slot = unknowns.iter().zip(seed).map(|(&ui, s)| s * d(ui, ki)).sum();
+    let partial = partials(seed)?;
+    out.fill(ZERO_SUM);
+    for (&ui, s) in unknowns.iter().zip(seed) {
+        let uv = lookup::<M>(ui)?;
+        for (slot, &ki) in out.iter_mut().zip(knowns) {
+            *slot += s * provided(model, partial, (ui, uv), ki)?;
+        }
     }
     Ok(())
 }
 
-/// Every seed finite and every pair d unknowns[i] / d knowns[j] one the model provides, checked
-/// before any output is written (so a refused call leaves the master's buffer as it was).
-/// Returns the model's partial-derivative function.
-fn check_pairs<M: FmuModel>(
-    model: &M,
-    unknowns: &[u32],
-    knowns: &[u32],
-    seed: &[f64],
-) -> Result<crate::fmu::model::Partial<M>, String> {
+/// What an empty `Iterator::sum` of f64 gives (-0.0): each product is summed onto it in the
+/// order `sum()` would add them, so the results are the bits a `sum()` gives.
+const ZERO_SUM: f64 = -0.0;
+
+/// The model's partial-derivative function, once every seed is finite.
+fn partials<M: FmuModel>(seed: &[f64]) -> Result<crate::fmu::model::Partial<M>, String> {
     let partial = M::capabilities()
         .jacobian
         .ok_or_else(|| format!("{} provides no partial derivatives", M::info().identifier))?;
     if let Some(s) = seed.iter().find(|v| !v.is_finite()) {
         return Err(format!("a seed = {s} is not finite"));
     }
-    for &ui in unknowns {
-        let uv = lookup::<M>(ui)?;
-        for &ki in knowns {
-            let kv = lookup::<M>(ki)?;
-            if partial(model, ui as usize, ki as usize).is_none() {
-                return Err(format!(
-                    "d {} / d {} is not provided (unknowns: outputs and state derivatives; knowns: inputs and \
-                     continuous states)",
-                    uv.name, kv.name
-                ));
-            }
-        }
-    }
     Ok(partial)
+}
+
+/// d unknown / d known, or the error naming a pair the model does not provide (the known's
+/// value reference looked up first, as the unknown's was, so an unknown one is named as such).
+fn provided<M: FmuModel>(
+    model: &M,
+    partial: crate::fmu::model::Partial<M>,
+    (ui, uv): (u32, &Variable<M>),
+    ki: u32,
+) -> Result<f64, String> {
+    let kv = lookup::<M>(ki)?;
+    partial(model, ui as usize, ki as usize).ok_or_else(|| {
+        format!(
+            "d {} / d {} is not provided (unknowns: outputs and state derivatives; knowns: inputs and continuous \
+             states)",
+            uv.name, kv.name
+        )
+    })
 }

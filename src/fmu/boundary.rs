@@ -31,6 +31,26 @@ pub trait CallKind: Copy {
     fn is_co_simulation_only(self) -> bool;
 }
 
+/// Implements [`CallKind`] for a front end's `Call` from its inherent `name`,
+/// `is_model_exchange` and `is_co_simulation_only` (which its callers use without the trait).
+#[macro_export]
+#[doc(hidden)]
+macro_rules! impl_call_kind {
+    ($call:ty) => {
+        impl $crate::fmu::boundary::CallKind for $call {
+            fn name(self) -> &'static str {
+                <$call>::name(self)
+            }
+            fn is_model_exchange(self) -> bool {
+                <$call>::is_model_exchange(self)
+            }
+            fn is_co_simulation_only(self) -> bool {
+                <$call>::is_co_simulation_only(self)
+            }
+        }
+    };
+}
+
 impl Interface {
     /// Whether an instance of this interface has `call` at all: a Model Exchange function on a
     /// Co-Simulation instance, or a Co-Simulation one on a Model Exchange instance, is refused

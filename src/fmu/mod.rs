@@ -16,8 +16,10 @@ pub mod logging;
 pub mod model;
 pub mod registry;
 pub mod run;
+pub mod scratch;
 pub mod sparsity;
 pub mod state_bytes;
+pub mod token;
 pub mod variables;
 pub mod xml;
 

@@ -14,6 +14,7 @@ use serde_json::Value;
 use vtol_fmi::controller::law::ControllerKind;
 use vtol_fmi::controller::params::MeasuredDerivative;
 
+use super::inputs::Trajectory;
 use super::steps::c_abi_step;
 use crate::master::Archive;
 
@@ -163,15 +164,16 @@ pub fn child(pythonfmu: &Path, ours: &Path, steps: u64) -> Result<(), String> {
     }
     let t0 = agreement_steps as f64 * h;
     // Both timed on the same varying inputs (the agreement's formula, 1,000 rows cycled).
-    let rows: Vec<f64> = (0..1000)
+    let values: Vec<f64> = (0..1000)
         .flat_map(|s| {
             let t = s as f64 * h;
             [1.0, (0.7 * t).sin(), 0.7 * (0.7 * t).cos(), -0.49 * (0.7 * t).sin(), 1e-3 * (13.0 * t).sin()]
         })
         .collect();
-    let ours_ns = c_abi_step(&o, &oi, &rows, &ou, steps, t0, h)?;
+    let feed = Trajectory { names: &INPUTS, values };
+    let ours_ns = c_abi_step(&o, &oi, &feed, &ou, steps, t0, h)?;
     // The PythonFMU is about 10^4 times slower: fewer steps give the same precision.
-    let python_ns = c_abi_step(&p, &pi, &rows, &pu, (steps / 100).max(1000), t0, h)?;
+    let python_ns = c_abi_step(&p, &pi, &feed, &pu, (steps / 100).max(1000), t0, h)?;
     println!(
         "{}",
         serde_json::json!({"ours_ns": ours_ns, "python_ns": python_ns, "max_du": max_du, "agreement_steps": agreement_steps})

@@ -27,30 +27,27 @@ pub struct StepCost {
 
 /// ns per set-inputs, fmi2DoStep, get-outputs cycle of `inst` (median of 5 runs of `n`): the
 /// order FMI 2.0 section 4.2.4 allows after initialisation, which both masters use. Step k
-/// sets row k of `rows` (`inputs.len()` values a row, cycled).
+/// sets `feed`'s row k (cycled) to `inputs`, the value references of `feed.names`.
 pub fn c_abi_step(
     inst: &Instance,
     inputs: &[u32],
-    rows: &[f64],
+    feed: &Trajectory,
     outputs: &[u32],
     n: u64,
     t0: f64,
     h: f64,
 ) -> Result<f64, String> {
-    let mut out = vec![0.0; outputs.len()];
-    let width = inputs.len();
-    let count = rows.len().checked_div(width).unwrap_or(1);
-    if count == 0 {
-        return Err("no input rows to feed".into());
+    if inputs.len() != feed.names.len() || (!inputs.is_empty() && feed.rows() == 0) {
+        return Err(format!("{} inputs but rows of {} values", inputs.len(), feed.names.len()));
     }
+    let mut out = vec![0.0; outputs.len()];
     let mut t = t0;
     let mut k = 0;
     let mut err = Ok(());
     let ns = ns_per(n, 5, || {
         for _ in 0..n {
-            let row = &rows[(k % count) * width..(k % count) * width + width];
             if let Err(e) =
-                inst.set(inputs, row).and_then(|_| inst.step(t, h)).and_then(|_| inst.get(outputs, &mut out))
+                inst.set(inputs, feed.row(k)).and_then(|_| inst.step(t, h)).and_then(|_| inst.get(outputs, &mut out))
             {
                 err = Err(e);
                 return;
@@ -122,7 +119,7 @@ pub fn step_costs(
     i.initialize(0.0, None, &[("Kt", 0.20706)])?;
     let ins: Vec<u32> = plant_in.names.iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let outs = [i.vr("theta")?, i.vr("thetadot")?, i.vr("thetaddot")?];
-    let c_abi = c_abi_step(&i, &ins, &plant_in.values, &outs, n, 0.0, 0.002)?;
+    let c_abi = c_abi_step(&i, &ins, plant_in, &outs, n, 0.0, 0.002)?;
     let direct = plant_direct(n, MotorArm::CALIBRATED, plant_in)?;
     rows.push(StepCost { name: "AeroPendulum", c_abi, direct });
     // Controller: five inputs in, u out.
@@ -130,7 +127,7 @@ pub fn step_costs(
     i.initialize(0.0, None, &[])?;
     let ins: Vec<u32> = controller_in.names.iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
     let outs = [i.vr("u")?];
-    let c_abi = c_abi_step(&i, &ins, &controller_in.values, &outs, n, 0.0, 0.002)?;
+    let c_abi = c_abi_step(&i, &ins, controller_in, &outs, n, 0.0, 0.002)?;
     let direct = controller_direct(n, controller_in)?;
     rows.push(StepCost { name: "LqRviController", c_abi, direct });
     // Signals: no input, four outputs.
@@ -138,7 +135,7 @@ pub fn step_costs(
     i.initialize(0.0, None, &[])?;
     let outs: Vec<u32> =
         ["theta_ref", "u_dist", "tau_d", "e_noise"].iter().map(|v| i.vr(v)).collect::<Result<_, _>>()?;
-    let c_abi = c_abi_step(&i, &[], &[], &outs, n, 0.0, 0.002)?;
+    let c_abi = c_abi_step(&i, &[], &Trajectory { names: &[], values: Vec::new() }, &outs, n, 0.0, 0.002)?;
     let mut s = ScenarioSignals::default();
     s.scenario = Scenario::new(ScenarioId::D);
     s.initialize(0.0)?;

@@ -261,10 +261,12 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
                     slice::from_raw_parts(dv_known, n_known),
                 )
             };
-            let mut out = vec![0.0; n_unknown];
-            crate::fmu::access::directional_derivative(&inst.run.model, u, k, seed, &mut out)?;
+            // Into a scratch first: a refused call leaves dvUnknown as it was.
+            let mut scratch = crate::fmu::scratch::Scratch::new();
+            let out = scratch.slice(n_unknown);
+            crate::fmu::access::directional_derivative(&inst.run.model, u, k, seed, out)?;
             // SAFETY: non-null with n_unknown writable elements (checked above).
-            slice::from_raw_parts_mut(dv_unknown, n_unknown).copy_from_slice(&out);
+            slice::from_raw_parts_mut(dv_unknown, n_unknown).copy_from_slice(out);
             Ok(Fmi2Status::Ok)
         })
     }

@@ -263,16 +263,9 @@ pub unsafe fn get_derivative<M: FmuModel>(
             let u = input(unknowns, n_unknowns, "unknowns")?;
             let k = input(knowns, n_knowns, "knowns")?;
             let s = input(seed, n_seed, "seed")?;
-            // Into a buffer first (the master may pass the seed's array as the sensitivity's),
-            // on the stack up to STACK values: a get does not allocate.
-            const STACK: usize = 16;
-            let (mut stack, mut heap) = ([0.0; STACK], Vec::new());
-            let out: &mut [f64] = if n_sensitivity <= STACK {
-                &mut stack[..n_sensitivity]
-            } else {
-                heap.resize(n_sensitivity, 0.0);
-                &mut heap[..]
-            };
+            // Into a scratch first (the master may pass the seed's array as the sensitivity's).
+            let mut scratch = crate::fmu::scratch::Scratch::new();
+            let out = scratch.slice(n_sensitivity);
             if adjoint {
                 adjoint_derivative(&inst.run.model, u, k, s, out)?;
             } else {

@@ -60,22 +60,15 @@ pub unsafe fn get_float64<M: FmuModel>(
         with_instance::<M>(c, Call::GetFloat64, |inst| {
             let (vrs, out) = counted_output(vr, nvr, values, n_values)?;
             let nz = M::capabilities().number_of_event_indicators();
-            // The indicators, computed once if any is asked for, on the stack (a get does not
-            // allocate); a model with more than STACK indicators would take the heap.
-            const STACK: usize = 16;
-            let (mut stack, mut heap) = ([0.0; STACK], Vec::new());
+            // The indicators, computed once if any is asked for, into a scratch.
+            let mut scratch = crate::fmu::scratch::Scratch::new();
             let mut z: &mut [f64] = &mut [];
             for (slot, &r) in out.iter_mut().zip(vrs) {
                 *slot = if r == time_vr::<M>() {
                     inst.run.time
                 } else if nz > 0 && r >= event_indicator_vr::<M>(0) && r <= event_indicator_vr::<M>(nz - 1) {
                     if z.is_empty() {
-                        z = if nz <= STACK {
-                            &mut stack[..nz]
-                        } else {
-                            heap.resize(nz, 0.0);
-                            &mut heap[..]
-                        };
+                        z = scratch.slice(nz);
                         (M::capabilities().exchange()?.get_event_indicators)(&inst.run.model, z);
                     }
                     z[(r - event_indicator_vr::<M>(0)) as usize]
