@@ -124,6 +124,20 @@ enum Cmd {
         /// Output folder.
         #[arg(long, default_value = "out/study")]
         out: PathBuf,
+        /// Only write the study's plan of independent jobs to DIR/plan.json (run them with
+        /// --job anywhere, then --merge DIR).
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["job", "merge"])]
+        plan: Option<PathBuf>,
+        /// Run the jobs of a plan or batch file (a plan.json, or one with fewer jobs), writing
+        /// each result into --results, where the results they need must be.
+        #[arg(long, value_name = "FILE", requires = "results", conflicts_with = "merge")]
+        job: Option<PathBuf>,
+        /// With --job: the results folder (DIR/results of the plan's folder, for --merge).
+        #[arg(long, value_name = "DIR")]
+        results: Option<PathBuf>,
+        /// Assemble study.json (and the report) from DIR/plan.json and DIR/results into --out.
+        #[arg(long, value_name = "DIR")]
+        merge: Option<PathBuf>,
     },
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
     Xml {
@@ -380,10 +394,17 @@ fn run(cli: Cli) -> Result<(), String> {
             let out = out.map_or_else(|| linearize::default_out(&root), |o| rel_to(&root, o));
             linearize::linearize(&linearize::LinearizeOptions { fmu, at, free, out })
         }
-        Cmd::Study { quick, dist, out } => {
-            let dist = if dist.is_absolute() { dist } else { root.join(dist) };
-            let out = if out.is_absolute() { out } else { root.join(out) };
-            study::study(&study::StudyOptions { quick, dist }, &out)
+        Cmd::Study { quick, dist, out, plan, job, results, merge } => {
+            let abs = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
+            let (dist, out) = (abs(dist), abs(out));
+            let mode = match (plan, job, results, merge) {
+                (Some(dir), ..) => study::Mode::Plan(abs(dir)),
+                (None, Some(batch), Some(results), _) => study::Mode::Job { batch: abs(batch), results: abs(results) },
+                (None, None, None, Some(dir)) => study::Mode::Merge(abs(dir)),
+                (None, None, Some(_), _) => return Err("--results goes with --job".into()),
+                _ => study::Mode::Local,
+            };
+            study::study(&study::StudyOptions { quick, dist }, &mode, &out)
         }
         Cmd::Sensitivity(a) => {
             let base = model_options(&root, &a.model)?;

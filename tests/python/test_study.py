@@ -3,6 +3,7 @@ conclusion cites, and numbers checked independently: one tuned trial's J_e recom
 hand-written fmpy loop, and LQ-RVI with its RVI terms off giving exactly the LQI's J_e."""
 
 import json
+import pathlib
 import subprocess
 
 import numpy as np
@@ -154,3 +155,89 @@ def test_a_tuned_pair_runs_as_the_study_tuned_it(study, plant, tmp_path):
         for k in ["k_th", "k_thd", "k_thdd", "k_eps"]:
             assert abs(ran["gains"][c][k] - pair["designed_gains"][c][k]) < 1e-9, (c, k)
     assert ran["master"] == pair["tuned_on"]["master"]
+
+
+def _batch(path, plan, jobs):
+    path.write_text(json.dumps({"quick": plan["quick"], "jobs": jobs}))
+    return path
+
+
+def test_the_plan_run_in_two_batches_and_merged_is_the_local_study_byte_for_byte(study, tmp_path):
+    """Issue 25.4: `--plan` writes the jobs, `--job` runs a batch anywhere, `--merge` assembles
+    study.json in a fixed order: the same bytes as the local run (the fixture)."""
+    out, _ = study
+    fb = str(ROOT / "target/release/fmu-build")
+    work = tmp_path / "work"
+    subprocess.run([fb, "study", "--quick", "--plan", str(work)], check=True, capture_output=True)
+    plan = json.loads((work / "plan.json").read_text())
+    keys = [j["key"] for j in plan["jobs"]]
+    assert len(keys) == len(set(keys)) == 42
+    assert all(n in keys[:keys.index(j["key"])] for j in plan["jobs"] for n in j["needs"]), "needs come first"
+    first = _batch(tmp_path / "b1.json", plan, [j for j in plan["jobs"] if not j["needs"]])
+    second = _batch(tmp_path / "b2.json", plan, [j for j in plan["jobs"] if j["needs"]])
+    run = lambda b: subprocess.run([fb, "study", "--job", str(b), "--results", str(work / "results"), "--dist", str(DIST)],
+                                   capture_output=True, text=True, timeout=600)
+    early = run(second)
+    assert early.returncode != 0 and "which neither this batch nor the results hold" in early.stderr, early.stderr
+    r = subprocess.run([fb, "study", "--merge", str(work), "--out", str(tmp_path / "early")], capture_output=True, text=True)
+    assert r.returncode != 0 and "42 jobs have no result" in r.stderr, r.stderr
+    for b in (first, second):
+        r = run(b)
+        assert r.returncode == 0, r.stderr
+    assert len(list((work / "results").glob("*.json"))) == 42
+    assert not list((work / "results").glob("*.part")), "results are written whole"
+    merged = tmp_path / "merged"
+    r = subprocess.run([fb, "study", "--merge", str(work), "--out", str(merged), "--dist", str(DIST)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert (merged / "study.json").read_bytes() == (out / "study.json").read_bytes()
+    # A batch whose results are there already runs nothing again.
+    r = run(first)
+    assert r.returncode == 0 and "ran 0 of the batch's 24 jobs" in r.stderr, r.stderr
+
+
+def test_the_dask_driver_on_a_scheduler_and_two_workers_on_loopback_gives_the_local_study_json(study, tmp_path):
+    """Issue 25.4: the example driver on a real dask scheduler and two worker processes
+    started here on loopback (not a LocalCluster), each job a task: the same study.json."""
+    import importlib.util
+    import sys
+    import time
+
+    from dask.distributed import Client
+
+    out, _ = study
+    dask_cli = str(pathlib.Path(sys.executable).parent / "dask")
+    sched_file = tmp_path / "scheduler.json"
+    procs = [subprocess.Popen([dask_cli, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                               "--scheduler-file", str(sched_file)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.monotonic() + 60
+        while not sched_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert sched_file.exists(), "the scheduler did not start"
+        procs.append(subprocess.Popen([dask_cli, "worker", "--scheduler-file", str(sched_file), "--nworkers", "2",
+                                       "--nthreads", "1", "--no-dashboard", "--local-directory", str(tmp_path / "w")],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        spec = importlib.util.spec_from_file_location("dask_study", ROOT / "fmu-build" / "examples" / "dask_study.py")
+        driver = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(driver)
+        with Client(scheduler_file=str(sched_file), timeout=60) as client:
+            client.wait_for_workers(2, timeout=60)
+            assert len(client.scheduler_info()["workers"]) == 2
+            progress = tmp_path / "progress.txt"
+            with progress.open("w") as p:
+                driver.study(client, str(ROOT / "target/release/fmu-build"), DIST, tmp_path / "work",
+                             tmp_path / "cluster", True, progress=p)
+            workers = set(client.scheduler_info()["workers"])
+        lines = progress.read_text().splitlines()
+        assert len(lines) == 42 and lines[-1].startswith("[42/42]")
+        assert {w for w in workers if any(f" on {w} " in line for line in lines)} == workers, "both workers ran jobs"
+        assert (tmp_path / "cluster" / "study.json").read_bytes() == (out / "study.json").read_bytes()
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()

@@ -7,8 +7,10 @@
 
 mod conclusion;
 mod figure;
+pub mod plan;
 mod report;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -114,23 +116,23 @@ fn config(dist: &Path) -> Result<Value, String> {
 /// Writes out/study/pairs/PLANT-READING.json: the tuned LQI and LQ-RVI (J_e searches) of one
 /// plant and reading, which `fmu-build run --controller-params` runs as they are; returns
 /// the file's path as study.json records it.
-fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Searched, rvi: &Searched) -> Result<String, String> {
+fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Value, rvi: &Value) -> Result<String, String> {
     let dir = out.join("pairs");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let name = format!("pairs/{}-{}.json", plant.name(), form.name());
     let path = out.join(&name);
-    let mut lqi_params = lqi.json["params"].clone();
+    let mut lqi_params = lqi["params"].clone();
     if let Some(o) = lqi_params.as_object_mut() {
         // An LQI has no RVI terms: the search left them at 0, and the file leaves them out.
         o.retain(|k, _| !["Ka", "alpha_max", "delta_max"].contains(&k.as_str()));
     }
     let doc = json!({
-        "best": rvi.json["params"],
+        "best": rvi["params"],
         "lqi": lqi_params,
-        "J_e": {"lqi": lqi.cost, "lqrvi": rvi.cost},
-        "tuned_on": rvi.json["tuned_on"],
-        "designed_gains": {"lqi": lqi.json["designed_gains"], "lqrvi": rvi.json["designed_gains"]},
-        "on_range_bound": {"lqi": lqi.json["on_bound"], "lqrvi": rvi.json["on_bound"]},
+        "J_e": {"lqi": lqi["cost"], "lqrvi": rvi["cost"]},
+        "tuned_on": rvi["tuned_on"],
+        "designed_gains": {"lqi": lqi["designed_gains"], "lqrvi": rvi["designed_gains"]},
+        "on_range_bound": {"lqi": lqi["on_bound"], "lqrvi": rvi["on_bound"]},
         "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
         "use": format!("fmu-build run --controller-params {} --plant-model {} --rvi-form {} (tuned LQI against tuned LQ-RVI)", path.display(), plant.name(), form.name()),
     });
@@ -138,10 +140,9 @@ fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Searched, rvi: 
     Ok(name)
 }
 
-/// The outcome of one search: its best parameters and cost, and the record study.json keeps.
+/// The outcome of one search: the record study.json keeps (its best parameters as "vector",
+/// its cost as "cost").
 struct Searched {
-    params: [f64; 8],
-    cost: f64,
     json: Value,
 }
 
@@ -164,7 +165,7 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
         "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
         "given": given,
     });
-    Ok(Searched { params: best.params, cost: best.cost, json })
+    Ok(Searched { json })
 }
 
 fn lqi_tuning(cost: CostKind) -> Tuning {
@@ -236,104 +237,189 @@ fn improvement(lqi: f64, rvi: f64) -> f64 {
     100.0 * (lqi - rvi) / lqi
 }
 
-/// Runs the study and writes `out/{study.md, study.json, study.png}`.
-pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let budget = Budget::new(opts.quick);
-    let started = Instant::now();
-    let plants = [PlantModel::Linear, PlantModel::RigLike];
-    let forms = RviForm::ALL;
-    // Searches: per plant 2 LQI and per reading 2 LQ-RVI and 1 RVI-only; the sweep 1 LQI and
-    // per reading one LQ-RVI and one RVI-only at each level.
-    let main_searches = plants.len() * (2 + 3 * forms.len());
-    let sweep_searches = budget.levels.len() * (1 + 2 * forms.len());
-    let total = main_searches * budget.main.k_max + sweep_searches * budget.sweep.k_max;
-    let bar = ProgressBar::new(total as u64);
+/// How `study` runs.
+#[derive(Debug, Clone)]
+pub enum Mode {
+    /// Every job here, in parallel over the cores, then the merge (the default).
+    Local,
+    /// Only write the plan: DIR/plan.json.
+    Plan(PathBuf),
+    /// Run the jobs of a plan or batch file; results into the folder (where their needs are).
+    Job {
+        /// The plan or batch file.
+        batch: PathBuf,
+        /// The results folder.
+        results: PathBuf,
+    },
+    /// Assemble study.json from DIR/plan.json and the results in DIR/results.
+    Merge(PathBuf),
+}
+
+fn bar(total: u64) -> ProgressBar {
+    let bar = ProgressBar::new(total);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} trials {elapsed} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut plants_json = serde_json::Map::new();
-    for plant in plants {
-        bar.set_message(format!("{} plant", plant.name()));
-        let lqi_base = base(&opts.dist, plant, RviForm::Recursive, None);
-        let (lqi, lqi_so) = rayon::join(
-            || searched(&lqi_base, budget.main, &lqi_tuning(CostKind::Eq40), &bar),
-            || searched(&lqi_base, budget.main, &lqi_tuning(CostKind::SettleOvershoot), &bar),
-        );
-        let (lqi, lqi_so) = (lqi?, lqi_so?);
-        let (lqi_p, j_lqi, s_lqi) = (lqi.params, lqi.cost, lqi_so.cost);
-        let lqi = &lqi;
-        let per_reading: Vec<Result<(String, Value), String>> = forms
+    bar
+}
+
+/// Runs `jobs` that `done` does not hold yet, wave by wave, each wave in parallel; returns
+/// every result, `done`'s included (`written`: also write each result as it comes).
+fn execute(
+    dist: &Path,
+    budget: &Budget,
+    jobs: &[plan::Job],
+    mut done: BTreeMap<String, Value>,
+    written: Option<&Path>,
+) -> Result<BTreeMap<String, Value>, String> {
+    let waves = plan::waves(jobs, &done)?;
+    let bar = bar(waves.iter().flatten().map(|j| j.trials(budget)).sum());
+    for wave in waves {
+        let out: Vec<Result<(String, Value), String>> = wave
             .par_iter()
-            .map(|&form| {
-                let b = base(&opts.dist, plant, form, None);
-                let rvi = searched(&b, budget.main, &lqrvi_tuning(CostKind::Eq40), &bar)?;
-                let rvi_so = searched(&b, budget.main, &lqrvi_tuning(CostKind::SettleOvershoot), &bar)?;
-                let only = searched(&b, budget.main, &rvi_only_tuning(&lqi_p), &bar)?;
-                let j_only = only.cost.min(j_lqi);
-                let table = table2(&b, &lqi_p, &rvi.params, &budget.scenarios)?;
-                let pair = pair_file(out, plant, form, lqi, &rvi)?;
-                Ok((
-                    form.name().to_string(),
-                    json!({
-                        "lqrvi_eq40": rvi.json,
-                        "lqrvi_so": rvi_so.json,
-                        "rvi_only": only.json,
-                        "improvement_eq40_pct": improvement(j_lqi, rvi.cost),
-                        "improvement_so_pct": improvement(s_lqi, rvi_so.cost),
-                        "rvi_only_removed_pct": improvement(j_lqi, j_only),
-                        "table2": table,
-                        "pair": pair,
-                    }),
-                ))
+            .map(|j| {
+                bar.set_message(j.key.clone());
+                let r = plan::run(dist, budget, j, &done, &bar)?;
+                if let Some(dir) = written {
+                    plan::write_result(dir, &j.key, &r)?;
+                }
+                Ok((j.key.clone(), r))
             })
             .collect();
-        let mut readings = serde_json::Map::new();
-        for r in per_reading {
+        for r in out {
             let (k, v) = r?;
-            readings.insert(k, v);
-        }
-        plants_json.insert(
-            plant.name().to_string(),
-            json!({"lqi_eq40": lqi.json, "lqi_so": lqi_so.json, "readings": readings}),
-        );
-    }
-    bar.set_message("friction sweep");
-    // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
-    // the share the RVI terms alone remove.
-    type Level = (f64, Vec<f64>, Vec<f64>);
-    let levels: Vec<Result<Level, String>> = budget
-        .levels
-        .par_iter()
-        .map(|&level| {
-            let b = base(&opts.dist, PlantModel::RigLike, RviForm::Recursive, Some(level));
-            let lqi = searched(&b, budget.sweep, &lqi_tuning(CostKind::Eq40), &bar)?;
-            let j_lqi = lqi.cost;
-            let (mut imp, mut rem) = (Vec::new(), Vec::new());
-            for &form in forms {
-                let bf = base(&opts.dist, PlantModel::RigLike, form, Some(level));
-                let rvi = searched(&bf, budget.sweep, &lqrvi_tuning(CostKind::Eq40), &bar)?;
-                imp.push(improvement(j_lqi, rvi.cost));
-                let only = searched(&bf, budget.sweep, &rvi_only_tuning(&lqi.params), &bar)?;
-                rem.push(improvement(j_lqi, only.cost.min(j_lqi)));
-            }
-            Ok((j_lqi, imp, rem))
-        })
-        .collect();
-    let mut sweep = serde_json::Map::new();
-    let mut lqi_costs = Vec::new();
-    let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
-    let mut removed: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
-    for l in levels {
-        let (j, imp, rem) = l?;
-        lqi_costs.push(j);
-        for i in 0..forms.len() {
-            per_form[i].push(imp[i]);
-            removed[i].push(rem[i]);
+            done.insert(k, v);
         }
     }
     bar.finish_and_clear();
+    Ok(done)
+}
+
+/// Runs the study (or its plan, a batch of its jobs, or its merge: `mode`) and writes
+/// `out/{study.md, study.json, study.png}`.
+pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String> {
+    let started = Instant::now();
+    match mode {
+        Mode::Local => {
+            let budget = Budget::new(opts.quick);
+            let jobs = plan::plan(&budget);
+            let results = execute(&opts.dist, &budget, &jobs, BTreeMap::new(), None)?;
+            write_study(opts, &budget, &results, out, Some(started.elapsed().as_secs_f64()))
+        }
+        Mode::Plan(dir) => {
+            let jobs = plan::plan(&Budget::new(opts.quick));
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let path = dir.join("plan.json");
+            let text = format!("{:#}\n", plan::plan_json(opts.quick, &jobs));
+            std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+            println!("wrote {} ({} jobs)", path.display(), jobs.len());
+            Ok(())
+        }
+        Mode::Job { batch, results } => {
+            let (quick, jobs) = plan::read_plan(batch)?;
+            let budget = Budget::new(quick);
+            let all = plan::plan(&budget);
+            if let Some(j) = jobs.iter().find(|j| !all.contains(j)) {
+                return Err(format!("{}: job {} is not one of this version's study plan", batch.display(), j.key));
+            }
+            // Only this batch's jobs run (those already in the results folder are kept: a
+            // retried batch does not redo them); their needs must be in the batch or there.
+            let needed: Vec<plan::Job> = all
+                .iter()
+                .filter(|a| jobs.iter().any(|j| j.needs.contains(&a.key) || j.key == a.key))
+                .cloned()
+                .collect();
+            let done = plan::read_results(results, &needed)?;
+            let before = jobs.iter().filter(|j| done.contains_key(&j.key)).count();
+            execute(&opts.dist, &budget, &jobs, done, Some(results))?;
+            eprintln!(
+                "ran {} of the batch's {} jobs into {} in {:.1} s",
+                jobs.len() - before,
+                jobs.len(),
+                results.display(),
+                started.elapsed().as_secs_f64()
+            );
+            Ok(())
+        }
+        Mode::Merge(dir) => {
+            let (quick, jobs) = plan::read_plan(&dir.join("plan.json"))?;
+            let results = plan::read_results(&dir.join("results"), &jobs)?;
+            if let Some(j) = jobs.iter().find(|j| !results.contains_key(&j.key)) {
+                let missing = jobs.iter().filter(|j| !results.contains_key(&j.key)).count();
+                return Err(format!(
+                    "{}: {missing} of {} jobs have no result (the first: {}); run them with --job",
+                    dir.join("results").display(),
+                    jobs.len(),
+                    j.key
+                ));
+            }
+            let o = StudyOptions { quick, dist: opts.dist.clone() };
+            write_study(&o, &Budget::new(quick), &results, out, None)
+        }
+    }
+}
+
+/// Assembles study.json from the results of every job and writes the study's files.
+fn write_study(
+    opts: &StudyOptions,
+    budget: &Budget,
+    results: &BTreeMap<String, Value>,
+    out: &Path,
+    seconds: Option<f64>,
+) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let get = |key: &str| results.get(key).ok_or_else(|| format!("no result for job {key}"));
+    let cost = |key: &str| -> Result<f64, String> { get(key)?["cost"].as_f64().ok_or(format!("{key}: no cost")) };
+    let forms = RviForm::ALL;
+    let mut plants_json = serde_json::Map::new();
+    for plant in plan::PLANTS {
+        let p = plant.name();
+        let (j_lqi, s_lqi) = (cost(&format!("lqi/{p}/eq40"))?, cost(&format!("lqi/{p}/so"))?);
+        let mut readings = serde_json::Map::new();
+        for &form in forms {
+            let f = form.name();
+            let (rvi, rvi_so, only) = (
+                get(&format!("lqrvi/{p}/{f}/eq40"))?,
+                get(&format!("lqrvi/{p}/{f}/so"))?,
+                get(&format!("rvi_only/{p}/{f}"))?,
+            );
+            let j_only = cost(&format!("rvi_only/{p}/{f}"))?.min(j_lqi);
+            let pair = pair_file(out, plant, form, get(&format!("lqi/{p}/eq40"))?, rvi)?;
+            readings.insert(
+                f.to_string(),
+                json!({
+                    "lqrvi_eq40": rvi,
+                    "lqrvi_so": rvi_so,
+                    "rvi_only": only,
+                    "improvement_eq40_pct": improvement(j_lqi, cost(&format!("lqrvi/{p}/{f}/eq40"))?),
+                    "improvement_so_pct": improvement(s_lqi, cost(&format!("lqrvi/{p}/{f}/so"))?),
+                    "rvi_only_removed_pct": improvement(j_lqi, j_only),
+                    "table2": get(&format!("table2/{p}/{f}"))?,
+                    "pair": pair,
+                }),
+            );
+        }
+        plants_json.insert(
+            p.to_string(),
+            json!({"lqi_eq40": get(&format!("lqi/{p}/eq40"))?, "lqi_so": get(&format!("lqi/{p}/so"))?, "readings": readings}),
+        );
+    }
+    // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
+    // the share the RVI terms alone remove.
+    let mut lqi_costs = Vec::new();
+    let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
+    let mut removed: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
+    for i in 0..budget.levels.len() {
+        let j_lqi = cost(&format!("sweep/{i}/lqi"))?;
+        lqi_costs.push(j_lqi);
+        for (k, form) in forms.iter().enumerate() {
+            let f = form.name();
+            per_form[k].push(improvement(j_lqi, cost(&format!("sweep/{i}/lqrvi/{f}"))?));
+            removed[k].push(improvement(j_lqi, cost(&format!("sweep/{i}/rvi_only/{f}"))?.min(j_lqi)));
+        }
+    }
+    let mut sweep = serde_json::Map::new();
     sweep.insert("tau_s".into(), json!(budget.levels));
     sweep.insert("tau_c".into(), json!(budget.levels.iter().map(|s| 0.6 * s).collect::<Vec<_>>()));
     sweep.insert("lqi_cost".into(), json!(lqi_costs));
@@ -346,7 +432,6 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     let mut doc = json!({
         "config": config(&opts.dist)?,
         "quick": opts.quick,
-        "seconds": started.elapsed().as_secs_f64(),
         "budget": {
             "main": {"k_max": budget.main.k_max, "coarse": budget.main.coarse, "starts": budget.main.starts},
             "sweep": {"k_max": budget.sweep.k_max, "coarse": budget.sweep.coarse, "starts": budget.sweep.starts},
@@ -360,18 +445,24 @@ pub fn study(opts: &StudyOptions, out: &Path) -> Result<(), String> {
     let conclusion = conclusion::sentences(&doc);
     doc["conclusion"] = json!(conclusion.iter().map(|s| json!({"text": s.text, "keys": s.keys})).collect::<Vec<_>>());
     figure::plot(&out.join("study.png"), &doc)?;
-    let md = report::markdown(&doc, &conclusion);
+    // The wall time is the report's, not study.json's: study.json is the same wherever the
+    // jobs ran (a cluster's merge gives the local run's bytes).
+    let mut shown = doc.clone();
+    if let Some(t) = seconds {
+        shown["seconds"] = json!(t);
+    }
+    let md = report::markdown(&shown, &conclusion);
     std::fs::write(out.join("study.md"), &md).map_err(|e| format!("{}: {e}", out.display()))?;
     // The summary as the book's study chapter carries it (the figure copied to
     // docs/book/src/study/study.png).
-    let readme = report::summary(&doc, &conclusion, "study/study.png");
+    let readme = report::summary(&shown, &conclusion, "study/study.png");
     std::fs::write(out.join("study-readme.md"), readme).map_err(|e| format!("{}: {e}", out.display()))?;
     std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;
     print!("{md}");
     println!(
-        "wrote {}/{{study.md, study-readme.md, study.json, study.png}} in {:.1} s",
+        "wrote {}/{{study.md, study-readme.md, study.json, study.png}}{}",
         out.display(),
-        started.elapsed().as_secs_f64()
+        seconds.map_or(String::new(), |t| format!(" in {t:.1} s"))
     );
     Ok(())
 }

@@ -1,0 +1,251 @@
+//! The study as a plan of jobs (issue 25.4): every search and every Table 2 run is a job
+//! with a key, the keys of the jobs whose results it needs, and what to run, so that the jobs
+//! can run anywhere (`study --job`, on this machine or on a cluster's workers) and the
+//! results be assembled in one fixed order (`study --merge`), giving the study.json of a
+//! local run byte for byte. Every search is reproducible (one Nelder-Mead start, a Halton
+//! coarse sample), so where a job runs does not change its result.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use indicatif::ProgressBar;
+use serde_json::{json, Value};
+
+use super::{base, lqi_tuning, lqrvi_tuning, rvi_only_tuning, searched, table2, Budget};
+use crate::run::presets::{PlantModel, RviForm};
+use crate::tune::cost::CostKind;
+
+/// The plants of the main comparison.
+pub const PLANTS: [PlantModel; 2] = [PlantModel::Linear, PlantModel::RigLike];
+
+/// One job: its key, the keys it needs, what it runs (`work`, JSON so that a plan file is
+/// readable and a cluster's driver need not know our types).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    /// Unique within the plan, '/'-separated ("lqi/linear/eq40").
+    pub key: String,
+    /// Jobs whose results this one reads.
+    pub needs: Vec<String>,
+    /// `{"kind": "search", "plant", "form", "stiction", "tuning", "cost", "limits"}` or
+    /// `{"kind": "table2", "plant", "form"}`.
+    pub work: Value,
+}
+
+impl Job {
+    fn search(key: String, needs: Vec<String>, case: Case, tuning: &str, cost: CostKind, limits: &str) -> Job {
+        let work = json!({
+            "kind": "search", "plant": case.0.name(), "form": case.1.name(), "stiction": case.2,
+            "tuning": tuning, "cost": cost_key(cost), "limits": limits,
+        });
+        Job { key, needs, work }
+    }
+
+    /// The job as a plan file holds it.
+    pub fn to_json(&self) -> Value {
+        json!({"key": self.key, "needs": self.needs, "work": self.work})
+    }
+
+    /// A job of a plan file.
+    pub fn from_json(v: &Value) -> Result<Job, String> {
+        let key = v["key"].as_str().ok_or("a job without a key")?.to_string();
+        let needs = v["needs"]
+            .as_array()
+            .ok_or_else(|| format!("job {key}: no needs list"))?
+            .iter()
+            .map(|n| n.as_str().map(str::to_string).ok_or_else(|| format!("job {key}: a need that is not a key")))
+            .collect::<Result<_, _>>()?;
+        Ok(Job { key, needs, work: v["work"].clone() })
+    }
+
+    /// The trials this job runs at most (for the progress bar).
+    pub fn trials(&self, budget: &Budget) -> u64 {
+        match self.work["limits"].as_str() {
+            Some("main") => budget.main.k_max as u64,
+            Some("sweep") => budget.sweep.k_max as u64,
+            _ => 0,
+        }
+    }
+}
+
+/// Plant, reading, stiction level.
+type Case = (PlantModel, RviForm, Option<f64>);
+
+fn cost_key(c: CostKind) -> &'static str {
+    match c {
+        CostKind::Eq40 => "eq40",
+        CostKind::SettleOvershoot => "so",
+    }
+}
+
+/// The jobs of a study, in the order the merge reads them.
+pub fn plan(budget: &Budget) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for plant in PLANTS {
+        let p = plant.name();
+        let lqi = format!("lqi/{p}/eq40");
+        for cost in [CostKind::Eq40, CostKind::SettleOvershoot] {
+            let key = format!("lqi/{p}/{}", cost_key(cost));
+            jobs.push(Job::search(key, vec![], (plant, RviForm::Recursive, None), "lqi", cost, "main"));
+        }
+        for &form in RviForm::ALL {
+            let f = form.name();
+            let case = (plant, form, None);
+            for cost in [CostKind::Eq40, CostKind::SettleOvershoot] {
+                let key = format!("lqrvi/{p}/{f}/{}", cost_key(cost));
+                jobs.push(Job::search(key, vec![], case, "lqrvi", cost, "main"));
+            }
+            jobs.push(Job::search(
+                format!("rvi_only/{p}/{f}"),
+                vec![lqi.clone()],
+                case,
+                "rvi_only",
+                CostKind::Eq40,
+                "main",
+            ));
+            jobs.push(Job {
+                key: format!("table2/{p}/{f}"),
+                needs: vec![lqi.clone(), format!("lqrvi/{p}/{f}/eq40")],
+                work: json!({"kind": "table2", "plant": p, "form": f}),
+            });
+        }
+    }
+    for (i, &level) in budget.levels.iter().enumerate() {
+        let lqi = format!("sweep/{i}/lqi");
+        let rig = |form| (PlantModel::RigLike, form, Some(level));
+        jobs.push(Job::search(lqi.clone(), vec![], rig(RviForm::Recursive), "lqi", CostKind::Eq40, "sweep"));
+        for &form in RviForm::ALL {
+            let f = form.name();
+            jobs.push(Job::search(format!("sweep/{i}/lqrvi/{f}"), vec![], rig(form), "lqrvi", CostKind::Eq40, "sweep"));
+            let key = format!("sweep/{i}/rvi_only/{f}");
+            jobs.push(Job::search(key, vec![lqi.clone()], rig(form), "rvi_only", CostKind::Eq40, "sweep"));
+        }
+    }
+    jobs
+}
+
+fn plant_of(name: &str) -> Result<PlantModel, String> {
+    PLANTS.into_iter().find(|p| p.name() == name).ok_or_else(|| format!("no plant model {name}"))
+}
+
+fn form_of(name: &str) -> Result<RviForm, String> {
+    RviForm::ALL.iter().copied().find(|f| f.name() == name).ok_or_else(|| format!("no reading {name}"))
+}
+
+/// The 8 parameters a search result found (its "vector").
+pub fn params(result: &Value) -> Result<[f64; 8], String> {
+    let v: Vec<f64> =
+        result["vector"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+    v.try_into().map_err(|_| "a search result without its 8 parameters".to_string())
+}
+
+/// Runs one job, the results of its needs given; returns its result.
+pub fn run(
+    dist: &Path,
+    budget: &Budget,
+    job: &Job,
+    results: &BTreeMap<String, Value>,
+    bar: &ProgressBar,
+) -> Result<Value, String> {
+    let need = |i: usize| -> Result<&Value, String> {
+        let key = job.needs.get(i).ok_or_else(|| format!("job {} names too few needs", job.key))?;
+        results.get(key).ok_or_else(|| format!("job {} needs the result of {key}, which has not run", job.key))
+    };
+    let w = &job.work;
+    let text = |k: &str| w[k].as_str().ok_or_else(|| format!("job {}: no {k}", job.key));
+    let plant = plant_of(text("plant")?)?;
+    let form = form_of(text("form")?)?;
+    match text("kind")? {
+        "table2" => {
+            let b = base(dist, plant, form, None);
+            table2(&b, &params(need(0)?)?, &params(need(1)?)?, &budget.scenarios)
+        }
+        "search" => {
+            let b = base(dist, plant, form, w["stiction"].as_f64());
+            let cost = match text("cost")? {
+                "eq40" => CostKind::Eq40,
+                "so" => CostKind::SettleOvershoot,
+                other => return Err(format!("job {}: no cost {other}", job.key)),
+            };
+            let tuning = match text("tuning")? {
+                "lqi" => lqi_tuning(cost),
+                "lqrvi" => lqrvi_tuning(cost),
+                "rvi_only" => rvi_only_tuning(&params(need(0)?)?),
+                other => return Err(format!("job {}: no tuning {other}", job.key)),
+            };
+            let limits = if text("limits")? == "sweep" { budget.sweep } else { budget.main };
+            Ok(searched(&b, limits, &tuning, bar)?.json)
+        }
+        other => Err(format!("job {}: no kind {other}", job.key)),
+    }
+}
+
+/// Waves of jobs: each wave needs only results of the waves before it (a need that no job of
+/// the plan makes is an error, as is a circle).
+pub fn waves(jobs: &[Job], done: &BTreeMap<String, Value>) -> Result<Vec<Vec<Job>>, String> {
+    let mut have: std::collections::BTreeSet<String> = done.keys().cloned().collect();
+    let mut left: Vec<Job> = jobs.iter().filter(|j| !have.contains(&j.key)).cloned().collect();
+    let mut waves = Vec::new();
+    while !left.is_empty() {
+        let (ready, rest): (Vec<Job>, Vec<Job>) =
+            left.into_iter().partition(|j| j.needs.iter().all(|n| have.contains(n)));
+        if ready.is_empty() {
+            let j = &rest[0];
+            return Err(format!("job {} needs {:?}, which neither this batch nor the results hold", j.key, j.needs));
+        }
+        have.extend(ready.iter().map(|j| j.key.clone()));
+        waves.push(ready);
+        left = rest;
+    }
+    Ok(waves)
+}
+
+/// The file a job's result is written to under a results folder.
+pub fn result_file(results: &Path, key: &str) -> std::path::PathBuf {
+    results.join(format!("{}.json", key.replace('/', ".")))
+}
+
+/// Reads every result file under `results` that a job of `jobs` names.
+pub fn read_results(results: &Path, jobs: &[Job]) -> Result<BTreeMap<String, Value>, String> {
+    let mut out = BTreeMap::new();
+    for j in jobs {
+        let f = result_file(results, &j.key);
+        if let Ok(text) = std::fs::read_to_string(&f) {
+            let v: Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", f.display()))?;
+            if v["key"] != json!(j.key) {
+                return Err(format!("{}: holds the result of {}, not {}", f.display(), v["key"], j.key));
+            }
+            out.insert(j.key.clone(), v["result"].clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Writes one result (with its key, so a misplaced file is caught).
+pub fn write_result(results: &Path, key: &str, result: &Value) -> Result<(), String> {
+    std::fs::create_dir_all(results).map_err(|e| format!("{}: {e}", results.display()))?;
+    let f = result_file(results, key);
+    let tmp = f.with_extension("json.part");
+    let text = format!("{:#}\n", json!({"key": key, "result": result}));
+    // Written whole, then renamed: a worker killed mid-write leaves no half result behind.
+    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, &f).map_err(|e| format!("{}: {e}", f.display()))
+}
+
+/// A plan file: the study's variant and its jobs.
+pub fn plan_json(quick: bool, jobs: &[Job]) -> Value {
+    json!({"study": "fmu-build study", "quick": quick, "jobs": jobs.iter().map(Job::to_json).collect::<Vec<_>>()})
+}
+
+/// The variant and jobs of a plan (or batch) file.
+pub fn read_plan(path: &Path) -> Result<(bool, Vec<Job>), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let quick = v["quick"].as_bool().ok_or_else(|| format!("{}: not a study plan (no \"quick\")", path.display()))?;
+    let jobs = v["jobs"]
+        .as_array()
+        .ok_or_else(|| format!("{}: no jobs", path.display()))?
+        .iter()
+        .map(Job::from_json)
+        .collect::<Result<_, _>>()?;
+    Ok((quick, jobs))
+}
