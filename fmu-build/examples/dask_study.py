@@ -49,16 +49,21 @@ def study(client, fmu_build, dist, work, out, quick, progress=sys.stderr):
     """Plans, runs every job on `client`'s cluster, merges; returns the merge's stdout."""
     from dask.distributed import as_completed
 
+    # The scheduler and the workers import this file to run run_job (as dask_tuning.py does).
+    client.upload_file(__file__)
     work, out = pathlib.Path(work), pathlib.Path(out)
     plan_cmd = [fmu_build, "study", "--plan", str(work)] + (["--quick"] if quick else [])
     subprocess.run(plan_cmd, check=True, capture_output=True, text=True)
     plan = json.loads((work / "plan.json").read_text())
     futures = {}
     started = time.monotonic()
+    # A job that others wait for goes first (the tuned LQIs the RVI-only searches start from).
+    needed = {n for job in plan["jobs"] for n in job["needs"]}
     for job in plan["jobs"]:  # the plan lists every job after the jobs it needs
         needs = [futures[n] for n in job["needs"]]
         futures[job["key"]] = client.submit(run_job, fmu_build, str(dist), str(work), job, plan["quick"], *needs,
-                                            key="study-" + job["key"].replace("/", "-"), pure=False)
+                                            key="study-" + job["key"].replace("/", "-"), pure=False,
+                                            priority=1 if job["key"] in needed else 0)
     for done, f in enumerate(as_completed(list(futures.values())), start=1):
         key, worker = f.result()
         print(f"[{done}/{len(futures)}] {key} on {worker} ({time.monotonic() - started:.0f} s)", file=progress,
