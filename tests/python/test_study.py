@@ -241,3 +241,30 @@ def test_the_dask_driver_on_a_scheduler_and_two_workers_on_loopback_gives_the_lo
                 p.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 p.kill()
+
+
+def test_every_optimum_on_a_range_end_is_listed_with_its_reason(study):
+    """Issue 25.2: R is no axis (the gains depend on Q / R only) and every remaining bound hit
+    is listed, with a reason where the end is no choice of ours (a term off, a state unweighed)."""
+    out, doc = study
+    searches = []
+
+    def walk(v):
+        if isinstance(v, dict):
+            if "on_bound" in v and "vector" in v:
+                searches.append(v)
+            for x in v.values():
+                walk(x)
+    walk(doc["plants"])
+    # The main comparison's searches (the sweep's are only in their results).
+    assert all(s["params"]["R"] == 0.1 for s in searches), "R held at Section 4's 0.1"
+    assert all("R" not in s["on_bound"] for s in searches)
+    hits = doc["bounds_hit"]
+    main = [h for h in hits if not h["search"].startswith("sweep/")]
+    assert len(main) == sum(len(s["on_bound"]) for s in searches)
+    for h in hits:
+        assert h["end"] in ("lower", "upper")
+        if h["reason"] is not None:
+            assert h["end"] == "lower" and (h["parameter"].startswith("q_") or h["parameter"] in ("Ka", "alpha_max", "delta_max"))
+    assert doc["ranges"]["q"] == [1e-7, 1e5] and doc["ranges"]["R"] == 0.1
+    assert "Optima on a range's end" in (out / "study.md").read_text()

@@ -24,7 +24,7 @@ use crate::run::presets::{Controller, PlantModel, Preset, RviForm};
 use crate::run::{run_one, Archives, RunOptions};
 use crate::tune::cost::{lqrvi_values, CostKind, Tuning};
 use crate::tune::search::{search_with, Limits};
-use crate::tune::space::{Space, NAMES, QR, RVI, START};
+use crate::tune::space::{Space, NAMES, Q, RVI, START};
 use crate::tune::{designed_gains, gains_json};
 
 /// What to run.
@@ -160,6 +160,11 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
         "start_cost": o.j0,
         "trials": o.trials.len(),
         "on_bound": tuning.space.on_bound(&best.params),
+        "bounds_hit": tuning.space.bounds_hit(&best.params).into_iter().map(|(name, upper)| json!({
+            "parameter": name,
+            "end": if upper { "upper" } else { "lower" },
+            "reason": bound_reason(name, upper),
+        })).collect::<Vec<_>>(),
         "tuned_on": crate::tune::tuned_on(base),
         "designed_gains": gains_json(designed_gains(base, tuning.controller, &best.params)),
         "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
@@ -168,14 +173,28 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
     Ok(Searched { json })
 }
 
-fn lqi_tuning(cost: CostKind) -> Tuning {
-    Tuning { controller: Controller::Lqi, space: Space::study(&QR, START), cost, start: START, given: vec![] }
+/// The LQI's search: Q (R held at the start's 0.1, see `space::STUDY_LOG`).
+/// Why an optimum may sit on a range's end, where the end is no choice of ours; None: the
+/// optimum may lie beyond the range.
+fn bound_reason(name: &str, upper: bool) -> Option<&'static str> {
+    match (name, upper) {
+        ("Ka" | "alpha_max" | "delta_max", false) => Some("the term switched off (it is >= 0 by definition)"),
+        (q, false) if q.starts_with("q_") => {
+            Some("that state unweighed (a weight is >= 0; 1e-7 is 1e-6 of R's, nothing to the gains)")
+        }
+        _ => None,
+    }
 }
 
+fn lqi_tuning(cost: CostKind) -> Tuning {
+    Tuning { controller: Controller::Lqi, space: Space::study(&Q, START), cost, start: START, given: vec![] }
+}
+
+/// The LQ-RVI's search: Q and the three RVI terms (R held as for the LQI).
 fn lqrvi_tuning(cost: CostKind) -> Tuning {
     Tuning {
         controller: Controller::LqRvi,
-        space: Space::study(&(0..8).collect::<Vec<_>>(), START),
+        space: Space::study(&[Q.as_slice(), RVI.as_slice()].concat(), START),
         cost,
         start: START,
         given: vec![],
@@ -360,6 +379,19 @@ pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String>
     }
 }
 
+/// Every optimum on a range's end, search by search in the plan's order, with its reason
+/// when the end is no choice of ours (null: the optimum may lie beyond the range).
+fn bounds_hit(jobs: &[plan::Job], results: &BTreeMap<String, Value>) -> Value {
+    let mut out = Vec::new();
+    for j in jobs {
+        let Some(hits) = results.get(&j.key).and_then(|r| r["bounds_hit"].as_array()) else { continue };
+        for h in hits {
+            out.push(json!({"search": j.key, "parameter": h["parameter"], "end": h["end"], "reason": h["reason"]}));
+        }
+    }
+    Value::Array(out)
+}
+
 /// Assembles study.json from the results of every job and writes the study's files.
 fn write_study(
     opts: &StudyOptions,
@@ -437,7 +469,8 @@ fn write_study(
             "sweep": {"k_max": budget.sweep.k_max, "coarse": budget.sweep.coarse, "starts": budget.sweep.starts},
             "trial": "experiment A, +60 deg, 40 s, calibrated preset, Riccati gains on the calibrated Kt",
         },
-        "ranges": {"q_and_R": [1e-3, 100.0], "Ka": [0.0, 20.0], "alpha_max": [0.0, 50.0], "delta_max": [0.0, 50.0]},
+        "ranges": {"q": [1e-7, 1e5], "R": 0.1, "Ka": [0.0, 20.0], "alpha_max": [0.0, 50.0], "delta_max": [0.0, 50.0]},
+        "bounds_hit": bounds_hit(&plan::plan(budget), results),
         "costs": {"eq40": CostKind::Eq40.name(), "so": CostKind::SettleOvershoot.name()},
         "plants": plants_json,
         "sweep": sweep,

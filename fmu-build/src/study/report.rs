@@ -45,9 +45,9 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
     let _ = writeln!(
         s,
         "Every controller below is tuned by the same search (Halton coarse sample, then Nelder-Mead) with the same \
-         budget ({} trials per search{}) and the same cost on the same trial ({}). LQI tunes Q and R; LQ-RVI tunes Q, R, Ka, \
-         alpha_max and delta_max; ranges: q and R 1e-3..100 (log), Ka 0..20, alpha_max 0..50, delta_max 0..50 (the \
-         article's published 8.18, 36.8, 25.6 inside). The tables use the article's cost, J_e of Eq. 40 (deg^2 s + V^2 s); \
+         budget ({} trials per search{}) and the same cost on the same trial ({}). LQI tunes Q; LQ-RVI tunes Q, Ka, \
+         alpha_max and delta_max; R is held at 0.1, because the Riccati gains depend on Q / R only; ranges: q 1e-7..1e5 \
+         (log), Ka 0..20, alpha_max 0..50, delta_max 0..50 (the article's published 8.18, 36.8, 25.6 inside). The tables use the article's cost, J_e of Eq. 40 (deg^2 s + V^2 s); \
          the J_so columns are the second cost (settling time plus overshoot / 6 deg, s), each controller tuned for it \
          separately. The linear plant is Eq. 10 with the calibrated Kt; the rig-like plant is SPEC.md section 3's (sin \
          gravity, tau_c 0.03 and tau_s 0.05 N m, dead zone 0.5 V, 2400-count encoder with a 20 ms dirty derivative, one \
@@ -94,6 +94,7 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
             );
         }
     }
+    bounds_section(&mut s, doc);
     let _ = writeln!(s, "\n## Against friction (rig-like plant, tuned against tuned, J_e)\n");
     let _ = writeln!(s, "![improvement against friction]({figure})\n");
     let _ = writeln!(
@@ -124,6 +125,34 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
         );
     }
     s
+}
+
+/// Every optimum on a range's end (study.json's bounds_hit), those with no reason first.
+fn bounds_section(s: &mut String, doc: &Value) {
+    let hits = doc["bounds_hit"].as_array().cloned().unwrap_or_default();
+    let open: Vec<&Value> = hits.iter().filter(|h| h["reason"].is_null()).collect();
+    let _ = writeln!(s, "\n## Optima on a range's end\n");
+    let _ = writeln!(
+        s,
+        "{} of the searches' optima sit on a range's end (within 1 % of the box's edge); {} of them at an end that is \
+         no choice of ours (a term switched off, a state unweighed), {} where the optimum may lie beyond the range{}\n",
+        hits.len(),
+        hits.len() - open.len(),
+        open.len(),
+        if open.is_empty() { "." } else { ":" }
+    );
+    if !open.is_empty() {
+        let _ = writeln!(s, "| search | parameter | end |\n|---|---|---|");
+        for h in open {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} |",
+                h["search"].as_str().unwrap_or(""),
+                h["parameter"].as_str().unwrap_or(""),
+                h["end"].as_str().unwrap_or("")
+            );
+        }
+    }
 }
 
 /// The Table 2 rows of every plant and reading.

@@ -30,23 +30,34 @@ pub struct Space {
     pub free: Vec<usize>,
     /// The values of the others (and the defaults of the free ones).
     pub fixed: [f64; 8],
-    /// Upper ends of Ka, alpha_max, delta_max (q and R: 1e-3..100 always).
+    /// Upper ends of Ka, alpha_max, delta_max.
     pub rvi_hi: [f64; 3],
+    /// Decades of q and R: 10^lo..10^hi (Section 4's 1e-3..100; the study's wider).
+    pub log_range: (f64, f64),
 }
 
 /// The study's RVI ranges: Ka 0..20, alpha_max 0..50, delta_max 0..50, so that the article's
 /// published 8.18, 36.8 and 25.6 (outside its own stated 0..10) are inside.
 pub const STUDY_RVI_HI: [f64; 3] = [20.0, 50.0, 50.0];
 
+/// The study's q range, 1e-7..1e5 with R held at Section 4's 0.1: the Riccati gains depend on
+/// Q / R only (scaling both scales P and leaves K = R^-1 B^T P as it was), so R is no axis of
+/// its own, and q / R spans 1e-6..1e6 where Section 4's box gave 1e-5..1e5 with a ridge of
+/// equal optima along which every optimum met the box's corner.
+pub const STUDY_LOG: (f64, f64) = (-7.0, 5.0);
+
+/// The study's Q axes (R held at the start's value).
+pub const Q: [usize; 4] = [0, 1, 2, 3];
+
 impl Space {
     /// Section 4's search: all eight, RVI terms on 0..10, from the article's start.
     pub fn article() -> Space {
-        Space { free: (0..8).collect(), fixed: START, rvi_hi: [RVI_HI; 3] }
+        Space { free: (0..8).collect(), fixed: START, rvi_hi: [RVI_HI; 3], log_range: (LOG_LO, LOG_HI) }
     }
 
     /// The free parameters `free` over the study's ranges, the others at `fixed`.
     pub fn study(free: &[usize], fixed: [f64; 8]) -> Space {
-        Space { free: free.to_vec(), fixed, rvi_hi: STUDY_RVI_HI }
+        Space { free: free.to_vec(), fixed, rvi_hi: STUDY_RVI_HI, log_range: STUDY_LOG }
     }
 
     fn hi(&self, i: usize) -> f64 {
@@ -62,7 +73,8 @@ impl Space {
         let mut p = self.fixed;
         for (axis, &i) in self.free.iter().enumerate() {
             let u = x.get(axis).copied().unwrap_or(0.0).clamp(0.0, 1.0);
-            p[i] = if i < 5 { 10f64.powf(LOG_LO + u * (LOG_HI - LOG_LO)) } else { u * self.hi(i) };
+            let (lo, hi) = self.log_range;
+            p[i] = if i < 5 { 10f64.powf(lo + u * (hi - lo)) } else { u * self.hi(i) };
         }
         p
     }
@@ -73,7 +85,8 @@ impl Space {
             .iter()
             .map(|&i| {
                 let v = p[i];
-                let u = if i < 5 { (v.max(1e-300).log10() - LOG_LO) / (LOG_HI - LOG_LO) } else { v / self.hi(i) };
+                let (lo, hi) = self.log_range;
+                let u = if i < 5 { (v.max(1e-300).log10() - lo) / (hi - lo) } else { v / self.hi(i) };
                 u.clamp(0.0, 1.0)
             })
             .collect()
@@ -82,7 +95,17 @@ impl Space {
     /// The free parameters that sit within 1 % of the box's edge at `p` (an optimum there
     /// may lie outside the range).
     pub fn on_bound(&self, p: &[f64; 8]) -> Vec<&'static str> {
-        self.free.iter().zip(self.unit(p)).filter(|(_, u)| *u <= 0.01 || *u >= 0.99).map(|(&i, _)| NAMES[i]).collect()
+        self.bounds_hit(p).into_iter().map(|(name, _)| name).collect()
+    }
+
+    /// As `on_bound`, with which end: (name, true at the upper end).
+    pub fn bounds_hit(&self, p: &[f64; 8]) -> Vec<(&'static str, bool)> {
+        self.free
+            .iter()
+            .zip(self.unit(p))
+            .filter(|(_, u)| *u <= 0.01 || *u >= 0.99)
+            .map(|(&i, u)| (NAMES[i], u >= 0.99))
+            .collect()
     }
 }
 
