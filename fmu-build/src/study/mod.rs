@@ -26,6 +26,7 @@ use crate::tune::cost::{lqrvi_values, CostKind, Tuning};
 use crate::tune::search::{search_with, Limits};
 use crate::tune::space::{Space, NAMES, Q, RVI, START};
 use crate::tune::{designed_gains, gains_json};
+use plan::key;
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -140,20 +141,16 @@ fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Value, rvi: &Va
     Ok(name)
 }
 
-/// The outcome of one search: the record study.json keeps (its best parameters as "vector",
-/// its cost as "cost").
-struct Searched {
-    json: Value,
-}
-
-fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBar) -> Result<Searched, String> {
+/// One search's outcome as study.json keeps it (its best parameters as "vector", its cost as
+/// "cost").
+fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBar) -> Result<Value, String> {
     let o = search_with(base, limits, tuning, Some(bar))?;
     let best = o.best().ok_or("a search ran no trial")?;
     let params: serde_json::Map<String, Value> =
         NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), json!(v))).collect();
     let given: Vec<Value> =
         o.trials.iter().filter(|t| t.phase == "given").map(|t| json!({"params": t.params, "cost": t.cost})).collect();
-    let json = json!({
+    Ok(json!({
         "cost": best.cost,
         "params": params,
         "vector": best.params,
@@ -169,8 +166,7 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
         "designed_gains": gains_json(designed_gains(base, tuning.controller, &best.params)),
         "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
         "given": given,
-    });
-    Ok(Searched { json })
+    }))
 }
 
 /// The LQI's search: Q (R held at the start's 0.1, see `space::STUDY_LOG`).
@@ -324,7 +320,7 @@ pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String>
             let budget = Budget::new(opts.quick);
             let jobs = plan::plan(&budget);
             let results = execute(&opts.dist, &budget, &jobs, BTreeMap::new(), None)?;
-            write_study(opts, &budget, &results, out, Some(started.elapsed().as_secs_f64()))
+            write_study(opts, &budget, &jobs, &results, out, Some(started.elapsed().as_secs_f64()))
         }
         Mode::Plan(dir) => {
             let jobs = plan::plan(&Budget::new(opts.quick));
@@ -374,7 +370,7 @@ pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String>
                 ));
             }
             let o = StudyOptions { quick, dist: opts.dist.clone() };
-            write_study(&o, &Budget::new(quick), &results, out, None)
+            write_study(&o, &Budget::new(quick), &jobs, &results, out, None)
         }
     }
 }
@@ -392,10 +388,12 @@ fn bounds_hit(jobs: &[plan::Job], results: &BTreeMap<String, Value>) -> Value {
     Value::Array(out)
 }
 
-/// Assembles study.json from the results of every job and writes the study's files.
+/// Assembles study.json from the results of every job of `jobs` (the plan) and writes the
+/// study's files.
 fn write_study(
     opts: &StudyOptions,
     budget: &Budget,
+    jobs: &[plan::Job],
     results: &BTreeMap<String, Value>,
     out: &Path,
     seconds: Option<f64>,
@@ -407,34 +405,31 @@ fn write_study(
     let mut plants_json = serde_json::Map::new();
     for plant in plan::PLANTS {
         let p = plant.name();
-        let (j_lqi, s_lqi) = (cost(&format!("lqi/{p}/eq40"))?, cost(&format!("lqi/{p}/so"))?);
+        let (j_lqi, s_lqi) = (cost(&key::lqi(p, "eq40"))?, cost(&key::lqi(p, "so"))?);
         let mut readings = serde_json::Map::new();
         for &form in forms {
             let f = form.name();
-            let (rvi, rvi_so, only) = (
-                get(&format!("lqrvi/{p}/{f}/eq40"))?,
-                get(&format!("lqrvi/{p}/{f}/so"))?,
-                get(&format!("rvi_only/{p}/{f}"))?,
-            );
-            let j_only = cost(&format!("rvi_only/{p}/{f}"))?.min(j_lqi);
-            let pair = pair_file(out, plant, form, get(&format!("lqi/{p}/eq40"))?, rvi)?;
+            let (rvi, rvi_so, only) =
+                (get(&key::lqrvi(p, f, "eq40"))?, get(&key::lqrvi(p, f, "so"))?, get(&key::rvi_only(p, f))?);
+            let j_only = cost(&key::rvi_only(p, f))?.min(j_lqi);
+            let pair = pair_file(out, plant, form, get(&key::lqi(p, "eq40"))?, rvi)?;
             readings.insert(
                 f.to_string(),
                 json!({
                     "lqrvi_eq40": rvi,
                     "lqrvi_so": rvi_so,
                     "rvi_only": only,
-                    "improvement_eq40_pct": improvement(j_lqi, cost(&format!("lqrvi/{p}/{f}/eq40"))?),
-                    "improvement_so_pct": improvement(s_lqi, cost(&format!("lqrvi/{p}/{f}/so"))?),
+                    "improvement_eq40_pct": improvement(j_lqi, cost(&key::lqrvi(p, f, "eq40"))?),
+                    "improvement_so_pct": improvement(s_lqi, cost(&key::lqrvi(p, f, "so"))?),
                     "rvi_only_removed_pct": improvement(j_lqi, j_only),
-                    "table2": get(&format!("table2/{p}/{f}"))?,
+                    "table2": get(&key::table2(p, f))?,
                     "pair": pair,
                 }),
             );
         }
         plants_json.insert(
             p.to_string(),
-            json!({"lqi_eq40": get(&format!("lqi/{p}/eq40"))?, "lqi_so": get(&format!("lqi/{p}/so"))?, "readings": readings}),
+            json!({"lqi_eq40": get(&key::lqi(p, "eq40"))?, "lqi_so": get(&key::lqi(p, "so"))?, "readings": readings}),
         );
     }
     // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
@@ -443,12 +438,12 @@ fn write_study(
     let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
     let mut removed: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
     for i in 0..budget.levels.len() {
-        let j_lqi = cost(&format!("sweep/{i}/lqi"))?;
+        let j_lqi = cost(&key::sweep_lqi(i))?;
         lqi_costs.push(j_lqi);
         for (k, form) in forms.iter().enumerate() {
             let f = form.name();
-            per_form[k].push(improvement(j_lqi, cost(&format!("sweep/{i}/lqrvi/{f}"))?));
-            removed[k].push(improvement(j_lqi, cost(&format!("sweep/{i}/rvi_only/{f}"))?.min(j_lqi)));
+            per_form[k].push(improvement(j_lqi, cost(&key::sweep_lqrvi(i, f))?));
+            removed[k].push(improvement(j_lqi, cost(&key::sweep_rvi_only(i, f))?.min(j_lqi)));
         }
     }
     let mut sweep = serde_json::Map::new();
@@ -470,7 +465,7 @@ fn write_study(
             "trial": "experiment A, +60 deg, 40 s, calibrated preset, Riccati gains on the calibrated Kt",
         },
         "ranges": {"q": [1e-7, 1e5], "R": 0.1, "Ka": [0.0, 20.0], "alpha_max": [0.0, 50.0], "delta_max": [0.0, 50.0]},
-        "bounds_hit": bounds_hit(&plan::plan(budget), results),
+        "bounds_hit": bounds_hit(jobs, results),
         "costs": {"eq40": CostKind::Eq40.name(), "so": CostKind::SettleOvershoot.name()},
         "plants": plants_json,
         "sweep": sweep,

@@ -77,46 +77,71 @@ fn cost_key(c: CostKind) -> &'static str {
     }
 }
 
+/// The jobs' keys, stated once for the plan that makes them and the merge that reads them.
+pub mod key {
+    /// A main LQI search ("eq40" or "so").
+    pub fn lqi(plant: &str, cost: &str) -> String {
+        format!("lqi/{plant}/{cost}")
+    }
+    /// A main LQ-RVI search.
+    pub fn lqrvi(plant: &str, form: &str, cost: &str) -> String {
+        format!("lqrvi/{plant}/{form}/{cost}")
+    }
+    /// The RVI terms alone on the tuned LQI.
+    pub fn rvi_only(plant: &str, form: &str) -> String {
+        format!("rvi_only/{plant}/{form}")
+    }
+    /// The Table 2 rows of a tuned pair.
+    pub fn table2(plant: &str, form: &str) -> String {
+        format!("table2/{plant}/{form}")
+    }
+    /// Friction level `i`'s LQI.
+    pub fn sweep_lqi(i: usize) -> String {
+        format!("sweep/{i}/lqi")
+    }
+    /// Friction level `i`'s LQ-RVI.
+    pub fn sweep_lqrvi(i: usize, form: &str) -> String {
+        format!("sweep/{i}/lqrvi/{form}")
+    }
+    /// Friction level `i`'s RVI terms alone.
+    pub fn sweep_rvi_only(i: usize, form: &str) -> String {
+        format!("sweep/{i}/rvi_only/{form}")
+    }
+}
+
 /// The jobs of a study, in the order the merge reads them.
 pub fn plan(budget: &Budget) -> Vec<Job> {
     let mut jobs = Vec::new();
     for plant in PLANTS {
         let p = plant.name();
-        let lqi = format!("lqi/{p}/eq40");
+        let lqi = key::lqi(p, "eq40");
         for cost in [CostKind::Eq40, CostKind::SettleOvershoot] {
-            let key = format!("lqi/{p}/{}", cost_key(cost));
+            let key = key::lqi(p, cost_key(cost));
             jobs.push(Job::search(key, vec![], (plant, RviForm::Recursive, None), "lqi", cost, "main"));
         }
         for &form in RviForm::ALL {
             let f = form.name();
             let case = (plant, form, None);
             for cost in [CostKind::Eq40, CostKind::SettleOvershoot] {
-                let key = format!("lqrvi/{p}/{f}/{}", cost_key(cost));
+                let key = key::lqrvi(p, f, cost_key(cost));
                 jobs.push(Job::search(key, vec![], case, "lqrvi", cost, "main"));
             }
-            jobs.push(Job::search(
-                format!("rvi_only/{p}/{f}"),
-                vec![lqi.clone()],
-                case,
-                "rvi_only",
-                CostKind::Eq40,
-                "main",
-            ));
+            jobs.push(Job::search(key::rvi_only(p, f), vec![lqi.clone()], case, "rvi_only", CostKind::Eq40, "main"));
             jobs.push(Job {
-                key: format!("table2/{p}/{f}"),
-                needs: vec![lqi.clone(), format!("lqrvi/{p}/{f}/eq40")],
+                key: key::table2(p, f),
+                needs: vec![lqi.clone(), key::lqrvi(p, f, "eq40")],
                 work: json!({"kind": "table2", "plant": p, "form": f}),
             });
         }
     }
     for (i, &level) in budget.levels.iter().enumerate() {
-        let lqi = format!("sweep/{i}/lqi");
+        let lqi = key::sweep_lqi(i);
         let rig = |form| (PlantModel::RigLike, form, Some(level));
         jobs.push(Job::search(lqi.clone(), vec![], rig(RviForm::Recursive), "lqi", CostKind::Eq40, "sweep"));
         for &form in RviForm::ALL {
             let f = form.name();
-            jobs.push(Job::search(format!("sweep/{i}/lqrvi/{f}"), vec![], rig(form), "lqrvi", CostKind::Eq40, "sweep"));
-            let key = format!("sweep/{i}/rvi_only/{f}");
+            jobs.push(Job::search(key::sweep_lqrvi(i, f), vec![], rig(form), "lqrvi", CostKind::Eq40, "sweep"));
+            let key = key::sweep_rvi_only(i, f);
             jobs.push(Job::search(key, vec![lqi.clone()], rig(form), "rvi_only", CostKind::Eq40, "sweep"));
         }
     }
@@ -173,7 +198,7 @@ pub fn run(
                 other => return Err(format!("job {}: no tuning {other}", job.key)),
             };
             let limits = if text("limits")? == "sweep" { budget.sweep } else { budget.main };
-            Ok(searched(&b, limits, &tuning, bar)?.json)
+            searched(&b, limits, &tuning, bar)
         }
         other => Err(format!("job {}: no kind {other}", job.key)),
     }
