@@ -9,6 +9,7 @@
 /// of 1e-9 |t| (1e-9 s near 0) covers about 9e6 accumulated steps at any magnitude of t
 /// (from 86400 s: 88 us, against 7.3 us of drift after 1e6 steps of 2 ms), while staying far
 /// below any step a master takes in practice.
+#[inline]
 pub fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }

@@ -44,6 +44,7 @@ impl LifeState {
     ];
 
     /// Whether this is a state of the Model Exchange machine only.
+    #[inline]
     pub fn is_model_exchange(self) -> bool {
         matches!(self, LifeState::EventMode | LifeState::ContinuousTimeMode)
     }
@@ -54,6 +55,7 @@ impl LifeState {
     }
 
     /// What may be set in this state (`Variable::settable_in`).
+    #[inline]
     pub fn phase(self) -> crate::fmu::Phase {
         use crate::fmu::Phase;
         match self {
@@ -254,6 +256,7 @@ impl Call {
     /// The states in which the function may be called (FMI 2.0 section 4.2.4, the table
     /// below figure 10, and section 3.2.3, the table below figure 6). Setters are further
     /// restricted per variable, see `variables::Variable::settable_in`.
+    #[inline]
     pub fn allowed_states(self) -> u16 {
         let any = INSTANTIATED
             | INIT
@@ -305,6 +308,7 @@ impl Call {
     }
 
     /// Whether this is a Model Exchange function (a match, not a search: it runs on every call).
+    #[inline]
     pub fn is_model_exchange(self) -> bool {
         matches!(
             self,
@@ -322,6 +326,7 @@ impl Call {
     }
 
     /// Whether this is a function of section 4 that a Model Exchange instance refuses.
+    #[inline]
     pub fn is_co_simulation_only(self) -> bool {
         matches!(
             self,
@@ -338,6 +343,7 @@ impl Call {
     }
 
     /// Whether the function may be called in `state`.
+    #[inline]
     pub fn allowed_in(self, state: LifeState) -> bool {
         self.allowed_states() & state.bit() != 0
     }

@@ -56,6 +56,7 @@ impl LifeState {
     }
 
     /// Whether this is a state of the Model Exchange machine only.
+    #[inline]
     pub fn is_model_exchange(self) -> bool {
         matches!(self, LifeState::EventMode | LifeState::ContinuousTimeMode)
     }
@@ -66,6 +67,7 @@ impl LifeState {
     }
 
     /// What may be set in this state (`Variable::settable_in`).
+    #[inline]
     pub fn phase(self) -> crate::fmu::Phase {
         use crate::fmu::Phase;
         match self {
@@ -129,6 +131,7 @@ impl Call {
     /// The states in which the function may be called (FMI 2.0's rule kept: Error leaves
     /// getters, reset, free and FMU states; Fatal only free). Setters are further
     /// restricted per variable (`Variable::settable_in`).
+    #[inline]
     pub fn allowed_states(self) -> u16 {
         use Call as C;
         let getters = INIT | EVENT | CONT | STEP | DISCARDED | TERMINATED | ERROR;
@@ -185,6 +188,7 @@ impl Call {
     }
 
     /// Whether this is a function of Model Exchange alone (section 3.2).
+    #[inline]
     pub fn is_model_exchange(self) -> bool {
         use Call as C;
         matches!(
@@ -203,11 +207,13 @@ impl Call {
     }
 
     /// Whether this is a function of Co-Simulation alone (section 4.2).
+    #[inline]
     pub fn is_co_simulation_only(self) -> bool {
         matches!(self, Call::EnterStepMode | Call::GetOutputDerivatives | Call::DoStep)
     }
 
     /// Whether the function may be called in `state`.
+    #[inline]
     pub fn allowed_in(self, state: LifeState) -> bool {
         self.allowed_states() & state.bit() != 0
     }

@@ -23,14 +23,20 @@ impl From<String> for Refusal {
 }
 
 /// The variable behind a value reference (its position in the declaration).
+#[inline]
 pub fn lookup<M: FmuModel>(vr: u32) -> Result<&'static Variable<M>, String> {
-    M::variables().get(vr as usize).ok_or_else(|| {
-        format!(
-            "unknown value reference {vr} ({} declares 0..{})",
-            M::info().identifier,
-            M::variables().len().saturating_sub(1)
-        )
-    })
+    M::variables().get(vr as usize).ok_or_else(|| unknown_reference::<M>(vr))
+}
+
+/// The message for a value reference the model does not declare (the slow path).
+#[cold]
+#[inline(never)]
+fn unknown_reference<M: FmuModel>(vr: u32) -> String {
+    format!(
+        "unknown value reference {vr} ({} declares 0..{})",
+        M::info().identifier,
+        M::variables().len().saturating_sub(1)
+    )
 }
 
 /// The message for a value reference of another type than the call's.
@@ -91,7 +97,30 @@ fn out_of_range<M>(v: &Variable<M>, vr: u32, x: f64) -> Refusal {
 /// A Real value for `v`: the variable is a Real, settable in `phase` and the value finite and
 /// in range. A non-finite input means the master's loop is broken: the model makes its
 /// hardware safe at once (RIG.md: NaN -> STOP + Error; a no-op for models).
+#[inline]
 pub fn check_real_set<M: FmuModel>(
+    model: &mut M,
+    v: &Variable<M>,
+    vr: u32,
+    x: f64,
+    phase: Phase,
+    state: &dyn std::fmt::Debug,
+    wanted: &str,
+) -> Result<(), Refusal> {
+    // The test of every accepted value, inlined into the setters; the refusal (which rule, its
+    // message, the emergency stop) is worked out apart.
+    let in_range = x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m);
+    if in_range && matches!(v.access, Access::Real { .. }) && v.settable_in(phase) {
+        return Ok(());
+    }
+    real_set_refusal(model, v, vr, x, phase, state, wanted)
+}
+
+/// Why `check_real_set` refuses a value: the first rule it breaks, in the order type, settable,
+/// range (the slow path).
+#[cold]
+#[inline(never)]
+fn real_set_refusal<M: FmuModel>(
     model: &mut M,
     v: &Variable<M>,
     vr: u32,

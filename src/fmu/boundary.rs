@@ -41,9 +41,11 @@ macro_rules! impl_call_kind {
             fn name(self) -> &'static str {
                 <$call>::name(self)
             }
+            #[inline]
             fn is_model_exchange(self) -> bool {
                 <$call>::is_model_exchange(self)
             }
+            #[inline]
             fn is_co_simulation_only(self) -> bool {
                 <$call>::is_co_simulation_only(self)
             }
@@ -55,6 +57,7 @@ impl Interface {
     /// Whether an instance of this interface has `call` at all: a Model Exchange function on a
     /// Co-Simulation instance, or a Co-Simulation one on a Model Exchange instance, is refused
     /// whatever the state (FMI 2.0 sections 3.2.3 and 4.2.4, FMI 3.0 section 2.3.1).
+    #[inline]
     pub fn has(self, call: impl CallKind) -> bool {
         match self {
             Interface::CoSimulation => !call.is_model_exchange(),
@@ -77,15 +80,38 @@ pub trait Guarded {
     fn magic(&self) -> u64;
     /// The interface the instance was made for.
     fn interface(&self) -> Interface;
-    /// The instance's state, if `call` is illegal in it ("state Instantiated"), with the
+    /// Whether the instance's state allows `call` (the state mask; on every call, so cheap).
+    fn allows(&self, call: Self::Call) -> bool;
+    /// The instance's state, for a `call` it does not allow ("state Instantiated"), with the
     /// standard's note on why, if it has one.
-    fn wrong_state(&self, call: Self::Call) -> Option<(String, &'static str)>;
+    fn state_refusal(&self, call: Self::Call) -> (String, &'static str);
     /// Logs an error with the standard's logger (as its categories and filters say).
     fn log_error(&mut self, msg: &str);
     /// After a contained panic: the model's `emergency_stop` (motors commanded off).
     fn emergency_stop(&mut self);
     /// After a contained panic: the standard's Error state (only reset or free leave it).
     fn enter_error_state(&mut self);
+}
+
+/// Logs why `call` is refused: the interface lacks it or the state forbids it (the slow path,
+/// kept out of every call's code).
+#[cold]
+#[inline(never)]
+fn refuse<I: Guarded>(inst: &mut I, call: I::Call, interface: Interface) {
+    let why = if interface.has(call) {
+        let (state, why) = inst.state_refusal(call);
+        format!("{why} ({state})")
+    } else {
+        format!(" (a {interface:?} instance)")
+    };
+    inst.log_error(&format!("{}: Illegal call sequence.{why}", call.name()));
+}
+
+/// Logs an argument error of `call` (the slow path).
+#[cold]
+#[inline(never)]
+fn log_refused<I: Guarded>(inst: &mut I, call: I::Call, reason: &str) {
+    inst.log_error(&format!("{}: {reason}", call.name()));
 }
 
 /// Runs `body` on the instance behind `c` when `call` is legal for its interface and state.
@@ -95,6 +121,9 @@ pub trait Guarded {
 /// # Safety
 /// `c` must be null or a handle this binary's instantiate returned for an `I` and not yet freed
 /// (anything else is refused by the registry without being read).
+// Inlined into each C function, so that its `call` is a constant there and the interface and
+// state masks fold to one test (BENCHMARKS.md: where a step's time goes).
+#[inline(always)]
 pub unsafe fn with_instance<I: Guarded>(
     c: *mut c_void,
     call: I::Call,
@@ -111,13 +140,8 @@ pub unsafe fn with_instance<I: Guarded>(
         return I::ERROR;
     }
     let interface = inst.interface();
-    let refused = if interface.has(call) {
-        inst.wrong_state(call).map(|(state, why)| format!("{why} ({state})"))
-    } else {
-        Some(format!(" (a {interface:?} instance)"))
-    };
-    if let Some(why) = refused {
-        inst.log_error(&format!("{}: Illegal call sequence.{why}", call.name()));
+    if !(interface.has(call) && inst.allows(call)) {
+        refuse(inst, call, interface);
         return I::ERROR;
     }
     match catch_unwind(AssertUnwindSafe(|| body(inst))) {
@@ -125,7 +149,7 @@ pub unsafe fn with_instance<I: Guarded>(
         Ok(Err(reason)) => {
             // SAFETY: same pointer as above; the closure's borrow has ended.
             let inst = unsafe { &mut *ptr };
-            inst.log_error(&format!("{}: {reason}", call.name()));
+            log_refused(inst, call, &reason);
             I::ERROR
         }
         Err(payload) => {

@@ -20,17 +20,31 @@ pub fn stop_time(start: f64, stop_defined: bool, stop: f64) -> Result<Option<f64
 
 /// A step of `h` from `t` for an instance at time `now`: a finite, positive step from the end
 /// of the previous one, not past the stop time.
+#[inline]
 pub fn check_step(now: f64, stop: Option<f64>, t: f64, h: f64) -> Result<(), String> {
+    let positive = h.is_finite() && h > 0.0;
+    let at_the_end = t.is_finite() && (t - now).abs() <= time_tolerance(now);
+    let before_stop = stop.is_none_or(|stop| t + h <= stop + time_tolerance(stop));
+    if positive && at_the_end && before_stop {
+        Ok(())
+    } else {
+        Err(step_refusal(now, stop, t, h))
+    }
+}
+
+/// Why a step is refused, the first rule it breaks (the slow path, kept out of every step).
+#[cold]
+#[inline(never)]
+fn step_refusal(now: f64, stop: Option<f64>, t: f64, h: f64) -> String {
     if !h.is_finite() || h <= 0.0 {
-        return Err(format!("communicationStepSize must be finite and > 0, got {h}"));
+        return format!("communicationStepSize must be finite and > 0, got {h}");
     }
     if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
-        return Err(format!("currentCommunicationPoint {t} is not the end of the previous step ({now})"));
+        return format!("currentCommunicationPoint {t} is not the end of the previous step ({now})");
     }
-    if let Some(stop) = stop {
-        if t + h > stop + time_tolerance(stop) {
-            return Err(format!("a step to {} goes past stopTime {stop}", t + h));
-        }
+    match stop {
+        Some(stop) => format!("a step to {} goes past stopTime {stop}", t + h),
+        // Not reached: check_step calls this only when a rule is broken.
+        None => format!("the step from {t} by {h} is refused"),
     }
-    Ok(())
 }

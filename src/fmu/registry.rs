@@ -45,11 +45,13 @@ static TABLE: [AtomicUsize; SLOTS] = [FREE_SLOT; SLOTS];
 /// Serialises writers; the count of live handles.
 static WRITERS: Mutex<usize> = Mutex::new(0);
 
+#[inline]
 fn key(addr: usize, kind: Kind) -> Option<usize> {
     // Anything not aligned to 8, or null, is not one of our boxes.
     (addr != 0 && addr & 7 == 0).then_some(addr | kind.tag())
 }
 
+#[inline]
 fn home(k: usize) -> usize {
     // Fibonacci hashing of the address (boxes are 16-byte aligned: drop the low bits).
     ((k >> 4).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (usize::BITS - SLOTS.trailing_zeros())) & (SLOTS - 1)
@@ -94,6 +96,7 @@ pub fn unregister(addr: usize, kind: Kind) -> bool {
     true
 }
 
+#[inline]
 fn find(k: usize) -> Option<usize> {
     let mut i = home(k);
     for _ in 0..SLOTS {
@@ -107,6 +110,7 @@ fn find(k: usize) -> Option<usize> {
 }
 
 /// Whether `addr` is a live handle of that kind: atomic loads only, no lock.
+#[inline]
 pub fn is_live(addr: usize, kind: Kind) -> bool {
     key(addr, kind).is_some_and(|k| find(k).is_some())
 }

@@ -282,6 +282,7 @@ impl<M> Variable<M> {
     /// section 2.3.1's tables: fixed parameters before initialisation ends, tunable
     /// parameters and inputs also in Event Mode and between steps, continuous inputs also in
     /// Continuous-Time Mode; outputs and locals never).
+    #[inline]
     pub fn settable_in(&self, phase: Phase) -> bool {
         use Phase as P;
         let has_setter = match &self.access {

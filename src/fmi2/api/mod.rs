@@ -26,13 +26,17 @@ impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
     fn interface(&self) -> crate::fmu::boundary::Interface {
         self.interface
     }
-    fn wrong_state(&self, call: Call) -> Option<(String, &'static str)> {
+    #[inline]
+    fn allows(&self, call: Call) -> bool {
+        call.allowed_in(self.state)
+    }
+    fn state_refusal(&self, call: Call) -> (String, &'static str) {
         let why = if call == Call::CancelStep {
             " (fmi2DoStep is synchronous here: there is never a step in progress to cancel)"
         } else {
             ""
         };
-        (!call.allowed_in(self.state)).then(|| (format!("state {:?}", self.state), why))
+        (format!("state {:?}", self.state), why)
     }
     fn log_error(&mut self, msg: &str) {
         self.logger.log(Fmi2Status::Error, msg);
@@ -52,6 +56,7 @@ impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
 ///
 /// # Safety
 /// `c` must be null or a handle returned by `instantiate::<M>` and not yet freed.
+#[inline(always)]
 pub(super) unsafe fn with_instance<M: FmuModel>(
     c: Fmi2Component,
     call: Call,

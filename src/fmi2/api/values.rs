@@ -4,7 +4,7 @@ use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmu::access::check_real_set;
 use crate::fmu::model::FmuModel;
-use crate::fmu::variables::{Access, Variable};
+use crate::fmu::variables::{Access, Phase, Variable};
 
 macro_rules! getter {
     ($fn_name:ident, $call:expr, $t:ty, $what:literal, $pat:pat => $conv:expr) => {
@@ -87,13 +87,15 @@ pub unsafe fn get_string<M: FmuModel>(
 ///
 /// # Safety
 /// See `with_instance`; the arrays must hold `nvr` elements.
+// Inlined into each fmi2SetXxx, so that its `call` is a constant there (the state mask folds).
+#[inline(always)]
 unsafe fn set_values<M: FmuModel, T: Copy>(
     c: Fmi2Component,
     call: Call,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    validate: impl Fn(&mut Instance<M>, &'static Variable<M>, Fmi2ValueReference, T) -> Result<(), Refusal>,
+    validate: impl Fn(&mut M, &'static Variable<M>, Fmi2ValueReference, T, LifeState, Phase) -> Result<(), Refusal>,
     apply: impl Fn(&mut M, &'static Variable<M>, T),
 ) -> Fmi2Status {
     // SAFETY: `c` and the pointer arguments meet this function's # Safety contract, which is
@@ -104,15 +106,10 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
                 return Ok(Fmi2Status::Ok);
             }
             let (vrs, vals) = arrays(vr, value, nvr)?;
-            // The variables found by the first pass, so the second does not look them up
-            // again (most calls set a handful of inputs; longer ones look up the rest).
-            let mut found: [Option<&'static Variable<M>>; 16] = [None; 16];
-            for (i, (&r, &x)) in vrs.iter().zip(vals).enumerate() {
+            let (state, phase) = (inst.state, inst.state.phase());
+            for (&r, &x) in vrs.iter().zip(vals) {
                 let v = lookup::<M>(r)?;
-                if let Some(slot) = found.get_mut(i) {
-                    *slot = Some(v);
-                }
-                match validate(inst, v, r, x) {
+                match validate(&mut inst.run.model, v, r, x, state, phase) {
                     Ok(()) => {}
                     Err(Refusal::Error(reason)) => return Err(reason),
                     Err(Refusal::Discard(reason)) => {
@@ -121,8 +118,9 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
                     }
                 }
             }
-            for (i, (&r, &x)) in vrs.iter().zip(vals).enumerate() {
-                if let Some(v) = found.get(i).copied().flatten().or_else(|| lookup::<M>(r).ok()) {
+            // Every reference resolved in the first pass.
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if let Some(v) = M::variables().get(r as usize) {
                     apply(&mut inst.run.model, v, x);
                 }
             }
@@ -141,9 +139,8 @@ pub unsafe fn set_real<M: FmuModel>(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: f64| {
-        let (phase, state) = (inst.state.phase(), inst.state);
-        check_real_set(&mut inst.run.model, v, r, x, phase, &state, "Real")
+    let validate = |m: &mut M, v: &'static Variable<M>, r, x: f64, state: LifeState, phase| {
+        check_real_set(m, v, r, x, phase, &state, "Real")
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x| {
         if let Access::Real { set: Some(set), .. } = &v.access {
@@ -164,9 +161,9 @@ pub unsafe fn set_integer<M: FmuModel>(
     nvr: usize,
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
-    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, x: Fmi2Integer| {
+    let validate = |_: &mut M, v: &'static Variable<M>, r, x: Fmi2Integer, state, _| {
         crate::fmu::access::check_integer(v, r, i64::from(x))?;
-        Ok(check_settable(v, r, inst.state)?)
+        Ok(check_settable(v, r, state)?)
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x| match &v.access {
         Access::Integer { set: Some(set), .. } | Access::Enumeration { set: Some(set), .. } => set(m, x),
@@ -186,11 +183,11 @@ pub unsafe fn set_boolean<M: FmuModel>(
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, _: Fmi2Boolean| {
+    let validate = |_: &mut M, v: &'static Variable<M>, r, _: Fmi2Boolean, state, _| {
         if !matches!(v.access, Access::Boolean { .. }) {
             return Err(wrong_type(v, r, "Boolean").into());
         }
-        Ok(check_settable(v, r, inst.state)?)
+        Ok(check_settable(v, r, state)?)
     };
     let apply = |m: &mut M, v: &'static Variable<M>, x: Fmi2Boolean| {
         if let Access::Boolean { set: Some(set), .. } = &v.access {
@@ -211,11 +208,11 @@ pub unsafe fn set_string<M: FmuModel>(
     nvr: usize,
     value: *const Fmi2String,
 ) -> Fmi2Status {
-    let validate = |inst: &mut Instance<M>, v: &'static Variable<M>, r, p: Fmi2String| {
+    let validate = |_: &mut M, v: &'static Variable<M>, r, p: Fmi2String, state, _| {
         if !matches!(v.access, Access::Str { .. }) {
             return Err(wrong_type(v, r, "String").into());
         }
-        check_settable(v, r, inst.state)?;
+        check_settable(v, r, state)?;
         // SAFETY: the master passes C strings (null is refused here).
         unsafe { c_str(p) }
             .map(|_| ())

@@ -25,8 +25,12 @@ impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
     fn interface(&self) -> crate::fmu::boundary::Interface {
         self.interface
     }
-    fn wrong_state(&self, call: Call) -> Option<(String, &'static str)> {
-        (!call.allowed_in(self.state)).then(|| (format!("state {:?}", self.state), ""))
+    #[inline]
+    fn allows(&self, call: Call) -> bool {
+        call.allowed_in(self.state)
+    }
+    fn state_refusal(&self, _call: Call) -> (String, &'static str) {
+        (format!("state {:?}", self.state), "")
     }
     fn log_error(&mut self, msg: &str) {
         self.logger.log(Fmi3Status::Error, msg);
@@ -47,6 +51,7 @@ impl<M: FmuModel> crate::fmu::boundary::Guarded for Instance<M> {
 /// # Safety
 /// `c` must be null or a handle returned by this binary's instantiate and not yet freed
 /// (anything else is refused by the registry without being read).
+#[inline(always)]
 pub(super) unsafe fn with_instance<M: FmuModel>(
     c: Fmi3Instance,
     call: Call,

@@ -198,6 +198,8 @@ fn settable_lookup<M: FmuModel>(r: Fmi3ValueReference) -> Result<&'static Variab
 /// # Safety
 /// See `with_instance`; the arrays hold their counts.
 #[allow(clippy::too_many_arguments)]
+// Inlined into each fmi3SetXxx, so that its `call` is a constant there (the state mask folds).
+#[inline(always)]
 unsafe fn set_values<M: FmuModel, T: Copy>(
     c: Fmi3Instance,
     call: Call,
