@@ -14,6 +14,7 @@ pub mod enumeration;
 pub mod experiment;
 pub mod logging;
 pub mod model;
+pub mod real_slots;
 pub mod registry;
 pub mod run;
 pub mod scratch;

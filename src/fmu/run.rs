@@ -7,6 +7,7 @@ use std::ffi::CString;
 
 use super::experiment;
 use super::model::{EventUpdate, FmuModel, ModelEnv, ModelError, ModelLog, Severity};
+use super::real_slots::RealSlots;
 use super::state_bytes::Snapshot;
 
 /// The model of one instance with its times.
@@ -29,6 +30,8 @@ pub struct Run<M: FmuModel> {
     pub strings: Vec<CString>,
     /// Reused message buffer for the model (no allocation when nothing is logged).
     pub log: ModelLog,
+    /// The Real variables laid out for the per-step gets and sets.
+    pub reals: RealSlots<M>,
 }
 
 impl<M: FmuModel> Run<M> {
@@ -44,6 +47,7 @@ impl<M: FmuModel> Run<M> {
             terminate_requested: false,
             strings: Vec::new(),
             log: ModelLog::default(),
+            reals: RealSlots::new(),
         }
     }
 
@@ -92,6 +96,7 @@ impl<M: FmuModel> Run<M> {
 
     /// One communication step from `t` to `t + h`. Err: the arguments are refused and nothing
     /// ran; Ok(Err): the model failed and asks to terminate.
+    #[inline]
     pub fn step(&mut self, t: f64, h: f64) -> Result<Result<(), ModelError>, String> {
         experiment::check_step(self.time, self.stop_time, t, h)?;
         Ok(match self.model.do_step(t, h, &mut self.log) {

@@ -323,6 +323,14 @@ pub enum Phase {
     Other,
 }
 
+impl Phase {
+    /// This phase's bit in a mask of phases (`real_slots`).
+    #[inline]
+    pub const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
 /// A Real variable read from and written to a field path of the model struct:
 /// `real_var!(Plant, "u", inputs.u)`, `real_var!(C, "q_th", params.weights.q[0])`.
 #[macro_export]

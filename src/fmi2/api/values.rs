@@ -7,7 +7,7 @@ use crate::fmu::model::FmuModel;
 use crate::fmu::variables::{Access, Phase, Variable};
 
 macro_rules! getter {
-    ($fn_name:ident, $call:expr, $t:ty, $what:literal, $pat:pat => $conv:expr) => {
+    ($fn_name:ident, $call:expr, $t:ty, $what:literal, $pat:pat => $conv:expr, fast: $fast:expr) => {
         /// The fmi2GetXxx of this type.
         ///
         /// # Safety
@@ -26,6 +26,11 @@ macro_rules! getter {
                         return Ok(Fmi2Status::Ok);
                     }
                     let (vrs, out) = arrays_mut(vr, value, nvr)?;
+                    // The per-step path first; what it does not know, the declaration explains.
+                    let fast: fn(&Instance<M>, &[Fmi2ValueReference], &mut [$t]) -> bool = $fast;
+                    if fast(inst, vrs, out) {
+                        return Ok(Fmi2Status::Ok);
+                    }
                     for (slot, &r) in out.iter_mut().zip(vrs) {
                         let v = lookup::<M>(r)?;
                         *slot = match &v.access {
@@ -40,11 +45,12 @@ macro_rules! getter {
     };
 }
 
-getter!(get_real, Call::GetReal, f64, "Real", Access::Real { get, .. } => get);
+getter!(get_real, Call::GetReal, f64, "Real", Access::Real { get, .. } => get,
+    fast: |inst, vrs, out| inst.run.reals.get_all(&inst.run.model, vrs, out));
 getter!(get_integer, Call::GetInteger, Fmi2Integer, "Integer or Enumeration",
-    Access::Integer { get, .. } | Access::Enumeration { get, .. } => get);
+    Access::Integer { get, .. } | Access::Enumeration { get, .. } => get, fast: |_, _, _| false);
 getter!(get_boolean, Call::GetBoolean, Fmi2Boolean, "Boolean",
-    Access::Boolean { get, .. } => |m| if get(m) { FMI2_TRUE } else { FMI2_FALSE });
+    Access::Boolean { get, .. } => |m| if get(m) { FMI2_TRUE } else { FMI2_FALSE }, fast: |_, _, _| false);
 
 /// fmi2GetString: the strings stay valid until the next call on this instance.
 ///
@@ -89,12 +95,14 @@ pub unsafe fn get_string<M: FmuModel>(
 /// See `with_instance`; the arrays must hold `nvr` elements.
 // Inlined into each fmi2SetXxx, so that its `call` is a constant there (the state mask folds).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 unsafe fn set_values<M: FmuModel, T: Copy>(
     c: Fmi2Component,
     call: Call,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const T,
+    fast: impl Fn(&mut Instance<M>, &[Fmi2ValueReference], &[T]) -> bool,
     validate: impl Fn(&mut M, &'static Variable<M>, Fmi2ValueReference, T, LifeState, Phase) -> Result<(), Refusal>,
     apply: impl Fn(&mut M, &'static Variable<M>, T),
 ) -> Fmi2Status {
@@ -106,6 +114,11 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
                 return Ok(Fmi2Status::Ok);
             }
             let (vrs, vals) = arrays(vr, value, nvr)?;
+            // The per-step path: all accepted and set, or nothing done and the full checks
+            // below find the refusal.
+            if fast(inst, vrs, vals) {
+                return Ok(Fmi2Status::Ok);
+            }
             let (state, phase) = (inst.state, inst.state.phase());
             for (&r, &x) in vrs.iter().zip(vals) {
                 let v = lookup::<M>(r)?;
@@ -147,8 +160,16 @@ pub unsafe fn set_real<M: FmuModel>(
             set(m, x);
         }
     };
+    let fast = |inst: &mut Instance<M>, vrs: &[Fmi2ValueReference], vals: &[f64]| {
+        let run = &mut inst.run;
+        let accepted = run.reals.accept_all(vrs, vals, inst.state.phase());
+        if accepted {
+            run.reals.set_all(&mut run.model, vrs, vals);
+        }
+        accepted
+    };
     // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
-    unsafe { set_values(c, Call::SetReal, vr, nvr, value, validate, apply) }
+    unsafe { set_values(c, Call::SetReal, vr, nvr, value, fast, validate, apply) }
 }
 
 /// fmi2SetInteger (also Enumerations, whose value must be a declared item).
@@ -170,7 +191,7 @@ pub unsafe fn set_integer<M: FmuModel>(
         _ => {}
     };
     // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
-    unsafe { set_values(c, Call::SetInteger, vr, nvr, value, validate, apply) }
+    unsafe { set_values(c, Call::SetInteger, vr, nvr, value, |_, _, _| false, validate, apply) }
 }
 
 /// fmi2SetBoolean.
@@ -195,7 +216,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
         }
     };
     // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
-    unsafe { set_values(c, Call::SetBoolean, vr, nvr, value, validate, apply) }
+    unsafe { set_values(c, Call::SetBoolean, vr, nvr, value, |_, _, _| false, validate, apply) }
 }
 
 /// fmi2SetString.
@@ -225,5 +246,5 @@ pub unsafe fn set_string<M: FmuModel>(
         }
     };
     // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
-    unsafe { set_values(c, Call::SetString, vr, nvr, value, validate, apply) }
+    unsafe { set_values(c, Call::SetString, vr, nvr, value, |_, _, _| false, validate, apply) }
 }

@@ -59,6 +59,10 @@ pub unsafe fn get_float64<M: FmuModel>(
     unsafe {
         with_instance::<M>(c, Call::GetFloat64, |inst| {
             let (vrs, out) = counted_output(vr, nvr, values, n_values)?;
+            // The per-step path: the model's Reals; time and the indicators below.
+            if inst.run.reals.get_all(&inst.run.model, vrs, out) {
+                return Ok(Fmi3Status::Ok);
+            }
             let nz = M::capabilities().number_of_event_indicators();
             // The indicators, computed once if any is asked for, into a scratch.
             let mut scratch = crate::fmu::scratch::Scratch::new();
@@ -207,6 +211,7 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
     nvr: usize,
     values: *const T,
     n_values: usize,
+    fast: impl Fn(&mut Instance<M>, &[Fmi3ValueReference], &[T]) -> bool,
     validate: impl Fn(&mut Instance<M>, &'static Variable<M>, Fmi3ValueReference, T) -> Result<(), Refusal>,
     apply: impl Fn(&mut M, &'static Variable<M>, T),
 ) -> Fmi3Status {
@@ -214,6 +219,11 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
     unsafe {
         with_instance::<M>(c, call, |inst| {
             let (vrs, vals) = counted_input(vr, nvr, values, n_values)?;
+            // The per-step path: all accepted and set, or nothing done and the full checks
+            // below find the refusal.
+            if fast(inst, vrs, vals) {
+                return Ok(Fmi3Status::Ok);
+            }
             for (&r, &x) in vrs.iter().zip(vals) {
                 let v = settable_lookup::<M>(r)?;
                 match validate(inst, v, r, x) {
@@ -262,8 +272,16 @@ pub unsafe fn set_float64<M: FmuModel>(
             set(m, x);
         }
     };
+    let fast = |inst: &mut Instance<M>, vrs: &[Fmi3ValueReference], vals: &[f64]| {
+        let run = &mut inst.run;
+        let accepted = run.reals.accept_all(vrs, vals, inst.state.phase());
+        if accepted {
+            run.reals.set_all(&mut run.model, vrs, vals);
+        }
+        accepted
+    };
     // SAFETY: the caller's contract is set_values'.
-    unsafe { set_values(c, Call::SetFloat64, vr, nvr, values, n_values, validate, apply) }
+    unsafe { set_values(c, Call::SetFloat64, vr, nvr, values, n_values, fast, validate, apply) }
 }
 
 /// fmi3SetInt32 (Integer variables) and fmi3SetInt64 (Enumerations: a declared item).
@@ -292,7 +310,7 @@ unsafe fn set_integers<M: FmuModel, T: Copy + Into<i64>>(
         _ => {}
     };
     // SAFETY: the caller's contract is set_values'.
-    unsafe { set_values(c, call, vr, nvr, values, n_values, validate, apply) }
+    unsafe { set_values(c, call, vr, nvr, values, n_values, |_, _, _| false, validate, apply) }
 }
 
 /// fmi3SetInt32.
@@ -348,7 +366,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
         }
     };
     // SAFETY: the caller's contract is set_values'.
-    unsafe { set_values(c, Call::SetBoolean, vr, nvr, values, n_values, validate, apply) }
+    unsafe { set_values(c, Call::SetBoolean, vr, nvr, values, n_values, |_, _, _| false, validate, apply) }
 }
 
 /// fmi3SetString: the strings are copied.
@@ -379,5 +397,5 @@ pub unsafe fn set_string<M: FmuModel>(
         }
     };
     // SAFETY: the caller's contract is set_values'.
-    unsafe { set_values(c, Call::SetString, vr, nvr, values, n_values, validate, apply) }
+    unsafe { set_values(c, Call::SetString, vr, nvr, values, n_values, |_, _, _| false, validate, apply) }
 }
