@@ -46,8 +46,12 @@ const fn wire(from: Role, to: Role, name: &'static str) -> Connection {
 }
 
 /// Every connection of the loop.
-pub const CONNECTIONS: [Connection; 8] = [
+pub const CONNECTIONS: [Connection; 10] = [
     wire(Role::Signals, Role::Controller, "theta_ref"),
+    // The reference's rate and acceleration (0 unless the signals' prefilter runs), which the
+    // controller uses when reference_derivative = inputs (issue 25.1: a smooth reference).
+    wire(Role::Signals, Role::Controller, "theta_ref_dot"),
+    wire(Role::Signals, Role::Controller, "theta_ref_ddot"),
     wire(Role::Signals, Role::Controller, "e_noise"),
     wire(Role::Signals, Role::Plant, "u_dist"),
     wire(Role::Signals, Role::Plant, "tau_d"),

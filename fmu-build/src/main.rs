@@ -205,6 +205,11 @@ struct RunArgs {
     /// `fmu-build linearize` prints, with gain_source=riccati).
     #[arg(long = "controller-set", value_parser = parse_assignment)]
     controller_set: Vec<(String, String)>,
+    /// Extra start values of the signal source, NAME=VALUE, repeatable (e.g. prefilter_tau=0.5
+    /// for a smooth reference, with --controller-set reference_derivative=inputs so that the
+    /// controller uses its derivatives).
+    #[arg(long = "signals-set", value_parser = parse_assignment)]
+    signals_set: Vec<(String, String)>,
     /// Output folder.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -240,6 +245,10 @@ struct ModelArgs {
     /// a step never brakes, so Ka and delta_max have no effect in experiment A).
     #[arg(long = "controller-set", value_parser = parse_assignment)]
     controller_set: Vec<(String, String)>,
+    /// Extra start values of the signal source, NAME=VALUE, repeatable (prefilter_tau=0.5:
+    /// tune on a smooth reference, with --controller-set reference_derivative=inputs).
+    #[arg(long = "signals-set", value_parser = parse_assignment)]
+    signals_set: Vec<(String, String)>,
 }
 
 /// Options of `tune`.
@@ -306,20 +315,22 @@ fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOption
         plant_strings: vec![],
         lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&m.controller_set)?,
         lqi_extra: vec![],
+        signals_extra: start_values::<vtol_fmi::scenario::ScenarioSignals>(&m.signals_set)?,
         dist,
         fmi: master::Fmi::V2,
         duration: run::DURATION,
-        overrides: overrides(&[], &m.controller_set),
+        overrides: overrides(&[], &m.controller_set, &m.signals_set),
         realtime: None,
     })
 }
 
-/// The user's start values as the record of a run lists them: `plant.NAME=VALUE`, `controller.NAME=VALUE`.
-fn overrides(plant: &[(String, String)], controller: &[(String, String)]) -> Vec<String> {
+/// The user's start values as the record of a run lists them: `plant.NAME=VALUE`,
+/// `controller.NAME=VALUE`, `signals.NAME=VALUE`.
+fn overrides(plant: &[(String, String)], controller: &[(String, String)], signals: &[(String, String)]) -> Vec<String> {
     let each = |prefix: &str, pairs: &[(String, String)]| {
         pairs.iter().map(|(k, v)| format!("{prefix}.{k}={v}")).collect::<Vec<_>>()
     };
-    [each("plant", plant), each("controller", controller)].concat()
+    [each("plant", plant), each("controller", controller), each("signals", signals)].concat()
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -426,6 +437,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 plant_strings: vec![],
                 lqrvi_extra: vec![],
                 lqi_extra: vec![],
+                signals_extra: vec![],
                 dist,
                 fmi: master::Fmi::V2,
                 duration: run::DURATION,
@@ -582,11 +594,12 @@ fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
         .concat(),
         lqi_extra: [start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?, tuned.lqi.clone()]
             .concat(),
+        signals_extra: start_values::<vtol_fmi::scenario::ScenarioSignals>(&args.signals_set)?,
         dist,
         fmi: args.fmi,
         duration: args.duration,
         overrides: [
-            overrides(&args.plant_set, &args.controller_set),
+            overrides(&args.plant_set, &args.controller_set, &args.signals_set),
             tuned.lqi.iter().map(|(k, v)| format!("lqi.{k}={v} (tuned)")).collect(),
             tuned.lqrvi.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")).collect(),
         ]

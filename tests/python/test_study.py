@@ -55,7 +55,9 @@ def test_the_study_writes_its_files_and_every_case(study):
 def test_every_number_the_conclusion_states_is_in_study_json(study):
     out, doc = study
     lines = doc["conclusion"]
-    assert lines and lines[-1]["text"].startswith("Verdict")
+    # A quick run says so and gives no verdict (issue 25.5).
+    assert lines and lines[-1]["text"].startswith("No verdict: this is the quick study"), lines[-1]
+    assert not any(line["text"].startswith("Verdict") for line in lines)
     for line in lines:
         assert line["keys"], line
         for key in line["keys"]:
@@ -157,6 +159,38 @@ def test_a_tuned_pair_runs_as_the_study_tuned_it(study, plant, tmp_path):
     assert ran["master"] == pair["tuned_on"]["master"]
 
 
+def test_the_smooth_reference_and_the_suite_excite_the_rvi_terms(study):
+    """Issue 25.1: each plant and reading tuned against tuned on the smooth reference and on
+    A-F; the braking term never acts on the step (backward-difference reference derivatives)
+    and does on the smooth reference, whose derivatives the controllers take as inputs."""
+    out, doc = study
+    md = (out / "study.md").read_text()
+    assert "Trials that excite every term" in md
+    k_max = doc["budget"]["trials"]["k_max"]
+    for name, plant in doc["plants"].items():
+        for f in FORMS:
+            assert plant["readings"][f]["lqrvi_eq40"]["activity"]["brk_pct"] == 0.0, (name, f)
+        for trial in ["smooth", "suite"]:
+            t = plant["trials"][trial]
+            assert t["lqi"]["trials"] == k_max and t["lqi"]["activity"] is None
+            assert t["lqi"]["tuned_on"]["trial"] == ("experiment A, 40 s" if trial == "smooth" else
+                                                    "experiments A to F, 60 s each, the cost the mean of the six")
+            for f in FORMS:
+                r = t["readings"][f]
+                assert r["lqrvi"]["trials"] == k_max
+                lqi = t["lqi"]["cost"]
+                assert r["improvement_pct"] == pytest.approx(100 * (lqi - r["lqrvi"]["cost"]) / lqi)
+                assert 0.0 <= r["lqrvi"]["activity"]["brk_pct"] <= 100.0
+                assert 0.0 <= r["lqrvi"]["activity"]["m_below_0_99_pct"] <= 100.0
+        smooth = plant["trials"]["smooth"]
+        assert smooth["lqi"]["tuned_on"]["overrides"] == ["signals.prefilter_tau=0.5", "controller.reference_derivative=inputs"]
+        # Wherever the tuned LQ-RVI kept a braking gain, it brakes on the smooth reference (and
+        # never on the step, above).
+        braking = [smooth["readings"][f]["lqrvi"] for f in FORMS if smooth["readings"][f]["lqrvi"]["params"]["Ka"] > 0]
+        assert braking, name
+        assert all(r["activity"]["brk_pct"] > 0.0 for r in braking), name
+
+
 def _batch(path, plan, jobs):
     path.write_text(json.dumps({"quick": plan["quick"], "jobs": jobs}))
     return path
@@ -171,7 +205,7 @@ def test_the_plan_run_in_two_batches_and_merged_is_the_local_study_byte_for_byte
     subprocess.run([fb, "study", "--quick", "--plan", str(work)], check=True, capture_output=True)
     plan = json.loads((work / "plan.json").read_text())
     keys = [j["key"] for j in plan["jobs"]]
-    assert len(keys) == len(set(keys)) == 42
+    assert len(keys) == len(set(keys)) == 70
     assert all(n in keys[:keys.index(j["key"])] for j in plan["jobs"] for n in j["needs"]), "needs come first"
     first = _batch(tmp_path / "b1.json", plan, [j for j in plan["jobs"] if not j["needs"]])
     second = _batch(tmp_path / "b2.json", plan, [j for j in plan["jobs"] if j["needs"]])
@@ -180,11 +214,11 @@ def test_the_plan_run_in_two_batches_and_merged_is_the_local_study_byte_for_byte
     early = run(second)
     assert early.returncode != 0 and "which neither this batch nor the results hold" in early.stderr, early.stderr
     r = subprocess.run([fb, "study", "--merge", str(work), "--out", str(tmp_path / "early")], capture_output=True, text=True)
-    assert r.returncode != 0 and "42 jobs have no result" in r.stderr, r.stderr
+    assert r.returncode != 0 and "70 jobs have no result" in r.stderr, r.stderr
     for b in (first, second):
         r = run(b)
         assert r.returncode == 0, r.stderr
-    assert len(list((work / "results").glob("*.json"))) == 42
+    assert len(list((work / "results").glob("*.json"))) == 70
     assert not list((work / "results").glob("*.part")), "results are written whole"
     merged = tmp_path / "merged"
     r = subprocess.run([fb, "study", "--merge", str(work), "--out", str(merged), "--dist", str(DIST)],
@@ -193,7 +227,7 @@ def test_the_plan_run_in_two_batches_and_merged_is_the_local_study_byte_for_byte
     assert (merged / "study.json").read_bytes() == (out / "study.json").read_bytes()
     # A batch whose results are there already runs nothing again.
     r = run(first)
-    assert r.returncode == 0 and "ran 0 of the batch's 24 jobs" in r.stderr, r.stderr
+    assert r.returncode == 0 and "ran 0 of the batch's 40 jobs" in r.stderr, r.stderr
 
 
 def test_the_dask_driver_on_a_scheduler_and_two_workers_on_loopback_gives_the_local_study_json(study, tmp_path):
@@ -230,7 +264,7 @@ def test_the_dask_driver_on_a_scheduler_and_two_workers_on_loopback_gives_the_lo
                              tmp_path / "cluster", True, progress=p)
             workers = set(client.scheduler_info()["workers"])
         lines = progress.read_text().splitlines()
-        assert len(lines) == 42 and lines[-1].startswith("[42/42]")
+        assert len(lines) == 70 and lines[-1].startswith("[70/70]")
         assert {w for w in workers if any(f" on {w} " in line for line in lines)} == workers, "both workers ran jobs"
         assert (tmp_path / "cluster" / "study.json").read_bytes() == (out / "study.json").read_bytes()
     finally:

@@ -105,7 +105,9 @@ impl Trace {
     }
 }
 
-const SIG_OUT: [&str; 4] = ["theta_ref", "u_dist", "tau_d", "e_noise"];
+/// The signals' outputs read at each point (the first four recorded; the reference's
+/// derivatives only feed the controller, whose thref_dot and thref_ddot record what it used).
+const SIG_OUT: [&str; 6] = ["theta_ref", "u_dist", "tau_d", "e_noise", "theta_ref_dot", "theta_ref_ddot"];
 const CTRL_OUT: [&str; 9] = ["u", "e", "eps", "m", "alpha", "delta", "brk", "thref_dot", "thref_ddot"];
 /// Most outputs one instance records (the controller's nine).
 const MAX_OUT: usize = 9;

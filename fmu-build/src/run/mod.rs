@@ -59,6 +59,9 @@ pub struct RunOptions {
     pub lqrvi_extra: Vec<(String, f64)>,
     /// Start values for the LQI controller after the preset's (a tuned LQI).
     pub lqi_extra: Vec<(String, f64)>,
+    /// Start values for the signal source after the scenario's (prefilter_tau: a smooth
+    /// reference with its derivatives).
+    pub signals_extra: Vec<(String, f64)>,
     /// Folder of the packaged FMUs (the FMI 2.0 ones; FMI 3.0's are in its `fmi3/`).
     pub dist: PathBuf,
     /// Which generation of the FMUs runs.
@@ -202,7 +205,9 @@ fn instances<'a>(
     let stop = Some(n as f64 * STEP);
     // Every instance enters initialisation mode with its start values; the loop then
     // resolves the initial values and ends initialisation (Loop::initialize).
-    signals.enter(0.0, stop, &presets::signal_params(&scenario), &[])?;
+    let mut signal_params = presets::signal_params(&scenario);
+    signal_params.extend(opts.signals_extra.iter().map(|(k, v)| (k.as_str(), *v)));
+    signals.enter(0.0, stop, &signal_params, &[])?;
     let mut ctrl_params = presets::controller_params(opts.preset, controller, opts.rvi_form);
     ctrl_params.extend(opts.plant_model.controller_params());
     let extra = if controller == Controller::LqRvi { &opts.lqrvi_extra } else { &opts.lqi_extra };

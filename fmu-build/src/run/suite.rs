@@ -19,7 +19,7 @@ fn study_link(out: &Path) -> String {
     let verdict = lines
         .iter()
         .filter_map(|l| l["text"].as_str())
-        .find(|t| t.starts_with("Verdict"))
+        .find(|t| t.starts_with("Verdict") || t.starts_with("No verdict"))
         .unwrap_or("(the study has no verdict)");
     let quick =
         if doc["quick"].as_bool() == Some(true) { " (the quick variant: too few trials to conclude)" } else { "" };

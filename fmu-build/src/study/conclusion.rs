@@ -34,6 +34,49 @@ fn reading(f: &str) -> &str {
     }
 }
 
+/// Per trial that excites every term (smooth reference, A-F suite): tuned against tuned, the
+/// RVI terms alone, and how often the tuned LQ-RVI braked and modulated.
+fn trial_sentences(doc: &Value, plant: &str) -> Vec<Sentence> {
+    let mut out = Vec::new();
+    for (trial, what) in [
+        ("smooth", "On the smooth reference (A's move through the prefilter, its derivatives given)"),
+        ("suite", "Over A to F, each weighted equally"),
+    ] {
+        let p = format!("/plants/{plant}/trials/{trial}/readings");
+        if doc.pointer(&p).is_none() {
+            continue;
+        }
+        let mut keys = Vec::new();
+        let parts: Vec<String> = FORMS
+            .iter()
+            .map(|f| {
+                let (imp, only) = (format!("{p}/{f}/improvement_pct"), format!("{p}/{f}/rvi_only_removed_pct"));
+                let (brk, m) =
+                    (format!("{p}/{f}/lqrvi/activity/brk_pct"), format!("{p}/{f}/lqrvi/activity/m_below_0_99_pct"));
+                let text = format!(
+                    "{} under {} (the RVI terms alone remove {:.1} %; brk acts (|brk| >= 1e-4 rad/s^2) in {:.1} % of the tuned LQ-RVI's \
+                     samples, the modulator in {:.1} %)",
+                    lower(num(doc, &imp)),
+                    reading(f),
+                    num(doc, &only),
+                    num(doc, &brk),
+                    num(doc, &m)
+                );
+                keys.extend([imp, only, brk, m]);
+                text
+            })
+            .collect();
+        out.push(Sentence {
+            text: format!(
+                "{what}, on the {plant} plant, tuned against tuned (J_e): the tuned LQ-RVI's is {}.",
+                parts.join("; ")
+            ),
+            keys,
+        });
+    }
+    out
+}
+
 /// The sentences, in reading order.
 pub fn sentences(doc: &Value) -> Vec<Sentence> {
     let mut out = Vec::new();
@@ -111,6 +154,7 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
             ),
             keys: so,
         });
+        out.extend(trial_sentences(doc, plant));
         for (f, k) in FORMS.iter().zip(&keys) {
             let x = num(doc, k);
             let modulated = !off.contains(f);
@@ -181,7 +225,14 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
             }
         }
     }
-    if let Some((x, plant, f)) = best {
+    if doc["quick"].as_bool() == Some(true) {
+        out.push(Sentence {
+            text: "No verdict: this is the quick study (a few trials per search, for the test suite); only the full \
+                   study's numbers can answer whether the rate-varying integral helps."
+                .into(),
+            keys: vec!["/quick".into()],
+        });
+    } else if let Some((x, plant, f)) = best {
         let key = format!("/plants/{plant}/readings/{f}/improvement_eq40_pct");
         let only = format!("/plants/{plant}/readings/{f}/rvi_only_removed_pct");
         let text = if x > 5.0 && num(doc, &only) > 1.0 {

@@ -22,7 +22,7 @@ use vtol_fmi::scenario::ScenarioId;
 use crate::run::output::rows;
 use crate::run::presets::{Controller, PlantModel, Preset, RviForm};
 use crate::run::{run_one, Archives, RunOptions};
-use crate::tune::cost::{lqrvi_values, CostKind, Tuning};
+use crate::tune::cost::{lqrvi_values, CostKind, Trial, Tuning};
 use crate::tune::search::{search_with, Limits};
 use crate::tune::space::{Space, NAMES, Q, RVI, START};
 use crate::tune::{designed_gains, gains_json};
@@ -44,6 +44,9 @@ pub struct Budget {
     pub main: Limits,
     /// Each search of the friction sweep.
     pub sweep: Limits,
+    /// Each search on the trials that excite every term (smooth, suite): the main searches'
+    /// in the full study; fewer in the quick one, whose A-F trials cost six runs each.
+    pub trials: Limits,
     /// Friction levels of the sweep: stiction tau_s, N m (Coulomb tau_c = 0.6 tau_s, the
     /// rig-like plant's ratio 0.03 / 0.05).
     pub levels: Vec<f64>,
@@ -61,6 +64,7 @@ impl Budget {
             Budget {
                 main: Limits { k_max: 10, coarse: 4, starts: 1, threshold: Some(0.0) },
                 sweep: Limits { k_max: 6, coarse: 3, starts: 1, threshold: Some(0.0) },
+                trials: Limits { k_max: 4, coarse: 2, starts: 1, threshold: Some(0.0) },
                 levels: vec![0.0, 0.1],
                 scenarios: vec![ScenarioId::A, ScenarioId::D],
             }
@@ -68,6 +72,7 @@ impl Budget {
             Budget {
                 main: Limits { k_max: 300, coarse: 64, starts: 1, threshold: Some(0.0) },
                 sweep: Limits { k_max: 120, coarse: 32, starts: 1, threshold: Some(0.0) },
+                trials: Limits { k_max: 300, coarse: 64, starts: 1, threshold: Some(0.0) },
                 levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
                 scenarios: ScenarioId::ALL.to_vec(),
             }
@@ -90,11 +95,53 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
         plant_strings: vec![],
         lqrvi_extra: vec![],
         lqi_extra: vec![],
+        signals_extra: vec![],
         dist: dist.to_path_buf(),
         fmi: crate::master::Fmi::V2,
         duration: crate::tune::cost::TRIAL_SECONDS,
         overrides: vec![],
         realtime: None,
+    }
+}
+
+/// The time constant of the smooth trial's reference prefilter, s: the signals' w^2/(s+w)^2
+/// (w = 1/tau) turns A's +60 deg step into a move of about 3 s whose rate and acceleration
+/// have opposite signs once it decelerates, which the braking compensator needs.
+pub const SMOOTH_TAU: f64 = 0.5;
+
+/// The trials of the study (issue 25.1): "step" (experiment A's +60 deg step for 40 s, the
+/// article's), "smooth" (the same move through the prefilter, both controllers taking its
+/// derivatives: reference_derivative = inputs), "suite" (A to F, each on its own 60 s run,
+/// weighted equally).
+pub const TRIALS: [&str; 3] = ["step", "smooth", "suite"];
+
+/// The run options and the trial of the study's trial `name` for a case.
+fn trial_base(
+    dist: &Path,
+    plant: PlantModel,
+    form: RviForm,
+    stiction: Option<f64>,
+    name: &str,
+) -> Result<(RunOptions, Trial), String> {
+    let mut b = base(dist, plant, form, stiction);
+    match name {
+        "step" => Ok((b, Trial::A)),
+        "smooth" => {
+            b.signals_extra = vec![("prefilter_tau".into(), SMOOTH_TAU)];
+            let inputs = f64::from(vtol_fmi::controller::params::ReferenceDerivative::Inputs.item());
+            for extra in [&mut b.lqi_extra, &mut b.lqrvi_extra] {
+                extra.push(("reference_derivative".into(), inputs));
+            }
+            // As `run` records a user's --signals-set and --controller-set.
+            b.overrides =
+                vec![format!("signals.prefilter_tau={SMOOTH_TAU}"), "controller.reference_derivative=inputs".into()];
+            Ok((b, Trial::A))
+        }
+        "suite" => {
+            b.scenarios = ScenarioId::ALL.to_vec();
+            Ok((b, Trial::Suite))
+        }
+        other => Err(format!("no trial {other} (the study's: {})", TRIALS.join(", "))),
     }
 }
 
@@ -162,14 +209,24 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
             "end": if upper { "upper" } else { "lower" },
             "reason": bound_reason(name, upper),
         })).collect::<Vec<_>>(),
-        "tuned_on": crate::tune::tuned_on(base),
+        "tuned_on": crate::tune::tuned_on(base, tuning.trial),
+        "activity": activity_json(base, tuning, &best.params)?,
         "designed_gains": gains_json(designed_gains(base, tuning.controller, &best.params)),
         "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
         "given": given,
     }))
 }
 
-/// The LQI's search: Q (R held at the start's 0.1, see `space::STUDY_LOG`).
+/// How often the optimum's RVI terms acted on its own trial (null for an LQI, which has
+/// none): the shares of samples, in %, braking (|brk| >= `cost::BRAKING`) and with m < 0.99.
+fn activity_json(base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> Result<Value, String> {
+    if tuning.controller != Controller::LqRvi {
+        return Ok(Value::Null);
+    }
+    let (brk, m) = crate::tune::cost::activity(&Archives::open(base)?, base, tuning, p)?;
+    Ok(json!({"brk_pct": 100.0 * brk, "m_below_0_99_pct": 100.0 * m}))
+}
+
 /// Why an optimum may sit on a range's end, where the end is no choice of ours; None: the
 /// optimum may lie beyond the range.
 fn bound_reason(name: &str, upper: bool) -> Option<&'static str> {
@@ -182,25 +239,27 @@ fn bound_reason(name: &str, upper: bool) -> Option<&'static str> {
     }
 }
 
-fn lqi_tuning(cost: CostKind) -> Tuning {
-    Tuning { controller: Controller::Lqi, space: Space::study(&Q, START), cost, start: START, given: vec![] }
+/// The LQI's search: Q (R held at the start's 0.1, see `space::STUDY_LOG`).
+fn lqi_tuning(cost: CostKind, trial: Trial) -> Tuning {
+    Tuning { controller: Controller::Lqi, space: Space::study(&Q, START), cost, start: START, given: vec![], trial }
 }
 
 /// The LQ-RVI's search: Q and the three RVI terms (R held as for the LQI).
-fn lqrvi_tuning(cost: CostKind) -> Tuning {
+fn lqrvi_tuning(cost: CostKind, trial: Trial) -> Tuning {
     Tuning {
         controller: Controller::LqRvi,
         space: Space::study(&[Q.as_slice(), RVI.as_slice()].concat(), START),
         cost,
         start: START,
         given: vec![],
+        trial,
     }
 }
 
 /// The RVI terms alone on the tuned LQI's Q and R: starts at the article's start values of
 /// the three, and also tries no RVI at all (Ka = alpha_max = 0: exactly the LQI) and the
 /// article's published values.
-fn rvi_only_tuning(lqi: &[f64; 8]) -> Tuning {
+fn rvi_only_tuning(lqi: &[f64; 8], trial: Trial) -> Tuning {
     let mut off = *lqi;
     off[5..].copy_from_slice(&[0.0, 0.0, 0.0]);
     let mut article = *lqi;
@@ -213,6 +272,7 @@ fn rvi_only_tuning(lqi: &[f64; 8]) -> Tuning {
         cost: CostKind::Eq40,
         start,
         given: vec![off, article],
+        trial,
     }
 }
 
@@ -427,9 +487,34 @@ fn write_study(
                 }),
             );
         }
+        // The trials that excite every term: tuned vs tuned and the RVI terms alone, J_e.
+        let mut trials = serde_json::Map::new();
+        for trial in &TRIALS[1..] {
+            let j_lqi = cost(&key::trial_lqi(p, trial))?;
+            let mut per_form = serde_json::Map::new();
+            for &form in forms {
+                let f = form.name();
+                let (rvi_key, only_key) = (key::trial_lqrvi(p, f, trial), key::trial_rvi_only(p, f, trial));
+                per_form.insert(
+                    f.to_string(),
+                    json!({
+                        "lqrvi": get(&rvi_key)?,
+                        "rvi_only": get(&only_key)?,
+                        "improvement_pct": improvement(j_lqi, cost(&rvi_key)?),
+                        "rvi_only_removed_pct": improvement(j_lqi, cost(&only_key)?.min(j_lqi)),
+                    }),
+                );
+            }
+            trials.insert(trial.to_string(), json!({"lqi": get(&key::trial_lqi(p, trial))?, "readings": per_form}));
+        }
         plants_json.insert(
             p.to_string(),
-            json!({"lqi_eq40": get(&key::lqi(p, "eq40"))?, "lqi_so": get(&key::lqi(p, "so"))?, "readings": readings}),
+            json!({
+                "lqi_eq40": get(&key::lqi(p, "eq40"))?,
+                "lqi_so": get(&key::lqi(p, "so"))?,
+                "readings": readings,
+                "trials": trials,
+            }),
         );
     }
     // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
@@ -462,7 +547,16 @@ fn write_study(
         "budget": {
             "main": {"k_max": budget.main.k_max, "coarse": budget.main.coarse, "starts": budget.main.starts},
             "sweep": {"k_max": budget.sweep.k_max, "coarse": budget.sweep.coarse, "starts": budget.sweep.starts},
+            "trials": {"k_max": budget.trials.k_max, "coarse": budget.trials.coarse, "starts": budget.trials.starts},
             "trial": "experiment A, +60 deg, 40 s, calibrated preset, Riccati gains on the calibrated Kt",
+        },
+        "trials": {
+            "step": "experiment A's +60 deg step, 40 s (every search of plants.*.readings and the sweep)",
+            "smooth": format!(
+                "experiment A's move through the signals' prefilter w^2/(s+w)^2, tau = {SMOOTH_TAU} s, both \
+                 controllers with reference_derivative = inputs, 40 s"
+            ),
+            "suite": "experiments A to F, each on its own 60 s run, J_e the mean of the six",
         },
         "ranges": {"q": [1e-7, 1e5], "R": 0.1, "Ka": [0.0, 20.0], "alpha_max": [0.0, 50.0], "delta_max": [0.0, 50.0]},
         "bounds_hit": bounds_hit(jobs, results),

@@ -11,7 +11,7 @@ use std::path::Path;
 use indicatif::ProgressBar;
 use serde_json::{json, Value};
 
-use super::{base, lqi_tuning, lqrvi_tuning, rvi_only_tuning, searched, table2, Budget};
+use super::{base, lqi_tuning, lqrvi_tuning, rvi_only_tuning, searched, table2, trial_base, Budget};
 use crate::run::presets::{PlantModel, RviForm};
 use crate::tune::cost::CostKind;
 
@@ -33,9 +33,22 @@ pub struct Job {
 
 impl Job {
     fn search(key: String, needs: Vec<String>, case: Case, tuning: &str, cost: CostKind, limits: &str) -> Job {
+        Job::search_on(key, needs, case, tuning, cost, limits, "step")
+    }
+
+    /// A search on the study's trial `trial` (`super::TRIALS`).
+    fn search_on(
+        key: String,
+        needs: Vec<String>,
+        case: Case,
+        tuning: &str,
+        cost: CostKind,
+        limits: &str,
+        trial: &str,
+    ) -> Job {
         let work = json!({
             "kind": "search", "plant": case.0.name(), "form": case.1.name(), "stiction": case.2,
-            "tuning": tuning, "cost": cost_key(cost), "limits": limits,
+            "tuning": tuning, "cost": cost_key(cost), "limits": limits, "trial": trial,
         });
         Job { key, needs, work }
     }
@@ -62,6 +75,7 @@ impl Job {
         match self.work["limits"].as_str() {
             Some("main") => budget.main.k_max as u64,
             Some("sweep") => budget.sweep.k_max as u64,
+            Some("trials") => budget.trials.k_max as u64,
             _ => 0,
         }
     }
@@ -94,6 +108,18 @@ pub mod key {
     /// The Table 2 rows of a tuned pair.
     pub fn table2(plant: &str, form: &str) -> String {
         format!("table2/{plant}/{form}")
+    }
+    /// The LQI tuned on a trial other than the step ("smooth", "suite"; J_e).
+    pub fn trial_lqi(plant: &str, trial: &str) -> String {
+        format!("lqi/{plant}/{trial}")
+    }
+    /// The LQ-RVI tuned on such a trial.
+    pub fn trial_lqrvi(plant: &str, form: &str, trial: &str) -> String {
+        format!("lqrvi/{plant}/{form}/{trial}")
+    }
+    /// The RVI terms alone on the LQI tuned on such a trial.
+    pub fn trial_rvi_only(plant: &str, form: &str, trial: &str) -> String {
+        format!("rvi_only/{plant}/{form}/{trial}")
     }
     /// Friction level `i`'s LQI.
     pub fn sweep_lqi(i: usize) -> String {
@@ -132,6 +158,20 @@ pub fn plan(budget: &Budget) -> Vec<Job> {
                 needs: vec![lqi.clone(), key::lqrvi(p, f, "eq40")],
                 work: json!({"kind": "table2", "plant": p, "form": f}),
             });
+        }
+        // The trials that excite every term (issue 25.1), J_e as on the step.
+        for trial in &super::TRIALS[1..] {
+            let lqi = key::trial_lqi(p, trial);
+            let case = (plant, RviForm::Recursive, None);
+            jobs.push(Job::search_on(lqi.clone(), vec![], case, "lqi", CostKind::Eq40, "trials", trial));
+            for &form in RviForm::ALL {
+                let (f, case) = (form.name(), (plant, form, None));
+                let key = key::trial_lqrvi(p, f, trial);
+                jobs.push(Job::search_on(key, vec![], case, "lqrvi", CostKind::Eq40, "trials", trial));
+                let key = key::trial_rvi_only(p, f, trial);
+                let needs = vec![lqi.clone()];
+                jobs.push(Job::search_on(key, needs, case, "rvi_only", CostKind::Eq40, "trials", trial));
+            }
         }
     }
     for (i, &level) in budget.levels.iter().enumerate() {
@@ -185,19 +225,23 @@ pub fn run(
             table2(&b, &params(need(0)?)?, &params(need(1)?)?, &budget.scenarios)
         }
         "search" => {
-            let b = base(dist, plant, form, w["stiction"].as_f64());
+            let (b, trial) = trial_base(dist, plant, form, w["stiction"].as_f64(), text("trial")?)?;
             let cost = match text("cost")? {
                 "eq40" => CostKind::Eq40,
                 "so" => CostKind::SettleOvershoot,
                 other => return Err(format!("job {}: no cost {other}", job.key)),
             };
             let tuning = match text("tuning")? {
-                "lqi" => lqi_tuning(cost),
-                "lqrvi" => lqrvi_tuning(cost),
-                "rvi_only" => rvi_only_tuning(&params(need(0)?)?),
+                "lqi" => lqi_tuning(cost, trial),
+                "lqrvi" => lqrvi_tuning(cost, trial),
+                "rvi_only" => rvi_only_tuning(&params(need(0)?)?, trial),
                 other => return Err(format!("job {}: no tuning {other}", job.key)),
             };
-            let limits = if text("limits")? == "sweep" { budget.sweep } else { budget.main };
+            let limits = match text("limits")? {
+                "sweep" => budget.sweep,
+                "trials" => budget.trials,
+                _ => budget.main,
+            };
             searched(&b, limits, &tuning, bar)
         }
         other => Err(format!("job {}: no kind {other}", job.key)),

@@ -51,7 +51,8 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
          the J_so columns are the second cost (settling time plus overshoot / 6 deg, s), each controller tuned for it \
          separately. The linear plant is Eq. 10 with the calibrated Kt; the rig-like plant is SPEC.md section 3's (sin \
          gravity, tau_c 0.03 and tau_s 0.05 N m, dead zone 0.5 V, 2400-count encoder with a 20 ms dirty derivative, one \
-         sample of delay).{}\n",
+         sample of delay). The section on trials that excite every term tunes every pair again, the same way, on a smooth \
+         reference and on A to F.{}\n",
         doc.pointer("/budget/main/k_max").map_or("-".into(), |v| v.to_string()),
         if doc["quick"].as_bool() == Some(true) { ", the quick variant: far too few to conclude anything" } else { "" },
         doc.pointer("/budget/trial").and_then(Value::as_str).unwrap_or(""),
@@ -94,6 +95,7 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
             );
         }
     }
+    trials_section(&mut s, doc, &plants);
     bounds_section(&mut s, doc);
     let _ = writeln!(s, "\n## Against friction (rig-like plant, tuned against tuned, J_e)\n");
     let _ = writeln!(s, "![improvement against friction]({figure})\n");
@@ -125,6 +127,65 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
         );
     }
     s
+}
+
+/// Tuned against tuned on each trial, with how often the RVI terms acted in the tuned LQ-RVI's
+/// runs (issue 25.1).
+fn trials_section(s: &mut String, doc: &Value, plants: &[String]) {
+    let _ = writeln!(s, "\n## Trials that excite every term (J_e, each controller tuned on the trial)\n");
+    for trial in ["step", "smooth", "suite"] {
+        let _ = writeln!(
+            s,
+            "- {trial}: {}",
+            doc.pointer(&format!("/trials/{trial}")).and_then(Value::as_str).unwrap_or("")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nbrk and m columns: the share of the tuned LQ-RVI's samples on its own trial with a braking acceleration \
+         (|brk| >= 1e-4 rad/s^2) and with the integral modulated (m < 0.99).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| plant | trial | reading | tuned LQI J_e | tuned LQ-RVI J_e | improvement % | RVI terms alone remove % | brk % | m < 0.99 % | modulator off |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for plant in plants {
+        let p = &doc["plants"][plant];
+        for form in FORMS {
+            let r = &p["readings"][form];
+            let rvi = &r["lqrvi_eq40"];
+            let _ = writeln!(
+                s,
+                "| {plant} | step | {form} | {} | {} | {} | {} | {} | {} | {} |",
+                f(&p["lqi_eq40"]["cost"]),
+                f(&rvi["cost"]),
+                pct(&r["improvement_eq40_pct"]),
+                pct(&r["rvi_only_removed_pct"]),
+                pct(&rvi["activity"]["brk_pct"]),
+                pct(&rvi["activity"]["m_below_0_99_pct"]),
+                if rvi["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
+            );
+        }
+        for trial in ["smooth", "suite"] {
+            let t = &p["trials"][trial];
+            for form in FORMS {
+                let r = &t["readings"][form];
+                let rvi = &r["lqrvi"];
+                let _ = writeln!(
+                    s,
+                    "| {plant} | {trial} | {form} | {} | {} | {} | {} | {} | {} | {} |",
+                    f(&t["lqi"]["cost"]),
+                    f(&rvi["cost"]),
+                    pct(&r["improvement_pct"]),
+                    pct(&r["rvi_only_removed_pct"]),
+                    pct(&rvi["activity"]["brk_pct"]),
+                    pct(&rvi["activity"]["m_below_0_99_pct"]),
+                    if rvi["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
+                );
+            }
+        }
+    }
 }
 
 /// Every optimum on a range's end (study.json's bounds_hit), those with no reason first.

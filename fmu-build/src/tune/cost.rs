@@ -61,6 +61,37 @@ impl CostKind {
     }
 }
 
+/// What one trial runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Trial {
+    /// Experiment A for 40 s (Section 4's trial), with the base options' reference (a step,
+    /// or the signals' prefilter when the base sets prefilter_tau).
+    A,
+    /// A to F, each for the experiments' 60 s (D's last pulse is at 40 s), each on its own
+    /// run; the cost is the mean of the six, so each weighs 1/6 (issue 25.1).
+    Suite,
+}
+
+impl Trial {
+    /// What a record says was run.
+    pub fn label(self) -> String {
+        match self {
+            Trial::A => format!("experiment A, {TRIAL_SECONDS} s"),
+            Trial::Suite => {
+                format!("experiments A to F, {} s each, the cost the mean of the six", crate::run::DURATION)
+            }
+        }
+    }
+
+    /// The scenarios and length of each run.
+    pub fn runs(self) -> (&'static [ScenarioId], f64) {
+        match self {
+            Trial::A => (&[ScenarioId::A], TRIAL_SECONDS),
+            Trial::Suite => (ScenarioId::ALL, crate::run::DURATION),
+        }
+    }
+}
+
 /// What one search tunes: which controller, which parameters over which ranges, which cost.
 #[derive(Debug, Clone)]
 pub struct Tuning {
@@ -74,6 +105,8 @@ pub struct Tuning {
     pub start: [f64; 8],
     /// Points evaluated after the start, before the coarse sample (e.g. "no RVI").
     pub given: Vec<[f64; 8]>,
+    /// What each trial runs.
+    pub trial: Trial,
 }
 
 impl Tuning {
@@ -85,6 +118,7 @@ impl Tuning {
             cost: CostKind::Eq40,
             start: super::space::START,
             given: vec![],
+            trial: Trial::A,
         }
     }
 }
@@ -108,13 +142,25 @@ pub fn cost(trace: &Trace) -> f64 {
     (0..n).map(|k| ((r[k] - th[k]).to_degrees().powi(2) + u[k].powi(2)) * STEP).sum()
 }
 
+/// The runs of a trial of `tuning`'s controller with parameters `p`.
+fn trial_runs(
+    archives: &Archives,
+    base: &RunOptions,
+    tuning: &Tuning,
+    p: &[f64; 8],
+) -> Result<Vec<crate::run::RunResult>, String> {
+    let mut opts = trial_options_for(base, tuning.controller, p);
+    let (scenarios, seconds) = tuning.trial.runs();
+    opts.duration = seconds;
+    scenarios.iter().map(|&id| run_one(archives, &opts, id, tuning.controller, |_| {})).collect()
+}
+
 /// The cost of a trial of `tuning`'s controller with parameters `p` (FAILED if the
-/// co-simulation fails).
+/// co-simulation fails): the mean over the trial's runs.
 pub fn trial_for(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> f64 {
-    let opts = trial_options_for(base, tuning.controller, p);
-    match run_one(archives, &opts, ScenarioId::A, tuning.controller, |_| {}) {
-        Ok(r) => {
-            let j = tuning.cost.of(&r);
+    match trial_runs(archives, base, tuning, p) {
+        Ok(runs) => {
+            let j = runs.iter().map(|r| tuning.cost.of(r)).sum::<f64>() / runs.len().max(1) as f64;
             if j.is_finite() {
                 j
             } else {
@@ -123,4 +169,25 @@ pub fn trial_for(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f
         }
         Err(_) => FAILED,
     }
+}
+
+/// The smallest braking acceleration counted as braking, rad/s^2 (about 0.006 deg/s^2): the
+/// prefilter's rate and acceleration decay without ever reaching 0, so brk stays nonzero, if
+/// ever smaller, long after a move has ended.
+pub const BRAKING: f64 = 1e-4;
+
+/// How often the RVI terms acted in a trial of `tuning` with `p`: the fractions of the
+/// samples of all its runs with a braking acceleration (|brk| >= `BRAKING`) and with the
+/// integral modulated (m < 0.99).
+pub fn activity(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> Result<(f64, f64), String> {
+    let runs = trial_runs(archives, base, tuning, p)?;
+    let (mut n, mut braking, mut modulated) = (0usize, 0usize, 0usize);
+    for r in &runs {
+        let (brk, m) = (r.trace.column("brk"), r.trace.column("m"));
+        n += brk.len();
+        braking += brk.iter().filter(|b| b.abs() >= BRAKING).count();
+        modulated += m.iter().filter(|m| **m < 0.99).count();
+    }
+    let frac = |k: usize| if n == 0 { 0.0 } else { k as f64 / n as f64 };
+    Ok((frac(braking), frac(modulated)))
 }

@@ -128,13 +128,13 @@ fn master_name(base: &RunOptions) -> &'static str {
 }
 
 /// What a tuning ran on, for best.json and the study's records.
-pub fn tuned_on(base: &RunOptions) -> serde_json::Value {
+pub fn tuned_on(base: &RunOptions, trial: cost::Trial) -> serde_json::Value {
     serde_json::json!({
         "preset": base.preset.name(),
         "plant_model": base.plant_model.name(),
         "reading": base.rvi_form.name(),
         "master": master_name(base),
-        "trial": format!("experiment A, {} s", cost::TRIAL_SECONDS),
+        "trial": trial.label(),
         "overrides": base.overrides,
         "fmi": base.fmi.label(),
     })
@@ -183,7 +183,7 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         "best": params, "J_e": best.cost, "J_e_start": outcome.j0, "threshold": outcome.threshold,
         "trials": outcome.trials.len(), "stopped": outcome.stopped,
         "controller": "lqrvi",
-        "tuned_on": tuned_on(base),
+        "tuned_on": tuned_on(base, cost::Trial::A),
         "designed_gains": gains_json(gains),
         "on_range_bound": on_bound,
         "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
