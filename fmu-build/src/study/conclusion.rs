@@ -77,6 +77,34 @@ fn trial_sentences(doc: &Value, plant: &str) -> Vec<Sentence> {
     out
 }
 
+/// Does the braking term help on a smooth reference? The most the RVI terms alone remove on
+/// that trial, over every plant and reading, with how often that optimum braked.
+fn braking_sentence(doc: &Value, plants: &[String]) -> Option<Sentence> {
+    let mut best: Option<(f64, String, &str)> = None;
+    for plant in plants {
+        for f in FORMS {
+            let x = num(doc, &format!("/plants/{plant}/trials/smooth/readings/{f}/rvi_only_removed_pct"));
+            if x.is_finite() && best.as_ref().is_none_or(|b| x > b.0) {
+                best = Some((x, plant.clone(), f));
+            }
+        }
+    }
+    let (x, plant, f) = best?;
+    let base = format!("/plants/{plant}/trials/smooth/readings/{f}");
+    let (only, brk) = (format!("{base}/rvi_only_removed_pct"), format!("{base}/rvi_only/activity/brk_pct"));
+    let answer = if x > 1.0 { "it helps there" } else { "it does not help there" };
+    Some(Sentence {
+        text: format!(
+            "Does the braking term help on a smooth reference? The RVI terms alone, tuned on top of the LQI tuned on \
+             that reference, remove at most {x:.1} % of its J_e (the {plant} plant under {}, their optimum braking in \
+             {:.1} % of the samples): {answer}.",
+            reading(f),
+            num(doc, &brk)
+        ),
+        keys: vec![only, brk],
+    })
+}
+
 /// The sentences, in reading order.
 pub fn sentences(doc: &Value) -> Vec<Sentence> {
     let mut out = Vec::new();
@@ -225,6 +253,7 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
             }
         }
     }
+    out.extend(braking_sentence(doc, &plants));
     if doc["quick"].as_bool() == Some(true) {
         out.push(Sentence {
             text: "No verdict: this is the quick study (a few trials per search, for the test suite); only the full \
