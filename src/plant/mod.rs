@@ -120,7 +120,7 @@ impl AeroPendulum {
         if self.params.uses_zoh() {
             let key = h.to_bits();
             if self.zoh.as_ref().is_none_or(|(k, _)| *k != key) {
-                self.zoh = Some((key, Zoh::new(&c, h)));
+                self.zoh = Some((key, Zoh::new(&c, h)?));
             }
             if let Some((_, zoh)) = &self.zoh {
                 zoh.step(&mut self.z, v, tau_d);
