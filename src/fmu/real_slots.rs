@@ -84,6 +84,17 @@ impl<M> RealSlots<M> {
         }
     }
 
+    /// Sets every value if `accept_all` accepts them all (true); else changes nothing (false),
+    /// and the caller runs the full checks. The setters' per-step path in both standards.
+    #[inline]
+    pub fn set_if_accepted(&self, model: &mut M, vrs: &[u32], values: &[f64], phase: Phase) -> bool {
+        let accepted = self.accept_all(vrs, values, phase);
+        if accepted {
+            self.set_all(model, vrs, values);
+        }
+        accepted
+    }
+
     /// Reads every value into `out`; false (with `out` partly written) when a reference is no
     /// Real of the declaration, which the full path then explains.
     #[inline]

@@ -161,12 +161,7 @@ pub unsafe fn set_real<M: FmuModel>(
         }
     };
     let fast = |inst: &mut Instance<M>, vrs: &[Fmi2ValueReference], vals: &[f64]| {
-        let run = &mut inst.run;
-        let accepted = run.reals.accept_all(vrs, vals, inst.state.phase());
-        if accepted {
-            run.reals.set_all(&mut run.model, vrs, vals);
-        }
-        accepted
+        inst.run.reals.set_if_accepted(&mut inst.run.model, vrs, vals, inst.state.phase())
     };
     // SAFETY: the caller's contract (see # Safety) is the one set_values requires.
     unsafe { set_values(c, Call::SetReal, vr, nvr, value, fast, validate, apply) }

@@ -273,12 +273,7 @@ pub unsafe fn set_float64<M: FmuModel>(
         }
     };
     let fast = |inst: &mut Instance<M>, vrs: &[Fmi3ValueReference], vals: &[f64]| {
-        let run = &mut inst.run;
-        let accepted = run.reals.accept_all(vrs, vals, inst.state.phase());
-        if accepted {
-            run.reals.set_all(&mut run.model, vrs, vals);
-        }
-        accepted
+        inst.run.reals.set_if_accepted(&mut inst.run.model, vrs, vals, inst.state.phase())
     };
     // SAFETY: the caller's contract is set_values'.
     unsafe { set_values(c, Call::SetFloat64, vr, nvr, values, n_values, fast, validate, apply) }
