@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{3f73df4b-c924-5996-bbbd-500dadad8d6f}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{21678345-79b2-5571-8a8d-5add093a3568}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -112,7 +112,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="52" description="Simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="time" valueReference="53" description="Simulation time" causality="independent" variability="continuous"/>
     <Float64 name="theta_ref" valueReference="0" description="Reference pitch angle" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
     <Float64 name="theta" valueReference="1" description="Measured pitch angle" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
     <Float64 name="thetadot" valueReference="2" description="Measured pitch rate (used when derivative_source = inputs)" causality="input" variability="continuous" declaredType="rad/s in deg/s" start="0"/>
@@ -165,6 +165,7 @@
     <Float64 name="gain_thdd" valueReference="49" description="Gain on thetaddot in use" causality="calculatedParameter" variability="fixed" declaredType="V.s2/rad"/>
     <Float64 name="gain_eps" valueReference="50" description="Gain on the error integral in use" causality="calculatedParameter" variability="fixed" declaredType="V/(rad.s)"/>
     <Float64 name="riccati_residual" valueReference="51" description="Relative residual of the Riccati solution (0 for explicit gains)" causality="calculatedParameter" variability="fixed"/>
+    <Int32 name="sensor_delay" valueReference="52" description="Sensor delay in samples: the law sees theta (and the measured derivative inputs) of this many ticks before" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="7" dependencies=""/>
@@ -177,20 +178,20 @@
     <Output valueReference="14" dependencies=""/>
     <Output valueReference="15" dependencies=""/>
     <Output valueReference="16" dependencies=""/>
-    <InitialUnknown valueReference="7" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="8" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="9" dependencies="0 1 4 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="10" dependencies="0 1 2 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="11" dependencies="0 1 2 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="12" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="13" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="14" dependencies="5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="15" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="16" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="47" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="48" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="49" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="50" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
-    <InitialUnknown valueReference="51" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46"/>
+    <InitialUnknown valueReference="7" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="8" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="9" dependencies="0 1 4 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="10" dependencies="0 1 2 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="11" dependencies="0 1 2 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="12" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="13" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="14" dependencies="5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="15" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="16" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="47" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="48" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="49" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="50" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="51" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
   </ModelStructure>
 </fmiModelDescription>

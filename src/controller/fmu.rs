@@ -173,6 +173,12 @@ static VARS: &[Variable<LqRviController>] = &[
     Variable::real("riccati_residual", |m: &C| m.riccati_residual(), None)
         .calculated_parameter()
         .describe("Relative residual of the Riccati solution (0 for explicit gains)"),
+    // Appended last so that every other value reference stays what it was.
+    Variable::integer("sensor_delay", |m: &C| m.params.sensor_delay, Some(|m: &mut C, v| m.params.sensor_delay = v))
+        .parameter()
+        .min(0.0)
+        .max(super::delay::MAX_SENSOR_DELAY as f64)
+        .describe("Sensor delay in samples: the law sees theta (and the measured derivative inputs) of this many ticks before"),
 ];
 
 impl FmuModel for LqRviController {

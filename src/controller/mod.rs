@@ -1,5 +1,6 @@
 //! The LQI and LQ-RVI trackers (SPEC.md sections 1, 3 and 6), free of any FMI type.
 
+pub mod delay;
 pub mod estimators;
 mod fmu;
 pub mod law;
@@ -9,6 +10,7 @@ pub mod sampling;
 
 use serde::{Deserialize, Serialize};
 
+use delay::DelayLine;
 use estimators::{quantize, DoubleDerivative};
 use law::{LawInputs, LawState, TickOutput};
 use params::{ControllerParams, GainSource, MeasuredDerivative, ReferenceDerivative};
@@ -59,6 +61,10 @@ pub struct LqRviController {
     law_state: LawState,
     measured: DoubleDerivative,
     reference: DoubleDerivative,
+    /// Only its past since the last parameter change matters: state files from before the
+    /// sensor delay existed read as no past.
+    #[serde(default)]
+    delayed: DelayLine,
     clock: SampleClock,
     held: TickOutput,
     initialized: bool,
@@ -92,6 +98,7 @@ impl LqRviController {
         self.law_state = LawState::default();
         self.measured = DoubleDerivative::default();
         self.reference = DoubleDerivative::default();
+        self.delayed.clear();
         self.clock = SampleClock::new(start_time, self.params.law.t);
         self.held = TickOutput::default();
         self.initialized = true;
@@ -130,10 +137,11 @@ impl LqRviController {
     fn compute_pending(&self) -> Pending {
         let p = &self.params;
         let t = p.law.t;
+        let [theta, thetadot, thetaddot] = self.delayed.peek(self.measurement(), p.delay());
         let cpr = u32::try_from(p.encoder_cpr).unwrap_or(0);
-        let theta_m = quantize(self.inputs.theta, cpr);
+        let theta_m = quantize(theta, cpr);
         let meas_d = match p.measured_derivative {
-            MeasuredDerivative::Inputs => (self.inputs.thetadot, self.inputs.thetaddot),
+            MeasuredDerivative::Inputs => (thetadot, thetaddot),
             MeasuredDerivative::Backward => self.measured.peek(theta_m, 0.0, t),
             MeasuredDerivative::Dirty => self.measured.peek(theta_m, p.tau, t),
         };
@@ -154,6 +162,12 @@ impl LqRviController {
         };
         let out = law::tick(&p.law, &self.gains(), &self.law_state, &x);
         Pending { out, theta_m, meas_d, ref_d }
+    }
+
+    /// This tick's measurement inputs (theta, thetadot, thetaddot), before the sensor delay.
+    #[inline]
+    fn measurement(&self) -> [f64; 3] {
+        [self.inputs.theta, self.inputs.thetadot, self.inputs.thetaddot]
     }
 
     /// What the outputs show: before initialisation, the tick at t0 from the current inputs
@@ -182,6 +196,7 @@ impl LqRviController {
         self.law_state = p.out.state;
         self.measured.commit(p.theta_m, p.meas_d);
         self.reference.commit(self.inputs.theta_ref, p.ref_d);
+        self.delayed.commit(self.measurement(), self.params.delay());
         self.held = p.out;
         self.clock.advance();
     }

@@ -68,6 +68,8 @@ pub struct ControllerParams {
     pub tau_r: f64,
     /// Encoder counts per revolution (0 = ideal sensor).
     pub encoder_cpr: i32,
+    /// Sensor delay, samples: the law sees the measurement of this many ticks before.
+    pub sensor_delay: i32,
 }
 
 impl Default for ControllerParams {
@@ -93,11 +95,18 @@ impl Default for ControllerParams {
             reference_derivative: ReferenceDerivative::Backward,
             tau_r: 0.02,
             encoder_cpr: 0,
+            sensor_delay: 0,
         }
     }
 }
 
 impl ControllerParams {
+    /// The sensor delay in ticks (the declared bounds keep it in 0..=MAX_SENSOR_DELAY).
+    #[inline]
+    pub fn delay(&self) -> usize {
+        usize::try_from(self.sensor_delay.clamp(0, super::delay::MAX_SENSOR_DELAY)).unwrap_or(0)
+    }
+
     /// Checks what the declared bounds cannot; the error names the parameter.
     pub fn validate(&self) -> Result<(), String> {
         let positive = [

@@ -38,6 +38,44 @@ def test_lqi_matches_ctrl_lqi_csv(fmi):
         assert err <= 1e-12, f"{col}: {err:.3e}"
 
 
+def _replay_lqi(fmi, g, rows, delay):
+    """ctrl_lqi.csv's LQI with its gains, fed `rows` (theta, thetadot, thetaddot, theta_ref)
+    under `sensor_delay = delay`: e, eps, u per tick."""
+    k = [float(x) for x in g.params["K"].split()]
+    s = SLAVES[fmi]("LqRviController", instance="delay")
+    T = g.param("T")
+    s.start({"controller": "lqi", "gain_source": "explicit", "k_th": k[0], "k_thd": k[1], "k_thdd": k[2],
+             "k_eps": k[3], "u_max": g.param("umax"), "T": T, "sensor_delay": delay}, exit=False)
+    got = []
+    for i, row in enumerate(rows):
+        s.set_reals(["theta", "thetadot", "thetaddot", "theta_ref"], list(row))
+        if i == 0:
+            s.fmu.exitInitializationMode()
+        else:
+            s.step((i - 1) * T, T)
+        got.append(s.get(["e", "eps", "u"]))
+    s.close()
+    return np.array(got)
+
+
+@pytest.mark.parametrize("fmi", ["2", "3"])
+@pytest.mark.parametrize("delay", [1, 2])
+def test_sensor_delay_is_the_measurement_shifted(fmi, delay):
+    """sensor_delay = d (issue 25.3) gives exactly the undelayed controller fed theta,
+    thetadot and thetaddot d ticks late (the first measurement held before it), the
+    reference on time; and it is not the undelayed run itself."""
+    g = Golden("ctrl_lqi.csv")
+    rows = np.array([[row[g.columns.index(n)] for n in ["theta", "thetadot", "thetaddot", "theta_ref"]]
+                     for row in g.data])
+    late = rows.copy()
+    for i in range(len(rows)):
+        late[i, :3] = rows[max(i - delay, 0), :3]
+    delayed = _replay_lqi(fmi, g, rows, delay)
+    shifted = _replay_lqi(fmi, g, late, 0)
+    assert np.abs(delayed - shifted).max() == 0.0
+    assert np.abs(delayed - _replay_lqi(fmi, g, rows, 0)).max() > 1e-6
+
+
 @pytest.mark.parametrize("source,tau,suffix", [("backward", 0.0, "0.0"), ("dirty", 0.02, "0.02")])
 def test_estimators_match_estimators_csv_through_u(source, tau, suffix):
     """With explicit gains e_j and no integral weight, u = -(estimate j) exactly."""

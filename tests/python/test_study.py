@@ -2,7 +2,9 @@
 conclusion cites, and numbers checked independently: one tuned trial's J_e recomputed by a
 hand-written fmpy loop, and LQ-RVI with its RVI terms off giving exactly the LQI's J_e."""
 
+import csv
 import json
+import math
 import pathlib
 import subprocess
 
@@ -184,9 +186,14 @@ def test_the_smooth_reference_and_the_suite_excite_the_rvi_terms(study):
                 assert 0.0 <= r["lqrvi"]["activity"]["m_below_0_99_pct"] <= 100.0
         smooth = plant["trials"]["smooth"]
         assert smooth["lqi"]["tuned_on"]["overrides"] == ["signals.prefilter_tau=0.5", "controller.reference_derivative=inputs"]
-        # Wherever the tuned LQ-RVI kept a braking gain, it brakes on the smooth reference (and
-        # never on the step, above).
-        braking = [smooth["readings"][f]["lqrvi"] for f in FORMS if smooth["readings"][f]["lqrvi"]["params"]["Ka"] > 0]
+        # What brakes is Ka brk (Eq. 37): an optimum with Ka = 0 never brakes, and one that kept
+        # a braking gain (Ka >= 0.1, so |brk| >= 1e-3 rad/s^2 counts) brakes on the smooth
+        # reference (and never on the step, above).
+        for f in FORMS:
+            for r in [smooth["readings"][f]["lqrvi"], smooth["readings"][f]["rvi_only"]]:
+                if r["params"]["Ka"] == 0.0:
+                    assert r["activity"]["brk_pct"] == 0.0, (name, f)
+        braking = [smooth["readings"][f]["lqrvi"] for f in FORMS if smooth["readings"][f]["lqrvi"]["params"]["Ka"] >= 0.1]
         assert braking, name
         assert all(r["activity"]["brk_pct"] > 0.0 for r in braking), name
 
@@ -205,7 +212,7 @@ def test_the_plan_run_in_two_batches_and_merged_is_the_local_study_byte_for_byte
     subprocess.run([fb, "study", "--quick", "--plan", str(work)], check=True, capture_output=True)
     plan = json.loads((work / "plan.json").read_text())
     keys = [j["key"] for j in plan["jobs"]]
-    assert len(keys) == len(set(keys)) == 70
+    assert len(keys) == len(set(keys)) == 75
     assert all(n in keys[:keys.index(j["key"])] for j in plan["jobs"] for n in j["needs"]), "needs come first"
     first = _batch(tmp_path / "b1.json", plan, [j for j in plan["jobs"] if not j["needs"]])
     second = _batch(tmp_path / "b2.json", plan, [j for j in plan["jobs"] if j["needs"]])
@@ -214,17 +221,36 @@ def test_the_plan_run_in_two_batches_and_merged_is_the_local_study_byte_for_byte
     early = run(second)
     assert early.returncode != 0 and "which neither this batch nor the results hold" in early.stderr, early.stderr
     r = subprocess.run([fb, "study", "--merge", str(work), "--out", str(tmp_path / "early")], capture_output=True, text=True)
-    assert r.returncode != 0 and "70 jobs have no result" in r.stderr, r.stderr
+    assert r.returncode != 0 and "75 jobs have no result" in r.stderr, r.stderr
     for b in (first, second):
         r = run(b)
         assert r.returncode == 0, r.stderr
-    assert len(list((work / "results").glob("*.json"))) == 70
+    assert len(list((work / "results").glob("*.json"))) == 75
     assert not list((work / "results").glob("*.part")), "results are written whole"
     merged = tmp_path / "merged"
     r = subprocess.run([fb, "study", "--merge", str(work), "--out", str(merged), "--dist", str(DIST)],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     assert (merged / "study.json").read_bytes() == (out / "study.json").read_bytes()
+    # A Monte Carlo sample rerun by hand through `fmu-build run` (the article's pair, the
+    # sample's plant and sensor delay as --plant-set / --controller-set) gives the J_e the job
+    # recorded: the drawn model error reaches the plant and the controller.
+    chunk = json.loads((work / "results" / "robust.rig-like.0.json").read_text())["result"]
+    sample = chunk["samples"][1]
+    x = sample["sample"]
+    plant_set = [f"{k}={x[k]!r}" for k in ["Kt", "J", "B", "K", "m_p", "tau_s"]] + [f"tau_c={0.6 * x['tau_s']!r}"]
+    cmd = [fb, "run", "--scenario", "A", "--plant-model", "rig-like", "--duration", "40", "--dist", str(DIST),
+           "--controller-set", f"sensor_delay={x['sensor_delay']}", "--out", str(tmp_path / "by-hand")]
+    for v in plant_set:
+        cmd += ["--plant-set", v]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    for law, key in [("lqi", "article/lqi"), ("lqrvi", "article/recursive")]:
+        rows = list(csv.DictReader((tmp_path / "by-hand" / "A" / f"{law}.csv").open()))
+        assert len(rows) == 20001
+        j = sum(((math.degrees(float(w["theta_ref"]) - float(w["theta"]))) ** 2 + float(w["u"]) ** 2) * 0.002
+                for w in rows[:-1])
+        assert j == pytest.approx(sample["runs"][key]["J_e"], rel=1e-9), law
     # A batch whose results are there already runs nothing again.
     r = run(first)
     assert r.returncode == 0 and "ran 0 of the batch's 40 jobs" in r.stderr, r.stderr
@@ -264,7 +290,7 @@ def test_the_dask_driver_on_a_scheduler_and_two_workers_on_loopback_gives_the_lo
                              tmp_path / "cluster", True, progress=p)
             workers = set(client.scheduler_info()["workers"])
         lines = progress.read_text().splitlines()
-        assert len(lines) == 70 and lines[-1].startswith("[70/70]")
+        assert len(lines) == 75 and lines[-1].startswith("[75/75]")
         assert {w for w in workers if any(f" on {w} " in line for line in lines)} == workers, "both workers ran jobs"
         assert (tmp_path / "cluster" / "study.json").read_bytes() == (out / "study.json").read_bytes()
     finally:
@@ -302,3 +328,46 @@ def test_every_optimum_on_a_range_end_is_listed_with_its_reason(study):
             assert h["end"] == "lower" and (h["parameter"].startswith("q_") or h["parameter"] in ("Ka", "alpha_max", "delta_max"))
     assert doc["ranges"]["q"] == [1e-7, 1e5] and doc["ranges"]["R"] == 0.1
     assert "Optima on a range's end" in (out / "study.md").read_text()
+
+
+def test_the_robustness_monte_carlo_and_the_sensor_sweeps_are_reported(study):
+    """Issue 25.3: every contender's spread over the Monte Carlo is ordered and counted, the
+    shares are percentages of the samples, and the sweeps' improvements follow from their J_e;
+    the report and the figures carry them."""
+    out, doc = study
+    rob = doc["robustness"]
+    assert rob["samples"] == 4 and rob["seed"] == 20250003
+    for name, plant in rob["plants"].items():
+        assert plant["samples"] == 4, name
+        for source in ["tuned", "article"]:
+            for law in ["lqi"] + FORMS:
+                c = plant["controllers"][source][law]
+                j = c["J_e"]
+                assert j["n"] == round(4 * (1 - c["unstable_pct"] / 100)), (name, source, law)
+                if j["n"]:
+                    order = [j[k] for k in ["best", "p5", "q1", "median", "q3", "p95", "worst"]]
+                    assert order == sorted(order), (name, source, law, order)
+                for share in ["unstable_pct", "unsettled_pct", "saturated_pct"]:
+                    assert c[share] in [0.0, 25.0, 50.0, 75.0, 100.0]
+                assert c["unsettled_pct"] >= c["unstable_pct"]
+                if law != "lqi":
+                    lqi = plant["controllers"][source]["lqi"]["J_e"]["worst"]
+                    if lqi is not None and j["worst"] is not None:
+                        assert c["worst_J_e_improvement_pct"] == pytest.approx(100 * (lqi - j["worst"]) / lqi)
+    sweeps = doc["sensors"]["sweeps"]
+    assert set(sweeps) == {"encoder_cpr", "sensor_delay", "v_db"}
+    for what, w in sweeps.items():
+        for source in ["tuned", "article"]:
+            lqi = w["J_e"][source]["lqi"]
+            for f in FORMS:
+                for i, imp in enumerate(w["improvement_pct"][source][f]):
+                    rvi = w["J_e"][source][f][i]
+                    if lqi[i] is None or rvi is None:
+                        assert imp is None
+                    else:
+                        assert imp == pytest.approx(100 * (lqi[i] - rvi) / lqi[i])
+    md = (out / "study.md").read_text()
+    assert "## Robustness" in md and "## Sensors" in md
+    assert "Does the RVI improve the worst case under model error?" in md and "no verdict (quick study)" in md
+    for png in ["robustness.png", "sensors.png"]:
+        assert (out / png).stat().st_size > 20_000 and f"]({png})" in md

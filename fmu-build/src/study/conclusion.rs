@@ -12,14 +12,14 @@ pub struct Sentence {
     pub keys: Vec<String>,
 }
 
-const FORMS: [&str; 3] = ["recursive", "output_modulation", "increment"];
+pub(super) const FORMS: [&str; 3] = ["recursive", "output_modulation", "increment"];
 
-fn num(doc: &Value, key: &str) -> f64 {
+pub(super) fn num(doc: &Value, key: &str) -> f64 {
     doc.pointer(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
 }
 
 /// "12.3 % lower" or "4.5 % higher".
-fn lower(x: f64) -> String {
+pub(super) fn lower(x: f64) -> String {
     if x >= 0.0 {
         format!("{x:.1} % lower")
     } else {
@@ -27,7 +27,7 @@ fn lower(x: f64) -> String {
     }
 }
 
-fn reading(f: &str) -> &str {
+pub(super) fn reading(f: &str) -> &str {
     match f {
         "output_modulation" => "output modulation",
         other => other,
@@ -54,7 +54,7 @@ fn trial_sentences(doc: &Value, plant: &str) -> Vec<Sentence> {
                 let (brk, m) =
                     (format!("{p}/{f}/lqrvi/activity/brk_pct"), format!("{p}/{f}/lqrvi/activity/m_below_0_99_pct"));
                 let text = format!(
-                    "{} under {} (the RVI terms alone remove {:.1} %; brk acts (|brk| >= 1e-4 rad/s^2) in {:.1} % of the tuned LQ-RVI's \
+                    "{} under {} (the RVI terms alone remove {:.1} %; the braking term acts (|Ka brk| >= 1e-4 rad) in {:.1} % of the tuned LQ-RVI's \
                      samples, the modulator in {:.1} %)",
                     lower(num(doc, &imp)),
                     reading(f),
@@ -254,6 +254,8 @@ pub fn sentences(doc: &Value) -> Vec<Sentence> {
         }
     }
     out.extend(braking_sentence(doc, &plants));
+    out.extend(super::conclusion_robust::robustness(doc));
+    out.extend(super::conclusion_robust::sensors(doc));
     if doc["quick"].as_bool() == Some(true) {
         out.push(Sentence {
             text: "No verdict: this is the quick study (a few trials per search, for the test suite); only the full \

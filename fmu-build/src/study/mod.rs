@@ -6,9 +6,13 @@
 //! from the numbers, each sentence with the study.json keys behind it.
 
 mod conclusion;
+mod conclusion_robust;
 mod figure;
+mod figure_robust;
 pub mod plan;
 mod report;
+mod report_robust;
+pub mod robust;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -52,6 +56,10 @@ pub struct Budget {
     pub levels: Vec<f64>,
     /// Scenarios of the Table 2 rows.
     pub scenarios: Vec<ScenarioId>,
+    /// Monte Carlo samples of model error per plant (issue 25.3: at least 500).
+    pub samples: u64,
+    /// The rig-like plant's sensor sweeps: name, unit, points.
+    pub sensors: Vec<(&'static str, &'static str, Vec<f64>)>,
 }
 
 impl Budget {
@@ -67,6 +75,8 @@ impl Budget {
                 trials: Limits { k_max: 4, coarse: 2, starts: 1, threshold: Some(0.0) },
                 levels: vec![0.0, 0.1],
                 scenarios: vec![ScenarioId::A, ScenarioId::D],
+                samples: 4,
+                sensors: robust::sweeps(true),
             }
         } else {
             Budget {
@@ -75,6 +85,8 @@ impl Budget {
                 trials: Limits { k_max: 300, coarse: 64, starts: 1, threshold: Some(0.0) },
                 levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
                 scenarios: ScenarioId::ALL.to_vec(),
+                samples: 500,
+                sensors: robust::sweeps(false),
             }
         }
     }
@@ -218,7 +230,7 @@ fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBa
 }
 
 /// How often the optimum's RVI terms acted on its own trial (null for an LQI, which has
-/// none): the shares of samples, in %, braking (|brk| >= `cost::BRAKING`) and with m < 0.99.
+/// none): the shares of samples, in %, braking (|Ka brk| >= `cost::BRAKING`) and with m < 0.99.
 fn activity_json(base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> Result<Value, String> {
     if tuning.controller != Controller::LqRvi {
         return Ok(Value::Null);
@@ -448,6 +460,74 @@ fn bounds_hit(jobs: &[plan::Job], results: &BTreeMap<String, Value>) -> Value {
     Value::Array(out)
 }
 
+/// study.json's "robustness" (per plant, the Monte Carlo's statistics over all its jobs, in
+/// the plan's order) and "sensors" (the rig-like plant's sweeps: each contender's J_e per
+/// point and each LQ-RVI's improvement over its own pair's LQI, null where either is
+/// unstable).
+fn robustness_json(
+    budget: &Budget,
+    jobs: &[plan::Job],
+    results: &BTreeMap<String, Value>,
+) -> Result<(Value, Value), String> {
+    let mut plants = serde_json::Map::new();
+    for plant in plan::PLANTS {
+        let chunks: Vec<&Value> = jobs
+            .iter()
+            .filter(|j| j.work["kind"] == "robust" && j.work["plant"] == plant.name())
+            .map(|j| results.get(&j.key).ok_or_else(|| format!("no result for job {}", j.key)))
+            .collect::<Result<_, _>>()?;
+        plants.insert(plant.name().to_string(), robust::statistics(&chunks));
+    }
+    let robustness = json!({
+        "trial": format!("experiment A, {} s, on each sample", crate::tune::cost::TRIAL_SECONDS),
+        "seed": robust::SEED,
+        "samples": budget.samples,
+        "ranges": robust::ranges(),
+        "definitions": {
+            "unstable": format!(
+                "the run fails (non-finite values included), or the largest |e| over its last {} s is not below the \
+                 step's {} deg",
+                robust::LAST_SECONDS, robust::STEP_DEG
+            ),
+            "unsettled": "unstable, or not settled (2 %) within the trial",
+            "saturated": format!("|u| at u_max for more than {} s at a stretch", robust::SATURATED_FOR),
+            "statistics": "over the samples that did not go unstable; quantiles by the nearest rank; t_s of a run that never settles counts as 40 s",
+            "beats_lqi_pct": "share of the samples on which this LQ-RVI's J_e is below its own pair's LQI's on the same sample",
+            "worst_J_e_improvement_pct": "100 (worst LQI J_e - worst LQ-RVI J_e) / worst LQI J_e, > 0: the LQ-RVI's worst case is better",
+        },
+        "plants": plants,
+    });
+    let mut sweeps = serde_json::Map::new();
+    for (what, unit, points) in &budget.sensors {
+        let r = results.get(&plan::key::sensors(what)).ok_or_else(|| format!("no result for the sweep of {what}"))?;
+        let j = &r["J_e"];
+        let mut imp = serde_json::Map::new();
+        for source in ["tuned", "article"] {
+            for form in RviForm::ALL {
+                let (l, v) = (&j[format!("{source}/lqi")], &j[format!("{source}/{}", form.name())]);
+                let pct: Vec<Value> = (0..points.len())
+                    .map(|i| match (l[i].as_f64(), v[i].as_f64()) {
+                        (Some(a), Some(b)) => json!(improvement(a, b)),
+                        _ => Value::Null,
+                    })
+                    .collect();
+                imp.insert(format!("{source}/{}", form.name()), json!(pct));
+            }
+        }
+        let flat = j.as_object().cloned().unwrap_or_default();
+        sweeps.insert(
+            (*what).to_string(),
+            json!({"unit": unit, "points": points, "J_e": robust::nest(flat), "improvement_pct": robust::nest(imp)}),
+        );
+    }
+    let sensors = json!({
+        "plant": PlantModel::RigLike.name(),
+        "trial": format!("experiment A, {} s; one parameter changed from the rig-like plant's (encoder 2400 counts/rev, no sensor delay beyond its one sample of transport, dead zone 0.5 V)", crate::tune::cost::TRIAL_SECONDS),
+        "sweeps": sweeps,
+    });
+    Ok((robustness, sensors))
+}
+
 /// Assembles study.json from the results of every job of `jobs` (the plan) and writes the
 /// study's files.
 fn write_study(
@@ -541,6 +621,7 @@ fn write_study(
     let removed: serde_json::Map<String, Value> =
         forms.iter().zip(&removed).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
     sweep.insert("rvi_only_removed_pct".into(), Value::Object(removed));
+    let (robustness, sensors) = robustness_json(budget, jobs, results)?;
     let mut doc = json!({
         "config": config(&opts.dist)?,
         "quick": opts.quick,
@@ -563,10 +644,14 @@ fn write_study(
         "costs": {"eq40": CostKind::Eq40.name(), "so": CostKind::SettleOvershoot.name()},
         "plants": plants_json,
         "sweep": sweep,
+        "robustness": robustness,
+        "sensors": sensors,
     });
     let conclusion = conclusion::sentences(&doc);
     doc["conclusion"] = json!(conclusion.iter().map(|s| json!({"text": s.text, "keys": s.keys})).collect::<Vec<_>>());
     figure::plot(&out.join("study.png"), &doc)?;
+    figure_robust::plot_robustness(&out.join("robustness.png"), &doc)?;
+    figure_robust::plot_sensors(&out.join("sensors.png"), &doc)?;
     // The wall time is the report's, not study.json's: study.json is the same wherever the
     // jobs ran (a cluster's merge gives the local run's bytes).
     let mut shown = doc.clone();
@@ -582,7 +667,7 @@ fn write_study(
     std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;
     print!("{md}");
     println!(
-        "wrote {}/{{study.md, study-readme.md, study.json, study.png}}{}",
+        "wrote {}/{{study.md, study-readme.md, study.json, study.png, robustness.png, sensors.png}}{}",
         out.display(),
         seconds.map_or(String::new(), |t| format!(" in {t:.1} s"))
     );

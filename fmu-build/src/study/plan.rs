@@ -76,6 +76,21 @@ impl Job {
             Some("main") => budget.main.k_max as u64,
             Some("sweep") => budget.sweep.k_max as u64,
             Some("trials") => budget.trials.k_max as u64,
+            _ => self.runs(budget),
+        }
+    }
+}
+
+impl Job {
+    /// The runs of a Monte Carlo or sweep job (every contender on each sample or point).
+    fn runs(&self, budget: &Budget) -> u64 {
+        let per = super::robust::contenders(&[]).len() as u64;
+        match self.work["kind"].as_str() {
+            Some("robust") => per * self.work["count"].as_u64().unwrap_or(0),
+            Some("sensors") => {
+                let what = self.work["what"].as_str().unwrap_or("");
+                per * budget.sensors.iter().find(|s| s.0 == what).map_or(0, |s| s.2.len() as u64)
+            }
             _ => 0,
         }
     }
@@ -120,6 +135,14 @@ pub mod key {
     /// The RVI terms alone on the LQI tuned on such a trial.
     pub fn trial_rvi_only(plant: &str, form: &str, trial: &str) -> String {
         format!("rvi_only/{plant}/{form}/{trial}")
+    }
+    /// Monte Carlo job `chunk` of a plant (samples chunk * robust::CHUNK on).
+    pub fn robust(plant: &str, chunk: u64) -> String {
+        format!("robust/{plant}/{chunk}")
+    }
+    /// The rig-like plant's sweep of `what` (encoder_cpr, sensor_delay, v_db).
+    pub fn sensors(what: &str) -> String {
+        format!("sensors/{what}")
     }
     /// Friction level `i`'s LQI.
     pub fn sweep_lqi(i: usize) -> String {
@@ -174,6 +197,27 @@ pub fn plan(budget: &Budget) -> Vec<Job> {
             }
         }
     }
+    // Robustness (issue 25.3): the tuned pairs of the main searches and the article's pair.
+    for plant in PLANTS {
+        let p = plant.name();
+        let chunk = super::robust::CHUNK as u64;
+        for c in 0..budget.samples.div_ceil(chunk) {
+            let (first, count) = (c * chunk, chunk.min(budget.samples - c * chunk));
+            jobs.push(Job {
+                key: key::robust(p, c),
+                needs: tuned_pair(p),
+                work: json!({"kind": "robust", "plant": p, "form": "recursive", "first": first, "count": count}),
+            });
+        }
+    }
+    for (what, _, _) in &budget.sensors {
+        let p = PlantModel::RigLike.name();
+        jobs.push(Job {
+            key: key::sensors(what),
+            needs: tuned_pair(p),
+            work: json!({"kind": "sensors", "plant": p, "form": "recursive", "what": what}),
+        });
+    }
     for (i, &level) in budget.levels.iter().enumerate() {
         let lqi = key::sweep_lqi(i);
         let rig = |form| (PlantModel::RigLike, form, Some(level));
@@ -186,6 +230,14 @@ pub fn plan(budget: &Budget) -> Vec<Job> {
         }
     }
     jobs
+}
+
+/// The keys of a plant's tuned pair: its LQI, then its LQ-RVI under each reading (J_e, the
+/// step), in the order `robust::contenders` reads them.
+pub fn tuned_pair(plant: &str) -> Vec<String> {
+    let mut keys = vec![key::lqi(plant, "eq40")];
+    keys.extend(RviForm::ALL.iter().map(|f| key::lqrvi(plant, f.name(), "eq40")));
+    keys
 }
 
 fn plant_of(name: &str) -> Result<PlantModel, String> {
@@ -243,6 +295,20 @@ pub fn run(
                 _ => budget.main,
             };
             searched(&b, limits, &tuning, bar)
+        }
+        kind @ ("robust" | "sensors") => {
+            let tuned = (0..job.needs.len()).map(|i| params(need(i)?)).collect::<Result<Vec<_>, _>>()?;
+            let b = base(dist, plant, form, None);
+            let r = if kind == "robust" {
+                let n = |k: &str| w[k].as_u64().ok_or_else(|| format!("job {}: no {k}", job.key));
+                super::robust::monte_carlo(&b, &tuned, n("first")?, n("count")?)
+            } else {
+                let what = text("what")?;
+                let points = &budget.sensors.iter().find(|s| s.0 == what).ok_or(format!("no sweep {what}"))?.2;
+                super::robust::sweep(&b, &tuned, what, points)
+            }?;
+            bar.inc(job.runs(budget));
+            Ok(r)
         }
         other => Err(format!("job {}: no kind {other}", job.key)),
     }

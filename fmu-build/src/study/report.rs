@@ -126,6 +126,8 @@ pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
             pct(&at("/sweep/rvi_only_removed_pct/increment")),
         );
     }
+    let dir = figure.rsplit_once('/').map_or(String::new(), |(d, _)| format!("{d}/"));
+    super::report_robust::section(&mut s, doc, &dir);
     s
 }
 
@@ -142,12 +144,12 @@ fn trials_section(s: &mut String, doc: &Value, plants: &[String]) {
     }
     let _ = writeln!(
         s,
-        "\nbrk and m columns: the share of the tuned LQ-RVI's samples on its own trial with a braking acceleration \
-         (|brk| >= 1e-4 rad/s^2) and with the integral modulated (m < 0.99).\n"
+        "\nbrk and m columns: the share of the tuned LQ-RVI's samples on its own trial with the braking term acting \
+         (|Ka brk| >= 1e-4 rad, Ka brk being what Eq. 37 adds to e) and with the integral modulated (m < 0.99).\n"
     );
     let _ = writeln!(
         s,
-        "| plant | trial | reading | tuned LQI J_e | tuned LQ-RVI J_e | improvement % | RVI terms alone remove % | brk % | m < 0.99 % | modulator off |"
+        "| plant | trial | reading | tuned LQI J_e | tuned LQ-RVI J_e | improvement % | RVI terms alone remove % | Ka brk % | m < 0.99 % | modulator off |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for plant in plants {

@@ -171,21 +171,23 @@ pub fn trial_for(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f
     }
 }
 
-/// The smallest braking acceleration counted as braking, rad/s^2 (about 0.006 deg/s^2): the
-/// prefilter's rate and acceleration decay without ever reaching 0, so brk stays nonzero, if
-/// ever smaller, long after a move has ended.
+/// The smallest braking term counted as braking, rad (about 0.006 deg): Eq. 37 adds Ka brk
+/// to the error e, so what acts is Ka brk, not brk (with Ka = 0 nothing brakes, whatever brk
+/// is); the prefilter's rate and acceleration decay without ever reaching 0, so brk stays
+/// nonzero, if ever smaller, long after a move has ended.
 pub const BRAKING: f64 = 1e-4;
 
 /// How often the RVI terms acted in a trial of `tuning` with `p`: the fractions of the
-/// samples of all its runs with a braking acceleration (|brk| >= `BRAKING`) and with the
-/// integral modulated (m < 0.99).
+/// samples of all its runs with the braking term acting (|Ka brk| >= `BRAKING`, Ka = p[5])
+/// and with the integral modulated (m < 0.99).
 pub fn activity(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> Result<(f64, f64), String> {
     let runs = trial_runs(archives, base, tuning, p)?;
+    let ka = p[5];
     let (mut n, mut braking, mut modulated) = (0usize, 0usize, 0usize);
     for r in &runs {
         let (brk, m) = (r.trace.column("brk"), r.trace.column("m"));
         n += brk.len();
-        braking += brk.iter().filter(|b| b.abs() >= BRAKING).count();
+        braking += brk.iter().filter(|b| (ka * **b).abs() >= BRAKING).count();
         modulated += m.iter().filter(|m| **m < 0.99).count();
     }
     let frac = |k: usize| if n == 0 { 0.0 } else { k as f64 / n as f64 };

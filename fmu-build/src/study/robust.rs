@@ -1,0 +1,363 @@
+//! Robustness (issue 25.3): each plant's tuned pair and the article's pair (the calibrated
+//! preset's LQI and LQ-RVI, which keep the modulator on) over a seeded Monte Carlo of model
+//! error, and the rig-like plant's pairs over sweeps of encoder resolution, sensor delay and
+//! dead zone. The controllers keep their nominal design (gains on the calibrated Kt and the
+//! Table 1 arm): only the plant, or the sensor path, is wrong.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+use vtol_fmi::arm::MotorArm;
+use vtol_fmi::scenario::ScenarioId;
+
+use crate::run::presets::{Controller, RviForm};
+use crate::run::{run_one, Archives, RunOptions, STEP};
+use crate::tune::cost::{cost, lqrvi_values, TRIAL_SECONDS};
+
+/// The Monte Carlo's seed: sample i is stream i of ChaCha8 from it, so a sample is the same
+/// whichever job, batch or machine draws it.
+pub const SEED: u64 = 20_250_003;
+
+/// Samples per Monte Carlo job (the full study's 500 per plant are 10 jobs each).
+pub const CHUNK: usize = 50;
+
+/// What a sample draws from, as study.json states it.
+pub fn ranges() -> Value {
+    json!({
+        "Kt": "nominal x U(0.8, 1.2) (nominal: the calibrated 0.20706 N m/A)",
+        "J": "nominal x U(0.8, 1.2) (Table 1: 0.058 kg m^2)",
+        "B": "nominal x U(0.8, 1.2) (Table 1: 0.041 N m s/rad)",
+        "K": "nominal x U(0.8, 1.2) (Table 1: 0.320 N m/rad)",
+        "m_p": "U(0, 0.2) kg at l_p = 0.10 m",
+        "tau_s": "U(0, 0.1) N m, Coulomb tau_c = 0.6 tau_s",
+        "sensor_delay": "0, 1 or 2 samples, equally likely, on top of the plant model's own (rig-like: one sample of transport, the Jacobi master)",
+    })
+}
+
+/// One draw of model error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Its index (its stream of the seed).
+    pub index: u64,
+    /// Plant Kt, J, B, K, N m/A, kg m^2, N m s/rad, N m/rad.
+    pub arm: [f64; 4],
+    /// Added mass, kg.
+    pub m_p: f64,
+    /// Stiction, N m.
+    pub tau_s: f64,
+    /// Sensor delay, samples.
+    pub delay: i32,
+}
+
+impl Sample {
+    /// Sample `index` of the seed's Monte Carlo, around the plant with torque constant `kt`.
+    pub fn draw(index: u64, kt: f64) -> Sample {
+        let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+        rng.set_stream(index);
+        let a = MotorArm::TABLE1;
+        let mut scale = || rng.random_range(0.8..1.2);
+        let arm = [kt * scale(), a.j * scale(), a.b * scale(), a.k * scale()];
+        Sample {
+            index,
+            arm,
+            m_p: rng.random_range(0.0..0.2),
+            tau_s: rng.random_range(0.0..0.1),
+            delay: rng.random_range(0..=2),
+        }
+    }
+
+    /// The plant's start values of this sample.
+    fn plant_extra(&self) -> Vec<(String, f64)> {
+        let [kt, j, b, k] = self.arm;
+        [
+            ("Kt", kt),
+            ("J", j),
+            ("B", b),
+            ("K", k),
+            ("m_p", self.m_p),
+            ("tau_s", self.tau_s),
+            ("tau_c", 0.6 * self.tau_s),
+        ]
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect()
+    }
+
+    fn to_json(self) -> Value {
+        let [kt, j, b, k] = self.arm;
+        json!({"index": self.index, "Kt": kt, "J": j, "B": b, "K": k, "m_p": self.m_p, "tau_s": self.tau_s,
+               "sensor_delay": self.delay})
+    }
+}
+
+/// One controller of the comparison: its key in study.json, its law and reading, and its
+/// tuned parameters (None: the calibrated preset's gains and the article's Ka, alpha_max,
+/// delta_max).
+#[derive(Debug, Clone)]
+pub struct Contender {
+    /// "tuned/lqi", "tuned/recursive", ..., "article/lqi", "article/recursive", ...
+    pub key: String,
+    law: Controller,
+    form: RviForm,
+    params: Option<[f64; 8]>,
+}
+
+/// The contenders of a plant: its tuned LQI and tuned LQ-RVI under each reading (`tuned`:
+/// the LQI's parameters, then one LQ-RVI's per reading of RviForm::ALL), then the article's.
+pub fn contenders(tuned: &[[f64; 8]]) -> Vec<Contender> {
+    let mut out = Vec::new();
+    for (source, params) in [("tuned", true), ("article", false)] {
+        let p = |i: usize| if params { tuned.get(i).copied() } else { None };
+        out.push(Contender {
+            key: format!("{source}/lqi"),
+            law: Controller::Lqi,
+            form: RviForm::Recursive,
+            params: p(0),
+        });
+        for (i, &form) in RviForm::ALL.iter().enumerate() {
+            out.push(Contender {
+                key: format!("{source}/{}", form.name()),
+                law: Controller::LqRvi,
+                form,
+                params: p(i + 1),
+            });
+        }
+    }
+    out
+}
+
+/// The run options of `c` on `base` (experiment A, 40 s).
+fn options(base: &RunOptions, c: &Contender) -> RunOptions {
+    let mut o = base.clone();
+    o.rvi_form = c.form;
+    o.controllers = vec![c.law];
+    o.duration = TRIAL_SECONDS;
+    if let Some(p) = &c.params {
+        let extra = if c.law == Controller::LqRvi { &mut o.lqrvi_extra } else { &mut o.lqi_extra };
+        extra.extend(lqrvi_values(base.preset.kt(), p));
+    }
+    o
+}
+
+/// Sets the controllers' sensor delay (after any other start value, so it wins).
+fn with_delay(mut o: RunOptions, delay: i32) -> RunOptions {
+    for extra in [&mut o.lqi_extra, &mut o.lqrvi_extra] {
+        extra.push(("sensor_delay".into(), f64::from(delay)));
+    }
+    o
+}
+
+/// The longest stretch at the output limit a run may have before it counts as saturated, s.
+pub const SATURATED_FOR: f64 = 1.0;
+
+/// A run whose largest |e| over its last this many seconds is not below the step it answers
+/// (experiment A's 60 deg) counts as unstable: the error has not shrunk. A slow loop (the
+/// article's LQ-RVI under the recursive reading settles after 44 s) is unsettled, not
+/// unstable.
+pub const LAST_SECONDS: f64 = 10.0;
+/// See LAST_SECONDS, deg.
+pub const STEP_DEG: f64 = 60.0;
+
+/// What one run of one contender gave: J_e, E_ss, OS, t_s (null: never settles), whether it
+/// was unstable (failed, non-finite, or |e| over its last 10 s not below 60 deg) and whether
+/// u sat at its limit for more than 1 s at a stretch.
+fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
+    let r = match run_one(archives, o, ScenarioId::A, law, |_| {}) {
+        Ok(r) if matches!(r.end, crate::run::End::Complete) => r,
+        Ok(r) => return json!({"unstable": true, "saturated": false, "failed": format!("{:?}", r.end)}),
+        Err(e) => return json!({"unstable": true, "saturated": false, "failed": e}),
+    };
+    let (th, re, u) = (r.trace.column("theta"), r.trace.column("theta_ref"), r.trace.column("u"));
+    let n = th.len().min(re.len()).min(u.len());
+    let last = ((LAST_SECONDS / STEP).round() as usize).min(n);
+    let tail = (n - last..n).map(|k| (re[k] - th[k]).to_degrees().abs()).fold(0.0, f64::max);
+    let u_max = vtol_fmi::controller::params::ControllerParams::default().law.u_max * (1.0 - 1e-9);
+    let (mut run, mut longest) = (0usize, 0usize);
+    for v in &u[..n] {
+        run = if v.abs() >= u_max { run + 1 } else { 0 };
+        longest = longest.max(run);
+    }
+    let j = cost(&r.trace);
+    json!({
+        "J_e": j,
+        "E_ss": r.metrics.e_ss,
+        "OS": r.metrics.os,
+        "t_s": r.metrics.t_s,
+        "unstable": !(j.is_finite() && tail < STEP_DEG),
+        "saturated": longest as f64 * STEP > SATURATED_FOR,
+    })
+}
+
+/// A Monte Carlo job: samples `first..first + count` of `plant`, every contender on each.
+pub fn monte_carlo(base: &RunOptions, tuned: &[[f64; 8]], first: u64, count: u64) -> Result<Value, String> {
+    let archives = Archives::open(base)?;
+    let all = contenders(tuned);
+    let samples: Vec<Value> = (first..first + count)
+        .map(|i| {
+            let s = Sample::draw(i, base.preset.kt());
+            let mut o = base.clone();
+            o.plant_extra = s.plant_extra();
+            let runs: serde_json::Map<String, Value> = all
+                .iter()
+                .map(|c| (c.key.clone(), outcome(&archives, &with_delay(options(&o, c), s.delay), c.law)))
+                .collect();
+            json!({"sample": s.to_json(), "runs": runs})
+        })
+        .collect();
+    Ok(json!({"samples": samples}))
+}
+
+/// The sensor sweeps of the rig-like plant (issue 25.3): name, unit, points (quick: the ends).
+pub fn sweeps(quick: bool) -> Vec<(&'static str, &'static str, Vec<f64>)> {
+    let pick = |v: Vec<f64>| if quick { vec![v[0], v[v.len() - 1]] } else { v };
+    vec![
+        ("encoder_cpr", "counts/rev", pick(vec![600.0, 1200.0, 2400.0, 5000.0, 10000.0])),
+        ("sensor_delay", "samples", pick(vec![0.0, 1.0, 2.0, 3.0])),
+        ("v_db", "V", pick(vec![0.0, 0.25, 0.5, 0.75, 1.0])),
+    ]
+}
+
+/// A sweep job: every contender's J_e (null: unstable) at each point of sweep `what`.
+pub fn sweep(base: &RunOptions, tuned: &[[f64; 8]], what: &str, points: &[f64]) -> Result<Value, String> {
+    let archives = Archives::open(base)?;
+    let mut out = serde_json::Map::new();
+    for c in contenders(tuned) {
+        let mut js = Vec::new();
+        for &x in points {
+            let mut o = options(base, &c);
+            match what {
+                "encoder_cpr" | "sensor_delay" => {
+                    for extra in [&mut o.lqi_extra, &mut o.lqrvi_extra] {
+                        extra.push((what.to_string(), x));
+                    }
+                }
+                "v_db" => o.plant_extra.push(("v_db".into(), x)),
+                other => return Err(format!("no sweep {other}")),
+            }
+            let r = outcome(&archives, &o, c.law);
+            js.push(if r["unstable"] == json!(true) { Value::Null } else { r["J_e"].clone() });
+        }
+        out.insert(c.key.clone(), json!(js));
+    }
+    Ok(json!({"what": what, "points": points, "J_e": out}))
+}
+
+/// The quantile `q` of sorted `v` by the nearest rank (the smallest value with at least q of
+/// the samples at or below it).
+fn quantile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let rank = (q * v.len() as f64).ceil() as usize;
+    v[rank.clamp(1, v.len()) - 1]
+}
+
+/// Median, quartiles, 5th and 95th percentiles, best and worst of `values` (NaN and nulls
+/// left out).
+fn spread(mut v: Vec<f64>) -> Value {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    json!({
+        "n": v.len(),
+        "best": v.first(), "p5": quantile(&v, 0.05), "q1": quantile(&v, 0.25), "median": quantile(&v, 0.5),
+        "q3": quantile(&v, 0.75), "p95": quantile(&v, 0.95), "worst": v.last(),
+    })
+}
+
+/// The statistics of a plant's Monte Carlo from its jobs' results, per contender: each
+/// metric's spread over the samples that ran (t_s: a run that never settles counts as the
+/// trial's 40 s), the shares unstable and saturated, and per LQ-RVI the share of samples on
+/// which it beat its own pair's LQI and its worst J_e against that LQI's.
+pub fn statistics(chunks: &[&Value]) -> Value {
+    let samples: Vec<&Value> = chunks.iter().flat_map(|c| c["samples"].as_array().into_iter().flatten()).collect();
+    let n = samples.len();
+    let mut out = serde_json::Map::new();
+    for c in contenders(&[]) {
+        let runs: Vec<&Value> = samples.iter().map(|s| &s["runs"][&c.key]).collect();
+        let ok: Vec<&&Value> = runs.iter().filter(|r| r["unstable"] != json!(true)).collect();
+        let col = |m: &str| ok.iter().map(|r| r[m].as_f64().unwrap_or(f64::NAN)).collect::<Vec<_>>();
+        let t_s = ok.iter().map(|r| r["t_s"].as_f64().unwrap_or(TRIAL_SECONDS)).collect();
+        let share = |f: &dyn Fn(&Value) -> bool| 100.0 * runs.iter().filter(|r| f(r)).count() as f64 / n.max(1) as f64;
+        let mut s = json!({
+            "J_e": spread(col("J_e")), "E_ss": spread(col("E_ss")), "OS": spread(col("OS")), "t_s": spread(t_s),
+            "unstable_pct": share(&|r| r["unstable"] == json!(true)),
+            "saturated_pct": share(&|r| r["saturated"] == json!(true)),
+            "unsettled_pct": share(&|r| r["unstable"] == json!(true) || r["t_s"].is_null()),
+        });
+        let (source, law) = c.key.split_once('/').unwrap_or(("", ""));
+        if law != "lqi" {
+            let lqi = format!("{source}/lqi");
+            let pairs: Vec<(f64, f64)> = samples
+                .iter()
+                .filter_map(|x| Some((x["runs"][&c.key]["J_e"].as_f64()?, x["runs"][&lqi]["J_e"].as_f64()?)))
+                .collect();
+            let beat = pairs.iter().filter(|(r, l)| r < l).count();
+            s["beats_lqi_pct"] = json!(100.0 * beat as f64 / n.max(1) as f64);
+        }
+        out.insert(c.key.clone(), s);
+    }
+    // Worst against worst, per pair (> 0: the LQ-RVI's worst J_e is lower than its LQI's).
+    for source in ["tuned", "article"] {
+        let worst = |o: &serde_json::Map<String, Value>, k: &str| {
+            o.get(k).and_then(|s| s["J_e"]["worst"].as_f64()).unwrap_or(f64::NAN)
+        };
+        let lqi = worst(&out, &format!("{source}/lqi"));
+        for form in RviForm::ALL {
+            let key = format!("{source}/{}", form.name());
+            let imp = 100.0 * (lqi - worst(&out, &key)) / lqi;
+            if let Some(s) = out.get_mut(&key) {
+                s["worst_J_e_improvement_pct"] = json!(imp);
+            }
+        }
+    }
+    json!({"samples": n, "controllers": nest(out)})
+}
+
+/// {"tuned/lqi": x, ...} as {"tuned": {"lqi": x, ...}, ...} (JSON pointers need no escapes).
+pub fn nest(flat: serde_json::Map<String, Value>) -> Value {
+    let mut out = serde_json::Map::new();
+    for (k, v) in flat {
+        let (a, b) = k.split_once('/').unwrap_or((k.as_str(), ""));
+        let entry = out.entry(a.to_string()).or_insert_with(|| json!({}));
+        entry[b] = v;
+    }
+    Value::Object(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sample is its index's: the same drawn alone or among others, inside the ranges, and
+    /// different from its neighbour.
+    #[test]
+    fn samples_are_seeded_per_index_and_inside_the_ranges() {
+        let kt = 0.20706;
+        let all: Vec<Sample> = (0..500).map(|i| Sample::draw(i, kt)).collect();
+        assert_eq!(Sample::draw(137, kt), all[137]);
+        assert_ne!(all[0], all[1]);
+        let a = MotorArm::TABLE1;
+        for s in &all {
+            for (x, nominal) in s.arm.iter().zip([kt, a.j, a.b, a.k]) {
+                assert!((0.8 * nominal..1.2 * nominal).contains(x), "{s:?}");
+            }
+            assert!((0.0..0.2).contains(&s.m_p) && (0.0..0.1).contains(&s.tau_s) && (0..=2).contains(&s.delay));
+        }
+        // Each delay is drawn about a third of the time.
+        for d in 0..=2 {
+            let k = all.iter().filter(|s| s.delay == d).count();
+            assert!((120..=215).contains(&k), "delay {d}: {k} of 500");
+        }
+    }
+
+    #[test]
+    fn quantiles_by_the_nearest_rank() {
+        let v: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(quantile(&v, 0.5), 10.0);
+        assert_eq!(quantile(&v, 0.95), 19.0);
+        assert_eq!(quantile(&v, 1.0), 20.0);
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        let s = spread(vec![3.0, f64::NAN, 1.0, 2.0]);
+        assert_eq!((s["n"].as_u64(), s["worst"].as_f64(), s["best"].as_f64()), (Some(3), Some(3.0), Some(1.0)));
+    }
+}
