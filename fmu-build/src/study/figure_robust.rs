@@ -208,7 +208,7 @@ fn two_figures_small(x: f64) -> String {
     if x >= 10.0 {
         format!("{x:.0}")
     } else {
-        format!("{x:.2}")
+        format!("{x:.1}")
     }
 }
 

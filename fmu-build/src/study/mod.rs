@@ -664,10 +664,13 @@ fn write_study(
     // docs/book/src/study/study.png).
     let readme = report::summary(&shown, &conclusion, "study/study.png");
     std::fs::write(out.join("study-readme.md"), readme).map_err(|e| format!("{}: {e}", out.display()))?;
+    // The headline tables as the README carries them.
+    let tables = report_robust::readme_tables(&doc);
+    std::fs::write(out.join("study-tables.md"), tables).map_err(|e| format!("{}: {e}", out.display()))?;
     std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;
     print!("{md}");
     println!(
-        "wrote {}/{{study.md, study-readme.md, study.json, study.png, robustness.png, sensors.png}}{}",
+        "wrote {}/{{study.md, study-readme.md, study-tables.md, study.json, study.png, robustness.png, sensors.png}}{}",
         out.display(),
         seconds.map_or(String::new(), |t| format!(" in {t:.1} s"))
     );

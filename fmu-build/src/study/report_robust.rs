@@ -17,7 +17,13 @@ const CONTENDERS: [(&str, &str); 8] = [
 ];
 
 fn f(v: &Value) -> String {
-    v.as_f64().map_or("-".into(), |x| if x.abs() >= 100.0 { format!("{x:.0}") } else { format!("{x:.2}") })
+    v.as_f64().map_or("-".into(), |x| {
+        if x.abs() >= 100.0 || x.fract() == 0.0 {
+            format!("{x:.0}")
+        } else {
+            format!("{x:.2}")
+        }
+    })
 }
 
 fn pct(v: &Value) -> String {
@@ -138,4 +144,80 @@ fn sensors(s: &mut String, doc: &Value, dir: &str) {
         }
         let _ = writeln!(s);
     }
+}
+
+/// The study's headline tables for the README (issue 25.6): tuned against tuned on the step,
+/// the worst case under model error of both pairs, and the article's pair along the sensor
+/// sweeps; each number a study.json value.
+pub fn readme_tables(doc: &Value) -> String {
+    let mut s = String::new();
+    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    let forms = ["recursive", "output_modulation", "increment"];
+    let _ = writeln!(
+        s,
+        "Tuned against tuned (same search, budget and cost; experiment A, 40 s): the tuned LQ-RVI's J_e improvement \
+         over the tuned LQI in % (> 0: better), and what the RVI terms alone, tuned on top of the tuned LQI, remove.\n"
+    );
+    let _ = writeln!(s, "| plant | reading | step: improvement % | step: RVI alone remove % | smooth: improvement % | A-F: improvement % |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for plant in &plants {
+        let p = &doc["plants"][plant];
+        for f in forms {
+            let _ = writeln!(
+                s,
+                "| {plant} | {} | {} | {} | {} | {} |",
+                f.replace('_', " "),
+                pct(&p["readings"][f]["improvement_eq40_pct"]),
+                pct(&p["readings"][f]["rvi_only_removed_pct"]),
+                pct(&p["trials"]["smooth"]["readings"][f]["improvement_pct"]),
+                pct(&p["trials"]["suite"]["readings"][f]["improvement_pct"]),
+            );
+        }
+    }
+    let r = &doc["robustness"];
+    let _ = writeln!(
+        s,
+        "\nUnder model error ({} samples per plant, experiment A): worst J_e, the share of samples unstable, and for each \
+         LQ-RVI its worst J_e against its own pair's LQI's worst in % (> 0: better).\n",
+        r["samples"]
+    );
+    let _ = writeln!(s, "| plant | controller | J_e median | J_e worst | unstable % | worst vs its LQI's % |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let rplants: Vec<String> = r["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    for plant in &rplants {
+        for (source, law) in CONTENDERS {
+            let c = &r["plants"][plant]["controllers"][source][law];
+            let _ = writeln!(
+                s,
+                "| {plant} | {} | {} | {} | {} | {} |",
+                label(source, law),
+                f(&c["J_e"]["median"]),
+                f(&c["J_e"]["worst"]),
+                pct(&c["unstable_pct"]),
+                pct(&c["worst_J_e_improvement_pct"]),
+            );
+        }
+    }
+    if let Some(sweeps) = doc.pointer("/sensors/sweeps").and_then(Value::as_object) {
+        let _ = writeln!(
+            s,
+            "\nThe article's LQ-RVI against the article's LQI along the sensor sweeps ({} plant, experiment A; J_e \
+             improvement in %, > 0: better; - : one of the two unstable):\n",
+            doc.pointer("/sensors/plant").and_then(Value::as_str).unwrap_or("")
+        );
+        for (what, w) in sweeps {
+            let points = w["points"].as_array().cloned().unwrap_or_default();
+            let unit = w["unit"].as_str().unwrap_or("");
+            let head: Vec<String> = points.iter().map(|p| format!("{} {unit}", f(p))).collect();
+            let _ = writeln!(s, "| {what} | {} |", head.join(" | "));
+            let _ = writeln!(s, "|---|{}", "---|".repeat(points.len()));
+            for form in forms {
+                let v = &w["improvement_pct"]["article"][form];
+                let cells: Vec<String> = (0..points.len()).map(|i| pct(&v[i])).collect();
+                let _ = writeln!(s, "| {} | {} |", form.replace('_', " "), cells.join(" | "));
+            }
+            let _ = writeln!(s);
+        }
+    }
+    s
 }
