@@ -80,6 +80,8 @@ cargo clippy --release --locked --workspace --all-targets -q -- -D warnings
 
 step "build and package the FMUs"
 cargo run --release --locked -q -p fmu-build -- build
+# The flavour for masters without Enumeration support (libcosim): dist-integer/.
+cargo run --release --locked -q -p fmu-build -- build --integer-enumerations > /dev/null
 
 step "portable FMUs (glibc 2.17 with cargo-zigbuild and zig from the venv) into target/dist-portable"
 PATH="$ROOT/.venv/bin:$PATH" timeout -k 30 1200 cargo run --release --locked -q -p fmu-build -- \

@@ -17,6 +17,8 @@ pub struct FmuSpec {
     pub identifier: &'static str,
     /// Generates its modelDescription.xml from the model's declaration.
     pub xml: fn() -> String,
+    /// The same with its enumerations declared as Integers (`build --integer-enumerations`).
+    pub xml_integer: fn() -> String,
     /// Checks the declaration's cross-references (names, states, derivatives) first.
     pub check: fn() -> Result<usize, String>,
     /// Generates the reference table of its variables from the same declaration.
@@ -94,6 +96,7 @@ fn spec<M: FmuModel>(icon: Icon, rig: bool) -> FmuSpec {
     FmuSpec {
         identifier: M::info().identifier,
         xml: model_description::<M>,
+        xml_integer: integer_description::<M>,
         check: vtol_fmi::fmu::declaration::check_declaration::<M>,
         doc: variable_table::<M>,
         html: html_page::<M>,
@@ -102,6 +105,12 @@ fn spec<M: FmuModel>(icon: Icon, rig: bool) -> FmuSpec {
         model_exchange: M::capabilities().model_exchange(),
         fmi3: fmi3_of::<M>(),
     }
+}
+
+fn integer_description<M: FmuModel>() -> String {
+    vtol_fmi::fmi2::model_description::model_description_with::<M>(
+        vtol_fmi::fmi2::model_description::Enumerations::AsIntegers,
+    )
 }
 
 fn fmi3_of<M: FmuModel>() -> Fmi3Spec {

@@ -36,9 +36,15 @@ struct Cli {
 enum Cmd {
     /// Compile every FMU and pack dist/<Name>.fmu (fails if modelDescription/ has drifted).
     Build {
-        /// Output folder for the .fmu files.
-        #[arg(long, default_value = "dist")]
-        out: PathBuf,
+        /// Output folder for the .fmu files [default: dist, or dist-integer with
+        /// --integer-enumerations].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Declare every Enumeration variable as an Integer (items in its description; the
+        /// same value references, values, binaries and GUIDs) for masters that ignore
+        /// Enumerations, such as libcosim 0.11.2; FMI 2.0 FMUs and the two SSPs only.
+        #[arg(long)]
+        integer_enumerations: bool,
         /// Build against glibc 2.17 with cargo-zigbuild, fully stripped (the binaries a
         /// release ships; needs `pip install cargo-zigbuild ziglang`).
         #[arg(long)]
@@ -368,13 +374,19 @@ fn run(cli: Cli) -> Result<(), String> {
         catalogue::check_all(&specs)?;
     }
     match cli.command {
-        Cmd::Build { out, portable } => {
+        Cmd::Build { out, portable, integer_enumerations } => {
+            let out = out.unwrap_or_else(|| PathBuf::from(if integer_enumerations { "dist-integer" } else { "dist" }));
             let dist = if out.is_absolute() { out } else { root.join(out) };
             let layout = Layout { root, dist };
             let xmls = specs.iter().map(|s| package::check_drift(&layout, s)).collect::<Result<Vec<_>, _>>()?;
             let build = if portable { package::Build::Portable } else { package::Build::Host };
             package::cargo_build(&layout, &specs, build)?;
             for (spec, d) in specs.iter().zip(&xmls) {
+                if integer_enumerations {
+                    let xml = (spec.xml_integer)();
+                    println!("packaged {}", package::pack(&layout, spec, &xml, build)?.display());
+                    continue;
+                }
                 println!("packaged {}", package::pack(&layout, spec, &d.fmi2, build)?.display());
                 println!("packaged {}", package::pack3(&layout, spec, d, build)?.display());
             }

@@ -102,6 +102,7 @@ fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, Strin
             ("xmlns:ssc", "http://ssp-standard.org/SSP1/SystemStructureCommon"),
             ("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues"),
             ("xmlns:oms", "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"),
+            ("xmlns:osp", OSP_NAMESPACE),
             ("version", "1.0"),
             ("name", name),
             ("generationTool", vtol_fmi::fmu::xml::GENERATION_TOOL),
@@ -116,7 +117,7 @@ fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, Strin
                     write_bindings(w, &bindings)?;
                     w.create_element("ssd:Elements").write_inner_content(|w| {
                         for c in &components {
-                            write_component(w, c)?;
+                            write_component(w, c, &bindings)?;
                         }
                         Ok(())
                     })?;
@@ -151,26 +152,60 @@ fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, Strin
     Ok(xml)
 }
 
+/// The Open Simulation Platform's annotation namespace (libcosim reads the prefix `osp:`).
+const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
 /// The experiment's time span, with the result settings OMSimulator reads there (without
-/// this annotation it warns "Wrong/deprecated content detected").
+/// this annotation it warns "Wrong/deprecated content detected") and the fixed step libcosim
+/// reads there (`osp:FixedStepAlgorithm`; without it libcosim's from_ssp_file needs a step
+/// size, and crashed without one).
 fn write_default_experiment(w: &mut Writer<Vec<u8>>, name: &str) -> std::io::Result<()> {
     let (start, stop, _) = LqRviController::info().default_experiment;
     let (start, stop) = (format!("{start}"), format!("{stop}"));
     let result = format!("{name}_res.mat");
+    let step = format!("{STEP}");
     w.create_element("ssd:DefaultExperiment")
         .with_attributes([("startTime", start.as_str()), ("stopTime", stop.as_str())])
         .write_inner_content(|w| {
-            oms_annotation(w, |w| {
-                w.create_element("oms:SimulationInformation")
-                    .with_attributes([("resultFile", result.as_str()), ("loggingInterval", "0"), ("bufferSize", "10")])
-                    .write_empty()?;
+            nested(w, &["ssd:Annotations"], &|w| {
+                w.create_element("ssc:Annotation").with_attribute(("type", "org.openmodelica")).write_inner_content(
+                    |w| {
+                        nested(w, &["oms:Annotations"], &|w| {
+                            w.create_element("oms:SimulationInformation")
+                                .with_attributes([
+                                    ("resultFile", result.as_str()),
+                                    ("loggingInterval", "0"),
+                                    ("bufferSize", "10"),
+                                ])
+                                .write_empty()?;
+                            Ok(())
+                        })
+                    },
+                )?;
+                w.create_element("ssc:Annotation")
+                    .with_attribute(("type", "com.opensimulationplatform"))
+                    .write_inner_content(|w| {
+                        nested(w, &["osp:Algorithm"], &|w| {
+                            w.create_element("osp:FixedStepAlgorithm")
+                                .with_attribute(("baseStepSize", step.as_str()))
+                                .write_empty()?;
+                            Ok(())
+                        })
+                    })?;
                 Ok(())
             })
         })?;
     Ok(())
 }
 
-fn write_component(w: &mut Writer<Vec<u8>>, c: &Component) -> std::io::Result<()> {
+/// A component with its connectors and its own bindings (the system's, named relative to it:
+/// libcosim applies bindings on components only, OMSimulator those on the system too).
+fn write_component(w: &mut Writer<Vec<u8>>, c: &Component, bindings: &[(String, f64, bool)]) -> std::io::Result<()> {
+    let prefix = format!("{}.", c.name());
+    let own: Vec<(String, f64, bool)> = bindings
+        .iter()
+        .filter_map(|(n, v, i)| n.strip_prefix(prefix.as_str()).map(|n| (n.to_string(), *v, *i)))
+        .collect();
     let source = format!("resources/{}", c.fmu);
     w.create_element("ssd:Component")
         .with_attributes([("name", c.name()), ("type", "application/x-fmu-sharedlibrary"), ("source", source.as_str())])
@@ -191,6 +226,9 @@ fn write_component(w: &mut Writer<Vec<u8>>, c: &Component) -> std::io::Result<()
                 }
                 Ok(())
             })?;
+            if !own.is_empty() {
+                write_bindings(w, &own)?;
+            }
             Ok(())
         })?;
     Ok(())

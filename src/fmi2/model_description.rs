@@ -16,15 +16,34 @@ use crate::fmu::xml::{
 /// The model's GUID, derived from its interface (a UUID v5 of the description written
 /// without the GUID), so it changes exactly when the interface does.
 pub fn guid<M: FmuModel>() -> String {
-    crate::fmu::token::cached::<M>("fmi2", || crate::fmu::token::of_description(&write::<M>("")))
+    crate::fmu::token::cached::<M>("fmi2", || {
+        crate::fmu::token::of_description(&write::<M>("", Enumerations::Declared))
+    })
+}
+
+/// How Enumeration variables are declared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Enumerations {
+    /// As FMI 2.0 Enumerations with their TypeDefinitions (the standard FMUs).
+    Declared,
+    /// As Integers from 1 to the number of items, the items in the description, for masters
+    /// that ignore Enumeration variables (libcosim 0.11.2: issue 26.3). Value references,
+    /// values and the C calls (fmi2SetInteger / fmi2GetInteger, FMI 2.0 section 2.1.7) are
+    /// the same, so is the binary and so is the GUID (the standard description's).
+    AsIntegers,
 }
 
 /// The complete modelDescription.xml of `M`.
 pub fn model_description<M: FmuModel>() -> String {
-    write::<M>(&guid::<M>())
+    write::<M>(&guid::<M>(), Enumerations::Declared)
 }
 
-fn write<M: FmuModel>(guid: &str) -> String {
+/// `M`'s modelDescription.xml with its enumerations declared as `enumerations` says.
+pub fn model_description_with<M: FmuModel>(enumerations: Enumerations) -> String {
+    write::<M>(&guid::<M>(), enumerations)
+}
+
+fn write<M: FmuModel>(guid: &str, enumerations: Enumerations) -> String {
     let info = M::info();
     let vars = M::variables();
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
@@ -75,7 +94,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
                 ]))
                 .write_empty()?;
             write_unit_definitions(w, info.units, vars)?;
-            if !info.enumerations.is_empty() {
+            if !info.enumerations.is_empty() && enumerations == Enumerations::Declared {
                 w.create_element("TypeDefinitions").write_inner_content(|w| {
                     for e in info.enumerations {
                         w.create_element("SimpleType").with_attribute(("name", e.name)).write_inner_content(|w| {
@@ -91,7 +110,7 @@ fn write<M: FmuModel>(guid: &str) -> String {
             w.create_element("ModelVariables").write_inner_content(|w| {
                 let template = M::new(&Default::default());
                 for (vr, v) in vars.iter().enumerate() {
-                    write_variable(w, vr, v, &template, vars)?;
+                    write_variable(w, vr, v, &template, vars, enumerations, info.enumerations)?;
                 }
                 Ok(())
             })?;
@@ -165,11 +184,26 @@ fn write_variable<M>(
     v: &Variable<M>,
     template: &M,
     vars: &[Variable<M>],
+    enumerations: Enumerations,
+    types: &[crate::fmu::variables::EnumType],
 ) -> std::io::Result<()> {
     let vars_index = |name: &str| vars.iter().position(|x| x.name == name);
+    // An Enumeration written as an Integer: its type's items, for the bounds and description.
+    let as_integer = match (&v.access, enumerations) {
+        (Access::Enumeration { type_name, .. }, Enumerations::AsIntegers) => {
+            types.iter().find(|t| t.name == *type_name)
+        }
+        _ => None,
+    };
+    let described = as_integer.map(|t| {
+        let items: Vec<String> = t.items.iter().enumerate().map(|(i, it)| format!("{} = {}", i + 1, it.name)).collect();
+        format!("{} ({})", v.description, items.join(", "))
+    });
     let vr_text = vr.to_string();
     let mut attrs: Vec<(&str, &str)> = vec![("name", v.name), ("valueReference", &vr_text)];
-    if !v.description.is_empty() {
+    if let Some(d) = &described {
+        attrs.push(("description", d.as_str()));
+    } else if !v.description.is_empty() {
         attrs.push(("description", v.description));
     }
     attrs.push(("causality", v.causality.as_str()));
@@ -181,7 +215,10 @@ fn write_variable<M>(
     w.create_element("ScalarVariable").with_attributes(attrs).write_inner_content(|w| {
         let mut inner: Vec<(&str, String)> = Vec::new();
         let start = start_text(v, template);
-        if let Access::Enumeration { type_name, .. } = &v.access {
+        if let Some(t) = as_integer {
+            inner.push(("min", "1".to_string()));
+            inner.push(("max", t.items.len().to_string()));
+        } else if let Access::Enumeration { type_name, .. } = &v.access {
             inner.push(("declaredType", type_name.to_string()));
         }
         if let Some(u) = v.unit {
@@ -204,7 +241,7 @@ fn write_variable<M>(
                 inner.push(("derivative", (k + 1).to_string()));
             }
         }
-        w.create_element(v.type_tag())
+        w.create_element(if as_integer.is_some() { "Integer" } else { v.type_tag() })
             .with_attributes(inner.iter().map(|(k, val)| (*k, val.as_str())))
             .write_empty()?;
         Ok(())

@@ -3,6 +3,7 @@ Gauss-Seidel loop, fmpy's simulate_ssp (Jacobi) on AeroPendulumLoop.ssp, and a c
 FMU made by fmucontainer from the .ssp; plus the .ssd against the SSP 1.0 XSD."""
 
 import json
+import xml.etree.ElementTree as ET
 import pathlib
 import shutil
 import subprocess
@@ -146,6 +147,31 @@ def test_ssd_validates_against_the_ssp_1_0_schema(tmp_path):
     assert r.returncode == 0, r.stderr
     text = (tmp_path / "SystemStructure.ssd").read_text()
     assert 'unit="rad"' in text and "oms:FixedStepMaster" in text
+    # libcosim's fixed step (issue 26.2) beside OMSimulator's, and each component's own bindings
+    # (libcosim reads those; OMSimulator the system's) with the same values.
+    assert '<osp:FixedStepAlgorithm baseStepSize="0.002"/>' in text
+    root = ET.fromstring(text)
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+    def values(node, prefix=""):
+        return {prefix + p.get("name"): p[0].get("value")
+                for p in node.findall("ssd:ParameterBindings/ssd:ParameterBinding/ssd:ParameterValues/"
+                                      "ssv:ParameterSet/ssv:Parameters/ssv:Parameter", ns)}
+    system = values(root.find("ssd:System", ns))
+    components = {}
+    for c in root.findall("ssd:System/ssd:Elements/ssd:Component", ns):
+        components.update(values(c, c.get("name") + "."))
+    assert system and components == system
+
+
+def test_the_rig_ssd_validates_against_the_ssp_1_0_schema_too(tmp_path):
+    with zipfile.ZipFile(DIST / "AeroPendulumRigLoop.ssp") as z:
+        z.extract("SystemStructure.ssd", tmp_path)
+    xsd = pathlib.Path(fmpy.__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
+    r = subprocess.run(["xmllint", "--noout", "--schema", str(xsd), str(tmp_path / "SystemStructure.ssd")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "osp:FixedStepAlgorithm" in (tmp_path / "SystemStructure.ssd").read_text()
 
 
 def test_runner_outputs_and_metrics_json(gauss_seidel):

@@ -87,3 +87,118 @@ def test_the_signal_source_alone_equals_fmpy():
     ref = simulate_fmu(e.path, output=["theta_ref"], step_size=0.002, stop_time=2.0, output_interval=0.002)
     assert np.abs(got[:, 0] - ref["theta_ref"][1:]).max() <= 1e-12
     assert got[-1, 0] == pytest.approx(np.radians(60.0))
+
+
+# A loop loaded from an SSP runs in a child process: libcosim aborts the whole process on an
+# error it does not catch (an FMU that refuses initialisation, a bad SSD), which would take
+# the test session with it.
+SSP_RUN = r"""
+import json, sys
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+log_output_level(CosimLogLevel.ERROR)
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimObserver import CosimObserver
+path, steps = sys.argv[1], int(sys.argv[2])
+ex = CosimExecution.from_ssp_file(path)  # no step size: the SSD's osp:FixedStepAlgorithm
+idx = {i.name.decode(): i.index for i in ex.slave_infos()}
+refs = {n: {v.name.decode(): (v.reference, v.type) for v in ex.slave_variables(i)} for n, i in idx.items()}
+obs = CosimObserver.create_last_value()
+ex.add_observer(obs)
+rows = []
+for _ in range(steps):
+    assert ex.step()
+    rows.append([obs.last_real_values(idx[c], [refs[c][v][0]])[0] for c, v in [("plant", "theta"), ("controller", "u")]])
+ints = {}
+for c, names in [("controller", ["controller", "rvi_form", "gain_source"]), ("signals", ["scenario"])]:
+    have = [n for n in names if n in refs[c]]
+    if steps and have:
+        ints.update(zip(have, obs.last_integer_values(idx[c], [refs[c][n][0] for n in have])))
+reals = {}
+if steps:
+    for c, v in [("controller", "k_th"), ("controller", "k_eps"), ("plant", "Kt")]:
+        if v in refs[c]:
+            reals[f"{c}.{v}"] = obs.last_real_values(idx[c], [refs[c][v][0]])[0]
+status = ex.status()
+print(json.dumps({"slaves": sorted(idx), "step_ns": None, "time_ns": status.current_time, "rows": rows,
+                  "integers": ints, "reals": reals, "integer_variables": sorted(
+                      f"{c}.{n}" for c in refs for n, (_, t) in refs[c].items() if int(t) == 1)}))
+"""
+
+
+def ssp_run(path, steps, tmp_path):
+    import json
+    import subprocess
+    import sys
+    script = tmp_path / "ssp_run.py"
+    script.write_text(SSP_RUN)
+    r = subprocess.run([sys.executable, str(script), str(path), str(steps)], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("ssp,steps", [("AeroPendulumLoop.ssp", 5), ("AeroPendulumRigLoop.ssp", 0)])
+def test_both_ssps_load_without_a_step_size_and_their_component_bindings_apply(ssp, steps, tmp_path):
+    """Issue 26.2: `from_ssp_file` without a step size reads the SSD's osp:FixedStepAlgorithm
+    (2 ms); the model loop's real-valued bindings, on its components, reach the FMUs (the
+    rig loop is only loaded: stepping it needs a rig)."""
+    from conftest import DIST
+    r = ssp_run(DIST / ssp, steps, tmp_path)
+    assert r["slaves"] == ["controller", "plant", "signals"]
+    if steps:
+        assert r["time_ns"] == steps * STEP_NS
+        assert r["reals"]["plant.Kt"] == 0.20706
+        assert r["reals"]["controller.k_th"] == pytest.approx(9.57 / 7.14, rel=1e-12)
+
+
+def test_the_calibrated_lqrvi_experiment_a_runs_in_libcosim_from_the_integer_ssp_alone(tmp_path):
+    """Issue 26.3: `fmu-build build --integer-enumerations` (dist-integer/) declares the
+    enumerations as Integers, so the SSP's bindings choose LQ-RVI, the explicit calibrated gains,
+    the recursive reading and scenario A in libcosim too, from the SSP alone. Its loop is our
+    Jacobi master's two samples ahead: libcosim resolves the initial values in initialisation
+    mode (the controller sees theta_ref at t = 0) and our Jacobi start-up, like fmpy's
+    simulate_ssp, starts the connections at 0 (issue 26.4, not yet changed); experiment A is
+    time-invariant after t = 0, so under that shift the two agree to rounding."""
+    import csv
+    import subprocess
+    from conftest import ROOT
+    integer = ROOT / "dist-integer"
+    r = ssp_run(integer / "AeroPendulumLoop.ssp", 10000, tmp_path)
+    assert r["integers"] == {"controller": 2, "rvi_form": 1, "gain_source": 2, "scenario": 1}
+    assert "controller.controller" in r["integer_variables"]
+    ours = tmp_path / "ours"
+    run = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--scenario", "A", "--controller", "lqrvi",
+                          "--master", "jacobi", "--duration", "20", "--out", str(ours)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader((ours / "A" / "lqrvi.csv").open()))
+    theta = np.array([float(w["theta"]) for w in rows])
+    u = np.array([float(w["u"]) for w in rows])
+    got = np.array(r["rows"])
+    # libcosim's row k is after its step k + 1 (t = (k + 1) T); ours at (k + 3) T.
+    n = len(theta) - 3
+    assert np.abs(got[:n, 0] - theta[3:]).max() <= 1e-9
+    assert np.abs(got[:n, 1] - u[3:]).max() <= 1e-9
+    # LQ-RVI as printed under a sample of delay is slow (33 deg after 20 s): it moved, though.
+    assert 20.0 < np.degrees(theta[-1]) < 60.0
+
+
+def test_the_integer_flavour_changes_only_how_enumerations_are_declared():
+    """Same GUID, value references, names, causalities and start values as the standard
+    FMUs; every Enumeration is an Integer from 1 to its item count, the items listed in its
+    description."""
+    from conftest import DIST, ROOT
+    for name in ["AeroPendulum", "LqRviController", "ScenarioSignals", "RigAdapter"]:
+        std = read_model_description(str(DIST / f"{name}.fmu"))
+        flat = read_model_description(str(ROOT / "dist-integer" / f"{name}.fmu"))
+        assert flat.guid == std.guid
+        assert len(flat.modelVariables) == len(std.modelVariables)
+        for a, b in zip(std.modelVariables, flat.modelVariables):
+            assert (a.name, a.valueReference, a.causality, a.variability, a.start) == \
+                   (b.name, b.valueReference, b.causality, b.variability, b.start)
+            if a.type == "Enumeration":
+                items = a.declaredType.items
+                assert b.type == "Integer" and (int(b.min), int(b.max)) == (1, len(items))
+                assert all(f"{i + 1} = {it.name}" in b.description for i, it in enumerate(items))
+            else:
+                assert b.type == a.type
