@@ -202,3 +202,75 @@ def test_the_integer_flavour_changes_only_how_enumerations_are_declared():
                 assert all(f"{i + 1} = {it.name}" in b.description for i, it in enumerate(items))
             else:
                 assert b.type == a.type
+
+
+BY_HAND = r"""
+import json, sys
+from fmpy import read_model_description
+from fmpy.ssp.ssd import read_ssd
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+log_output_level(CosimLogLevel.ERROR)
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimObserver import CosimObserver
+from libcosimpy.CosimSlave import CosimLocalSlave
+dist, law, steps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+ssd = read_ssd(f"{dist}/AeroPendulumLoop.ssp")
+ex = CosimExecution.from_step_size(2_000_000)
+slaves, index, vrs = {}, {}, {}
+for c in ssd.system.elements:
+    path = f"{dist}/{c.source.split('/')[-1]}"
+    slaves[c.name] = CosimLocalSlave(fmu_path=path, instance_name=c.name)
+    index[c.name] = ex.add_local_slave(slaves[c.name])
+    vrs[c.name] = {v.name: v.valueReference for v in read_model_description(path).modelVariables}
+# The loop's connections: the SSD's, which fmu-build writes from its one connection table.
+for k in ssd.system.connections:
+    ex.connect_real_variables(index[k.startElement], vrs[k.startElement][k.startConnector],
+                              index[k.endElement], vrs[k.endElement][k.endConnector])
+# The calibrated preset as the SSD binds it, on the integer flavour (Enumerations as Integers).
+for p in ssd.system.parameterBindings[0].parameterValues[0].parameters:
+    comp, var = p.name.split(".", 1)
+    if p.type == "Integer":
+        ex.integer_initial_value(index[comp], vrs[comp][var], int(p.value))
+    else:
+        ex.real_initial_value(index[comp], vrs[comp][var], float(p.value))
+ex.integer_initial_value(index["controller"], vrs["controller"]["controller"], law)
+obs = CosimObserver.create_last_value()
+ex.add_observer(obs)
+rows = []
+for _ in range(steps):
+    assert ex.step()
+    rows.append([obs.last_real_values(index["plant"], [vrs["plant"]["theta"]])[0],
+                 obs.last_real_values(index["controller"], [vrs["controller"]["u"]])[0]])
+print(json.dumps(rows))
+"""
+
+
+@pytest.mark.parametrize("law,name", [(1, "lqi"), (2, "lqrvi")])
+def test_the_loop_built_by_hand_runs_experiment_a_for_both_controllers(law, name, tmp_path):
+    """Issue 26.1: the three FMUs (integer flavour) connected by hand in libcosim from the
+    SSD's connections, the calibrated preset set as initial values and the law chosen: each
+    law's experiment A equals our Jacobi run two samples on (libcosim's start-up, see above)
+    to 1e-9."""
+    import csv
+    import json
+    import subprocess
+    import sys
+    from conftest import ROOT
+    script = tmp_path / "by_hand.py"
+    script.write_text(BY_HAND)
+    r = subprocess.run([sys.executable, str(script), str(ROOT / "dist-integer"), str(law), "5000"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    got = np.array(json.loads(r.stdout.strip().splitlines()[-1]))
+    ours = tmp_path / "ours"
+    run = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--scenario", "A", "--controller", name,
+                          "--master", "jacobi", "--duration", "10", "--out", str(ours)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader((ours / "A" / f"{name}.csv").open()))
+    theta = np.array([float(w["theta"]) for w in rows])
+    u = np.array([float(w["u"]) for w in rows])
+    n = len(theta) - 3
+    assert np.abs(got[:n, 0] - theta[3:]).max() <= 1e-9
+    assert np.abs(got[:n, 1] - u[3:]).max() <= 1e-9
+    assert np.degrees(np.abs(theta).max()) > 10.0
