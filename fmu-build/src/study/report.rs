@@ -156,38 +156,43 @@ fn trials_section(s: &mut String, doc: &Value, plants: &[String]) {
         let p = &doc["plants"][plant];
         for form in FORMS {
             let r = &p["readings"][form];
-            let rvi = &r["lqrvi_eq40"];
-            let _ = writeln!(
-                s,
-                "| {plant} | step | {form} | {} | {} | {} | {} | {} | {} | {} |",
-                f(&p["lqi_eq40"]["cost"]),
-                f(&rvi["cost"]),
-                pct(&r["improvement_eq40_pct"]),
-                pct(&r["rvi_only_removed_pct"]),
-                pct(&rvi["activity"]["brk_pct"]),
-                pct(&rvi["activity"]["m_below_0_99_pct"]),
-                if rvi["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
-            );
+            let (imp, only) = (&r["improvement_eq40_pct"], &r["rvi_only_removed_pct"]);
+            trial_row(s, [plant, "step", form], &p["lqi_eq40"], &r["lqrvi_eq40"], imp, only);
         }
         for trial in ["smooth", "suite"] {
             let t = &p["trials"][trial];
             for form in FORMS {
                 let r = &t["readings"][form];
-                let rvi = &r["lqrvi"];
-                let _ = writeln!(
+                trial_row(
                     s,
-                    "| {plant} | {trial} | {form} | {} | {} | {} | {} | {} | {} | {} |",
-                    f(&t["lqi"]["cost"]),
-                    f(&rvi["cost"]),
-                    pct(&r["improvement_pct"]),
-                    pct(&r["rvi_only_removed_pct"]),
-                    pct(&rvi["activity"]["brk_pct"]),
-                    pct(&rvi["activity"]["m_below_0_99_pct"]),
-                    if rvi["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
+                    [plant, trial, form],
+                    &t["lqi"],
+                    &r["lqrvi"],
+                    &r["improvement_pct"],
+                    &r["rvi_only_removed_pct"],
                 );
             }
         }
     }
+}
+
+/// One row of the trials table: plant, trial, reading, then the tuned pair's costs, the
+/// improvement, what the RVI terms alone remove and how often the tuned LQ-RVI's terms acted.
+fn trial_row(s: &mut String, what: [&str; 3], lqi: &Value, rvi: &Value, imp: &Value, only: &Value) {
+    let _ = writeln!(
+        s,
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        what[0],
+        what[1],
+        what[2],
+        f(&lqi["cost"]),
+        f(&rvi["cost"]),
+        pct(imp),
+        pct(only),
+        pct(&rvi["activity"]["brk_pct"]),
+        pct(&rvi["activity"]["m_below_0_99_pct"]),
+        if rvi["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
+    );
 }
 
 /// Every optimum on a range's end (study.json's bounds_hit), those with no reason first.
