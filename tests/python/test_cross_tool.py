@@ -1,6 +1,7 @@
 """Cross-tool agreement: our runner (fmu-build run) against a hand-written fmpy FMU2Slave
-Gauss-Seidel loop, fmpy's simulate_ssp (Jacobi) on AeroPendulumLoop.ssp, and a container
-FMU made by fmucontainer from the .ssp; plus the .ssd against the SSP 1.0 XSD."""
+Gauss-Seidel loop, fmpy's simulate_ssp (Jacobi from a zero start) on AeroPendulumLoop.ssp, and
+a container FMU made by fmucontainer from the .ssp (Jacobi from initial values resolved in
+initialisation mode, our `--master jacobi`); plus the .ssd against the SSP 1.0 XSD."""
 
 import json
 import xml.etree.ElementTree as ET
@@ -38,9 +39,16 @@ def gauss_seidel(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
+def zero_start(tmp_path_factory):
+    out = tmp_path_factory.mktemp("zero_start")
+    run_runner(out, "--scenario", "A,D", "--controller", "both", "--master", "jacobi-zero-start")
+    return out
+
+
+@pytest.fixture(scope="module")
 def jacobi(tmp_path_factory):
     out = tmp_path_factory.mktemp("jacobi")
-    run_runner(out, "--scenario", "A,D", "--controller", "both", "--master", "jacobi")
+    run_runner(out, "--scenario", "A,D", "--controller", "lqrvi", "--master", "jacobi")
     return out
 
 
@@ -96,8 +104,10 @@ def test_hand_written_fmpy_loop_matches_the_runner(gauss_seidel, scenario, contr
 
 @pytest.mark.parametrize("scenario", ["A", "D"])
 @pytest.mark.parametrize("controller", ["lqi", "lqrvi"])
-def test_simulate_ssp_matches_the_runner_with_jacobi(jacobi, scenario, controller):
-    ours = load(jacobi, scenario, controller)
+def test_simulate_ssp_matches_the_runner_with_jacobi_from_a_zero_start(zero_start, scenario, controller):
+    """simulate_ssp starts every connection at 0 (the controller first sees the reference
+    after the first step): `--master jacobi-zero-start` is that start-up."""
+    ours = load(zero_start, scenario, controller)
     res = simulate_ssp(str(SSP), stop_time=60.0, step_size=T, parameter_set=parameters_for(scenario, controller))
     # fmpy records, at the row of t_k, the connector values after the step to t_k+1.
     n = len(res)
@@ -107,20 +117,20 @@ def test_simulate_ssp_matches_the_runner_with_jacobi(jacobi, scenario, controlle
         assert err <= 1e-12, f"{fmpy_col}: {err:.3e}"
 
 
-def test_fmucontainer_from_the_ssp_runs_in_fmpy(jacobi, tmp_path):
+@pytest.mark.parametrize("scenario", ["A", "D"])
+def test_fmucontainer_from_the_ssp_equals_the_runner_with_jacobi(jacobi, scenario, tmp_path):
     """fmucontainer packs the .ssp's FMUs into one FMU. Its SSD reader ignores
     ParameterBindings, so the bound preset is added as container start values through the
-    toolbox's own API. Its links start from the initial outputs rather than from 0, so the
-    controller first acts on the reference at t = 2 ms in it and at 6 ms in simulate_ssp (whose
-    connections start at 0 and carry each value one step): its loop runs two communication
-    steps ahead. Scenario A is time-invariant after t = 0, so the trajectories then agree
-    exactly under a two-sample shift."""
+    toolbox's own API. Its links start from the initial outputs rather than from 0, as our
+    `--master jacobi` resolves them in initialisation mode (simulate_ssp's connections start at
+    0, which puts it two samples behind both): the container equals our Jacobi run, in A and
+    in D, whose disturbances start at given times."""
     from fmu_manipulation_toolbox.assembly import Assembly
     shutil.copy(SSP, tmp_path / SSP.name)
     assembly = Assembly(SSP.name, default_step_size=T, fmu_directory=tmp_path)
     folder = SSP.with_suffix(".dir").name
     sources = {c.name: pathlib.Path(c.source).name for c in read_ssd(str(SSP)).system.elements}
-    for p in bound_parameters().parameters:
+    for p in parameters_for(scenario, "lqrvi").parameters:
         comp, var = p.name.split(".", 1)
         assembly.root.add_start_value(f"{folder}/{sources[comp]}", var, p.value)
     assembly.make_fmu()
@@ -128,10 +138,10 @@ def test_fmucontainer_from_the_ssp_runs_in_fmpy(jacobi, tmp_path):
     assert container.exists()
     res = simulate_fmu(str(container), stop_time=60.0, step_size=T, output_interval=T,
                        output=["aeropendulum.theta", "lqrvicontroller.u"])
-    ours = load(jacobi, "A", "lqrvi")
+    ours = load(jacobi, scenario, "lqrvi")
     assert len(res) == len(ours)
-    assert np.abs(res["aeropendulum.theta"][:-2] - ours["theta"][2:]).max() <= 1e-12
-    assert np.abs(res["lqrvicontroller.u"][:-2] - ours["u"][2:]).max() <= 1e-12
+    assert np.abs(res["aeropendulum.theta"] - ours["theta"]).max() <= 1e-12
+    assert np.abs(res["lqrvicontroller.u"] - ours["u"]).max() <= 1e-12
 
 
 def test_ssd_validates_against_the_ssp_1_0_schema(tmp_path):
@@ -211,16 +221,18 @@ def test_the_runner_refuses_what_it_cannot_run(tmp_path, args, says):
 @pytest.fixture(scope="module")
 def rig_like(tmp_path_factory):
     out = tmp_path_factory.mktemp("rig_like")
-    stdout = run_runner(out, "--scenario", "A", "--controller", "both", "--plant-model", "rig-like")
+    stdout = run_runner(out, "--scenario", "A", "--controller", "both", "--plant-model", "rig-like",
+                        "--master", "jacobi-zero-start")
     return out, stdout
 
 
 @pytest.mark.parametrize("controller", ["lqi", "lqrvi"])
 def test_the_rig_like_plant_is_the_stated_options_under_jacobi(rig_like, controller):
     """Issue 14.2: `--plant-model rig-like` is exactly SPEC.md section 3's options, set by name
-    in fmpy's simulate_ssp (a Jacobi master: the one sample of delay) on the model SSP."""
+    in fmpy's simulate_ssp (a Jacobi master: the one sample of delay) on the model SSP, at
+    simulate_ssp's start-up (connections at 0 before the first step)."""
     out, stdout = rig_like
-    assert "plant the rig-like model (AeroPendulum.fmu), master jacobi" in stdout
+    assert "plant the rig-like model (AeroPendulum.fmu), master jacobi-zero-start" in stdout
     ours = load(out, "A", controller)
     ps = parameters_for("A", controller)
     extra = {"plant.gravity": item("AeroPendulum", "gravity", "sin"), "plant.tau_c": 0.03, "plant.tau_s": 0.05,

@@ -320,8 +320,9 @@ def test_rig_emulator_traces_what_it_received(tmp_path):
 
 def test_the_rig_ssp_binds_lqi_and_tracks_the_model_jacobi_run_in_simulate_ssp(tmp_path, monkeypatch):
     """fmpy's simulate_ssp (Jacobi) runs AeroPendulumRigLoop.ssp as packed (LQI, the
-    baseline) against rig-sim for 20 s: the arm reaches the model Jacobi run's angle at 20 s
-    within the swap test's bound (0.01 rad)."""
+    baseline) against rig-sim for 20 s: the arm reaches the angle at 20 s of the model run at
+    simulate_ssp's start-up (`--master jacobi-zero-start`) within the swap test's bound
+    (0.01 rad)."""
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import Parameter, read_ssd
     ssp = DIST / "AeroPendulumRigLoop.ssp"
@@ -338,7 +339,7 @@ def test_the_rig_ssp_binds_lqi_and_tracks_the_model_jacobi_run_in_simulate_ssp(t
     finally:
         sim.close()
     model = tmp_path / "model"
-    r = subprocess.run([str(RUNNER), "run", "--scenario", "A", "--controller", "lqi", "--master", "jacobi",
+    r = subprocess.run([str(RUNNER), "run", "--scenario", "A", "--controller", "lqi", "--master", "jacobi-zero-start",
                         "--duration", "20", "--dist", str(DIST), "--out", str(model)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     b = csv(model / "A" / "lqi.csv")

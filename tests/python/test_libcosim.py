@@ -155,10 +155,9 @@ def test_the_calibrated_lqrvi_experiment_a_runs_in_libcosim_from_the_integer_ssp
     """Issue 26.3: `fmu-build build --integer-enumerations` (dist-integer/) declares the
     enumerations as Integers, so the SSP's bindings choose LQ-RVI, the explicit calibrated gains,
     the recursive reading and scenario A in libcosim too, from the SSP alone. Its loop is our
-    Jacobi master's two samples ahead: libcosim resolves the initial values in initialisation
-    mode (the controller sees theta_ref at t = 0) and our Jacobi start-up, like fmpy's
-    simulate_ssp, starts the connections at 0 (issue 26.4, not yet changed); experiment A is
-    time-invariant after t = 0, so under that shift the two agree to rounding."""
+    `--master jacobi`: both resolve the initial values in initialisation mode (the controller's
+    u at t = 0 already answers theta_ref at t = 0; issue 26.4), so the two agree sample for
+    sample."""
     import csv
     import subprocess
     from conftest import ROOT
@@ -175,10 +174,10 @@ def test_the_calibrated_lqrvi_experiment_a_runs_in_libcosim_from_the_integer_ssp
     theta = np.array([float(w["theta"]) for w in rows])
     u = np.array([float(w["u"]) for w in rows])
     got = np.array(r["rows"])
-    # libcosim's row k is after its step k + 1 (t = (k + 1) T); ours at (k + 3) T.
-    n = len(theta) - 3
-    assert np.abs(got[:n, 0] - theta[3:]).max() <= 1e-9
-    assert np.abs(got[:n, 1] - u[3:]).max() <= 1e-9
+    # libcosim's row k is after its step k + 1 (t = (k + 1) T); ours starts at t = 0.
+    assert len(got) == len(theta) - 1
+    assert np.abs(got[:, 0] - theta[1:]).max() <= 1e-9
+    assert np.abs(got[:, 1] - u[1:]).max() <= 1e-9
     # LQ-RVI as printed under a sample of delay is slow (33 deg after 20 s): it moved, though.
     assert 20.0 < np.degrees(theta[-1]) < 60.0
 
@@ -249,8 +248,7 @@ print(json.dumps(rows))
 def test_the_loop_built_by_hand_runs_experiment_a_for_both_controllers(law, name, tmp_path):
     """Issue 26.1: the three FMUs (integer flavour) connected by hand in libcosim from the
     SSD's connections, the calibrated preset set as initial values and the law chosen: each
-    law's experiment A equals our Jacobi run two samples on (libcosim's start-up, see above)
-    to 1e-9."""
+    law's experiment A equals our Jacobi run (the same start-up, see above) to 1e-9."""
     import csv
     import json
     import subprocess
@@ -270,7 +268,7 @@ def test_the_loop_built_by_hand_runs_experiment_a_for_both_controllers(law, name
     rows = list(csv.DictReader((ours / "A" / f"{name}.csv").open()))
     theta = np.array([float(w["theta"]) for w in rows])
     u = np.array([float(w["u"]) for w in rows])
-    n = len(theta) - 3
-    assert np.abs(got[:n, 0] - theta[3:]).max() <= 1e-9
-    assert np.abs(got[:n, 1] - u[3:]).max() <= 1e-9
+    assert len(got) == len(theta) - 1
+    assert np.abs(got[:, 0] - theta[1:]).max() <= 1e-9
+    assert np.abs(got[:, 1] - u[1:]).max() <= 1e-9
     assert np.degrees(np.abs(theta).max()) > 10.0

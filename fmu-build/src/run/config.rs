@@ -116,10 +116,7 @@ impl RunConfig {
 
     /// The master's name as the command line spells it.
     pub fn master_name(&self) -> &'static str {
-        match self.master {
-            Master::GaussSeidel => "gauss-seidel",
-            Master::Jacobi => "jacobi",
-        }
+        self.master.name()
     }
 
     /// Whether LQ-RVI ran (its reading matters only then).

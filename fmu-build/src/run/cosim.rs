@@ -16,9 +16,26 @@ pub enum Master {
     /// plant at t + h, so the loop has no delay (SPEC.md section 6).
     GaussSeidel,
     /// Every FMU steps from the values of t; every connection carries the value of the
-    /// previous communication point (and 0 before the first one), as SSP masters such as
-    /// fmpy's simulate_ssp do: one sample of delay.
+    /// previous communication point: one sample of delay. The initial values are resolved in
+    /// initialisation mode first, as OMSimulator and libcosim do (FMI 2.0 sections 3.2.3 and
+    /// 4.2.4 allow a get after a set there): the controller's u at t0 already answers the
+    /// reference and the plant at t0, and the first step carries it.
     Jacobi,
+    /// Jacobi stepping with every connection at 0 until the first communication point, as
+    /// fmpy's simulate_ssp does (its start-up, kept to compare with it): the loop runs two
+    /// samples behind `jacobi`.
+    JacobiZeroStart,
+}
+
+impl Master {
+    /// The master's name as the command line spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Master::GaussSeidel => "gauss-seidel",
+            Master::Jacobi => "jacobi",
+            Master::JacobiZeroStart => "jacobi-zero-start",
+        }
+    }
 }
 
 /// The columns every recorded run has, in order; the plant's own recorded outputs
@@ -277,9 +294,20 @@ impl<'a> Loop<'a> {
 
     /// Ends initialisation of the three instances (all in initialisation mode). Gauss-Seidel:
     /// signals and plant first, then their initial outputs go into the controller while it
-    /// is still in initialisation mode, so its tick at t0 sees them. Jacobi: every
-    /// connection starts at 0, as in fmpy's simulate_ssp.
+    /// is still in initialisation mode, so its tick at t0 sees them. Jacobi: the initial
+    /// values are resolved in initialisation mode as libcosim does (one pass per instance of
+    /// reading every output, then setting every connected input: enough for the loop's
+    /// longest chain, signals -> controller -> plant), then every instance leaves it and the
+    /// outputs at t0 are read onto the connections. Jacobi from a zero start: the outputs
+    /// at t0 are recorded and the connections stay at 0, as in fmpy's simulate_ssp.
     pub fn initialize(&self, master: Master) -> Result<(), String> {
+        const ROLES: [Role; 3] = [Role::Signals, Role::Plant, Role::Controller];
+        if master == Master::Jacobi {
+            for _ in ROLES {
+                ROLES.into_iter().try_for_each(|r| self.fetch(r))?;
+                ROLES.into_iter().try_for_each(|r| self.deliver(r))?;
+            }
+        }
         self.signals.inst.exit_initialization()?;
         self.plant.inst.exit_initialization()?;
         if master == Master::GaussSeidel {
@@ -290,8 +318,9 @@ impl<'a> Loop<'a> {
         self.controller.inst.exit_initialization()?;
         match master {
             Master::GaussSeidel => self.fetch(Role::Controller),
+            Master::Jacobi => ROLES.into_iter().try_for_each(|r| self.fetch(r)),
             // The outputs at t0 are recorded; the connections stay at 0.
-            Master::Jacobi => [Role::Signals, Role::Plant, Role::Controller].into_iter().try_for_each(|r| self.read(r)),
+            Master::JacobiZeroStart => ROLES.into_iter().try_for_each(|r| self.read(r)),
         }
     }
 
@@ -312,7 +341,7 @@ impl<'a> Loop<'a> {
                 self.controller.inst.step(t, h)?;
                 self.fetch(Role::Controller)?;
             }
-            Master::Jacobi => {
+            Master::Jacobi | Master::JacobiZeroStart => {
                 // Every instance steps with the values of t; then all are read.
                 self.signals.inst.step(t, h)?;
                 self.deliver(Role::Controller)?;

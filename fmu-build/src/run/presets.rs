@@ -76,11 +76,13 @@ impl PlantModel {
         }
     }
 
-    /// The master that gives this model's delay: the rig-like plant's one sample is Jacobi's.
+    /// The master that gives this model's delay: the rig-like plant's one sample is Jacobi's
+    /// (either start-up of it; Jacobi's own unless the zero start is chosen).
     pub fn master(self, chosen: super::cosim::Master) -> super::cosim::Master {
-        match self {
-            PlantModel::Linear => chosen,
-            PlantModel::RigLike => super::cosim::Master::Jacobi,
+        use super::cosim::Master;
+        match (self, chosen) {
+            (PlantModel::Linear, _) | (PlantModel::RigLike, Master::JacobiZeroStart) => chosen,
+            (PlantModel::RigLike, _) => Master::Jacobi,
         }
     }
 }

@@ -121,10 +121,7 @@ pub fn tuned_values(path: &Path, kt: f64) -> Result<TunedValues, String> {
 
 /// The master a tuning's trials ran (the rig-like plant's delay is Jacobi's).
 fn master_name(base: &RunOptions) -> &'static str {
-    match base.plant_model.master(base.master) {
-        crate::run::cosim::Master::GaussSeidel => "gauss-seidel",
-        crate::run::cosim::Master::Jacobi => "jacobi",
-    }
+    base.plant_model.master(base.master).name()
 }
 
 /// What a tuning ran on, for best.json and the study's records.
