@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from conftest import fmu_path
+from conftest import fmu_path, item
 
 # Pinned in tests/requirements.txt; imported plainly so that a missing install fails.
 from libcosimpy.CosimExecution import CosimExecution
@@ -212,7 +212,7 @@ log_output_level(CosimLogLevel.ERROR)
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
-dist, law, steps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+dist, law, steps, scenario = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 ssd = read_ssd(f"{dist}/AeroPendulumLoop.ssp")
 ex = CosimExecution.from_step_size(2_000_000)
 slaves, index, vrs = {}, {}, {}
@@ -228,11 +228,14 @@ for k in ssd.system.connections:
 # The calibrated preset as the SSD binds it, on the integer flavour (Enumerations as Integers).
 for p in ssd.system.parameterBindings[0].parameterValues[0].parameters:
     comp, var = p.name.split(".", 1)
+    if p.name in ("controller.controller", "signals.scenario"):
+        continue  # chosen below
     if p.type == "Integer":
         ex.integer_initial_value(index[comp], vrs[comp][var], int(p.value))
     else:
         ex.real_initial_value(index[comp], vrs[comp][var], float(p.value))
 ex.integer_initial_value(index["controller"], vrs["controller"]["controller"], law)
+ex.integer_initial_value(index["signals"], vrs["signals"]["scenario"], scenario)
 obs = CosimObserver.create_last_value()
 ex.add_observer(obs)
 rows = []
@@ -244,11 +247,13 @@ print(json.dumps(rows))
 """
 
 
-@pytest.mark.parametrize("law,name", [(1, "lqi"), (2, "lqrvi")])
-def test_the_loop_built_by_hand_runs_experiment_a_for_both_controllers(law, name, tmp_path):
+@pytest.mark.parametrize("law,name,scenario,seconds", [(1, "lqi", "A", 10), (2, "lqrvi", "A", 10),
+                                                      (2, "lqrvi", "D", 42)])
+def test_the_loop_built_by_hand_runs_a_and_d_equal_to_the_runner(law, name, scenario, seconds, tmp_path):
     """Issue 26.1: the three FMUs (integer flavour) connected by hand in libcosim from the
     SSD's connections, the calibrated preset set as initial values and the law chosen: each
-    law's experiment A equals our Jacobi run (the same start-up, see above) to 1e-9."""
+    law's experiment A equals our Jacobi run (the same start-up, see above) to 1e-9; so does D,
+    whose voltage pulses at 20 s and 40 s would show any shift of one loop against the other."""
     import csv
     import json
     import subprocess
@@ -256,16 +261,18 @@ def test_the_loop_built_by_hand_runs_experiment_a_for_both_controllers(law, name
     from conftest import ROOT
     script = tmp_path / "by_hand.py"
     script.write_text(BY_HAND)
-    r = subprocess.run([sys.executable, str(script), str(ROOT / "dist-integer"), str(law), "5000"],
+    steps = round(seconds / 0.002)
+    r = subprocess.run([sys.executable, str(script), str(ROOT / "dist-integer"), str(law), str(steps),
+                        str(item("ScenarioSignals", "scenario", scenario))],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
     got = np.array(json.loads(r.stdout.strip().splitlines()[-1]))
     ours = tmp_path / "ours"
-    run = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--scenario", "A", "--controller", name,
-                          "--master", "jacobi", "--duration", "10", "--out", str(ours)],
+    run = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--scenario", scenario, "--controller",
+                          name, "--master", "jacobi", "--duration", str(seconds), "--out", str(ours)],
                          capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
-    rows = list(csv.DictReader((ours / "A" / f"{name}.csv").open()))
+    rows = list(csv.DictReader((ours / scenario / f"{name}.csv").open()))
     theta = np.array([float(w["theta"]) for w in rows])
     u = np.array([float(w["u"]) for w in rows])
     assert len(got) == len(theta) - 1
