@@ -8,6 +8,7 @@ import time
 import zipfile
 
 import numpy as np
+import pytest
 from fmpy import read_model_description
 
 from conftest import DIST, ROOT, fmu_path, item
@@ -56,14 +57,15 @@ def test_rig_ssp_differs_only_in_the_plant_component():
     assert all(b in rig_vars for b in bound), bound
 
 
-def swap_run(tmp_path, server):
+def swap_run(tmp_path, server, master="gauss-seidel"):
     """Starts `server` (a command that prints the device path first), runs scenario A through
     RigAdapter on it and through the model, and returns both trajectories and the wall time."""
     emu = subprocess.Popen(server, stdout=subprocess.PIPE, text=True)
     try:
         port = emu.stdout.readline().strip()
         assert port.startswith("/dev/")
-        common = ["--scenario", "A", "--controller", "lqi", "--duration", "20", "--dist", str(DIST)]
+        common = ["--scenario", "A", "--controller", "lqi", "--duration", "20", "--dist", str(DIST),
+                  "--master", master]
         t0 = time.monotonic()
         rig = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--plant", "rig", "--port", port,
                               # Generous timing: this VM's ptys pause for up to ~0.1 s.
@@ -101,8 +103,12 @@ def assert_tracks_the_model(a, b):
     assert abs(a["theta"][-1] - b["theta"][-1]) <= 0.01
 
 
-def test_run_against_the_emulator_tracks_the_model_run(tmp_path):
-    a, b, out = swap_run(tmp_path, [str(ROOT / "target/release/rig-emulator"), "--duration", "40"])
+@pytest.mark.parametrize("master", ["gauss-seidel", "jacobi"])
+def test_run_against_the_emulator_tracks_the_model_run(tmp_path, master):
+    """Either master: under Jacobi, RigAdapter also takes part in the initial values' resolution
+    in initialisation mode (its outputs read, u set, before it arms; u reaches the motors only
+    in the first step)."""
+    a, b, out = swap_run(tmp_path, [str(ROOT / "target/release/rig-emulator"), "--duration", "40"], master)
     assert_tracks_the_model(a, b)
     # The runner's table names the plant it ran: the rig, not a simulation.
     assert "LQI rig" in out and "LQI sim" not in out, out
