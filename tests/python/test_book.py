@@ -15,7 +15,10 @@ import pytest
 from conftest import ROOT
 
 BOOK = ROOT / "docs" / "book"
-PAGES = [ROOT / "README.md"] + sorted((BOOK / "src").rglob("*.md"))
+# The study's generated fragments are spliced into study.md (study-readme.md) and the README
+# (study-tables.md), and their links are written for where they land: they are checked there.
+FRAGMENTS = {BOOK / "src" / "study" / "study-readme.md", BOOK / "src" / "study" / "study-tables.md"}
+PAGES = [ROOT / "README.md"] + sorted(p for p in (BOOK / "src").rglob("*.md") if p not in FRAGMENTS)
 RUN = {"sh", "bash", "python"}
 SHOWN = {"text", "console", "json", "toml"}
 FENCE = re.compile(r"^```(.*)$")
@@ -81,7 +84,7 @@ def test_every_relative_link_and_anchor_resolves():
 def test_every_chapter_is_in_the_summary():
     summary = (BOOK / "src" / "SUMMARY.md").read_text()
     listed = {(BOOK / "src" / t).resolve() for t in re.findall(r"\]\(([^)]+\.md)\)", summary)}
-    pages = {p.resolve() for p in (BOOK / "src").rglob("*.md") if p.name != "SUMMARY.md"}
+    pages = {p.resolve() for p in (BOOK / "src").rglob("*.md") if p.name != "SUMMARY.md" and p not in FRAGMENTS}
     assert pages == listed, f"not in SUMMARY.md: {pages - listed}; missing: {listed - pages}"
 
 
