@@ -40,15 +40,23 @@ def test_rig_ssp_differs_only_in_the_plant_component():
     rig, rig_files = ssd("AeroPendulumRigLoop.ssp")
     # The same system but for the plant's FMU and its bindings: the rig loop binds only what
     # RigAdapter declares (none of the model's Kt, m_p, l_p; the port is the user's).
+    # The bindings stand twice (issue 26.2): the system's, named "plant.Kt", and each
+    # component's own, named "Kt" inside the plant component.
     model_without_plant_bindings = re.sub(r' *<ssv:Parameter name="plant\.[^"]*">\s*<ssv:Real value="[^"]*"/>\s*'
                                           r'</ssv:Parameter>\n', "", model)
+    plant_component = r'(<ssd:Component name="plant"(?:(?!</ssd:Component>).)*?)\n *<ssd:ParameterBindings>.*?' \
+                      r'</ssd:ParameterBindings>'
+    assert re.search(plant_component, model, flags=re.S) and not re.search(plant_component, rig, flags=re.S)
+    model_without_plant_bindings = re.sub(plant_component, r"\1", model_without_plant_bindings, flags=re.S)
     assert model_without_plant_bindings != model
     # And the controller: the model loop binds LQ-RVI (the article's experiment), the rig loop
-    # LQI (the baseline that works under a Jacobi master on the rig; LQ-RVI one binding away).
-    law = r'(<ssv:Parameter name="controller\.controller">\s*<ssv:Integer value=")(\d+)(")'
-    assert re.search(law, model).group(2) == str(item("LqRviController", "controller", "lqrvi"))
-    assert re.search(law, rig).group(2) == str(item("LqRviController", "controller", "lqi"))
-    rig = re.sub(law, lambda m: m.group(1) + re.search(law, model).group(2) + m.group(3), rig)
+    # LQI (the baseline that works under a Jacobi master on the rig; LQ-RVI one binding away),
+    # in the system's bindings and in the controller component's.
+    for law in [r'(<ssv:Parameter name="controller\.controller">\s*<ssv:Integer value=")(\d+)(")',
+                r'(<ssv:Parameter name="controller">\s*<ssv:Integer value=")(\d+)(")']:
+        assert re.search(law, model).group(2) == str(item("LqRviController", "controller", "lqrvi"))
+        assert re.search(law, rig).group(2) == str(item("LqRviController", "controller", "lqi"))
+        rig = re.sub(law, lambda m: m.group(1) + re.search(law, model).group(2) + m.group(3), rig)
     assert (rig.replace("AeroPendulumRigLoop", "AeroPendulumLoop").replace("RigAdapter.fmu", "AeroPendulum.fmu")
             == model_without_plant_bindings)
     assert sorted(f.replace("RigAdapter", "AeroPendulum") for f in rig_files) == model_files
