@@ -29,6 +29,7 @@ CASES = {
     "linear": ([], "the linear model of Eq. 10"),
     "rig-like": (["--plant-model", "rig-like"], "SPEC.md section 3's rig-like model"),
     "jacobi": (["--master", "jacobi"], "the linear model of Eq. 10"),
+    "jacobi from a zero start": (["--master", "jacobi-zero-start"], "the linear model of Eq. 10"),
     "increment": (["--rvi-form", "increment"], "the linear model of Eq. 10"),
     "lqi only": (["--controller", "lqi"], "the linear model of Eq. 10"),
     "gravity sin, Riccati": (["--plant-set", "gravity=sin", "--controller-set", "gain_source=riccati"],
@@ -46,7 +47,9 @@ def test_the_report_and_the_record_say_what_ran(tmp_path, name):
     assert cfg["preset"] == "calibrated" and cfg["duration_s"] == 6.0 and cfg["fmi"] == "FMI 2.0"
     assert cfg["plant"] == "model" and cfg["plant_fmu"] == "AeroPendulum.fmu"
     assert cfg["plant_model"] == ("rig-like" if "rig-like" in args else "linear")
-    assert cfg["master"] == ("jacobi" if {"--master", "rig-like"} & set(args) else "gauss-seidel")
+    master = args[args.index("--master") + 1] if "--master" in args else "jacobi" if "rig-like" in args \
+        else "gauss-seidel"
+    assert cfg["master"] == master
     assert cfg["reading"] == ("increment" if "increment" in args else "recursive")
     assert cfg["overrides"] == [f"{'plant' if a == '--plant-set' else 'controller'}.{v}"
                                 for a, v in zip(args, args[1:]) if a in ("--plant-set", "--controller-set")]
@@ -68,6 +71,14 @@ def test_the_report_and_the_record_say_what_ran(tmp_path, name):
     assert plant_sentence in report
     if name != "linear":
         assert "with no stiction" not in report or "rig-like" not in args
+    # What the master adds to the loop: nothing for Gauss-Seidel; a sample of delay and its
+    # start-up for either Jacobi (the comparison with Gauss-Seidel only where that could run).
+    if master == "gauss-seidel":
+        assert "The master," not in report
+    else:
+        assert f"The master, {master}, steps every FMU from the values of t" in report
+        assert ("starts every connection at 0" in report) == (master == "jacobi-zero-start")
+        assert ("The default Gauss-Seidel master has none." in report) == ("rig-like" not in args)
     if "rig-like" in args:
         assert "the linear model of Eq. 10" not in report
     if lqi_only:

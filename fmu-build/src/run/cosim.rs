@@ -36,6 +36,24 @@ impl Master {
             Master::JacobiZeroStart => "jacobi-zero-start",
         }
     }
+
+    /// What this ordering adds to the loop, in a sentence for the run's report; None for
+    /// Gauss-Seidel, the reproduction's zero-delay loop.
+    pub fn what_it_adds(self) -> Option<&'static str> {
+        match self {
+            Master::GaussSeidel => None,
+            Master::Jacobi => Some(
+                "The master, jacobi, steps every FMU from the values of t, which puts one sample of delay between \
+                 theta and u (the initial values resolved in initialisation mode, as libcosim and OMSimulator \
+                 do).",
+            ),
+            Master::JacobiZeroStart => Some(
+                "The master, jacobi-zero-start, steps every FMU from the values of t, which puts one sample of delay \
+                 between theta and u, and starts every connection at 0, as fmpy's simulate_ssp does: the controller \
+                 first sees the reference after the first step, two samples behind `--master jacobi`.",
+            ),
+        }
+    }
 }
 
 /// The columns every recorded run has, in order; the plant's own recorded outputs

@@ -120,6 +120,15 @@ pub fn reasons(config: &RunConfig, scenarios: &[ScenarioId]) -> String {
             )),
         }
     }
+    if let Some(what) = config.master.what_it_adds() {
+        // The rig-like model's delay is this master's (it cannot run Gauss-Seidel).
+        let instead = if !config.rig && config.plant_model == presets::PlantModel::RigLike {
+            ""
+        } else {
+            " The default Gauss-Seidel master has none."
+        };
+        bullet(format!("{what}{instead}"));
+    }
     match config.preset {
         Preset::Calibrated => bullet(
             "Table 1 cannot hold 60 deg within 12 V (DC gain 0.0302 rad/V: 34.7 V needed). The `calibrated` preset \
