@@ -8,18 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde_json::Value;
 
-use super::report_robust::label;
-
-const CONTENDERS: [(&str, &str); 8] = [
-    ("tuned", "lqi"),
-    ("tuned", "recursive"),
-    ("tuned", "output_modulation"),
-    ("tuned", "increment"),
-    ("article", "lqi"),
-    ("article", "recursive"),
-    ("article", "output_modulation"),
-    ("article", "increment"),
-];
+use super::report_robust::{label, CONTENDERS};
 
 const TUNED: RGBColor = RGBColor(31, 119, 180);
 const ARTICLE: RGBColor = RGBColor(230, 120, 20);
@@ -115,15 +104,19 @@ fn boxes(area: &DrawingArea<BitMapBackend, Shift>, plant: &str, p: &Value) -> Re
     Ok(())
 }
 
+/// The members of the object at `pointer` in study.json, in its order (none if it is absent).
+fn entries(doc: &Value, pointer: &str) -> Vec<(String, Value)> {
+    doc.pointer(pointer)
+        .and_then(Value::as_object)
+        .map(|m| m.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+        .unwrap_or_default()
+}
+
 /// Draws `path` from study.json's robustness.
 pub fn plot_robustness(path: &Path, doc: &Value) -> Result<(), String> {
     crate::run::plot::fonts();
     let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let plants: Vec<(String, Value)> = doc
-        .pointer("/robustness/plants")
-        .and_then(Value::as_object)
-        .map(|m| m.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
-        .unwrap_or_default();
+    let plants = entries(doc, "/robustness/plants");
     let n = plants.len().max(1) as u32;
     let root = BitMapBackend::new(path, (1200, 420 * n)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| at(&e))?;
@@ -243,11 +236,7 @@ fn legend(area: &DrawingArea<BitMapBackend, Shift>) -> Result<(), String> {
 pub fn plot_sensors(path: &Path, doc: &Value) -> Result<(), String> {
     crate::run::plot::fonts();
     let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let sweeps: Vec<(String, Value)> = doc
-        .pointer("/sensors/sweeps")
-        .and_then(Value::as_object)
-        .map(|m| m.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
-        .unwrap_or_default();
+    let sweeps = entries(doc, "/sensors/sweeps");
     let n = sweeps.len().max(1);
     let root = BitMapBackend::new(path, (1100, 340 * n as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| at(&e))?;

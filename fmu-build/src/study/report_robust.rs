@@ -5,7 +5,9 @@ use std::fmt::Write as _;
 
 use serde_json::Value;
 
-const CONTENDERS: [(&str, &str); 8] = [
+/// Every controller of the robustness runs: the source of its design and its law or reading
+/// (the report's rows and the figure's boxes, in this order).
+pub const CONTENDERS: [(&str, &str); 8] = [
     ("tuned", "lqi"),
     ("tuned", "recursive"),
     ("tuned", "output_modulation"),
