@@ -29,7 +29,7 @@ static INFO: ModelInfo = ModelInfo {
 /// An input, used by the next tick.
 macro_rules! input {
     ($name:literal, $field:ident) => {
-        Variable::real($name, |m: &C| m.inputs.$field, Some(|m: &mut C, v: f64| m.inputs_mut().$field = v)).input()
+        $crate::real_var!(C, $name, inputs.$field).input()
     };
 }
 
@@ -205,6 +205,9 @@ impl FmuModel for LqRviController {
         Ok(())
     }
 
+    // Inlined into the FMU's fmi2DoStep: its result then stays in registers (returned through
+    // memory, it cost the plant about 4 ns a step, BENCHMARKS.md).
+    #[inline]
     fn do_step(&mut self, t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
         // One tick per sample instant: a step of millions of samples (a tiny T, a huge h)
         // would stall the master, so it is refused.

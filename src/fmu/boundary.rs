@@ -114,6 +114,35 @@ fn log_refused<I: Guarded>(inst: &mut I, call: I::Call, reason: &str) {
     inst.log_error(&format!("{}: {reason}", call.name()));
 }
 
+/// The instance behind `c` if it is a live handle of this binary for an `I` (null, freed,
+/// foreign or garbage: None, never dereferenced).
+///
+/// # Safety
+/// As [`with_instance`].
+#[inline(always)]
+unsafe fn live<'a, I: Guarded>(c: *mut c_void) -> Option<&'a mut I> {
+    if c.is_null() || !registry::is_live(c as usize, Kind::Instance) {
+        return None;
+    }
+    // SAFETY: a live handle made by this binary's instantiate for an `I` (registry above).
+    let inst = unsafe { &mut *c.cast::<I>() };
+    (inst.magic() == I::MAGIC).then_some(inst)
+}
+
+/// The instance behind `c` when `call` is legal for its interface and state, by the checks of
+/// [`with_instance`], which logs nothing: for a per-step path that calls no model code (so
+/// nothing in it can panic) and hands whatever it does not accept to `with_instance`, which
+/// checks again and explains.
+///
+/// # Safety
+/// As [`with_instance`].
+#[inline(always)]
+pub unsafe fn admitted<'a, I: Guarded>(c: *mut c_void, call: I::Call) -> Option<&'a mut I> {
+    // SAFETY: the caller's contract.
+    let inst = unsafe { live::<I>(c) }?;
+    (inst.interface().has(call) && inst.allows(call)).then_some(inst)
+}
+
 /// Runs `body` on the instance behind `c` when `call` is legal for its interface and state.
 /// An argument error (`Err(reason)`) is logged and returns the error status with the instance
 /// unchanged; a panic is logged and leaves the instance in the Error state.
@@ -129,29 +158,29 @@ pub unsafe fn with_instance<I: Guarded>(
     call: I::Call,
     body: impl FnOnce(&mut I) -> Result<I::Status, String>,
 ) -> I::Status {
-    if c.is_null() || !registry::is_live(c as usize, Kind::Instance) {
-        // Null, freed, foreign or garbage: never dereferenced.
+    // SAFETY: the caller's contract.
+    let Some(inst) = (unsafe { live::<I>(c) }) else {
         return I::ERROR;
-    }
-    let ptr = c.cast::<I>();
-    // SAFETY: a live handle made by this binary's instantiate for an `I` (registry above).
-    let inst = unsafe { &mut *ptr };
-    if inst.magic() != I::MAGIC {
-        return I::ERROR;
-    }
+    };
+    let ptr: *mut I = inst;
     let interface = inst.interface();
     if !(interface.has(call) && inst.allows(call)) {
         refuse(inst, call, interface);
         return I::ERROR;
     }
-    match catch_unwind(AssertUnwindSafe(|| body(inst))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(reason)) => {
-            // SAFETY: same pointer as above; the closure's borrow has ended.
-            let inst = unsafe { &mut *ptr };
+    // The argument error is logged inside the closure, so that what crosses catch_unwind is
+    // the status alone: a `Result<Status, String>` came back through memory, its 4-byte
+    // status stored and reloaded as 8 bytes, a store-forwarding stall of about 5 ns a call
+    // on this machine (BENCHMARKS.md: where a step's time goes).
+    let guarded = catch_unwind(AssertUnwindSafe(|| match body(&mut *inst) {
+        Ok(status) => status,
+        Err(reason) => {
             log_refused(inst, call, &reason);
             I::ERROR
         }
+    }));
+    match guarded {
+        Ok(status) => status,
         Err(payload) => {
             // SAFETY: as above. The model may be half-updated, hence the Error state.
             let inst = unsafe { &mut *ptr };

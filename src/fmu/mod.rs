@@ -28,4 +28,4 @@ pub use model::{
     Capabilities, EventUpdate, ExactJacobian, FmuModel, ModelEnv, ModelError, ModelExchange, ModelInfo, ModelLog,
     SavedState, Severity,
 };
-pub use variables::{Causality, EnumItem, EnumType, Phase, UnitDef, Variability, Variable};
+pub use variables::{Causality, EnumItem, EnumType, F64Field, Phase, UnitDef, Variability, Variable};

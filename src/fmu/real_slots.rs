@@ -7,7 +7,7 @@
 //! only in speed (the test below holds them equal for every model, variable, phase and value).
 
 use super::model::FmuModel;
-use super::variables::{Access, Phase, Variable};
+use super::variables::{Access, F64Field, Phase, Variable};
 
 /// Every phase, in the order of the mask's bits.
 const PHASES: [Phase; 6] =
@@ -23,10 +23,22 @@ struct RealSlot<M> {
     /// Bit `phase.bit()` set where the declaration lets a master set the value in that phase;
     /// 0 for a variable that is no settable Real.
     settable: u8,
-    /// The Real's getter; None for a variable of another type.
-    get: Option<fn(&M) -> f64>,
-    /// The Real's setter.
-    set: Option<fn(&mut M, f64)>,
+    /// `settable` for a plain field, 0 for a value behind accessors: what
+    /// `set_fields_if_accepted` takes.
+    settable_field: u8,
+    /// How the value is read and written.
+    place: Place<M>,
+}
+
+/// Where a slot's value is: a plain field copied in and out (as a C FMU's struct member), or
+/// behind the declaration's accessors.
+enum Place<M> {
+    /// A plain f64 field of the model.
+    Field(F64Field<M>),
+    /// The Real's getter and setter (None for a variable that cannot be set).
+    Accessors(fn(&M) -> f64, Option<fn(&mut M, f64)>),
+    /// No Real.
+    None,
 }
 
 /// The entries of one model, indexed by value reference.
@@ -48,18 +60,23 @@ impl<M: FmuModel> Default for RealSlots<M> {
 }
 
 fn slot<M>(v: &Variable<M>) -> RealSlot<M> {
-    let (get, set) = match &v.access {
-        Access::Real { get, set } => (Some(*get), *set),
-        _ => (None, None),
+    let place = match (&v.access, v.field) {
+        (Access::Real { .. }, Some(field)) => Place::Field(field),
+        (Access::Real { get, set }, None) => Place::Accessors(*get, *set),
+        _ => Place::None,
     };
-    let settable =
-        if get.is_some() { PHASES.iter().filter(|p| v.settable_in(**p)).fold(0, |mask, p| mask | p.bit()) } else { 0 };
+    let settable = if matches!(place, Place::None) {
+        0
+    } else {
+        PHASES.iter().filter(|p| v.settable_in(**p)).fold(0, |mask, p| mask | p.bit())
+    };
+    let settable_field = if matches!(place, Place::Field(_)) { settable } else { 0 };
     RealSlot {
         lo: v.min.unwrap_or(f64::MIN).max(f64::MIN),
         hi: v.max.unwrap_or(f64::MAX).min(f64::MAX),
         settable,
-        get,
-        set,
+        settable_field,
+        place,
     }
 }
 
@@ -74,12 +91,34 @@ impl<M> RealSlots<M> {
             .all(|(&r, &x)| self.slots.get(r as usize).is_some_and(|s| s.settable & bit != 0 && x >= s.lo && x <= s.hi))
     }
 
+    /// As `set_if_accepted` for values that are all plain fields, copied in as a C FMU does;
+    /// false (nothing changed) for anything else, which then takes the full path. It calls no
+    /// model code, so nothing in it can panic: the setters' per-step path, run outside
+    /// `catch_unwind` (`boundary::admitted`).
+    #[inline]
+    pub fn set_fields_if_accepted(&self, model: &mut M, vrs: &[u32], values: &[f64], phase: Phase) -> bool {
+        let bit = phase.bit();
+        let accepted = vrs.iter().zip(values).all(|(&r, &x)| {
+            self.slots.get(r as usize).is_some_and(|s| s.settable_field & bit != 0 && x >= s.lo && x <= s.hi)
+        });
+        if accepted {
+            for (&r, &x) in vrs.iter().zip(values) {
+                if let Some(Place::Field(field)) = self.slots.get(r as usize).map(|s| &s.place) {
+                    field.write(model, x);
+                }
+            }
+        }
+        accepted
+    }
+
     /// Sets the values `accept_all` accepted.
     #[inline]
     pub fn set_all(&self, model: &mut M, vrs: &[u32], values: &[f64]) {
         for (&r, &x) in vrs.iter().zip(values) {
-            if let Some(set) = self.slots.get(r as usize).and_then(|s| s.set) {
-                set(model, x);
+            match self.slots.get(r as usize).map(|s| &s.place) {
+                Some(Place::Field(field)) => field.write(model, x),
+                Some(Place::Accessors(_, Some(set))) => set(model, x),
+                _ => {}
             }
         }
     }
@@ -100,9 +139,10 @@ impl<M> RealSlots<M> {
     #[inline]
     pub fn get_all(&self, model: &M, vrs: &[u32], out: &mut [f64]) -> bool {
         for (slot, &r) in out.iter_mut().zip(vrs) {
-            match self.slots.get(r as usize).and_then(|s| s.get) {
-                Some(get) => *slot = get(model),
-                None => return false,
+            *slot = match self.slots.get(r as usize).map(|s| &s.place) {
+                Some(Place::Field(field)) => field.read(model),
+                Some(Place::Accessors(get, _)) => get(model),
+                _ => return false,
             }
         }
         true
@@ -136,15 +176,58 @@ mod tests {
         assert!(!slots.get_all(&model, &[past], &mut [0.0]));
     }
 
-    struct SameVerdicts;
+    /// The fields-only path accepts a value exactly when the general one does and the value
+    /// is a plain field, and both write what the accessors then read.
+    fn fields_path_agrees<M: FmuModel>() -> usize {
+        let slots = RealSlots::<M>::new();
+        let mut fields = 0;
+        for (vr, v) in M::variables().iter().enumerate() {
+            let r = [vr as u32];
+            for phase in PHASES {
+                for x in [0.25, -3.5, f64::NAN, 1e300] {
+                    let mut by_fields = M::new(&crate::fmu::ModelEnv::default());
+                    let mut by_accessors = M::new(&crate::fmu::ModelEnv::default());
+                    let fast = slots.set_fields_if_accepted(&mut by_fields, &r, &[x], phase);
+                    let general = slots.set_if_accepted(&mut by_accessors, &r, &[x], phase);
+                    assert_eq!(fast, general && v.field.is_some(), "{} {} in {phase:?}", M::info().identifier, v.name);
+                    if fast {
+                        let (mut a, mut b) = ([f64::NAN], [f64::NAN]);
+                        assert!(slots.get_all(&by_fields, &r, &mut a) && slots.get_all(&by_accessors, &r, &mut b));
+                        assert_eq!((a[0], b[0]), (x, x), "{} {}", M::info().identifier, v.name);
+                    }
+                }
+            }
+            fields += usize::from(v.field.is_some());
+        }
+        fields
+    }
+
+    /// A field's offset reads and writes what the variable's accessors read and write.
+    fn fields_are_the_accessors_places<M: FmuModel>() {
+        for v in M::variables() {
+            let (Some(field), Access::Real { get, set: Some(set) }) = (v.field, &v.access) else { continue };
+            let mut m = M::new(&crate::fmu::ModelEnv::default());
+            set(&mut m, 0.125);
+            assert_eq!(field.read(&m), 0.125, "{} {}", M::info().identifier, v.name);
+            field.write(&mut m, -7.5);
+            assert_eq!(get(&m), -7.5, "{} {}", M::info().identifier, v.name);
+        }
+    }
+
+    struct SameVerdicts(usize);
     impl crate::models::EachModel for SameVerdicts {
         fn visit<M: FmuModel>(&mut self) {
             same_verdicts::<M>();
+            fields_are_the_accessors_places::<M>();
+            self.0 += fields_path_agrees::<M>();
         }
     }
 
     #[test]
     fn the_fast_test_accepts_what_the_declaration_accepts() {
-        crate::models::visit_all(&mut SameVerdicts);
+        let mut each = SameVerdicts(0);
+        crate::models::visit_all(&mut each);
+        // The plant's three inputs and the controller's seven among them, at least.
+        assert!(each.0 >= 10, "{} plain fields", each.0);
     }
 }

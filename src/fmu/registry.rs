@@ -44,6 +44,12 @@ const FREE_SLOT: AtomicUsize = AtomicUsize::new(EMPTY);
 static TABLE: [AtomicUsize; SLOTS] = [FREE_SLOT; SLOTS];
 /// Serialises writers; the count of live handles.
 static WRITERS: Mutex<usize> = Mutex::new(0);
+/// The key of the instance registered last while it is live (else EMPTY): checked before the
+/// table, so that a binary with one instance, as in every loop of ours, finds it with one
+/// load instead of a probe (about 2 ns a set/step/get cycle, BENCHMARKS.md). Only writers
+/// store it, under the mutex, and `unregister` clears it before the handle leaves the table,
+/// so a reader that finds its key here finds a handle that is live.
+static LAST_INSTANCE: AtomicUsize = AtomicUsize::new(EMPTY);
 
 #[inline]
 fn key(addr: usize, kind: Kind) -> Option<usize> {
@@ -69,6 +75,9 @@ pub fn register(addr: usize, kind: Kind) -> bool {
         let slot = TABLE[i].load(Ordering::Relaxed);
         if slot == EMPTY || slot == TOMBSTONE {
             TABLE[i].store(k, Ordering::Release);
+            if kind == Kind::Instance {
+                LAST_INSTANCE.store(k, Ordering::Release);
+            }
             *live += 1;
             return true;
         }
@@ -81,6 +90,9 @@ pub fn unregister(addr: usize, kind: Kind) -> bool {
     let Some(k) = key(addr, kind) else { return false };
     let mut live = WRITERS.lock().unwrap_or_else(|e| e.into_inner());
     let Some(i) = find(k) else { return false };
+    if LAST_INSTANCE.load(Ordering::Relaxed) == k {
+        LAST_INSTANCE.store(EMPTY, Ordering::Release);
+    }
     TABLE[i].store(TOMBSTONE, Ordering::Release);
     *live -= 1;
     // A run of tombstones that ends at an empty slot is on no live handle's probe chain
@@ -112,7 +124,7 @@ fn find(k: usize) -> Option<usize> {
 /// Whether `addr` is a live handle of that kind: atomic loads only, no lock.
 #[inline]
 pub fn is_live(addr: usize, kind: Kind) -> bool {
-    key(addr, kind).is_some_and(|k| find(k).is_some())
+    key(addr, kind).is_some_and(|k| LAST_INSTANCE.load(Ordering::Acquire) == k || find(k).is_some())
 }
 
 #[cfg(test)]
@@ -142,5 +154,26 @@ mod tests {
             assert!(unregister(a, Kind::Instance));
         }
         assert!(!is_live(0, Kind::Instance) && !is_live(3, Kind::State));
+    }
+
+    #[test]
+    fn the_last_instance_is_live_until_freed_and_only_as_an_instance() {
+        let boxes: Vec<Box<[u64; 4]>> = (0..3).map(|i| Box::new([i; 4])).collect();
+        let [a, b, s] = [0, 1, 2].map(|i| &*boxes[i] as *const _ as usize);
+        assert!(register(a, Kind::Instance) && register(b, Kind::Instance));
+        // b is the last instance: live, and not as a state.
+        assert!(is_live(b, Kind::Instance) && !is_live(b, Kind::State));
+        // A state registered after it leaves it the last instance.
+        assert!(register(s, Kind::State));
+        assert!(is_live(b, Kind::Instance) && is_live(s, Kind::State) && !is_live(s, Kind::Instance));
+        assert!(unregister(b, Kind::Instance));
+        assert!(!is_live(b, Kind::Instance), "freed while the last instance");
+        assert!(is_live(a, Kind::Instance));
+        // Registered again at the same address: live again.
+        assert!(register(b, Kind::Instance) && is_live(b, Kind::Instance));
+        for (addr, kind) in [(a, Kind::Instance), (b, Kind::Instance), (s, Kind::State)] {
+            assert!(unregister(addr, kind));
+            assert!(!is_live(addr, kind));
+        }
     }
 }

@@ -95,6 +95,49 @@ pub enum Access<M> {
     },
 }
 
+/// Where a Real variable is kept when it is a plain `f64` field of the model: the field's
+/// byte offset in `M`. With it, the per-step gets and sets (`fmu::real_slots`) copy the value
+/// in or out as a C FMU does, instead of calling the accessors through function pointers
+/// (an indirect call per value, whose target changes from one value to the next: about 3 ns
+/// a value on this machine, BENCHMARKS.md). Only `real_var!` makes one, from `offset_of!`.
+pub struct F64Field<M> {
+    offset: usize,
+    model: std::marker::PhantomData<fn(&M)>,
+}
+
+impl<M> Clone for F64Field<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<M> Copy for F64Field<M> {}
+
+impl<M> F64Field<M> {
+    /// The field at `offset` bytes into `M`.
+    ///
+    /// # Safety
+    /// `offset` must be the byte offset of an `f64` field of `M` (as `core::mem::offset_of!`
+    /// gives it), the one the variable's accessors read and write.
+    pub const unsafe fn at(offset: usize) -> Self {
+        F64Field { offset, model: std::marker::PhantomData }
+    }
+
+    /// Reads the field.
+    #[inline]
+    pub fn read(self, model: &M) -> f64 {
+        // SAFETY: an aligned f64 inside `*model` (the contract of `at`).
+        unsafe { std::ptr::from_ref(model).cast::<u8>().add(self.offset).cast::<f64>().read() }
+    }
+
+    /// Writes the field.
+    #[inline]
+    pub fn write(self, model: &mut M, value: f64) {
+        // SAFETY: as in `read`; the pointer comes from the exclusive borrow of the whole model.
+        unsafe { std::ptr::from_mut(model).cast::<u8>().add(self.offset).cast::<f64>().write(value) }
+    }
+}
+
 /// One ScalarVariable.
 pub struct Variable<M> {
     /// Name, unique in the model.
@@ -130,6 +173,8 @@ pub struct Variable<M> {
     pub derivative_of: Option<&'static str>,
     /// For a state derivative: the states and inputs it depends on (its Derivatives entry).
     pub derivative_depends_on: &'static [&'static str],
+    /// For a Real that is a plain field of the model: where (`real_var!` sets it).
+    pub field: Option<F64Field<M>>,
 }
 
 impl<M> Variable<M> {
@@ -149,6 +194,7 @@ impl<M> Variable<M> {
             state_depends_on: &[],
             derivative_of: None,
             derivative_depends_on: &[],
+            field: None,
         }
     }
 
@@ -267,6 +313,12 @@ impl<M> Variable<M> {
         self
     }
 
+    /// Records the plain field the accessors read and write (`real_var!`).
+    pub const fn stored_in(mut self, field: F64Field<M>) -> Self {
+        self.field = Some(field);
+        self
+    }
+
     /// The XML element name of the type.
     pub fn type_tag(&self) -> &'static str {
         match self.access {
@@ -332,9 +384,21 @@ impl Phase {
 }
 
 /// A Real variable read from and written to a field path of the model struct:
-/// `real_var!(Plant, "u", inputs.u)`, `real_var!(C, "q_th", params.weights.q[0])`.
+/// `real_var!(Plant, "u", inputs.u)`, `real_var!(C, "q_th", params.weights.q[0])`. A path of
+/// fields alone (no index) also records where the field is ([`F64Field`]), so that the
+/// per-step path reads and writes it without calling the accessors.
 #[macro_export]
 macro_rules! real_var {
+    ($t:ty, $name:expr, $($field:ident).+) => {
+        $crate::fmu::Variable::real(
+            $name,
+            |m: &$t| m.$($field).+,
+            Some(|m: &mut $t, v: f64| m.$($field).+ = v),
+        )
+        // SAFETY: the offset of the very field the two accessors above read and write, which
+        // their types (fn(&M) -> f64) make an f64.
+        .stored_in(unsafe { $crate::fmu::F64Field::at(::core::mem::offset_of!($t, $($field).+)) })
+    };
     ($t:ty, $name:expr, $($place:tt)+) => {
         $crate::fmu::Variable::real(
             $name,

@@ -79,6 +79,9 @@ impl FmuModel for ScenarioSignals {
         Ok(())
     }
 
+    // Inlined into the FMU's fmi2DoStep: its result then stays in registers (returned through
+    // memory, it cost the plant about 4 ns a step, BENCHMARKS.md).
+    #[inline]
     fn do_step(&mut self, t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
         self.step(t, h);
         Ok(())

@@ -13,7 +13,6 @@ use vtol_fmi::fmi2::ffi::{
 use vtol_fmi::fmi2::functions::*;
 
 use super::inputs::Trajectory;
-use super::ns_per;
 use crate::binary::{fmi2_logger, Binary};
 use crate::master::fmi2::Archive;
 use crate::run::Archives;
@@ -116,39 +115,42 @@ impl Host {
         }
         Ok(Host { _binary: binary, c, set, get, step, free })
     }
+}
 
-    /// ns per set, step, get cycle (median of 5 runs of `n`), step k setting row k of `feed`.
-    fn cycle(
-        &self,
-        inputs: &[Vr],
-        feed: &Trajectory,
-        outputs: &[Vr],
-        n: u64,
-        t0: f64,
-        h: f64,
-    ) -> Result<(f64, f64), String> {
-        let mut out = vec![0.0; outputs.len()];
-        let mut t = t0;
-        let mut failed = false;
-        let mut k = 0;
-        let ns = ns_per(n, 5, || {
-            for _ in 0..n {
-                let vals = feed.row(k);
-                k += 1;
-                // SAFETY: a live instance; the arrays hold as many elements as passed.
-                let ok = unsafe {
-                    (self.set)(self.c, inputs.as_ptr(), inputs.len(), vals.as_ptr()) == Fmi2Status::Ok
-                        && (self.step)(self.c, t, h, 1) == Fmi2Status::Ok
-                        && (self.get)(self.c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()) == Fmi2Status::Ok
-                };
-                failed |= !ok;
-                t += h;
-            }
-        });
-        if failed {
-            return Err("a call in the benchmark loop failed".into());
+/// Set/step/get cycles on one instance, fed a trajectory's rows one after the other from
+/// where the previous run stopped (the instance's time goes on with them).
+struct Cycler<'a> {
+    host: &'a Host,
+    inputs: &'a [Vr],
+    feed: &'a Trajectory,
+    out: Vec<f64>,
+    k: usize,
+    t: f64,
+    h: f64,
+    failed: bool,
+}
+
+impl<'a> Cycler<'a> {
+    fn new(host: &'a Host, inputs: &'a [Vr], feed: &'a Trajectory, h: f64) -> Self {
+        Cycler { host, inputs, feed, out: Vec::new(), k: 0, t: 0.0, h, failed: false }
+    }
+
+    /// `n` cycles reading `outputs`.
+    fn run(&mut self, n: u64, outputs: &[Vr]) {
+        self.out.resize(outputs.len(), 0.0);
+        let host = self.host;
+        for _ in 0..n {
+            let vals = self.feed.row(self.k);
+            self.k += 1;
+            // SAFETY: a live instance; the arrays hold as many elements as passed.
+            let ok = unsafe {
+                (host.set)(host.c, self.inputs.as_ptr(), self.inputs.len(), vals.as_ptr()) == Fmi2Status::Ok
+                    && (host.step)(host.c, self.t, self.h, 1) == Fmi2Status::Ok
+                    && (host.get)(host.c, outputs.as_ptr(), outputs.len(), self.out.as_mut_ptr()) == Fmi2Status::Ok
+            };
+            self.failed |= !ok;
+            self.t += self.h;
         }
-        Ok((ns, t))
     }
 }
 
@@ -159,13 +161,15 @@ impl Drop for Host {
     }
 }
 
+/// The FMU `id` and the floor FMU of its shape, fed `feed` from a C host, timed in interleaved
+/// rounds with the model called directly (`direct`).
 fn measure(
     archive: &Archive,
     id: &'static str,
     feed: &Trajectory,
     loop_outputs: &[&str],
     n: u64,
-    direct: f64,
+    direct: &mut dyn FnMut(u64),
     floor_dir: &Path,
 ) -> Result<HostCost, String> {
     let host = Host::open(archive, archive.dir(), id)?;
@@ -174,18 +178,32 @@ fn measure(
     };
     let (ins, outs): (Vec<Vr>, Vec<Vr>) = (vrs(feed.names)?, vrs(loop_outputs)?);
     let every: Vec<Vr> = archive.outputs();
-    let (loop_ns, t) = host.cycle(&ins, feed, &outs, n, 0.0, 0.002)?;
-    let (every_ns, _) = host.cycle(&ins, feed, &every, n, t, 0.002)?;
     // The floor with the same shape: inputs at 0.., the loop outputs after them.
     let (nin, nout) = (ins.len(), outs.len());
-    let floor = build_floor(floor_dir, nin, nout).and_then(|so| {
-        let floor = Host::load(&so, "floor", id)?;
-        let fin: Vec<Vr> = (0..nin as Vr).collect();
-        let fout: Vec<Vr> = (nin as Vr..(nin + nout) as Vr).collect();
-        floor.cycle(&fin, feed, &fout, n, 0.0, 0.002).map(|(ns, _)| ns)
-    });
-    Ok(HostCost { name: id, loop_outputs: loop_ns, every_output: every_ns, direct, floor, shape: (nin, nout) })
+    let floor_host = build_floor(floor_dir, nin, nout).and_then(|so| Host::load(&so, "floor", id));
+    let fin: Vec<Vr> = (0..nin as Vr).collect();
+    let fout: Vec<Vr> = (nin as Vr..(nin + nout) as Vr).collect();
+    // One instance for both call orders (its time goes on from one run to the next).
+    let cycler = std::cell::RefCell::new(Cycler::new(&host, &ins, feed, 0.002));
+    let mut floor = floor_host.as_ref().ok().map(|f| Cycler::new(f, &fin, feed, 0.002));
+    let mut loop_run = |n| cycler.borrow_mut().run(n, &outs);
+    let mut every_run = |n| cycler.borrow_mut().run(n, &every);
+    let mut floor_run = |n| {
+        if let Some(f) = floor.as_mut() {
+            f.run(n, &fout);
+        }
+    };
+    let ns = super::interleaved(n, ROUNDS, &mut [&mut floor_run, direct, &mut loop_run, &mut every_run]);
+    let ns = [ns[2], ns[3], ns[1], ns[0]];
+    if cycler.borrow().failed || floor.as_ref().is_some_and(|f| f.failed) {
+        return Err(format!("{id}: a call in the benchmark loop failed"));
+    }
+    let floor = floor_host.map(|_| ns[3]);
+    Ok(HostCost { name: id, loop_outputs: ns[0], every_output: ns[1], direct: ns[2], floor, shape: (nin, nout) })
 }
+
+/// Rounds of the interleaved timings (each of `n` steps), whose medians the table gives.
+pub const ROUNDS: usize = 7;
 
 /// The plant and the controller, from a C host's side (the FMI 2.0 archives the bench opened),
 /// fed the loop's own inputs, beside the floor FMU of the same shape.
@@ -200,13 +218,15 @@ pub fn costs(
     }
     let (plant, controller) =
         (fmi2("AeroPendulum", archives.plant())?, fmi2("LqRviController", archives.controller())?);
-    let plant_direct = super::steps::plant_direct(n, MotorArm::TABLE1, plant_in)?;
-    let controller_direct = super::steps::controller_direct(n, controller_in)?;
+    // The plant FMU runs with its default parameters, Table 1's arm.
+    let mut plant_direct = super::steps::plant_stepper(MotorArm::TABLE1, plant_in)?;
+    let mut controller_direct = super::steps::controller_stepper(controller_in)?;
     let floor_dir = std::env::temp_dir().join(format!("fmu-build-floor-{}", std::process::id()));
+    let plant_outs = ["theta", "thetadot", "thetaddot"];
     let costs = (|| {
         Ok(vec![
-            measure(plant, "AeroPendulum", plant_in, &["theta", "thetadot", "thetaddot"], n, plant_direct, &floor_dir)?,
-            measure(controller, "LqRviController", controller_in, &["u"], n, controller_direct, &floor_dir)?,
+            measure(plant, "AeroPendulum", plant_in, &plant_outs, n, &mut plant_direct, &floor_dir)?,
+            measure(controller, "LqRviController", controller_in, &["u"], n, &mut controller_direct, &floor_dir)?,
         ])
     })();
     let _ = std::fs::remove_dir_all(&floor_dir);

@@ -62,11 +62,18 @@ pub fn c_abi_step(
 /// ns per step of the plant model called directly (`arm`), fed the loop's rows (u, u_dist,
 /// tau_d): the arithmetic a step must do.
 pub fn plant_direct(n: u64, arm: MotorArm, feed: &Trajectory) -> Result<f64, String> {
+    let mut step = plant_stepper(arm, feed)?;
+    Ok(ns_per(n, 5, || step(n)))
+}
+
+/// Runs `n` steps of the plant model called directly (`arm`), fed the loop's rows from where
+/// the previous call stopped, reading theta, thetadot and thetaddot after each.
+pub fn plant_stepper(arm: MotorArm, feed: &Trajectory) -> Result<impl FnMut(u64) + '_, String> {
     let mut p = AeroPendulum::new(PlantParams { arm, ..Default::default() });
     p.initialize()?;
-    let mut acc = 0.0;
     let mut k = 0;
-    let ns = ns_per(n, 5, || {
+    Ok(move |n| {
+        let mut acc = 0.0;
         for _ in 0..n {
             let r = feed.row(k);
             p.inputs = vtol_fmi::plant::PlantInputs { u: r[0], u_dist: r[1], tau_d: r[2] };
@@ -74,18 +81,25 @@ pub fn plant_direct(n: u64, arm: MotorArm, feed: &Trajectory) -> Result<f64, Str
             acc += p.theta() + p.thetadot() + p.thetaddot();
             k += 1;
         }
-    });
-    std::hint::black_box(acc);
-    Ok(ns)
+        std::hint::black_box(acc);
+    })
 }
 
 /// ns per tick of the default controller called directly, fed the loop's rows (theta_ref,
 /// theta, thetadot, thetaddot, e_noise).
 pub fn controller_direct(n: u64, feed: &Trajectory) -> Result<f64, String> {
+    let mut step = controller_stepper(feed)?;
+    Ok(ns_per(n, 5, || step(n)))
+}
+
+/// Runs `n` ticks of the default controller called directly, fed the loop's rows from where
+/// the previous call stopped, reading u after each.
+pub fn controller_stepper(feed: &Trajectory) -> Result<impl FnMut(u64) + '_, String> {
     let mut c = LqRviController::default();
     c.initialize(0.0)?;
-    let (mut t, mut acc, mut k) = (0.0, 0.0, 0);
-    let ns = ns_per(n, 5, || {
+    let (mut t, mut k) = (0.0, 0);
+    Ok(move |n| {
+        let mut acc = 0.0;
         for _ in 0..n {
             let r = feed.row(k);
             c.set_inputs(ControllerInputs {
@@ -101,9 +115,8 @@ pub fn controller_direct(n: u64, feed: &Trajectory) -> Result<f64, String> {
             t += 0.002;
             k += 1;
         }
-    });
-    std::hint::black_box(acc);
-    Ok(ns)
+        std::hint::black_box(acc);
+    })
 }
 
 /// The per-step cost of each FMU against its direct floor, both fed the loop's inputs.

@@ -1,5 +1,7 @@
 //! fmi2GetXxx and fmi2SetXxx (FMI 2.0 section 2.1.7).
 
+use std::slice;
+
 use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmu::access::check_real_set;
@@ -31,14 +33,20 @@ macro_rules! getter {
                     if fast(inst, vrs, out) {
                         return Ok(Fmi2Status::Ok);
                     }
-                    for (slot, &r) in out.iter_mut().zip(vrs) {
-                        let v = lookup::<M>(r)?;
-                        *slot = match &v.access {
-                            $pat => $conv(&inst.run.model),
-                            _ => return Err(wrong_type(v, r, $what)),
-                        };
+                    // What the per-step path did not know, out of line.
+                    #[cold]
+                    #[inline(never)]
+                    fn full<M: FmuModel>(inst: &Instance<M>, vrs: &[Fmi2ValueReference], out: &mut [$t]) -> CallResult {
+                        for (slot, &r) in out.iter_mut().zip(vrs) {
+                            let v = lookup::<M>(r)?;
+                            *slot = match &v.access {
+                                $pat => $conv(&inst.run.model),
+                                _ => return Err(wrong_type(v, r, $what)),
+                            };
+                        }
+                        Ok(Fmi2Status::Ok)
                     }
-                    Ok(Fmi2Status::Ok)
+                    full(inst, vrs, out)
                 })
             }
         }
@@ -119,34 +127,80 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
             if fast(inst, vrs, vals) {
                 return Ok(Fmi2Status::Ok);
             }
-            let (state, phase) = (inst.state, inst.state.phase());
-            for (&r, &x) in vrs.iter().zip(vals) {
-                let v = lookup::<M>(r)?;
-                match validate(&mut inst.run.model, v, r, x, state, phase) {
-                    Ok(()) => {}
-                    Err(Refusal::Error(reason)) => return Err(reason),
-                    Err(Refusal::Discard(reason)) => {
-                        inst.logger.log(Fmi2Status::Discard, &format!("{}: {reason}", call.name()));
-                        return Ok(Fmi2Status::Discard);
-                    }
-                }
-            }
-            // Every reference resolved in the first pass.
-            for (&r, &x) in vrs.iter().zip(vals) {
-                if let Some(v) = M::variables().get(r as usize) {
-                    apply(&mut inst.run.model, v, x);
-                }
-            }
-            Ok(Fmi2Status::Ok)
+            set_checked(inst, call, vrs, vals, validate, apply)
         })
     }
 }
 
-/// fmi2SetReal.
+/// The full checks of a set that the per-step path did not accept, with the refusal's message
+/// (out of line, so that the per-step path carries none of it).
+#[cold]
+#[inline(never)]
+fn set_checked<M: FmuModel, T: Copy>(
+    inst: &mut Instance<M>,
+    call: Call,
+    vrs: &[Fmi2ValueReference],
+    vals: &[T],
+    validate: impl Fn(&mut M, &'static Variable<M>, Fmi2ValueReference, T, LifeState, Phase) -> Result<(), Refusal>,
+    apply: impl Fn(&mut M, &'static Variable<M>, T),
+) -> CallResult {
+    let (state, phase) = (inst.state, inst.state.phase());
+    for (&r, &x) in vrs.iter().zip(vals) {
+        let v = lookup::<M>(r)?;
+        match validate(&mut inst.run.model, v, r, x, state, phase) {
+            Ok(()) => {}
+            Err(Refusal::Error(reason)) => return Err(reason),
+            Err(Refusal::Discard(reason)) => {
+                inst.logger.log(Fmi2Status::Discard, &format!("{}: {reason}", call.name()));
+                return Ok(Fmi2Status::Discard);
+            }
+        }
+    }
+    // Every reference resolved in the first pass.
+    for (&r, &x) in vrs.iter().zip(vals) {
+        if let Some(v) = M::variables().get(r as usize) {
+            apply(&mut inst.run.model, v, x);
+        }
+    }
+    Ok(Fmi2Status::Ok)
+}
+
+/// fmi2SetReal: plain fields that the declaration lets a master set now are copied in on the
+/// per-step path, which calls no model code (nothing in it can panic, so it runs outside
+/// `catch_unwind`); anything else, and every refusal, takes the full path.
 ///
 /// # Safety
 /// See `with_instance`; the arrays must hold `nvr` elements.
+// Inlined into the C function (whose body is then this leaf, with no stack frame).
+#[inline(always)]
 pub unsafe fn set_real<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2Status {
+    // SAFETY: the handle is checked by `admitted` before use; non-null arrays hold nvr
+    // elements (this function's contract).
+    unsafe {
+        if let Some(inst) = crate::fmu::boundary::admitted::<Instance<M>>(c.cast(), Call::SetReal) {
+            if nvr > 0 && !vr.is_null() && !value.is_null() {
+                let (vrs, vals) = (slice::from_raw_parts(vr, nvr), slice::from_raw_parts(value, nvr));
+                let phase = inst.state.phase();
+                if inst.run.reals.set_fields_if_accepted(&mut inst.run.model, vrs, vals, phase) {
+                    return Fmi2Status::Ok;
+                }
+            }
+        }
+        set_real_checked::<M>(c, vr, nvr, value)
+    }
+}
+
+/// fmi2SetReal's full path: the boundary's checks, with their messages, and the accessors.
+///
+/// # Safety
+/// As `set_real`.
+#[inline(never)]
+unsafe fn set_real_checked<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,

@@ -2,6 +2,8 @@
 //! ones Int32, Enumerations go through Int64 (section 2.4.7.6), plus Boolean and String.
 //! Every variable is a scalar, so nValues must equal nValueReferences.
 
+use std::slice;
+
 use super::*;
 use crate::fmi3::model_description::{event_indicator_vr, time_vr};
 use crate::fmu::access::check_real_set;
@@ -252,11 +254,43 @@ where
     check_settable(v, r, inst.state.phase(), &inst.state)
 }
 
-/// fmi3SetFloat64.
+/// fmi3SetFloat64: plain fields that the declaration lets a master set now are copied in on
+/// the per-step path, which calls no model code (nothing in it can panic, so it runs outside
+/// `catch_unwind`); anything else, and every refusal, takes the full path.
 ///
 /// # Safety
 /// See `with_instance`; the arrays hold their counts.
+// Inlined into the C function (whose body is then this leaf, with no stack frame).
+#[inline(always)]
 pub unsafe fn set_float64<M: FmuModel>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const f64,
+    n_values: usize,
+) -> Fmi3Status {
+    // SAFETY: the handle is checked by `admitted` before use; non-null arrays hold their
+    // counts (this function's contract).
+    unsafe {
+        if let Some(inst) = crate::fmu::boundary::admitted::<Instance<M>>(c.cast(), Call::SetFloat64) {
+            if nvr > 0 && n_values == nvr && !vr.is_null() && !values.is_null() {
+                let (vrs, vals) = (slice::from_raw_parts(vr, nvr), slice::from_raw_parts(values, nvr));
+                let phase = inst.state.phase();
+                if inst.run.reals.set_fields_if_accepted(&mut inst.run.model, vrs, vals, phase) {
+                    return Fmi3Status::Ok;
+                }
+            }
+        }
+        set_float64_checked::<M>(c, vr, nvr, values, n_values)
+    }
+}
+
+/// fmi3SetFloat64's full path: the boundary's checks, with their messages, and the accessors.
+///
+/// # Safety
+/// As `set_float64`.
+#[inline(never)]
+unsafe fn set_float64_checked<M: FmuModel>(
     c: Fmi3Instance,
     vr: *const Fmi3ValueReference,
     nvr: usize,
