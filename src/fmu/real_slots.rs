@@ -26,19 +26,12 @@ struct RealSlot<M> {
     /// `settable` for a plain field, 0 for a value behind accessors: what
     /// `set_fields_if_accepted` takes.
     settable_field: u8,
-    /// How the value is read and written.
-    place: Place<M>,
-}
-
-/// Where a slot's value is: a plain field copied in and out (as a C FMU's struct member), or
-/// behind the declaration's accessors.
-enum Place<M> {
-    /// A plain f64 field of the model.
-    Field(F64Field<M>),
-    /// The Real's getter and setter (None for a variable that cannot be set).
-    Accessors(fn(&M) -> f64, Option<fn(&mut M, f64)>),
-    /// No Real.
-    None,
+    /// The plain field the value is, if it is one: the setters' per-step path copies it in.
+    field: Option<F64Field<M>>,
+    /// The Real's getter; None for a variable of another type.
+    get: Option<fn(&M) -> f64>,
+    /// The Real's setter.
+    set: Option<fn(&mut M, f64)>,
 }
 
 /// The entries of one model, indexed by value reference.
@@ -60,23 +53,20 @@ impl<M: FmuModel> Default for RealSlots<M> {
 }
 
 fn slot<M>(v: &Variable<M>) -> RealSlot<M> {
-    let place = match (&v.access, v.field) {
-        (Access::Real { .. }, Some(field)) => Place::Field(field),
-        (Access::Real { get, set }, None) => Place::Accessors(*get, *set),
-        _ => Place::None,
+    let (get, set, field) = match &v.access {
+        Access::Real { get, set } => (Some(*get), *set, v.field),
+        _ => (None, None, None),
     };
-    let settable = if matches!(place, Place::None) {
-        0
-    } else {
-        PHASES.iter().filter(|p| v.settable_in(**p)).fold(0, |mask, p| mask | p.bit())
-    };
-    let settable_field = if matches!(place, Place::Field(_)) { settable } else { 0 };
+    let settable =
+        if get.is_some() { PHASES.iter().filter(|p| v.settable_in(**p)).fold(0, |mask, p| mask | p.bit()) } else { 0 };
     RealSlot {
         lo: v.min.unwrap_or(f64::MIN).max(f64::MIN),
         hi: v.max.unwrap_or(f64::MAX).min(f64::MAX),
         settable,
-        settable_field,
-        place,
+        settable_field: if field.is_some() { settable } else { 0 },
+        field,
+        get,
+        set,
     }
 }
 
@@ -103,7 +93,7 @@ impl<M> RealSlots<M> {
         });
         if accepted {
             for (&r, &x) in vrs.iter().zip(values) {
-                if let Some(Place::Field(field)) = self.slots.get(r as usize).map(|s| &s.place) {
+                if let Some(field) = self.slots.get(r as usize).and_then(|s| s.field) {
                     field.write(model, x);
                 }
             }
@@ -115,10 +105,8 @@ impl<M> RealSlots<M> {
     #[inline]
     pub fn set_all(&self, model: &mut M, vrs: &[u32], values: &[f64]) {
         for (&r, &x) in vrs.iter().zip(values) {
-            match self.slots.get(r as usize).map(|s| &s.place) {
-                Some(Place::Field(field)) => field.write(model, x),
-                Some(Place::Accessors(_, Some(set))) => set(model, x),
-                _ => {}
+            if let Some(set) = self.slots.get(r as usize).and_then(|s| s.set) {
+                set(model, x);
             }
         }
     }
@@ -139,10 +127,9 @@ impl<M> RealSlots<M> {
     #[inline]
     pub fn get_all(&self, model: &M, vrs: &[u32], out: &mut [f64]) -> bool {
         for (slot, &r) in out.iter_mut().zip(vrs) {
-            *slot = match self.slots.get(r as usize).map(|s| &s.place) {
-                Some(Place::Field(field)) => field.read(model),
-                Some(Place::Accessors(get, _)) => get(model),
-                _ => return false,
+            match self.slots.get(r as usize).and_then(|s| s.get) {
+                Some(get) => *slot = get(model),
+                None => return false,
             }
         }
         true

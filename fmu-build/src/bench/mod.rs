@@ -105,7 +105,11 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
         "Regenerate with `cargo run --release -p fmu-build -- bench` (after `-- build` and `tests/run.sh`,"
     );
     let _ = writeln!(md, "whose venv has pythonfmu and fmpy). Machine: {}.", machine());
-    let _ = writeln!(md, "Every figure is from this one run; per-step figures are medians of 5 repetitions.\n");
+    let _ = writeln!(
+        md,
+        "Every figure is from this one run; per-step figures are medians of 5 repetitions (the C host's, of {} rounds).\n",
+        c_host::ROUNDS
+    );
 
     // Each FMU unzipped and read once, for every measurement below.
     let archives = crate::run::Archives::open(opts)?;
@@ -148,7 +152,10 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
          model's step called in Rust on the same inputs. Floor: `fmu-build/bench/floor_fmu.c`, an FMU in C with the\n\
          same number of inputs and loop outputs that does only what every honest boundary does (handle and state\n\
          check, value-reference bounds, finite check on set, copies in and out), compiled here with `cc -O2` and\n\
-         called by the same host in the same way. Target: loop <= floor + 1.2 x direct.\n"
+         called by the same host in the same way. Target: loop <= floor + 1.2 x direct. The four are timed in\n\
+         {} interleaved rounds of {steps} steps (floor, direct, loop outputs, every output, then again), so that a\n\
+         slow moment of the machine falls on all of them alike; each figure is the median of its rounds.\n",
+        c_host::ROUNDS
     );
     let _ = writeln!(
         md,
