@@ -182,6 +182,12 @@ pub fn bench(opts: &RunOptions, bo: &BenchOptions, out: &Path) -> Result<(), Str
     }
     let _ = writeln!(
         md,
+        "\nThe breakdown of a step's time (callgrind's instructions per call beside the floor's, the stalls found with\n\
+         perf, what each change bought): \"Where a step's time goes\" on the book's benchmarks page\n\
+         (`docs/book/src/benchmarks.md`)."
+    );
+    let _ = writeln!(
+        md,
         "\nNo allocation per step: `tests/allocation.rs` counts heap allocations (a counting global allocator)\n\
          over 1,000 set/step/get cycles of each model through the FMI layer and asserts none (it runs in\n\
          `tests/run.sh`)."

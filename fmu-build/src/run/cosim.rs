@@ -28,7 +28,8 @@ pub enum Master {
 }
 
 impl Master {
-    /// The master's name as the command line spells it.
+    /// The master's name as the command line spells it (clap's derived value name: a test
+    /// holds the two equal).
     pub fn name(self) -> &'static str {
         match self {
             Master::GaussSeidel => "gauss-seidel",
@@ -39,19 +40,21 @@ impl Master {
 
     /// What this ordering adds to the loop, in a sentence for the run's report; None for
     /// Gauss-Seidel, the reproduction's zero-delay loop.
-    pub fn what_it_adds(self) -> Option<&'static str> {
+    pub fn what_it_adds(self) -> Option<String> {
+        let name = self.name();
         match self {
             Master::GaussSeidel => None,
-            Master::Jacobi => Some(
-                "The master, jacobi, steps every FMU from the values of t, which puts one sample of delay between \
+            Master::Jacobi => Some(format!(
+                "The master, {name}, steps every FMU from the values of t, which puts one sample of delay between \
                  theta and u (the initial values resolved in initialisation mode, as libcosim and OMSimulator \
-                 do).",
-            ),
-            Master::JacobiZeroStart => Some(
-                "The master, jacobi-zero-start, steps every FMU from the values of t, which puts one sample of delay \
+                 do)."
+            )),
+            Master::JacobiZeroStart => Some(format!(
+                "The master, {name}, steps every FMU from the values of t, which puts one sample of delay \
                  between theta and u, and starts every connection at 0, as fmpy's simulate_ssp does: the controller \
-                 first sees the reference after the first step, two samples behind `--master jacobi`.",
-            ),
+                 first sees the reference after the first step, two samples behind `--master {}`.",
+                Master::Jacobi.name()
+            )),
         }
     }
 }
@@ -378,6 +381,25 @@ impl<'a> Loop<'a> {
     pub fn terminate(&self) {
         for inst in [self.plant.inst, self.controller.inst, self.signals.inst] {
             inst.terminate();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Master;
+    use clap::ValueEnum;
+
+    #[test]
+    fn each_master_is_named_as_the_command_line_spells_it() {
+        for m in Master::value_variants() {
+            let clap_name = m.to_possible_value().map(|v| v.get_name().to_string());
+            assert_eq!(clap_name.as_deref(), Some(m.name()), "{m:?}");
+            let adds = m.what_it_adds();
+            assert_eq!(adds.is_none(), *m == Master::GaussSeidel, "{m:?}");
+            if let Some(what) = adds {
+                assert!(what.contains(&format!("The master, {},", m.name())), "{what}");
+            }
         }
     }
 }
