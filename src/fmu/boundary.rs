@@ -151,7 +151,7 @@ pub unsafe fn admitted<'a, I: Guarded>(c: *mut c_void, call: I::Call) -> Option<
 /// `c` must be null or a handle this binary's instantiate returned for an `I` and not yet freed
 /// (anything else is refused by the registry without being read).
 // Inlined into each C function, so that its `call` is a constant there and the interface and
-// state masks fold to one test (BENCHMARKS.md: where a step's time goes).
+// state masks fold to one test (docs/book/src/benchmarks.md: where a step's time goes).
 #[inline(always)]
 pub unsafe fn with_instance<I: Guarded>(
     c: *mut c_void,
@@ -171,7 +171,7 @@ pub unsafe fn with_instance<I: Guarded>(
     // The argument error is logged inside the closure, so that what crosses catch_unwind is
     // the status alone: a `Result<Status, String>` came back through memory, its 4-byte
     // status stored and reloaded as 8 bytes, a store-forwarding stall of about 5 ns a call
-    // on this machine (BENCHMARKS.md: where a step's time goes).
+    // on this machine (docs/book/src/benchmarks.md: where a step's time goes).
     let guarded = catch_unwind(AssertUnwindSafe(|| match body(&mut *inst) {
         Ok(status) => status,
         Err(reason) => {

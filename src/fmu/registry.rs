@@ -46,7 +46,7 @@ static TABLE: [AtomicUsize; SLOTS] = [FREE_SLOT; SLOTS];
 static WRITERS: Mutex<usize> = Mutex::new(0);
 /// The key of the instance registered last while it is live (else EMPTY): checked before the
 /// table, so that a binary with one instance, as in every loop of ours, finds it with one
-/// load instead of a probe (about 2 ns a set/step/get cycle, BENCHMARKS.md). Only writers
+/// load instead of a probe (about 1 ns a set/step/get cycle, docs/book/src/benchmarks.md). Only writers
 /// store it, under the mutex, and `unregister` clears it before the handle leaves the table,
 /// so a reader that finds its key here finds a handle that is live.
 static LAST_INSTANCE: AtomicUsize = AtomicUsize::new(EMPTY);

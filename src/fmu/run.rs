@@ -9,6 +9,7 @@ use super::experiment;
 use super::model::{EventUpdate, FmuModel, ModelEnv, ModelError, ModelLog, Severity};
 use super::real_slots::RealSlots;
 use super::state_bytes::Snapshot;
+use super::variables::Phase;
 
 /// The model of one instance with its times.
 pub struct Run<M: FmuModel> {
@@ -49,6 +50,24 @@ impl<M: FmuModel> Run<M> {
             log: ModelLog::default(),
             reals: RealSlots::new(),
         }
+    }
+
+    /// The setters' per-step path of both standards: copies the C arrays' values in if every
+    /// one is a plain field settable in `phase` and in range (true), else changes nothing
+    /// (false: null arrays, no values, or anything `RealSlots::set_fields_if_accepted` does not
+    /// take), and the caller takes the full path. It calls no model code, so nothing in it
+    /// can panic (it runs outside `catch_unwind`, after `boundary::admitted`).
+    ///
+    /// # Safety
+    /// Non-null `vr` and `values` point to `nvr` elements each.
+    #[inline(always)]
+    pub unsafe fn set_fields_from_c(&mut self, vr: *const u32, nvr: usize, values: *const f64, phase: Phase) -> bool {
+        if nvr == 0 || vr.is_null() || values.is_null() {
+            return false;
+        }
+        // SAFETY: non-null, with nvr elements each (this function's contract).
+        let (vrs, vals) = unsafe { (std::slice::from_raw_parts(vr, nvr), std::slice::from_raw_parts(values, nvr)) };
+        self.reals.set_fields_if_accepted(&mut self.model, vrs, vals, phase)
     }
 
     /// Back to every start value (fmi2Reset, fmi3Reset).

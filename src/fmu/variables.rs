@@ -96,10 +96,11 @@ pub enum Access<M> {
 }
 
 /// Where a Real variable is kept when it is a plain `f64` field of the model: the field's
-/// byte offset in `M`. With it, the per-step gets and sets (`fmu::real_slots`) copy the value
-/// in or out as a C FMU does, instead of calling the accessors through function pointers
-/// (an indirect call per value, whose target changes from one value to the next: about 3 ns
-/// a value on this machine, BENCHMARKS.md). Only `real_var!` makes one, from `offset_of!`.
+/// byte offset in `M`. With it, the setters' per-step path (`fmu::real_slots`) copies the
+/// value in as a C FMU does, instead of calling the setter through a function pointer (an
+/// indirect call per value, whose target changes from one value to the next: 2 ns a cycle
+/// for the plant's three inputs, 4 ns for the controller's five, docs/book/src/benchmarks.md).
+/// Only `real_var!` makes one, from `offset_of!`.
 pub struct F64Field<M> {
     offset: usize,
     model: std::marker::PhantomData<fn(&M)>,
@@ -386,7 +387,7 @@ impl Phase {
 /// A Real variable read from and written to a field path of the model struct:
 /// `real_var!(Plant, "u", inputs.u)`, `real_var!(C, "q_th", params.weights.q[0])`. A path of
 /// fields alone (no index) also records where the field is ([`F64Field`]), so that the
-/// per-step path reads and writes it without calling the accessors.
+/// setters' per-step path writes it without calling the setter.
 #[macro_export]
 macro_rules! real_var {
     ($t:ty, $name:expr, $($field:ident).+) => {

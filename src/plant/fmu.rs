@@ -130,7 +130,7 @@ impl FmuModel for AeroPendulum {
     }
 
     // Inlined into the FMU's fmi2DoStep: its result then stays in registers (returned through
-    // memory, it cost about 4 ns a step, BENCHMARKS.md).
+    // memory, it cost about 4 ns a step, docs/book/src/benchmarks.md).
     #[inline]
     fn do_step(&mut self, _t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
         self.step(h).map_err(ModelError::error)

@@ -80,7 +80,7 @@ impl FmuModel for ScenarioSignals {
     }
 
     // Inlined into the FMU's fmi2DoStep: its result then stays in registers (returned through
-    // memory, it cost the plant about 4 ns a step, BENCHMARKS.md).
+    // memory, it cost the plant about 4 ns a step, docs/book/src/benchmarks.md).
     #[inline]
     fn do_step(&mut self, t: f64, h: f64, _log: &mut ModelLog) -> Result<(), ModelError> {
         self.step(t, h);

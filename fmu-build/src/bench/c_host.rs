@@ -193,13 +193,20 @@ fn measure(
             f.run(n, &fout);
         }
     };
-    let ns = super::interleaved(n, ROUNDS, &mut [&mut floor_run, direct, &mut loop_run, &mut every_run]);
-    let ns = [ns[2], ns[3], ns[1], ns[0]];
+    let [floor_ns, direct_ns, loop_ns, every_ns] =
+        super::interleaved(n, ROUNDS, [&mut floor_run, direct, &mut loop_run, &mut every_run]);
     if cycler.borrow().failed || floor.as_ref().is_some_and(|f| f.failed) {
         return Err(format!("{id}: a call in the benchmark loop failed"));
     }
-    let floor = floor_host.map(|_| ns[3]);
-    Ok(HostCost { name: id, loop_outputs: ns[0], every_output: ns[1], direct: ns[2], floor, shape: (nin, nout) })
+    let floor = floor_host.map(|_| floor_ns);
+    Ok(HostCost {
+        name: id,
+        loop_outputs: loop_ns,
+        every_output: every_ns,
+        direct: direct_ns,
+        floor,
+        shape: (nin, nout),
+    })
 }
 
 /// Rounds of the interleaved timings (each of `n` steps), whose medians the table gives.

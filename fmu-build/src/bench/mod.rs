@@ -34,8 +34,8 @@ fn ns_per(n: u64, reps: usize, mut f: impl FnMut()) -> f64 {
 /// Medians of `rounds` interleaved timings, in ns per iteration: each round times every
 /// `timers[i](n)` once, one after the other, so that a slow moment of the machine falls on
 /// all of them alike and their ratios keep (the C host's target compares three of them).
-fn interleaved(n: u64, rounds: usize, timers: &mut [&mut dyn FnMut(u64)]) -> Vec<f64> {
-    let mut times = vec![Vec::with_capacity(rounds); timers.len()];
+fn interleaved<const K: usize>(n: u64, rounds: usize, mut timers: [&mut dyn FnMut(u64); K]) -> [f64; K] {
+    let mut times: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(rounds));
     for _ in 0..rounds {
         for (timer, t) in timers.iter_mut().zip(&mut times) {
             let s = Instant::now();
@@ -43,13 +43,10 @@ fn interleaved(n: u64, rounds: usize, timers: &mut [&mut dyn FnMut(u64)]) -> Vec
             t.push(s.elapsed().as_nanos() as f64 / n as f64);
         }
     }
-    times
-        .into_iter()
-        .map(|mut t| {
-            t.sort_by(f64::total_cmp);
-            t[t.len() / 2]
-        })
-        .collect()
+    times.map(|mut t| {
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    })
 }
 
 fn machine() -> String {

@@ -1,7 +1,5 @@
 //! fmi2GetXxx and fmi2SetXxx (FMI 2.0 section 2.1.7).
 
-use std::slice;
-
 use super::*;
 use crate::fmi2::lifecycle::Call;
 use crate::fmu::access::check_real_set;
@@ -183,12 +181,8 @@ pub unsafe fn set_real<M: FmuModel>(
     // elements (this function's contract).
     unsafe {
         if let Some(inst) = crate::fmu::boundary::admitted::<Instance<M>>(c.cast(), Call::SetReal) {
-            if nvr > 0 && !vr.is_null() && !value.is_null() {
-                let (vrs, vals) = (slice::from_raw_parts(vr, nvr), slice::from_raw_parts(value, nvr));
-                let phase = inst.state.phase();
-                if inst.run.reals.set_fields_if_accepted(&mut inst.run.model, vrs, vals, phase) {
-                    return Fmi2Status::Ok;
-                }
+            if inst.run.set_fields_from_c(vr, nvr, value, inst.state.phase()) {
+                return Fmi2Status::Ok;
             }
         }
         set_real_checked::<M>(c, vr, nvr, value)

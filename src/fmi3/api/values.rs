@@ -2,8 +2,6 @@
 //! ones Int32, Enumerations go through Int64 (section 2.4.7.6), plus Boolean and String.
 //! Every variable is a scalar, so nValues must equal nValueReferences.
 
-use std::slice;
-
 use super::*;
 use crate::fmi3::model_description::{event_indicator_vr, time_vr};
 use crate::fmu::access::check_real_set;
@@ -273,12 +271,9 @@ pub unsafe fn set_float64<M: FmuModel>(
     // counts (this function's contract).
     unsafe {
         if let Some(inst) = crate::fmu::boundary::admitted::<Instance<M>>(c.cast(), Call::SetFloat64) {
-            if nvr > 0 && n_values == nvr && !vr.is_null() && !values.is_null() {
-                let (vrs, vals) = (slice::from_raw_parts(vr, nvr), slice::from_raw_parts(values, nvr));
-                let phase = inst.state.phase();
-                if inst.run.reals.set_fields_if_accepted(&mut inst.run.model, vrs, vals, phase) {
-                    return Fmi3Status::Ok;
-                }
+            // Every variable is a scalar: one value per reference, else the full path explains.
+            if n_values == nvr && inst.run.set_fields_from_c(vr, nvr, values, inst.state.phase()) {
+                return Fmi3Status::Ok;
             }
         }
         set_float64_checked::<M>(c, vr, nvr, values, n_values)
