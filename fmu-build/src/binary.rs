@@ -21,6 +21,7 @@ impl Binary {
     /// dlopens `so` (`inside`: its path in the archive, for the message; `who`: the model
     /// identifier that prefixes every error).
     pub fn load(so: &Path, inside: &str, who: &str) -> Result<Binary, String> {
+        check_elf(so).map_err(|why| format!("{who}: its binary {inside} cannot be loaded: {why}"))?;
         // SAFETY: loading the FMU's binary runs its initialisers; it is the FMU the user asked
         // to run, as any master's dlopen does.
         let lib = unsafe { Library::new(so) }.map_err(|e| {
@@ -37,6 +38,51 @@ impl Binary {
         // holds to the standard's header; the FMU exports the function under that name.
         unsafe { self.lib.get::<F>(symbol.bytes()) }.map(|s| *s).map_err(|e| format!("{}: {e}", self.who))
     }
+}
+
+/// Checks that `so` is a whole ELF shared object before dlopen maps it: a file cut short (a
+/// truncated download, a damaged archive whose CRC was recomputed) is mapped past its end by
+/// the loader, and the first touch of the missing pages kills the process with SIGBUS, with
+/// no message. Every program header's and section's bytes must lie inside the file.
+pub fn check_elf(so: &Path) -> Result<(), String> {
+    use object::elf::{FileHeader64, SHT_NOBITS};
+    use object::read::elf::{FileHeader, ProgramHeader, SectionHeader};
+    use object::Endianness;
+    let data = std::fs::read(so).map_err(|e| format!("{}: {e}", so.display()))?;
+    let len = data.len() as u64;
+    let header = FileHeader64::<Endianness>::parse(&*data)
+        .map_err(|e| format!("not a 64-bit ELF shared library ({e}; {len} bytes)"))?;
+    let endian = header.endian().map_err(|e| format!("not a readable ELF file ({e})"))?;
+    if header.e_type(endian) != object::elf::ET_DYN {
+        return Err(format!("not an ELF shared library (e_type {})", header.e_type(endian)));
+    }
+    let segments = header.program_headers(endian, &*data).map_err(|e| {
+        format!("its ELF program headers lie outside the file's {len} bytes ({e}): the file is truncated")
+    })?;
+    for (i, ph) in segments.iter().enumerate() {
+        let end = ph.p_offset(endian).checked_add(ph.p_filesz(endian));
+        if end.is_none_or(|end| end > len) {
+            return Err(format!(
+                "its segment {i} (bytes {} to {}) lies beyond the end of the file ({len} bytes): the file is \
+                 truncated or damaged; rebuild the FMU (fmu-build build)",
+                ph.p_offset(endian),
+                end.map_or("overflow".into(), |e| e.to_string())
+            ));
+        }
+    }
+    let sections = header.sections(endian, &*data).map_err(|e| {
+        format!("its ELF section headers lie outside the file's {len} bytes ({e}): the file is truncated")
+    })?;
+    for (i, sh) in sections.iter().enumerate() {
+        let end = sh.sh_offset(endian).checked_add(sh.sh_size(endian));
+        if sh.sh_type(endian) != SHT_NOBITS && end.is_none_or(|end| end > len) {
+            return Err(format!(
+                "its section {i} ends beyond the end of the file ({len} bytes): the file is truncated or damaged; \
+                 rebuild the FMU (fmu-build build)"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// What a logger callback receives as a string: empty for NULL.

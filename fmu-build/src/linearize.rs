@@ -10,7 +10,7 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use fmi_rs::model_description::fmi2::{Causality, SimpleType, VariableType};
 use serde_json::json;
@@ -463,6 +463,6 @@ fn plant_design(
 }
 
 /// Where the JSON goes by default.
-pub fn default_out(root: &Path) -> PathBuf {
-    root.join("out").join("linearize.json")
+pub fn default_out() -> PathBuf {
+    PathBuf::from("out").join("linearize.json")
 }

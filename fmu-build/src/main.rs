@@ -3,6 +3,7 @@
 mod bench;
 mod binary;
 mod catalogue;
+mod claims;
 mod closed_loop;
 mod icon;
 mod linearize;
@@ -96,7 +97,7 @@ enum Cmd {
         steps: u64,
     },
     /// Run the article's experiments through the packaged FMUs: tables, CSVs, plots, report.
-    Run(RunArgs),
+    Run(run::command::RunArgs),
     /// Section 4's offline tuning of LQ-RVI, in simulation through the FMUs (parallel trials).
     Tune(TuneArgs),
     /// Table 3: Ka, alpha_max and delta_max at +-10 %, experiment A, beside the article.
@@ -124,9 +125,9 @@ enum Cmd {
         /// The small variant (the test suite's): a few trials per search, A and D, two friction levels.
         #[arg(long)]
         quick: bool,
-        /// Folder of the packaged FMUs.
-        #[arg(long, default_value = "dist")]
-        dist: PathBuf,
+        /// Folder of the packaged FMUs [default: dist/ of the workspace this tool was built from].
+        #[arg(long)]
+        dist: Option<PathBuf>,
         /// Output folder.
         #[arg(long, default_value = "out/study")]
         out: PathBuf,
@@ -157,80 +158,6 @@ enum Cmd {
     },
 }
 
-/// Options of `run`.
-#[derive(clap::Args)]
-struct RunArgs {
-    /// Scenario: A..F or all.
-    #[arg(long, default_value = "all")]
-    scenario: String,
-    /// Controller.
-    #[arg(long, value_enum, default_value = "both")]
-    controller: ControllerChoice,
-    /// Plant strength and gains.
-    #[arg(long, value_enum, default_value = "calibrated")]
-    preset: run::presets::Preset,
-    /// Reading of Eq. 37 (the controller's rvi_form items).
-    #[arg(long, default_value = "recursive", value_parser = item_parser(run::presets::RviForm::names()))]
-    rvi_form: String,
-    /// Master algorithm [default: gauss-seidel; the rig-like plant model runs jacobi].
-    #[arg(long, value_enum)]
-    master: Option<run::cosim::Master>,
-    /// The plant: the AeroPendulum model, or the rig through RigAdapter.
-    #[arg(long, value_enum, default_value = "model")]
-    plant: PlantChoice,
-    /// The model's options: linear (Eq. 10), or rig-like (SPEC.md section 3: sin gravity,
-    /// friction and stiction, dead zone, 2400-count encoder with a dirty derivative, and one
-    /// sample of delay, so the Jacobi master).
-    #[arg(long, value_enum, default_value = "linear")]
-    plant_model: run::presets::PlantModel,
-    /// The rig's serial device (with --plant rig), e.g. the path rig-emulator prints; without
-    /// it RigAdapter chooses (RIG_ADAPTER_PORT, else the only Arduino Uno on USB, else
-    /// /dev/ttyACM0) and the run says which port it used.
-    #[arg(long)]
-    port: Option<String>,
-    /// Pace the model to the wall clock, simulated seconds per second (e.g. 1: as the rig
-    /// runs, to try the live view without hardware). The rig paces itself.
-    #[arg(long, value_parser = parse_factor)]
-    realtime: Option<f64>,
-    /// What to show while it runs: auto is the live view for runs paced in real time on a
-    /// terminal, one status line a second on stderr off a terminal, else a progress bar.
-    #[arg(long, value_enum, default_value = "auto")]
-    view: run::view::ViewChoice,
-    /// Longest wait for the arm to come to rest between two rig runs, s.
-    #[arg(long, default_value_t = 60.0, value_parser = parse_duration)]
-    rest_timeout: f64,
-    /// Extra plant start values, NAME=VALUE, repeatable (e.g. arm_delay=0.05 for the emulator).
-    #[arg(long = "plant-set", value_parser = parse_assignment)]
-    plant_set: Vec<(String, String)>,
-    /// A tuned LQ-RVI: the best.json `fmu-build tune` writes (its Q, R, Ka, alpha_max,
-    /// delta_max, with the Riccati design), for the LQ-RVI runs, the LQI keeping the preset;
-    /// or a tuned pair `fmu-build study` writes (pairs/PLANT-READING.json), both tuned.
-    #[arg(long)]
-    controller_params: Option<PathBuf>,
-    /// Extra start values of both controllers, NAME=VALUE, repeatable (e.g. the design model
-    /// `fmu-build linearize` prints, with gain_source=riccati).
-    #[arg(long = "controller-set", value_parser = parse_assignment)]
-    controller_set: Vec<(String, String)>,
-    /// Extra start values of the signal source, NAME=VALUE, repeatable (e.g. prefilter_tau=0.5
-    /// for a smooth reference, with --controller-set reference_derivative=inputs so that the
-    /// controller uses its derivatives).
-    #[arg(long = "signals-set", value_parser = parse_assignment)]
-    signals_set: Vec<(String, String)>,
-    /// Output folder.
-    #[arg(long, default_value = "out")]
-    out: PathBuf,
-    /// Folder of the packaged FMUs.
-    #[arg(long, default_value = "dist")]
-    dist: PathBuf,
-    /// Length of each experiment, s (at least one 2 ms step).
-    #[arg(long, default_value_t = run::DURATION, value_parser = parse_duration, allow_negative_numbers = true)]
-    duration: f64,
-    /// Which FMUs: FMI 2.0 (dist/) or FMI 3.0 (dist/fmi3/); the same models, the same
-    /// master and ordering.
-    #[arg(long, value_enum, default_value = "2")]
-    fmi: master::Fmi,
-}
-
 /// What the tuning and sensitivity runs simulate.
 #[derive(clap::Args)]
 struct ModelArgs {
@@ -243,9 +170,9 @@ struct ModelArgs {
     /// The plant model's options (see `run --help`).
     #[arg(long, value_enum, default_value = "linear")]
     plant_model: run::presets::PlantModel,
-    /// Folder of the packaged FMUs.
-    #[arg(long, default_value = "dist")]
-    dist: PathBuf,
+    /// Folder of the packaged FMUs [default: dist/ of the workspace this tool was built from].
+    #[arg(long)]
+    dist: Option<PathBuf>,
     /// Extra LQ-RVI start values, NAME=VALUE, repeatable; an enumeration takes its item name
     /// (e.g. reference_derivative=dirty and tau_r=0.1: with the default backward differences
     /// a step never brakes, so Ka and delta_max have no effect in experiment A).
@@ -264,16 +191,17 @@ struct TuneArgs {
     model: ModelArgs,
     /// Most trials (co-simulations) in all; the article used 25 on the rig, a simulated trial
     /// costs about 10 ms.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, value_parser = parse_count)]
     k_max: usize,
-    /// Stop when J_e reaches this [default: 0.01 J_e of the start point, the article's rule].
-    #[arg(long)]
+    /// Stop when J_e reaches this, a positive finite cost [default: 0.01 J_e of the start
+    /// point, the article's rule].
+    #[arg(long, value_parser = parse_threshold)]
     threshold: Option<f64>,
     /// Size of the coarse global sample (Halton points) before Nelder-Mead.
     #[arg(long, default_value_t = 64)]
     coarse: usize,
-    /// Nelder-Mead searches side by side [default: one per core].
-    #[arg(long)]
+    /// Nelder-Mead searches side by side, at least 1 [default: one per core].
+    #[arg(long, value_parser = parse_count)]
     starts: Option<usize>,
     /// Skip the A-F comparison of the tuned LQ-RVI against LQI.
     #[arg(long)]
@@ -306,9 +234,22 @@ struct SensitivityArgs {
     out: PathBuf,
 }
 
-/// Run options for experiment A with LQ-RVI on the model (tuning and sensitivity).
-fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOptions, String> {
-    let dist = if m.dist.is_absolute() { m.dist.clone() } else { root.join(&m.dist) };
+/// Run options for experiment A with LQ-RVI on the model (tuning and sensitivity); `owned`:
+/// the controller's variables the command sets itself, refused in --controller-set.
+fn model_options(
+    root: &std::path::Path,
+    m: &ModelArgs,
+    owned: &[run::settings::Owned],
+) -> Result<run::RunOptions, String> {
+    use run::overrides::{users, Target};
+    let dist = m.dist.clone().unwrap_or_else(|| root.join("dist"));
+    let controller =
+        run::settings::check::<vtol_fmi::controller::LqRviController>("--controller-set", &m.controller_set, owned)?;
+    let signals = run::settings::check::<vtol_fmi::scenario::ScenarioSignals>(
+        "--signals-set",
+        &m.signals_set,
+        run::settings::SIGNALS_OWNED,
+    )?;
     Ok(run::RunOptions {
         scenarios: vec![vtol_fmi::scenario::ScenarioId::A],
         controllers: vec![run::presets::Controller::LqRvi],
@@ -319,37 +260,17 @@ fn model_options(root: &std::path::Path, m: &ModelArgs) -> Result<run::RunOption
         plant_model: m.plant_model,
         plant_extra: vec![],
         plant_strings: vec![],
-        lqrvi_extra: start_values::<vtol_fmi::controller::LqRviController>(&m.controller_set)?,
+        lqrvi_extra: run::settings::values(&controller),
         lqi_extra: vec![],
-        signals_extra: start_values::<vtol_fmi::scenario::ScenarioSignals>(&m.signals_set)?,
+        signals_extra: run::settings::values(&signals),
         dist,
         fmi: master::Fmi::V2,
         duration: run::DURATION,
-        overrides: overrides(&[], &m.controller_set, &m.signals_set),
+        overrides: [users(Target::Controller, &controller), users(Target::Signals, &signals)].concat(),
+        ignored: vec![],
+        tuned: None,
         realtime: None,
     })
-}
-
-/// The user's start values as the record of a run lists them: `plant.NAME=VALUE`,
-/// `controller.NAME=VALUE`, `signals.NAME=VALUE`.
-fn overrides(plant: &[(String, String)], controller: &[(String, String)], signals: &[(String, String)]) -> Vec<String> {
-    let each = |prefix: &str, pairs: &[(String, String)]| {
-        pairs.iter().map(|(k, v)| format!("{prefix}.{k}={v}")).collect::<Vec<_>>()
-    };
-    [each("plant", plant), each("controller", controller), each("signals", signals)].concat()
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum ControllerChoice {
-    Lqi,
-    Lqrvi,
-    Both,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum PlantChoice {
-    Model,
-    Rig,
 }
 
 fn default_root() -> PathBuf {
@@ -357,7 +278,7 @@ fn default_root() -> PathBuf {
 }
 
 /// Accepts an enumeration's item names (from the model's declaration, listed in --help).
-fn item_parser(names: Vec<&'static str>) -> clap::builder::PossibleValuesParser {
+pub(crate) fn item_parser(names: Vec<&'static str>) -> clap::builder::PossibleValuesParser {
     clap::builder::PossibleValuesParser::new(names)
 }
 
@@ -397,9 +318,9 @@ fn run(cli: Cli) -> Result<(), String> {
             println!("packaged {}", ssp::pack_rig_loop(&layout.dist)?.display());
             Ok(())
         }
-        Cmd::Run(args) => run_command(&root, args),
+        Cmd::Run(args) => run::command::run_command(&root, args),
         Cmd::Tune(a) => {
-            let base = model_options(&root, &a.model)?;
+            let base = model_options(&root, &a.model, run::settings::TUNE_OWNED)?;
             let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
             let limits = tune::search::Limits {
                 k_max: a.k_max,
@@ -407,19 +328,19 @@ fn run(cli: Cli) -> Result<(), String> {
                 starts: a.starts.unwrap_or(cores),
                 threshold: a.threshold,
             };
-            let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
+            let out = a.out;
             if a.fair && a.no_compare {
                 return Err("--fair tunes an LQI for the A-F comparison, which --no-compare skips: drop one".into());
             }
             tune::tune(&base, limits, &out, !a.no_compare, a.fair)
         }
         Cmd::Linearize { fmu, at, free, out } => {
-            let out = out.map_or_else(|| linearize::default_out(&root), |o| rel_to(&root, o));
+            let out = out.unwrap_or_else(linearize::default_out);
             linearize::linearize(&linearize::LinearizeOptions { fmu, at, free, out })
         }
         Cmd::Study { quick, dist, out, plan, job, results, merge } => {
-            let abs = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
-            let (dist, out) = (abs(dist), abs(out));
+            let abs = |p: PathBuf| p;
+            let dist = dist.unwrap_or_else(|| root.join("dist"));
             let mode = match (plan, job, results, merge) {
                 (Some(dir), ..) => study::Mode::Plan(abs(dir)),
                 (None, Some(batch), Some(results), _) => study::Mode::Job { batch: abs(batch), results: abs(results) },
@@ -430,8 +351,8 @@ fn run(cli: Cli) -> Result<(), String> {
             study::study(&study::StudyOptions { quick, dist }, &mode, &out)
         }
         Cmd::Sensitivity(a) => {
-            let base = model_options(&root, &a.model)?;
-            let out = if a.out.is_absolute() { a.out } else { root.join(a.out) };
+            let base = model_options(&root, &a.model, run::settings::SENSITIVITY_OWNED)?;
+            let out = a.out;
             tune::sensitivity(&base, tune::nominal([a.ka, a.alpha_max, a.delta_max]), &out)
         }
         Cmd::BenchPythonChild { pythonfmu, ours, steps } => bench::python_child(&pythonfmu, &ours, steps),
@@ -454,9 +375,10 @@ fn run(cli: Cli) -> Result<(), String> {
                 fmi: master::Fmi::V2,
                 duration: run::DURATION,
                 overrides: vec![],
+                ignored: vec![],
+                tuned: None,
                 realtime: None,
             };
-            let out = if out.is_absolute() { out } else { root.join(out) };
             let python = (!no_python).then(|| bench::default_python(&root, python));
             let bo =
                 bench::BenchOptions { steps, rig_steps, live_view_steps, live_view_only, python, root: root.clone() };
@@ -491,19 +413,14 @@ fn run(cli: Cli) -> Result<(), String> {
     }
 }
 
-fn parse_assignment(s: &str) -> Result<(String, String), String> {
+pub(crate) fn parse_assignment(s: &str) -> Result<(String, String), String> {
     let (k, v) = s.split_once('=').ok_or_else(|| format!("'{s}' is not NAME=VALUE"))?;
     Ok((k.trim().to_string(), v.trim().to_string()))
 }
 
-/// NAME=VALUE pairs as start values of the model `M` (numbers, or enumeration item names).
-fn start_values<M: vtol_fmi::fmu::FmuModel>(pairs: &[(String, String)]) -> Result<Vec<(String, f64)>, String> {
-    pairs.iter().map(|(k, v)| vtol_fmi::fmu::enumeration::start_value::<M>(k, v).map(|x| (k.clone(), x))).collect()
-}
-
 /// A run's length: a positive, finite number of seconds, at least one step, at most
 /// `MAX_STEPS` steps (checked before anything is allocated or written).
-fn parse_duration(s: &str) -> Result<f64, String> {
+pub(crate) fn parse_duration(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(d) if d.is_finite() && d > 0.0 => {
             let steps = (d / run::STEP).round();
@@ -511,10 +428,11 @@ fn parse_duration(s: &str) -> Result<f64, String> {
                 Err(format!("{d} s is shorter than one {} ms step", run::STEP * 1e3))
             } else if steps > MAX_STEPS {
                 Err(format!(
-                    "{d} s is {steps:.0} steps, more than {MAX_STEPS:.0} ({:.0} days; each run's CSV would take about \
-                     {:.0} GB)",
+                    "{} s is {} steps, more than {MAX_STEPS:.0} ({:.0} days; each run's CSV would take about {} GB)",
+                    claims::g(d, 6),
+                    claims::g(steps, 6),
                     MAX_STEPS * run::STEP / 86400.0,
-                    steps * CSV_BYTES_PER_ROW / 1e9
+                    claims::g(steps * run::command::CSV_BYTES_PER_ROW / 1e9, 3)
                 ))
             } else {
                 Ok(d)
@@ -525,102 +443,26 @@ fn parse_duration(s: &str) -> Result<f64, String> {
     }
 }
 
-/// The longest run: a billion steps (23 days at 500 Hz).
-const MAX_STEPS: f64 = 1e9;
-/// About what a row of the run's CSV takes.
-const CSV_BYTES_PER_ROW: f64 = 380.0;
-
-/// A real-time factor: a positive, finite number of simulated seconds per second.
-fn parse_factor(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(f) if f.is_finite() && f > 0.0 => Ok(f),
-        Ok(f) => Err(format!("{f} is not a positive, finite factor")),
+/// A count of at least 1.
+fn parse_count(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        Ok(n) => Err(format!("{n}: at least 1")),
         Err(e) => Err(format!("'{s}': {e}")),
     }
 }
 
-fn run_command(root: &std::path::Path, args: RunArgs) -> Result<(), String> {
-    use run::presets::Controller;
-    use vtol_fmi::scenario::ScenarioId;
-    let scenarios: Vec<ScenarioId> = if args.scenario.eq_ignore_ascii_case("all") {
-        ScenarioId::ALL.to_vec()
-    } else {
-        args.scenario
-            .split(',')
-            .map(|s| ScenarioId::from_letter(s.trim()).ok_or_else(|| format!("unknown scenario '{s}' (A..F or all)")))
-            .collect::<Result<_, _>>()?
-    };
-    if let Some(twice) = scenarios.iter().enumerate().find(|(i, s)| scenarios[..*i].contains(s)).map(|(_, s)| s) {
-        return Err(format!("--scenario names {} twice: each scenario runs once", twice.letter()));
+/// A tuning's stop threshold: a positive, finite cost.
+fn parse_threshold(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+        Ok(t) => Err(format!("{t} is not a positive, finite cost")),
+        Err(e) => Err(format!("'{s}': {e}")),
     }
-    if args.port.is_some() && args.plant != PlantChoice::Rig {
-        return Err("--port is the rig's serial device: it needs --plant rig".into());
-    }
-    if args.plant_model == run::presets::PlantModel::RigLike && args.master == Some(run::cosim::Master::GaussSeidel) {
-        return Err("--plant-model rig-like has one sample of delay, which is the Jacobi master's: it cannot run \
-                    --master gauss-seidel (drop --master)"
-            .into());
-    }
-    if args.plant == PlantChoice::Rig && args.plant_model != run::presets::PlantModel::Linear {
-        return Err("--plant-model chooses the model's options: the rig (--plant rig) has its own physics".into());
-    }
-    for w in run::config::ignored_settings(&args.controller_set) {
-        run::console::err(&format!("fmu-build: warning: {w}"));
-    }
-    let controllers = match args.controller {
-        ControllerChoice::Lqi => vec![Controller::Lqi],
-        ControllerChoice::Lqrvi => vec![Controller::LqRvi],
-        ControllerChoice::Both => vec![Controller::Lqi, Controller::LqRvi],
-    };
-    let rel = |p: PathBuf| if p.is_absolute() { p } else { root.join(p) };
-    let tuned = match &args.controller_params {
-        Some(p) => tune::tuned_values(&rel(p.clone()), args.preset.kt())?,
-        None => tune::TunedValues::default(),
-    };
-    let dist = rel(args.dist);
-    let fmus = args.fmi.dir(&dist);
-    let (plant_fmu, plant_strings) = match args.plant {
-        PlantChoice::Model => (fmus.join("AeroPendulum.fmu"), vec![]),
-        PlantChoice::Rig => {
-            // Without --port the FMU's own choice (RIG_ADAPTER_PORT, the Uno on USB); its log says which.
-            (fmus.join("RigAdapter.fmu"), args.port.map(|p| ("port".to_string(), p)).into_iter().collect())
-        }
-    };
-    let opts = run::RunOptions {
-        scenarios,
-        controllers,
-        preset: args.preset,
-        rvi_form: item(&args.rvi_form)?,
-        master: args.master.unwrap_or(run::cosim::Master::GaussSeidel),
-        plant_fmu,
-        plant_model: args.plant_model,
-        plant_extra: match args.plant {
-            PlantChoice::Model => start_values::<vtol_fmi::plant::AeroPendulum>(&args.plant_set)?,
-            PlantChoice::Rig => start_values::<rig_adapter::model::RigAdapter>(&args.plant_set)?,
-        },
-        plant_strings,
-        lqrvi_extra: [
-            start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?,
-            tuned.lqrvi.clone(),
-        ]
-        .concat(),
-        lqi_extra: [start_values::<vtol_fmi::controller::LqRviController>(&args.controller_set)?, tuned.lqi.clone()]
-            .concat(),
-        signals_extra: start_values::<vtol_fmi::scenario::ScenarioSignals>(&args.signals_set)?,
-        dist,
-        fmi: args.fmi,
-        duration: args.duration,
-        overrides: [
-            overrides(&args.plant_set, &args.controller_set, &args.signals_set),
-            tuned.lqi.iter().map(|(k, v)| format!("lqi.{k}={v} (tuned)")).collect(),
-            tuned.lqrvi.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")).collect(),
-        ]
-        .concat(),
-        realtime: args.realtime,
-    };
-    let suite = run::suite::SuiteOptions { view: args.view, rest_timeout: args.rest_timeout };
-    run::suite::run_suite(&opts, &suite, &rel(args.out))
 }
+
+/// The longest run: a billion steps (23 days at 500 Hz).
+const MAX_STEPS: f64 = 1e9;
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
@@ -629,14 +471,5 @@ fn main() -> ExitCode {
             run::console::err(&format!("fmu-build: error: {e}"));
             ExitCode::FAILURE
         }
-    }
-}
-
-/// A path relative to the workspace root unless absolute.
-fn rel_to(root: &std::path::Path, p: PathBuf) -> PathBuf {
-    if p.is_absolute() {
-        p
-    } else {
-        root.join(p)
     }
 }

@@ -125,15 +125,15 @@ static VARS: &[Variable<LqRviController>] = &[
     real_var!(C, "thd_max", params.law.thd_max)
         .parameter()
         .unit("rad/s")
-        .min(0.0)
+        .greater_than(0.0)
         .describe("Reference-rate scale of alpha (not in the article)"),
     real_var!(C, "thdd_max", params.law.thdd_max)
         .parameter()
         .unit("rad/s2")
-        .min(0.0)
+        .greater_than(0.0)
         .describe("Reference-acceleration scale of delta (not in the article)"),
-    real_var!(C, "T", params.law.t).parameter().unit("s").min(0.0).describe("Sample period"),
-    real_var!(C, "u_max", params.law.u_max).parameter().unit("V").min(0.0).describe("Output saturation |u| <= u_max"),
+    real_var!(C, "T", params.law.t).parameter().unit("s").greater_than(0.0).describe("Sample period"),
+    real_var!(C, "u_max", params.law.u_max).parameter().unit("V").greater_than(0.0).describe("Output saturation |u| <= u_max"),
     enum_var!(C, "derivative_source", MeasuredDerivative, params.measured_derivative)
         .parameter()
         .describe("Where thetadot and thetaddot come from"),

@@ -72,8 +72,7 @@ fn not_settable<M>(v: &Variable<M>, vr: u32, state: &dyn std::fmt::Debug) -> Str
 /// A finite value inside the variable's [min, max].
 #[inline]
 pub fn check_range<M>(v: &Variable<M>, vr: u32, x: f64) -> Result<(), Refusal> {
-    let in_range = x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m);
-    if in_range {
+    if v.in_range(x) {
         Ok(())
     } else {
         Err(out_of_range(v, vr, x))
@@ -86,12 +85,7 @@ fn out_of_range<M>(v: &Variable<M>, vr: u32, x: f64) -> Refusal {
     if !x.is_finite() {
         return Refusal::Error(format!("value {x} for '{}' (vr {vr}) rejected: not finite", v.name));
     }
-    Refusal::Discard(format!(
-        "value {x} for '{}' (vr {vr}) is outside [{}, {}] and was not set",
-        v.name,
-        v.min.map_or("-inf".into(), |m| m.to_string()),
-        v.max.map_or("inf".into(), |m| m.to_string())
-    ))
+    Refusal::Discard(format!("value {x} for '{}' (vr {vr}) is outside {} and was not set", v.name, v.range_text()))
 }
 
 /// A Real value for `v`: the variable is a Real, settable in `phase` and the value finite and
@@ -109,8 +103,7 @@ pub fn check_real_set<M: FmuModel>(
 ) -> Result<(), Refusal> {
     // The test of every accepted value, inlined into the setters; the refusal (which rule, its
     // message, the emergency stop) is worked out apart.
-    let in_range = x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m);
-    if in_range && matches!(v.access, Access::Real { .. }) && v.settable_in(phase) {
+    if v.in_range(x) && matches!(v.access, Access::Real { .. }) && v.settable_in(phase) {
         return Ok(());
     }
     real_set_refusal(model, v, vr, x, phase, state, wanted)

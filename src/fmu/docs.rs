@@ -15,6 +15,8 @@ pub struct VariableRow {
     pub causality: &'static str,
     /// Unit (display unit in parentheses) or the type, with an enumeration's items.
     pub kind: String,
+    /// The declared range ("[0, inf)", "(0, inf)"), empty where none is declared.
+    pub range: String,
     /// Start value, for parameters and inputs.
     pub start: String,
     /// Meaning.
@@ -60,20 +62,30 @@ pub fn variable_rows<M: FmuModel>() -> Vec<VariableRow> {
             } else {
                 String::new()
             };
-            VariableRow { name: v.name, causality: v.causality.as_str(), kind, start, description: v.description }
+            let range = if v.min.is_some() || v.max.is_some() { v.range_text() } else { String::new() };
+            VariableRow {
+                name: v.name,
+                causality: v.causality.as_str(),
+                kind,
+                range,
+                start,
+                description: v.description,
+            }
         })
         .collect()
 }
 
 /// The reference table of `M`'s variables: name, causality, type or unit, start, meaning.
 pub fn variable_table<M: FmuModel>() -> String {
-    let mut out = String::from("| variable | causality | unit / type | start | meaning |\n|---|---|---|---|---|\n");
+    let mut out =
+        String::from("| variable | causality | unit / type | range | start | meaning |\n|---|---|---|---|---|---|\n");
     for r in variable_rows::<M>() {
         out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} |\n",
             r.name,
             r.causality,
             r.kind,
+            r.range,
             r.start,
             r.description.replace('|', "\\|")
         ));
@@ -118,14 +130,15 @@ pub fn html_page<M: FmuModel>() -> String {
     h.push_str(info.documentation);
     h.push_str(
         "\n<h2>Variables</h2>\n<table id=\"variables\">\n<tr><th>variable</th><th>causality</th>\
-                <th>unit / type</th><th>start</th><th>meaning</th></tr>\n",
+                <th>unit / type</th><th>range</th><th>start</th><th>meaning</th></tr>\n",
     );
     for r in variable_rows::<M>() {
         h.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(r.name),
             r.causality,
             inline(&r.kind),
+            escape(&r.range),
             inline(&r.start),
             inline(r.description)
         ));

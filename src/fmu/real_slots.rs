@@ -60,7 +60,7 @@ fn slot<M>(v: &Variable<M>) -> RealSlot<M> {
     let settable =
         if get.is_some() { PHASES.iter().filter(|p| v.settable_in(**p)).fold(0, |mask, p| mask | p.bit()) } else { 0 };
     RealSlot {
-        lo: v.min.unwrap_or(f64::MIN).max(f64::MIN),
+        lo: v.lowest().unwrap_or(f64::MIN).max(f64::MIN),
         hi: v.max.unwrap_or(f64::MAX).min(f64::MAX),
         settable,
         settable_field: if field.is_some() { settable } else { 0 },

@@ -155,8 +155,12 @@ pub struct Variable<M> {
     pub unit: Option<&'static str>,
     /// Display unit (Real only).
     pub display_unit: Option<&'static str>,
-    /// Lower bound, inclusive; set values below it are rejected.
+    /// Lower bound; set values below it are rejected (and `min` itself when `min_exclusive`).
     pub min: Option<f64>,
+    /// Whether the lower bound itself is refused (a value that must be > min, such as a mass
+    /// or a resistance that is divided by). FMI has no exclusive bound: the XML writes `min`,
+    /// the description and the reference say "> min".
+    pub min_exclusive: bool,
     /// Upper bound, inclusive.
     pub max: Option<f64>,
     /// For outputs: the inputs it depends on directly at a communication point after
@@ -189,6 +193,7 @@ impl<M> Variable<M> {
             unit: None,
             display_unit: None,
             min: None,
+            min_exclusive: false,
             max: None,
             depends_on: &[],
             initial_depends_on: None,
@@ -308,6 +313,39 @@ impl<M> Variable<M> {
         self
     }
 
+    /// Sets an exclusive lower bound: values must be > `v`.
+    pub const fn greater_than(mut self, v: f64) -> Self {
+        self.min = Some(v);
+        self.min_exclusive = true;
+        self
+    }
+
+    /// The smallest value accepted, if bounded below (the float after `min` when exclusive).
+    #[inline]
+    pub fn lowest(&self) -> Option<f64> {
+        match self.min {
+            Some(m) if self.min_exclusive => Some(next_up(m)),
+            m => m,
+        }
+    }
+
+    /// Whether `x` is finite and inside the declared range.
+    #[inline]
+    pub fn in_range(&self, x: f64) -> bool {
+        x.is_finite() && self.lowest().is_none_or(|m| x >= m) && self.max.is_none_or(|m| x <= m)
+    }
+
+    /// The declared range as text: "[0, inf)", "(0, inf)", "[-1, 1]".
+    pub fn range_text(&self) -> String {
+        let lo = match self.min {
+            Some(m) if self.min_exclusive => format!("({m}"),
+            Some(m) => format!("[{m}"),
+            None => "(-inf".into(),
+        };
+        let hi = self.max.map_or("inf)".into(), |m| format!("{m}]"));
+        format!("{lo}, {hi}")
+    }
+
     /// Sets an inclusive upper bound.
     pub const fn max(mut self, v: f64) -> Self {
         self.max = Some(v);
@@ -356,6 +394,19 @@ impl<M> Variable<M> {
             (Causality::Parameter, _) => matches!(phase, P::Instantiated | P::Initialization),
             _ => false,
         }
+    }
+}
+
+/// The least f64 greater than `x` (f64::next_up, which the MSRV lacks).
+fn next_up(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
+        x
+    } else if x == 0.0 {
+        f64::from_bits(1)
+    } else if x > 0.0 {
+        f64::from_bits(x.to_bits() + 1)
+    } else {
+        f64::from_bits(x.to_bits() - 1)
     }
 }
 

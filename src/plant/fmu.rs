@@ -56,13 +56,13 @@ static VARS: &[Variable<AeroPendulum>] = &[
     real_var!(P, "Kt", params.arm.kt)
         .parameter()
         .unit("N.m/A")
-        .min(0.0)
+        .greater_than(0.0)
         .describe("Motor torque constant (Table 1: 0.029; calibrated preset: 0.20706)"),
-    real_var!(P, "J", params.arm.j).parameter().unit("kg.m2").min(0.0).describe("Arm inertia"),
+    real_var!(P, "J", params.arm.j).parameter().unit("kg.m2").greater_than(0.0).describe("Arm inertia"),
     real_var!(P, "B", params.arm.b).parameter().unit("N.m.s/rad").min(0.0).describe("Viscous friction coefficient"),
     real_var!(P, "K", params.arm.k).parameter().unit("N.m/rad").min(0.0).describe("Restoring (gravity) stiffness"),
-    real_var!(P, "Rm", params.arm.rm).parameter().unit("Ohm").min(0.0).describe("Armature resistance"),
-    real_var!(P, "Lm", params.arm.lm).parameter().unit("H").min(0.0).describe("Armature inductance"),
+    real_var!(P, "Rm", params.arm.rm).parameter().unit("Ohm").greater_than(0.0).describe("Armature resistance"),
+    real_var!(P, "Lm", params.arm.lm).parameter().unit("H").greater_than(0.0).describe("Armature inductance"),
     real_var!(P, "theta_0", params.theta_0).parameter().unit_display("rad", "deg").describe("Initial arm angle"),
     real_var!(P, "omega_0", params.omega_0).parameter().unit_display("rad/s", "deg/s").describe("Initial arm rate"),
     real_var!(P, "I_0", params.i_0).parameter().unit("A").describe("Initial motor current"),
@@ -82,7 +82,7 @@ static VARS: &[Variable<AeroPendulum>] = &[
     real_var!(P, "rk4_max_substep", params.rk4_max_substep)
         .parameter()
         .unit("s")
-        .min(0.0)
+        .greater_than(0.0)
         .describe("Longest RK4 substep (T/10 by default)"),
     // Appended last so that every other value reference stays what it was.
     Variable::real("der(I)", |m: &P| m.derivatives()[2], None)

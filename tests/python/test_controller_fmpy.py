@@ -115,7 +115,7 @@ def test_riccati_gains_and_residual():
 
 @pytest.mark.parametrize("params,name", [
     ({"R": 0.0}, "R = 0"), ({"Kt": 0.0}, "Kt = 0"), ({"J": 0.0}, "J = 0"), ({"Lm": 0.0}, "Lm = 0"),
-    ({"q_eps": 0.0}, "q_eps = 0"), ({"T": 0.0}, "T = 0"),
+    ({"q_eps": 0.0}, "q_eps = 0"),
 ])
 def test_impossible_designs_fail_initialisation_naming_the_parameter(params, name):
     s = Slave("LqRviController", "bad")
@@ -137,6 +137,19 @@ def test_negative_design_values_are_refused_by_their_declared_minimum(name):
         s.fmu.setReal([s.vrs[name]], [-1.0])
     text = " | ".join(m[2] for m in s.messages)
     assert name in text and "-1" in text, text
+    s.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", ["T", "u_max", "thd_max", "thdd_max"])
+def test_zero_is_refused_at_the_set_where_the_range_is_declared_exclusive(name):
+    # Declared > 0 (min = 0, exclusive): 0 is refused by fmi2SetReal with the range "(0, inf)".
+    s = Slave("LqRviController", "bad")
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    with pytest.raises(FMICallException):
+        s.fmu.setReal([s.vrs[name]], [0.0])
+    text = " | ".join(m[2] for m in s.messages)
+    assert f"'{name}'" in text and "outside (0, inf)" in text, text
     s.fmu.freeInstance()
 
 

@@ -70,18 +70,16 @@ def test_simulate_fmu_runs_the_nonlinear_plant_with_logging():
 
 
 @pytest.mark.parametrize("name", ["Kt", "J", "Rm", "Lm"])
-def test_bad_parameters_fail_initialisation_with_the_name(name):
-    # 0 passes the declared min = 0 and is refused when initialisation ends (Kt, J, Rm, Lm > 0);
-    # a negative value is refused by the declared minimum at the set, in fmpy as in any master.
-    for value, said in [(0.0, f"{name} = 0"), (-1.0, f"{name}")]:
+def test_bad_parameters_are_refused_at_the_set_with_the_name_and_the_range(name):
+    # Kt, J, Rm and Lm are declared > 0 (min = 0, exclusive: the reference and the message say
+    # "(0, inf)"), so 0 is refused at fmi2SetReal like a negative value, in fmpy as in any master.
+    for value in [0.0, -1.0]:
         msgs = []
         with pytest.raises(Exception):
             simulate_fmu(fmu_path("AeroPendulum"), start_values={name: value}, stop_time=0.1,
                          debug_logging=True, logger=lambda *a: msgs.append(a))
         text = " ".join(str(m[4]) for m in msgs)
-        assert said in text, text
-        if value < 0:
-            assert "fmi2SetReal" in text, text
+        assert f"'{name}'" in text and "outside (0, inf)" in text and "fmi2SetReal" in text, text
 
 
 def test_set_output_or_nan_is_refused_and_loses_nothing():

@@ -1,19 +1,26 @@
 //! `fmu-build run`: the article's experiments A-F through the packaged FMUs.
 
 pub mod article;
+pub mod command;
 pub mod config;
 pub mod console;
 pub mod cosim;
 pub mod live;
+pub mod outdir;
 pub mod output;
+pub mod overrides;
 pub mod plot;
 pub mod presets;
+pub mod readback;
 pub mod record;
 pub mod report;
 pub mod rest;
+pub mod settings;
+pub mod signals;
 pub mod stop;
 pub mod suite;
 pub mod view;
+pub mod why;
 
 use std::path::PathBuf;
 
@@ -31,6 +38,8 @@ use record::{Recorder, RowSink};
 pub const STEP: f64 = 0.002;
 /// Length of every experiment, s.
 pub const DURATION: f64 = 60.0;
+/// Longest sleep of a paced run between two looks at the stop requests.
+const PACING_SLICE: Duration = Duration::from_millis(20);
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -68,9 +77,12 @@ pub struct RunOptions {
     pub fmi: Fmi,
     /// Length of each run, s.
     pub duration: f64,
-    /// The user's start values as given, `plant.NAME=VALUE` / `controller.NAME=VALUE` (for
-    /// the record of the run).
-    pub overrides: Vec<String>,
+    /// Every start value beyond the presets, with its origin (for the record of the run).
+    pub overrides: Vec<overrides::Override>,
+    /// The settings that do nothing in this run, with the reason (warned about before it runs).
+    pub ignored: Vec<String>,
+    /// Where the tuned parameters came from (`--controller-params`).
+    pub tuned: Option<config::TunedFrom>,
     /// Pace the master to the wall clock at this many simulated seconds per second (the
     /// model runs as the rig would; the rig adapter paces itself). None: as fast as it goes.
     pub realtime: Option<f64>,
@@ -124,6 +136,35 @@ pub struct RunResult {
     pub vs_model: Option<record::VsModel>,
     /// The gains the controller reported after its initialisation.
     pub gains: Option<config::Gains>,
+    /// Every parameter the three FMUs reported before the run (`fmu-build run`'s runs).
+    pub read_back: Option<readback::ReadBack>,
+    /// The scenario's events as the signal source's parameters place them.
+    pub events: Vec<vtol_fmi::scenario::Event>,
+    /// The CSV the rows went to (`fmu-build run`'s runs).
+    pub csv: Option<PathBuf>,
+    /// The simulated time of the last row recorded, s.
+    pub t_end: f64,
+}
+
+impl RunResult {
+    /// Why `metric` is not defined by this run (an event it needs came after the last row),
+    /// or None where it is.
+    pub fn undefined(&self, metric: article::Metric) -> Option<String> {
+        use article::Metric;
+        let needs = matches!(
+            (self.scenario, metric),
+            (ScenarioId::D | ScenarioId::E, Metric::Mp | Metric::Trec) | (ScenarioId::F, Metric::Os | Metric::Ts)
+        );
+        let missed = why::missed_events(self.scenario, &self.events, self.t_end);
+        (needs && !missed.is_empty()).then(|| {
+            let (what, t) = &missed[0];
+            format!(
+                "{what} at {} s comes at or after the run's end at {} s",
+                crate::claims::g4(*t),
+                crate::claims::g4(self.t_end)
+            )
+        })
+    }
 }
 
 /// The FMUs a run loads, unzipped once.
@@ -256,7 +297,19 @@ pub fn run_one(
     let cols = ["t", "theta_ref", "theta", "u"].map(|c| trace.column(c));
     let samples = Samples { t: &cols[0][..n], r: &cols[1][..n], theta: &cols[2][..n], u: &cols[3][..n] };
     let metrics = compute(&samples, &scenario.events());
-    Ok(RunResult { scenario: id, controller, trace, metrics, end: End::Complete, vs_model: None, gains })
+    Ok(RunResult {
+        scenario: id,
+        controller,
+        trace,
+        metrics,
+        end: End::Complete,
+        vs_model: None,
+        gains,
+        read_back: None,
+        events: scenario.events(),
+        csv: None,
+        t_end: n as f64 * STEP,
+    })
 }
 
 /// Where theta_model goes among a loop's columns: right after thref_ddot (at the end if none).
@@ -272,18 +325,19 @@ fn with_model_column(columns: &[&'static str]) -> Vec<&'static str> {
     c
 }
 
-/// Runs one scenario with one controller into `csv` as the rows come (`fmu-build run`): a
-/// stop request or a failure ends the run with every row so far kept; the model runs beside
-/// a rig run (its theta in the theta_model column). `on_row` sees each row and the run's status.
+/// Runs one scenario with one controller into `dir/<scenario>/<controller>.csv` as the rows
+/// come (`fmu-build run`), named from what the FMUs report once their start values are set
+/// (`readback`): a stop request or a failure ends the run with every row so far kept; the
+/// model runs beside a rig run (its theta in the theta_model column). `on_row` sees each row
+/// and the run's status.
 pub fn run_recorded(
     archives: &Archives,
     opts: &RunOptions,
     id: ScenarioId,
     controller: Controller,
-    csv: &std::path::Path,
+    dir: &std::path::Path,
     on_row: &mut dyn FnMut(&Recorder),
 ) -> Result<RunResult, String> {
-    let scenario = Scenario::new(id);
     let master = opts.plant_model.master(opts.master);
     let n = steps(opts.duration);
     // The model first: nothing on the rig has moved if it cannot start.
@@ -299,14 +353,42 @@ pub fn run_recorded(
         l.initialize(master)?;
     }
     let i = instances(archives, &archives.plant, opts, id, controller, "", true)?;
+    let mut read_back = readback::ReadBack {
+        signals: readback::parameters(archives.signals.identity().0.as_str(), &i.signals, false)?,
+        controller: readback::parameters(archives.controller.identity().0.as_str(), &i.ctrl, false)?,
+        plant: readback::parameters(archives.plant.identity().0.as_str(), &i.plant, false)?,
+    };
+    // The labels are what the FMUs report; they must be what was asked for.
+    let reported = read_back.controller.item("controller").and_then(Controller::from_name);
+    let scenario_reported = read_back.signals.item("scenario").and_then(ScenarioId::from_name);
+    if reported != Some(controller) || scenario_reported != Some(id) {
+        return Err(format!(
+            "the FMUs report controller = {:?} and scenario = {:?} after their start values were set, where the run \
+             asked for {} and {}",
+            read_back.controller.item("controller"),
+            read_back.signals.item("scenario"),
+            controller.name(),
+            id.name()
+        ));
+    }
+    let scenario: Scenario = readback::model_with::<vtol_fmi::scenario::ScenarioSignals>(
+        &read_back.signals.values::<vtol_fmi::scenario::ScenarioSignals>(),
+    )
+    .scenario;
+    let events = scenario.events();
+    let csv = dir.join(id.letter()).join(format!("{}.csv", controller.name()));
     let closed_loop = Loop::new(&i.signals, &i.ctrl, &i.plant)?;
     let columns =
         if shadow_loop.is_some() { with_model_column(closed_loop.columns()) } else { closed_loop.columns().to_vec() };
-    let mut recorder = Recorder::create(csv, &columns, &scenario.events())?;
+    let mut recorder = Recorder::create(&csv, &columns, &events)?;
     let mut gains = None;
     let end = match closed_loop.initialize(master) {
         Ok(()) => {
             gains = reported_gains(&i.ctrl);
+            // The calculated parameters (the designed gains) exist once initialisation ends.
+            if let Ok(calculated) = readback::parameters("LqRviController", &i.ctrl, true) {
+                read_back.controller.0.extend(calculated.0);
+            }
             let mut sink = Observed { recorder: &mut recorder, on_row };
             let end = drive(&closed_loop, shadow_loop.as_ref(), master, n, &mut sink, opts.realtime, &mut |_| {});
             closed_loop.terminate();
@@ -333,6 +415,10 @@ pub fn run_recorded(
         end,
         vs_model: recorder.vs_model,
         gains,
+        read_back: Some(read_back),
+        events,
+        csv: Some(csv),
+        t_end: recorder.rows.saturating_sub(1) as f64 * STEP,
     })
 }
 
@@ -414,10 +500,14 @@ fn drive(
             }
         }
         if let Some(factor) = realtime {
+            // In slices, so that a stop request is honoured within one at any pace.
             let due = started + Duration::from_secs_f64((k + 1) as f64 * STEP / factor);
-            let now = Instant::now();
-            if due > now {
-                std::thread::sleep(due - now);
+            loop {
+                let now = Instant::now();
+                if due <= now || stop::requested().is_some() {
+                    break;
+                }
+                std::thread::sleep((due - now).min(PACING_SLICE));
             }
         }
         if let Err(e) = push((k + 1) as f64 * STEP, k + 1, shadow_ok) {

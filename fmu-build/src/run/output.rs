@@ -2,6 +2,8 @@
 
 use std::collections::BTreeMap;
 
+use serde_json::{json, Map, Value};
+
 use vtol_fmi::metrics::Metrics;
 use vtol_fmi::scenario::ScenarioId;
 
@@ -25,26 +27,66 @@ fn find(results: &[RunResult], id: ScenarioId, c: Controller) -> Option<&RunResu
     results.iter().find(|r| r.scenario == id && r.controller == c)
 }
 
-fn cell(v: Option<f64>) -> String {
-    v.map_or("n/s".to_string(), |v| format!("{v:.2}"))
+/// A measured cell of a Table 2 row.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// The value.
+    Value(f64),
+    /// A settling or recovery that did not happen within the run.
+    NotSettled,
+    /// A metric this run does not define (its event came after the end), with the reason.
+    Undefined(String),
+    /// The controller did not run.
+    NotRun,
+}
+
+impl Cell {
+    /// The value, if there is one.
+    pub fn value(&self) -> Option<f64> {
+        match self {
+            Cell::Value(v) => Some(*v),
+            _ => None,
+        }
+    }
+
+    /// As the tables show it: the value, "n/s" (not settled), "-" (not defined, not run).
+    pub fn short(&self) -> String {
+        match self {
+            Cell::Value(v) => format!("{v:.2}"),
+            Cell::NotSettled => "n/s".into(),
+            Cell::Undefined(_) | Cell::NotRun => "-".into(),
+        }
+    }
+}
+
+/// The cell of `metric` in `r` (None: the controller did not run).
+pub fn cell(r: Option<&RunResult>, metric: Metric) -> Cell {
+    match r {
+        None => Cell::NotRun,
+        Some(r) => match (r.undefined(metric), value(&r.metrics, metric)) {
+            (Some(why), _) => Cell::Undefined(why),
+            (None, Some(v)) => Cell::Value(v),
+            (None, None) => Cell::NotSettled,
+        },
+    }
 }
 
 /// One Table 2 row: simulated LQI, LQ-RVI, improvement; the article's three beside them.
 pub struct Row {
     /// Which metric.
     pub metric: Metric,
-    /// Simulated LQI.
-    pub lqi: Option<f64>,
-    /// Simulated LQ-RVI.
-    pub lqrvi: Option<f64>,
+    /// Measured LQI.
+    pub lqi: Cell,
+    /// Measured LQ-RVI.
+    pub lqrvi: Cell,
     /// Article LQI and LQ-RVI.
     pub paper: (f64, f64),
 }
 
 impl Row {
-    /// Simulated improvement, %.
+    /// Measured improvement, %.
     pub fn sim_improvement(&self) -> Option<f64> {
-        improvement(self.lqi?, self.lqrvi?)
+        improvement(self.lqi.value()?, self.lqrvi.value()?)
     }
 
     /// The article's improvement, %.
@@ -55,24 +97,23 @@ impl Row {
 
 /// The rows of one scenario.
 pub fn rows(results: &[RunResult], id: ScenarioId) -> Vec<Row> {
-    let metric_of = |c, metric| find(results, id, c).and_then(|r| value(&r.metrics, metric));
     metrics_of(id)
         .iter()
         .zip(table2(id))
         .map(|(&metric, paper)| Row {
             metric,
-            lqi: metric_of(Controller::Lqi, metric),
-            lqrvi: metric_of(Controller::LqRvi, metric),
+            lqi: cell(find(results, id, Controller::Lqi), metric),
+            lqrvi: cell(find(results, id, Controller::LqRvi), metric),
             paper,
         })
         .collect()
 }
 
-/// The table of one scenario as text ("n/s": not settled, "-": not run); `source` ("sim" or
-/// "rig") labels the measured columns.
-pub fn table(results: &[RunResult], id: ScenarioId, header: &str, source: &str) -> String {
-    let ran = |c| find(results, id, c).is_some();
-    let mut out = format!("Scenario {}: {}  [{header}]\n", id.letter(), id.what());
+/// The table of one scenario as text ("n/s": not settled, "-": not run or not defined by
+/// the run); `source` ("sim" or "rig") labels the measured columns; `what` is the scenario as
+/// its signal source's parameters describe it.
+pub fn table(results: &[RunResult], id: ScenarioId, what: &str, source: &str) -> String {
+    let mut out = format!("Scenario {}: {what}\n", id.letter());
     out.push_str(&format!(
         "{:<14}{:>10}{:>12}{:>9}  |{:>11}{:>14}{:>9}\n",
         "metric",
@@ -84,22 +125,46 @@ pub fn table(results: &[RunResult], id: ScenarioId, header: &str, source: &str) 
         "impr.%"
     ));
     for row in rows(results, id) {
-        let sim = |c: Controller, v: Option<f64>| if ran(c) { cell(v) } else { "-".into() };
         out.push_str(&format!(
             "{:<14}{:>10}{:>12}{:>9}  |{:>11.2}{:>14.2}{:>9}\n",
             format!("{} [{}]", row.metric.key(), row.metric.unit()),
-            sim(Controller::Lqi, row.lqi),
-            sim(Controller::LqRvi, row.lqrvi),
+            row.lqi.short(),
+            row.lqrvi.short(),
             row.sim_improvement().map_or("-".into(), |v| format!("{v:.1}")),
             row.paper.0,
             row.paper.1,
             row.paper_improvement().map_or("-".into(), |v| format!("{v:.1}")),
         ));
     }
+    for line in undefined_lines(&rows(results, id)) {
+        out.push_str(&format!("{line}\n"));
+    }
     for r in results.iter().filter(|r| r.scenario == id) {
         out.push_str(&notes(r));
     }
     out
+}
+
+/// "M_p and t_rec are not defined: why", one line per reason.
+pub fn undefined_lines(rows: &[Row]) -> Vec<String> {
+    let mut by_reason: Vec<(String, Vec<&str>)> = Vec::new();
+    for row in rows {
+        for c in [&row.lqi, &row.lqrvi] {
+            if let Cell::Undefined(why) = c {
+                match by_reason.iter_mut().find(|(w, _)| w == why) {
+                    Some((_, keys)) if !keys.contains(&row.metric.key()) => keys.push(row.metric.key()),
+                    Some(_) => {}
+                    None => by_reason.push((why.clone(), vec![row.metric.key()])),
+                }
+            }
+        }
+    }
+    by_reason
+        .into_iter()
+        .map(|(why, keys)| {
+            format!("{} {} not defined: {why}", keys.join(" and "), if keys.len() == 1 { "is" } else { "are" })
+        })
+        .collect()
 }
 
 /// What a run's table and report add below its rows: a partial run's end, a rig run's
@@ -127,18 +192,35 @@ pub fn notes(r: &RunResult) -> String {
     out
 }
 
-/// metrics.json: {scenario: {controller: {metric: value}}}, null where not settled, and
-/// "config": the record of the run (`config::RunConfig`); a run
+/// metrics.json: {scenario: {controller: {metric: value}}}, null where not settled or not
+/// defined (then "undefined": {metric: why}), each run's "read_back" (what its FMUs
+/// reported), "config": the record of the run (`config::RunConfig`), "claims": the report's
+/// explanations with their numbers, "outcome": how the whole command ended; a run
 /// cut short also has `"partial": true`, `"t_end"` (s) and `"stopped"` (why), and a rig run
 /// `theta_vs_model_max` and `theta_vs_model_rms` (rad).
-pub fn metrics_json(results: &[RunResult], config: &super::config::RunConfig) -> String {
-    use serde_json::{json, Map, Value};
+pub fn metrics_json(
+    results: &[RunResult],
+    config: &super::config::RunConfig,
+    claims: &[crate::claims::Claim],
+    outcome: &Value,
+) -> String {
     let mut all: BTreeMap<&str, Value> = BTreeMap::new();
     let mut runs: BTreeMap<&str, BTreeMap<&str, Map<String, Value>>> = BTreeMap::new();
     for r in results {
         let entry = runs.entry(r.scenario.letter()).or_default().entry(r.controller.name()).or_default();
+        let mut undefined = Map::new();
         for metric in metrics_of(r.scenario) {
-            entry.insert(metric.key().to_string(), json!(value(&r.metrics, metric)));
+            let c = cell(Some(r), metric);
+            entry.insert(metric.key().to_string(), json!(c.value()));
+            if let Cell::Undefined(why) = c {
+                undefined.insert(metric.key().to_string(), json!(why));
+            }
+        }
+        if !undefined.is_empty() {
+            entry.insert("undefined".into(), Value::Object(undefined));
+        }
+        if let Some(rb) = &r.read_back {
+            entry.insert("read_back".into(), rb.json());
         }
         if let super::End::Stopped { t, why, .. } = &r.end {
             entry.insert("partial".into(), json!(true));
@@ -153,7 +235,9 @@ pub fn metrics_json(results: &[RunResult], config: &super::config::RunConfig) ->
     for (scenario, controllers) in runs {
         all.insert(scenario, json!(controllers));
     }
-    // The record of the run beside the scenarios (its key sorts after their letters).
+    // The record of the run beside the scenarios (its keys sort after their letters).
     all.insert("config", config.json());
+    all.insert("claims", crate::claims::json(claims));
+    all.insert("outcome", outcome.clone());
     serde_json::to_string_pretty(&all).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }

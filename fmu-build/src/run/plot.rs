@@ -43,6 +43,31 @@ pub fn label(c: Controller) -> &'static str {
 const U_MAX: f64 = 12.0;
 /// Width of the legend margin, px.
 const LEGEND: u32 = 150;
+/// Width of the image, px.
+const WIDTH: u32 = 1100;
+/// Space kept free left and right of a title line, px.
+pub const TITLE_MARGIN: u32 = 10;
+
+/// `text` broken at spaces into lines that each fit `width` pixels in `font` (a word longer
+/// than a line gets a line of its own).
+pub fn wrap(text: &str, font: &FontDesc, width: u32) -> Vec<String> {
+    let fits = |s: &str| font.box_size(s).map_or(true, |(w, _)| w <= width);
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let candidate = if line.is_empty() { word.to_string() } else { format!("{line} {word}") };
+        if fits(&candidate) || line.is_empty() {
+            line = candidate;
+        } else {
+            lines.push(std::mem::take(&mut line));
+            line = word.to_string();
+        }
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
 
 /// One line of a panel: points, colour, width, dashed, legend label.
 struct Line {
@@ -59,12 +84,23 @@ pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Resul
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let disturbed = runs.first().map(|r| disturbances(&r.trace)).unwrap_or_default();
     let height = if disturbed.is_empty() { 1000 } else { 1250 };
-    let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
+    let head_font = FontDesc::new(FontFamily::SansSerif, 20.0, FontStyle::Normal);
+    let sub_font = FontDesc::new(FontFamily::SansSerif, 14.0, FontStyle::Normal);
+    let head = wrap(&title.0, &head_font, WIDTH - 2 * TITLE_MARGIN);
+    let sub = wrap(&title.1, &sub_font, WIDTH - 2 * TITLE_MARGIN);
+    let top_height = 8 + 24 * head.len() as u32 + 18 * sub.len() as u32 + 8;
+    let root = BitMapBackend::new(path, (WIDTH, height + top_height - 60)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (top, rest) = root.split_vertically(60);
-    let (head, sub) = top.split_vertically(34);
-    head.titled(&title.0, ("sans-serif", 20)).map_err(|e| err(&e))?;
-    sub.titled(&title.1, ("sans-serif", 14)).map_err(|e| err(&e))?;
+    let (top, rest) = root.split_vertically(top_height);
+    let mut y = 8;
+    for (lines, font, step) in [(&head, &head_font, 24), (&sub, &sub_font, 18)] {
+        for line in lines {
+            let w = font.box_size(line).map_or(0, |(w, _)| w);
+            let x = (WIDTH.saturating_sub(w) / 2) as i32;
+            top.draw_text(line, &font.color(&BLACK), (x, y)).map_err(|e| err(&e))?;
+            y += step;
+        }
+    }
     let areas = rest.split_evenly((if disturbed.is_empty() { 3 } else { 4 }, 1));
     let t_end = runs.iter().filter_map(|r| r.trace.last()).map(|r| r[0]).fold(0.0, f64::max).max(1e-3);
     let deg = 1f64.to_degrees();

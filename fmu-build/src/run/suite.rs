@@ -4,11 +4,14 @@ use std::fs;
 use std::path::Path;
 use std::time::Instant;
 
+use vtol_fmi::scenario::ScenarioId;
+
 use super::config::RunConfig;
 use super::console;
+use super::outdir::{self, Staging};
 use super::record::Recorder;
 use super::view::{self, ViewChoice};
-use super::{output, plot, report, run_recorded, Archives, End, RunOptions, RunResult};
+use super::{output, plot, report, run_recorded, why, Archives, End, RunOptions, RunResult};
 
 /// The fair study's verdict and a link to it, when `fmu-build study` has written one beside
 /// this report (out/study/study.json); else nothing.
@@ -44,14 +47,37 @@ impl SuiteOptions {
     }
 }
 
+/// How the command ended, for metrics.json's "outcome" and the report's first line.
+fn outcome(failure: Option<&str>, results: &[RunResult], stopped_by_request: bool) -> serde_json::Value {
+    let partial: Vec<String> = results
+        .iter()
+        .filter(|r| r.end != End::Complete)
+        .map(|r| format!("{}/{}", r.scenario.letter(), r.controller.name()))
+        .collect();
+    let status = match (failure, stopped_by_request) {
+        (None, _) => "complete",
+        (Some(_), true) => "stopped",
+        (Some(_), false) => "failed",
+    };
+    serde_json::json!({"status": status, "error": failure, "runs": results.len(), "partial": partial})
+}
+
 /// Runs every combination, prints the tables, writes CSVs (as the runs go), plots,
-/// metrics.json and report.md. A stop request or a failure ends the suite: what was recorded
-/// is written with the partial run marked, and the error says what stopped it and when.
+/// metrics.json and report.md, all through a staging folder committed at the end
+/// (`outdir`). A stop request or a failure ends the suite: what was recorded is committed
+/// with the outcome said first in report.md and metrics.json and the partial run marked; a
+/// suite that recorded nothing leaves `out` as it was.
 pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<(), String> {
     let started = Instant::now();
     super::stop::install()?;
     let archives = Archives::open(opts)?;
-    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let staging = Staging::create(out)?;
+    for dir in outdir::leftovers(out) {
+        console::err(&format!(
+            "fmu-build: note: {} holds the rows of an earlier run that never finished (kept as it is)",
+            dir.display()
+        ));
+    }
     let rig = opts.source() == "rig";
     let paced = rig || opts.realtime.is_some();
     let mut view = view::make(suite.view, paced, rig)?;
@@ -59,6 +85,7 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     let total = opts.scenarios.len() * opts.controllers.len();
     let n = super::steps(opts.duration);
     let mut failure: Option<String> = None;
+    let mut requested = false;
     'runs: for &id in &opts.scenarios {
         for &c in &opts.controllers {
             let label = format!("{} {}", id.letter(), c.name());
@@ -66,13 +93,13 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
                 let mut show = |w: f64, th: f64, rate: f64| view.resting(w, th, rate);
                 if let Err(e) = super::rest::wait(rig, opts, suite.rest_timeout, &mut show) {
                     failure = Some(format!("before {label}: {e}"));
+                    requested = super::stop::requested().is_some();
                     break 'runs;
                 }
             }
             view.run_started(&label, n, results.len(), total);
-            let csv = out.join(id.letter()).join(format!("{}.csv", c.name()));
             let mut on_row = |rec: &Recorder| view.row(rec);
-            let r = match run_recorded(&archives, opts, id, c, &csv, &mut on_row) {
+            let r = match run_recorded(&archives, opts, id, c, staging.dir(), &mut on_row) {
                 Ok(r) => r,
                 Err(e) => {
                     failure = Some(format!("{label}: {e}"));
@@ -81,7 +108,10 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
             };
             let (stopped, fault) = match &r.end {
                 End::Complete => (None, false),
-                End::Stopped { why, requested, .. } => (Some(format!("{label}: {why}")), !requested),
+                End::Stopped { why, requested: by_request, .. } => {
+                    requested = *by_request;
+                    (Some(format!("{label}: {why}")), !by_request)
+                }
             };
             view.run_ended(stopped.as_deref(), fault);
             // A run that recorded nothing (its initialisation failed) has no metrics to show.
@@ -97,31 +127,48 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     view.close();
     drop(view);
     let simulated = started.elapsed();
+    if results.is_empty() {
+        staging.abandon()?;
+        let why = failure.unwrap_or_else(|| "no run recorded a row".into());
+        return Err(format!("{why}; nothing was recorded, and {} is as it was", out.display()));
+    }
     let config = RunConfig::new(opts, &results, archives.identities());
     let header = config.header();
-    let ran: Vec<_> = opts.scenarios.iter().copied().filter(|id| results.iter().any(|r| r.scenario == *id)).collect();
+    // Each scenario as its signal source's parameters describe it.
+    let scenarios: Vec<(ScenarioId, String)> = opts
+        .scenarios
+        .iter()
+        .filter_map(|id| {
+            let r = results.iter().find(|r| r.scenario == *id)?;
+            let what = r.read_back.as_ref().map_or_else(|| id.what().to_string(), |rb| why::describe(*id, &rb.signals));
+            Some((*id, what))
+        })
+        .collect();
     // The files first: the console may be gone (SIGHUP), the files are what count.
-    for &id in &ran {
-        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == id).collect();
-        let title = config.title(id.letter(), id.what());
-        plot::plot(&out.join(id.letter()).join("plot.png"), &title, &runs)?;
+    for (id, what) in &scenarios {
+        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == *id).collect();
+        let title = config.title(id.letter(), what);
+        plot::plot(&staging.dir().join(id.letter()).join("plot.png"), &title, &runs)?;
     }
-    let write = |name: &str, text: String| {
-        let p = out.join(name);
-        fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
-    };
-    write("metrics.json", output::metrics_json(&results, &config))?;
-    let mut md = report::report(&results, &config, &ran);
+    let claims = why::claims(&config, &results)?;
+    let outcome = outcome(failure.as_deref(), &results, requested);
+    staging.write("metrics.json", &output::metrics_json(&results, &config, &claims, &outcome))?;
+    let status = if requested { "STOPPED" } else { "FAILED" };
+    let mut md = report::report(&results, &config, &scenarios, &claims, failure.as_deref().map(|f| (status, f)));
     md.push_str(&study_link(out));
-    write("report.md", md)?;
-    for &id in &ran {
-        console::out(&output::table(&results, id, &header, opts.source()));
+    staging.write("report.md", &md)?;
+    staging.commit()?;
+    console::out(&format!("Run: {header}"));
+    console::out(&report::compares(&config));
+    for (id, what) in &scenarios {
+        console::out("");
+        console::out(output::table(&results, *id, what, opts.source()).trim_end_matches('\n'));
     }
     let runs = results.len();
     console::out(&format!(
-        "{runs} {} of {} s at 500 Hz {} in {:.2} s (all outputs written in {:.2} s) -> {}",
+        "\n{runs} {} of {} s at 500 Hz {} in {:.2} s (all outputs written in {:.2} s) -> {}",
         if runs == 1 { "run" } else { "runs" },
-        opts.duration,
+        crate::claims::g(opts.duration, 9),
         if rig { "on the rig" } else { "simulated" },
         simulated.as_secs_f64(),
         started.elapsed().as_secs_f64(),
@@ -129,11 +176,17 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     ));
     match failure {
         None => Ok(()),
-        Some(why) if results.is_empty() => Err(why),
-        Some(why) => Err(format!(
-            "{why}; every row recorded so far is in {} (the run cut short is marked partial in metrics.json and \
-             report.md)",
-            out.display()
-        )),
+        Some(why) => {
+            let partial = results.iter().any(|r| r.end != End::Complete);
+            Err(format!(
+                "{why}; every row recorded so far is in {}{}",
+                out.display(),
+                if partial {
+                    " (the run cut short is marked partial in metrics.json and report.md)"
+                } else {
+                    " (report.md and metrics.json say what ended the command)"
+                }
+            ))
+        }
     }
 }

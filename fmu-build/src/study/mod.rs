@@ -24,6 +24,7 @@ use serde_json::{json, Value};
 use vtol_fmi::scenario::ScenarioId;
 
 use crate::run::output::rows;
+use crate::run::overrides::{Override, Target};
 use crate::run::presets::{Controller, PlantModel, Preset, RviForm};
 use crate::run::{run_one, Archives, RunOptions};
 use crate::tune::cost::{lqrvi_values, CostKind, Trial, Tuning};
@@ -112,6 +113,8 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
         fmi: crate::master::Fmi::V2,
         duration: crate::tune::cost::TRIAL_SECONDS,
         overrides: vec![],
+        ignored: vec![],
+        tuned: None,
         realtime: None,
     }
 }
@@ -145,8 +148,10 @@ fn trial_base(
                 extra.push(("reference_derivative".into(), inputs));
             }
             // As `run` records a user's --signals-set and --controller-set.
-            b.overrides =
-                vec![format!("signals.prefilter_tau={SMOOTH_TAU}"), "controller.reference_derivative=inputs".into()];
+            b.overrides = vec![
+                Override::user(Target::Signals, "prefilter_tau", &SMOOTH_TAU.to_string()),
+                Override::user(Target::Controller, "reference_derivative", "inputs"),
+            ];
             Ok((b, Trial::A))
         }
         "suite" => {
@@ -169,7 +174,7 @@ fn config(dist: &Path) -> Result<Value, String> {
         "preset": b.preset.name(),
         "fmi": b.fmi.label(),
         "trial": format!("experiment A, {} s", crate::tune::cost::TRIAL_SECONDS),
-        "overrides": b.overrides,
+        "overrides": b.overrides.iter().map(Override::record).collect::<Vec<_>>(),
     }))
 }
 
@@ -191,6 +196,7 @@ fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Value, rvi: &Va
         "lqi": lqi_params,
         "J_e": {"lqi": lqi["cost"], "lqrvi": rvi["cost"]},
         "tuned_on": rvi["tuned_on"],
+        "searched": {"lqi": Q.map(|i| NAMES[i]), "lqrvi": Q.iter().chain(&RVI).map(|&i| NAMES[i]).collect::<Vec<_>>()},
         "designed_gains": {"lqi": lqi["designed_gains"], "lqrvi": rvi["designed_gains"]},
         "on_range_bound": {"lqi": lqi["on_bound"], "lqrvi": rvi["on_bound"]},
         "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
@@ -309,8 +315,8 @@ fn table2(base: &RunOptions, lqi: &[f64; 8], lqrvi: &[f64; 8], scenarios: &[Scen
                 "scenario": id.letter().to_string(),
                 "metric": row.metric.key(),
                 "unit": row.metric.unit(),
-                "lqi": row.lqi,
-                "lqrvi": row.lqrvi,
+                "lqi": row.lqi.value(),
+                "lqrvi": row.lqrvi.value(),
                 "improvement_pct": sim,
                 "paper_improvement_pct": paper,
                 "same_direction": sim.zip(paper).map(|(s, p)| s.signum() == p.signum() && s.abs() > 1e-9),

@@ -77,6 +77,55 @@ pub struct TunedValues {
     pub lqrvi: Vec<(String, f64)>,
     /// The LQI's (Q and R with the Riccati design), when the file holds a tuned LQI too.
     pub lqi: Vec<(String, f64)>,
+    /// The LQ-RVI parameters the search varied (the others it sets are fixed or designed).
+    pub searched: Vec<String>,
+    /// The LQI parameters its search varied.
+    pub lqi_searched: Vec<String>,
+}
+
+impl TunedValues {
+    /// The values as the run's record lists them: "(tuned)" only for what a search varied,
+    /// an enumeration by its item name.
+    pub fn overrides(&self, _from: &crate::run::config::TunedFrom) -> Vec<crate::run::overrides::Override> {
+        use crate::run::overrides::{Origin, Override, Target};
+        let each = |target: Target, values: &[(String, f64)], searched: &[String]| -> Vec<Override> {
+            values
+                .iter()
+                .map(|(k, v)| Override {
+                    target,
+                    name: k.clone(),
+                    text: if k == "gain_source" {
+                        vtol_fmi::controller::params::GainSource::from_item(*v as i32)
+                            .map_or_else(|| v.to_string(), |g| g.name().to_string())
+                    } else {
+                        v.to_string()
+                    },
+                    origin: if searched.contains(k) { Origin::Tuned } else { Origin::File },
+                })
+                .collect()
+        };
+        [each(Target::Lqi, &self.lqi, &self.lqi_searched), each(Target::LqRvi, &self.lqrvi, &self.searched)].concat()
+    }
+}
+
+/// A JSON file, with the path in every error.
+pub fn read_json(path: &Path) -> Result<serde_json::Value, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("--controller-params {}: {e}", path.display()))
+}
+
+/// The names a file lists under `searched` (`key`: "lqrvi" or "lqi" in a study's pair, the
+/// list itself in a tune's best.json), else `default`.
+fn searched_names(doc: &serde_json::Value, key: &str, default: &[&str]) -> Vec<String> {
+    let list = match &doc["searched"] {
+        serde_json::Value::Array(a) if key == "lqrvi" => Some(a),
+        serde_json::Value::Object(o) => o.get(key).and_then(|v| v.as_array()),
+        _ => None,
+    };
+    list.map_or_else(
+        || default.iter().map(|s| s.to_string()).collect(),
+        |a| a.iter().filter_map(|v| v.as_str().map(str::to_string)).collect(),
+    )
 }
 
 /// The eight parameters of `key` in a tuned-parameters file, if it has that key.
@@ -102,9 +151,7 @@ fn parameters(doc: &serde_json::Value, key: &str, path: &Path) -> Result<Option<
 /// The start values of a best.json `tune` wrote ("best": the tuned LQ-RVI) or of a tuned
 /// pair `study` wrote (also "lqi": the LQI tuned by the same search), on the preset's Kt.
 pub fn tuned_values(path: &Path, kt: f64) -> Result<TunedValues, String> {
-    let text = fs::read_to_string(path).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
-    let doc: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("--controller-params {}: {e}", path.display()))?;
+    let doc = read_json(path)?;
     let best = parameters(&doc, "best", path)?.ok_or_else(|| {
         format!(
             "--controller-params {}: no \"best\" parameters (is it a best.json of `fmu-build tune` or a \
@@ -116,6 +163,8 @@ pub fn tuned_values(path: &Path, kt: f64) -> Result<TunedValues, String> {
     Ok(TunedValues {
         lqrvi: cost::lqrvi_values(kt, &best),
         lqi: lqi.map_or_else(Vec::new, |p| cost::lqrvi_values(kt, &p)[..7].to_vec()),
+        searched: searched_names(&doc, "lqrvi", &NAMES),
+        lqi_searched: searched_names(&doc, "lqi", &NAMES[..5]),
     })
 }
 
@@ -132,7 +181,7 @@ pub fn tuned_on(base: &RunOptions, trial: cost::Trial) -> serde_json::Value {
         "reading": base.rvi_form.name(),
         "master": master_name(base),
         "trial": trial.label(),
-        "overrides": base.overrides,
+        "overrides": base.overrides.iter().map(crate::run::overrides::Override::record).collect::<Vec<_>>(),
         "fmi": base.fmi.label(),
     })
 }
@@ -180,6 +229,7 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         "best": params, "J_e": best.cost, "J_e_start": outcome.j0, "threshold": outcome.threshold,
         "trials": outcome.trials.len(), "stopped": outcome.stopped,
         "controller": "lqrvi",
+        "searched": NAMES,
         "tuned_on": tuned_on(base, cost::Trial::A),
         "designed_gains": gains_json(gains),
         "on_range_bound": on_bound,
@@ -194,7 +244,11 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         base.rvi_form.name(),
         master_name(base),
         cost::TRIAL_SECONDS,
-        if base.overrides.is_empty() { "none".to_string() } else { base.overrides.join(" ") }
+        if base.overrides.is_empty() {
+            "none".to_string()
+        } else {
+            base.overrides.iter().map(crate::run::overrides::Override::short).collect::<Vec<_>>().join(" ")
+        }
     );
     if let Some(g) = gains {
         let _ = writeln!(
@@ -220,7 +274,9 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         opts.controllers = vec![Controller::Lqi, Controller::LqRvi];
         opts.duration = crate::run::DURATION;
         let tuned = cost::lqrvi_values(base.preset.kt(), &best.params);
-        opts.overrides.extend(tuned.iter().map(|(k, v)| format!("lqrvi.{k}={v} (tuned)")));
+        let names: Vec<String> = NAMES.iter().map(|n| n.to_string()).collect();
+        let qr: Vec<String> = NAMES[..5].iter().map(|n| n.to_string()).collect();
+        let mut values = TunedValues { lqrvi: tuned.clone(), searched: names.clone(), ..TunedValues::default() };
         opts.lqrvi_extra.extend(tuned);
         let label = if fair {
             let lqi = cost::Tuning {
@@ -237,13 +293,23 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
                 best.cost,
                 100.0 * (1.0 - best.cost / b.cost)
             );
-            let tuned = cost::lqrvi_values(base.preset.kt(), &b.params);
-            opts.overrides.extend(tuned.iter().map(|(k, v)| format!("lqi.{k}={v} (tuned)")));
+            let tuned = cost::lqrvi_values(base.preset.kt(), &b.params)[..7].to_vec();
+            values.lqi = tuned.clone();
+            values.lqi_searched = qr;
             opts.lqi_extra.extend(tuned);
             "LQI and LQ-RVI both tuned (same search, same budget, same cost)".to_string()
         } else {
             "the tuned LQ-RVI against the preset's LQI (not tuned: use --fair to tune it too)".to_string()
         };
+        let from = crate::run::config::TunedFrom {
+            path: out.join("best.json").display().to_string(),
+            by: "tune",
+            tuned_on: tuned_on(base, cost::Trial::A),
+            lqi_tuned: fair,
+            searched: names,
+        };
+        opts.overrides.extend(values.overrides(&from));
+        opts.tuned = Some(from);
         println!("\nA-F (60 s each), the LQI column and the LQ-RVI column: {label}\n");
         write(&out.join("compare.md"), &format!("Columns: {label}.\n"))?;
         crate::run::suite::run_suite(&opts, &crate::run::suite::SuiteOptions::quiet(), &out.join("compare"))?;
