@@ -26,14 +26,15 @@ def outputs(tmp_path):
 
 
 CASES = {
-    "linear": ([], "the linear model of Eq. 10"),
-    "rig-like": (["--plant-model", "rig-like"], "SPEC.md section 3's rig-like model"),
-    "jacobi": (["--master", "jacobi"], "the linear model of Eq. 10"),
-    "jacobi from a zero start": (["--master", "jacobi-zero-start"], "the linear model of Eq. 10"),
-    "increment": (["--rvi-form", "increment"], "the linear model of Eq. 10"),
-    "lqi only": (["--controller", "lqi"], "the linear model of Eq. 10"),
+    "linear": ([], "linear gravity (K theta, Eq. 10), no Coulomb friction, no stiction, no dead zone"),
+    "rig-like": (["--plant-model", "rig-like"], "sin gravity (K sin theta), Coulomb friction tau_c = 0.03 N m, "
+                 "Karnopp stiction tau_s = 0.05 N m, a motor dead zone v_db = 0.5 V"),
+    "jacobi": (["--master", "jacobi"], "linear gravity (K theta, Eq. 10)"),
+    "jacobi from a zero start": (["--master", "jacobi-zero-start"], "linear gravity (K theta, Eq. 10)"),
+    "increment": (["--rvi-form", "increment"], "linear gravity (K theta, Eq. 10)"),
+    "lqi only": (["--controller", "lqi"], "linear gravity (K theta, Eq. 10)"),
     "gravity sin, Riccati": (["--plant-set", "gravity=sin", "--controller-set", "gain_source=riccati"],
-                             "the linear model of Eq. 10 (with the overrides plant.gravity=sin)"),
+                             "sin gravity (K sin theta), no Coulomb friction"),
 }
 
 
@@ -50,7 +51,9 @@ def test_the_report_and_the_record_say_what_ran(tmp_path, name):
     master = args[args.index("--master") + 1] if "--master" in args else "jacobi" if "rig-like" in args \
         else "gauss-seidel"
     assert cfg["master"] == master
-    assert cfg["reading"] == ("increment" if "increment" in args else "recursive")
+    # The reading the LQ-RVI reported (none where no LQ-RVI ran).
+    lqi_only = "lqi" in args
+    assert cfg["reading"] == (None if lqi_only else "increment" if "increment" in args else "recursive")
     assert cfg["overrides"] == [f"{'plant' if a == '--plant-set' else 'controller'}.{v}"
                                 for a, v in zip(args, args[1:]) if a in ("--plant-set", "--controller-set")]
     assert {f["identifier"] for f in cfg["fmus"]} == {"ScenarioSignals", "LqRviController", "AeroPendulum"}
@@ -64,46 +67,58 @@ def test_the_report_and_the_record_say_what_ran(tmp_path, name):
         assert k["k_th"] != pytest.approx(9.57 / 7.14)
     else:
         assert k["k_th"] == pytest.approx(9.57 / 7.14) and k["k_eps"] == pytest.approx(-11.24 / 7.14)
-    # The console header and the report quote it; the sentences that depend on it follow it.
-    header = re.search(r"Scenario A: \+60 deg step  \[(.*)\]", r.stdout).group(1)
+    # The console header (printed once, before the tables) and the report quote it.
+    header = re.search(r"^Run: (.*)$", r.stdout, re.M).group(1)
+    assert r.stdout.count("Run: ") == 1
     assert f"master {cfg['master']}" in header and f"plant the {cfg['plant_model']} model" in header
     assert f"Run: {header}." in report
+    # The labels are what the FMUs reported: each run's read-back law and scenario.
+    for s in ("A", "C"):
+        for c in cfg["controllers"]:
+            rb = metrics[s][c]["read_back"]
+            assert rb["controller"]["controller"] == c and rb["signals"]["scenario"] == s
+            assert (tmp_path / s / f"{c}.csv").exists()
+    if "lqrvi" in cfg["controllers"]:
+        assert metrics["A"]["lqrvi"]["read_back"]["controller"]["rvi_form"] == cfg["reading"]
+    claims = {c["id"]: c for c in metrics["claims"]}
+    for c in metrics["claims"]:
+        assert f"- {c['text']}" in report
     assert plant_sentence in report
-    if name != "linear":
-        assert "with no stiction" not in report or "rig-like" not in args
     # What the master adds to the loop: nothing for Gauss-Seidel; a sample of delay and its
     # start-up for either Jacobi (the comparison with Gauss-Seidel only where that could run).
     if master == "gauss-seidel":
-        assert "The master," not in report
+        assert "The master," not in report and "master" not in claims
     else:
         assert f"The master, {master}, steps every FMU from the values of t" in report
         assert ("starts every connection at 0" in report) == (master == "jacobi-zero-start")
         assert ("The default Gauss-Seidel master has none." in report) == ("rig-like" not in args)
-    if "rig-like" in args:
-        assert "the linear model of Eq. 10" not in report
     if lqi_only:
         assert "LQ-RVI not run" in report and "not comparable" not in report
         assert "rvi-form" not in report and "modulator" not in report
         assert "| E_ss [deg] | " in report and re.search(r"\| E_ss \[deg\] \| [\d.]+ \| - \|", report)
+        assert "LQI only" in header
     else:
         others = [f for f in ("recursive", "output_modulation", "increment") if f != cfg["reading"]]
-        assert f"this run uses the {cfg['reading']} reading" in report
+        assert f"the LQ-RVI ran the {cfg['reading']} reading" in report
         for f in others:
             assert f"`--rvi-form {f}`" in report
         assert f"`--rvi-form {cfg['reading']}`" not in report
         # The spellings the report suggests are the command line's.
         for f in others:
             assert subprocess.run([str(RUNNER), "run", "--rvi-form", f, "--help"], capture_output=True).returncode == 0
+    gains = [c for i, c in claims.items() if i.startswith("gains:")]
     if riccati:
-        assert "The gains of this run are not the published ones (Riccati design)" in report
-        assert "this run uses them sign-corrected" not in report
+        assert all("designed by the Riccati equation" in g["text"] for g in gains)
+        assert "sign-corrected" not in report
     else:
-        assert "this run uses them sign-corrected" in report
+        assert all("the published [9.57, 3.26, 1.08, -11.24], sign-corrected" in g["text"] for g in gains)
     # Scenario-specific sentences only for the scenarios that ran.
-    assert "Noise (C)" in report and "Added mass (B)" not in report and "Payload (E)" not in report
+    assert "noise:C" in claims and "mass:B" not in claims and "payload:E" not in claims
+    # 6 s runs are not the article's: shown beside Table 2, not graded.
+    assert "not_graded" in claims and "its runs are 6 s long" in claims["not_graded"]["text"]
+    assert "within 25 %: yes" not in report and "reproduces (direction" not in report
     # E_ss defined.
     assert "**E_ss** [deg]: the RMS of the tracking error" in report
-    # The plot says what ran (its title is drawn from the same record: checked in Rust).
     assert (tmp_path / "A" / "plot.png").exists()
 
 
@@ -118,8 +133,8 @@ def test_the_rig_is_described_as_the_rig(tmp_path):
     metrics, report = outputs(tmp_path / "out")
     assert metrics["config"]["plant"] == "rig" and metrics["config"]["plant_model"] is None
     assert "plant the rig (RigAdapter.fmu)" in r.stdout and "plant model linear" not in r.stdout
-    assert "The plant here is the rig through RigAdapter.fmu" in report
-    assert "linear model of Eq. 10" not in report
+    assert "The plant is the rig through RigAdapter.fmu" in report
+    assert "Eq. 10" not in report and "holding" not in report
     assert {f["identifier"] for f in metrics["config"]["fmus"]} == {
         "ScenarioSignals", "LqRviController", "RigAdapter", "AeroPendulum"}
 
@@ -129,6 +144,24 @@ def test_the_rig_is_described_as_the_rig(tmp_path):
     (["--duration", "0.001"], "shorter than one 2 ms step"),
     (["--duration", "1e9"], "more than 1000000000"),
     (["--duration", "1e308"], "more than 1000000000"),
+    (["--realtime", "1e-9"], "not a pace from 0.01 to 1000"),
+    (["--realtime", "nan"], "not a pace from 0.01 to 1000"),
+    (["--rest-timeout", "5"], "it needs --plant rig"),
+    (["--controller", "lqi", "--rvi-form", "increment"], "with --controller lqi no LQ-RVI runs"),
+    (["--controller", "lqi", "--controller-set", "controller=lqrvi"], "use --controller instead"),
+    (["--controller-set", "rvi_form=increment"], "use --rvi-form instead"),
+    (["--signals-set", "scenario=4"], "use --scenario instead"),
+    (["--plant-set", "u=3"], "sets at every step, so a start value would be overwritten"),
+    (["--controller-set", "theta=1"], "sets at every step, so a start value would be overwritten"),
+    (["--controller-set", "u=1"], "which the FMU computes"),
+    (["--plant-set", "Kt=0"], "outside the declared range of AeroPendulum.Kt, (0, inf)"),
+    (["--plant-set", "Kt=-1"], "outside the declared range of AeroPendulum.Kt, (0, inf)"),
+    (["--plant-set", "tau_c=nan"], "must be a finite number"),
+    (["--plant-set", "gravity=cos"], "not an item of gravity (linear, sin)"),
+    (["--plant-set", "Kt=0.2", "--plant-set", "Kt=0.3"], "give it once"),
+    (["--plant-set", "nope=1"], "AeroPendulum has no variable 'nope'"),
+    (["--scenario", "D,E,F", "--duration", "20"], "ends before D's first pulse at 20 s"),
+    (["--duration", "1000000"], "of CSV into"),
     (["--scenario", "A,A"], "names A twice"),
     (["--port", "/dev/ttyACM0"], "it needs --plant rig"),
     (["--plant-model", "rig-like", "--master", "gauss-seidel"], "cannot run --master gauss-seidel"),
@@ -140,7 +173,7 @@ def test_what_cannot_run_is_refused_before_anything_runs(tmp_path, args, says):
     assert r.returncode != 0
     assert says in r.stderr, r.stderr
     assert "panicked" not in r.stderr and "memory allocation" not in r.stderr
-    assert not (tmp_path / "metrics.json").exists()
+    assert not (tmp_path / "metrics.json").exists() and not list(tmp_path.iterdir())
 
 
 @pytest.mark.parametrize("args,says", [

@@ -227,6 +227,10 @@ fn panel(
         let style = l.colour.stroke_width(l.width);
         if l.dashed {
             chart.draw_series(DashedLineSeries::new(l.points, 6, 4, style))?;
+        } else if l.width > 1 {
+            // Segment by segment: plotters joins a thick polyline with miters, which a
+            // chattering signal (u reversing every sample) turns into spikes far outside the panel.
+            chart.draw_series(l.points.windows(2).map(|w| PathElement::new(vec![w[0], w[1]], style)))?;
         } else {
             chart.draw_series(LineSeries::new(l.points, style))?;
         }
@@ -246,4 +250,41 @@ fn panel(
         legend_area.draw(&Text::new(text.clone(), (27, y - 7), ("sans-serif", 13).into_font()))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The title's rendered pixels, read back from the PNG: no text in the margins at either
+    /// edge, and a title too long for one line wrapped onto several.
+    #[test]
+    fn a_long_title_wraps_inside_the_image() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("plot.png");
+        let long = "Scenario A | rig-like model, plant.tau_c=0.03, plant.v_db=0.5 | jacobi | increment | LQI the \
+                    calibrated preset's (sign-corrected published), LQ-RVI Riccati design from tuned Q and R"
+            .to_string();
+        let sub = ["lqrvi.q_th=50.12 (tuned)"; 12].join(" ");
+        plot(&path, &(long.clone(), sub.clone()), &[]).expect("plot");
+        let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).expect("png")));
+        let mut reader = decoder.read_info().expect("png header");
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).expect("png frame");
+        let (w, bpp) = (info.width as usize, info.line_size / info.width as usize);
+        let font = |size| FontDesc::new(FontFamily::SansSerif, size, FontStyle::Normal);
+        fonts();
+        let lines = wrap(&long, &font(20.0), WIDTH - 2 * TITLE_MARGIN).len()
+            + wrap(&sub, &font(14.0), WIDTH - 2 * TITLE_MARGIN).len();
+        assert!(lines >= 4, "{lines} lines");
+        let band = 8 + 24 * 2 + 18 * 2;
+        let ink = |x: usize, y: usize| buf[y * info.line_size + x * bpp..][..3].iter().any(|&c| c < 200);
+        let inked: Vec<usize> = (0..band).filter(|&y| (0..w).any(|x| ink(x, y))).collect();
+        assert!(inked.len() > 4 * 8, "the title's lines are drawn: {} inked rows", inked.len());
+        for y in 0..band {
+            for x in (0..TITLE_MARGIN as usize / 2).chain(w - TITLE_MARGIN as usize / 2..w) {
+                assert!(!ink(x, y), "text at the image's edge: pixel ({x}, {y})");
+            }
+        }
+    }
 }

@@ -243,11 +243,16 @@ fn actuator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
         let kt = p.num("Kt")?;
         Some((stiff * g * p.num("Rm")? / kt, r, kt, rb.controller.num("u_max")?))
     };
-    let Some((run, (u_hold, r, kt, u_max))) =
-        runs.iter().filter_map(|run| hold(run).map(|h| (run, h))).max_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
-    else {
-        return;
-    };
+    // (The first of equal holds: the earliest scenario.)
+    let mut best: Option<(&Run, (f64, f64, f64, f64))> = None;
+    for run in runs {
+        if let Some(h) = hold(run) {
+            if best.is_none_or(|b| h.0 > b.1 .0) {
+                best = Some((run, h));
+            }
+        }
+    }
+    let Some((run, (u_hold, r, kt, u_max))) = best else { return };
     let ratio = kt / KT_TABLE1;
     let feasible = u_hold <= u_max;
     out.push(
@@ -529,6 +534,10 @@ fn modulator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
 /// most of the holding voltage, and the modulator kept it below the LQI's during the rise.
 fn creep(config: &RunConfig, runs: &[Run], first: &Run, eps_rvi: f64, eps_lqi: Option<f64>, out: &mut Vec<Claim>) {
     let id = first.result.scenario;
+    // Only where Table 2 reports a settling time (D and E report recovery instead).
+    if !matches!(id, ScenarioId::A | ScenarioId::B | ScenarioId::C | ScenarioId::F) {
+        return;
+    }
     let Some(lqi) = runs.iter().find(|r| r.result.scenario == id && r.result.controller == Controller::Lqi) else {
         return;
     };
