@@ -195,7 +195,7 @@ struct TuneArgs {
     k_max: usize,
     /// Stop when J_e reaches this, a positive finite cost [default: 0.01 J_e of the start
     /// point, the article's rule].
-    #[arg(long, value_parser = parse_threshold)]
+    #[arg(long, value_parser = parse_threshold, allow_negative_numbers = true)]
     threshold: Option<f64>,
     /// Size of the coarse global sample (Halton points) before Nelder-Mead.
     #[arg(long, default_value_t = 64)]

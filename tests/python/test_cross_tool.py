@@ -188,9 +188,10 @@ def test_runner_outputs_and_metrics_json(gauss_seidel):
     out, stdout = gauss_seidel
     assert "Scenario A" in stdout and "LQI paper" in stdout and "10.78" in stdout
     metrics = json.loads((out / "metrics.json").read_text())
-    assert set(metrics) == {"A", "D", "config"}
-    assert set(metrics["A"]["lqi"]) == {"E_ss", "OS", "t_s", "U_ms"}
-    assert set(metrics["D"]["lqrvi"]) == {"E_ss", "M_p", "t_rec", "U_ms"}
+    assert set(metrics) == {"A", "D", "config", "claims", "outcome"}
+    assert set(metrics["A"]["lqi"]) == {"E_ss", "OS", "t_s", "U_ms", "read_back"}
+    assert set(metrics["D"]["lqrvi"]) == {"E_ss", "M_p", "t_rec", "U_ms", "read_back"}
+    assert metrics["outcome"]["status"] == "complete" and metrics["outcome"]["partial"] == []
     # E_ss and U_ms recomputed from the CSV (samples k = 0..n-1) agree to 1e-12.
     for sc in ["A", "D"]:
         for c in ["lqi", "lqrvi"]:

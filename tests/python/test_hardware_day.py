@@ -85,7 +85,8 @@ def test_sigint_stops_within_20_ms_keeps_every_row_and_says_when(tmp_path):
         p = subprocess.Popen(run_cmd(sim.port, out, "--scenario", "A", "--controller", "lqi", "--duration", "20"),
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         deadline = time.monotonic() + 30
-        csv_path = out / "A" / "lqi.csv"
+        # The rows grow in the run's staging folder until it ends (issue 34.4).
+        csv_path = out / f"unfinished-run-{p.pid}" / "A" / "lqi.csv"
         # Wait until the run has stepped for about 3 s (rows reach the disk every 50 ms).
         while time.monotonic() < deadline:
             if csv_path.exists() and len(csv_path.read_text().splitlines()) > 1500:
@@ -182,11 +183,19 @@ def test_a_fault_mid_run_keeps_every_row_and_names_the_time(tmp_path, name, emu_
 
 
 def test_no_rig_there_fails_at_initialisation_and_says_so(tmp_path):
-    r = subprocess.run(run_cmd("/dev/nonexistent-rig", tmp_path / "out", "--scenario", "A", "--controller", "lqi"),
+    """A rig that is not there: nothing was recorded, so the folder keeps the previous run's
+    outputs untouched (issue 34.4) and the error says so."""
+    out = tmp_path / "out"
+    good = subprocess.run([str(RUNNER), "run", "--dist", str(DIST), "--out", str(out), "--scenario", "A",
+                           "--controller", "lqi", "--duration", "2"], capture_output=True, text=True, timeout=60)
+    assert good.returncode == 0, good.stderr
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    r = subprocess.run(run_cmd("/dev/nonexistent-rig", out, "--scenario", "A", "--controller", "lqi"),
                        capture_output=True, text=True, timeout=60)
     assert r.returncode != 0
     assert "initialisation failed, nothing was recorded" in r.stderr and "/dev/nonexistent-rig" in r.stderr
-    assert (tmp_path / "out" / "metrics.json").exists()
+    assert f"{out} is as it was" in r.stderr
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
 
 
 @pytest.mark.parametrize("kind", ["emulator", "rig-sim"])
@@ -197,8 +206,8 @@ def test_two_controllers_and_two_scenarios_in_one_sitting(tmp_path, kind):
     server = Rig(kind, tmp_path, duration=300)
     try:
         out = tmp_path / "out"
-        cmd = [a for a in run_cmd(server.port, out, "--scenario", "A,D", "--controller", "both", "--duration", "3")
-               if a not in ("--port", server.port)]
+        cmd = [a for a in run_cmd(server.port, out, "--scenario", "A,D", "--controller", "both", "--duration", "3",
+                                  "--allow-short") if a not in ("--port", server.port)]
         r = subprocess.run(cmd, capture_output=True, text=True, timeout=280,
                            env={**os.environ, "RIG_ADAPTER_PORT": server.port})
     finally:
@@ -457,7 +466,8 @@ def test_a_killed_runner_loses_at_most_the_last_100_ms(tmp_path):
         out = tmp_path / "out"
         p = subprocess.Popen(run_cmd(emu.port, out, "--scenario", "A", "--controller", "lqi", "--duration", "20"),
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        csv_path = out / "A" / "lqi.csv"
+        # The rows grow in the run's staging folder, where a killed run leaves them.
+        csv_path = out / f"unfinished-run-{p.pid}" / "A" / "lqi.csv"
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and not (csv_path.exists() and last_t(csv_path) > 2.0):
             time.sleep(0.05)
@@ -476,3 +486,8 @@ def test_a_killed_runner_loses_at_most_the_last_100_ms(tmp_path):
     measured = t1 + (w2 - w1)
     # 100 ms, plus this VM's scheduling slack between the runner's flush and this poll.
     assert measured - kept <= 0.1 + 0.1, (measured, kept)
+    # The next run into the folder keeps those rows where they are and says where they are.
+    r = subprocess.run([str(RUNNER), "run", "--dist", str(DIST), "--out", str(out), "--scenario", "A",
+                        "--controller", "lqi", "--duration", "1"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and f"unfinished-run-{p.pid}" in r.stderr and "never finished" in r.stderr, r.stderr
+    assert last_t(csv_path) == kept

@@ -119,14 +119,16 @@ def test_documentation_is_valid_html_and_lists_the_model_descriptions_variables(
     assert r.returncode == 0 and r.stderr == "", r.stderr  # and the HTML parser without a warning
     assert root.find(f".//{XHTML}h1").text == name
     rows = root.findall(f".//{XHTML}table[@id='variables']/{XHTML}tr")[1:]
-    table = [("".join(r[0].itertext()), "".join(r[1].itertext()), "".join(r[2].itertext()),
-              "".join(r[3].itertext())) for r in rows]
+    table = [tuple("".join(r[i].itertext()) for i in range(5)) for r in rows]
     md = read_model_description(fmu_path(name))
     assert [t[0] for t in table] == [v.name for v in md.modelVariables]
-    for (vname, causality, kind, start), v in zip(table, md.modelVariables):
+    for (vname, causality, kind, bounds, start), v in zip(table, md.modelVariables):
         assert causality == v.causality, vname
         if v.type == "Real" and v.unit:
             assert kind.split(" ")[0] == v.unit, vname
+        # The declared range: the XML's min (the page says "(" where the model refuses min itself).
+        if v.type in ("Real", "Integer") and v.min is not None:
+            assert bounds[0] in "[(" and float(bounds[1:].split(",")[0]) == float(v.min), (vname, bounds)
         if v.start is not None and v.type == "Real":
             assert float(start) == float(v.start), vname
     text = "".join(root.itertext())

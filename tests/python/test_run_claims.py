@@ -66,7 +66,7 @@ def rise(d):
     n = max(end, 1)
     w = m[:n]
     return {"t": t[end] if len(inside) else t[-1], "reached": len(inside) > 0, "mean": w.mean(), "min": w.min(),
-            "below": 100.0 * np.count_nonzero(w < 0.99) / len(w)}
+            "below": 100.0 * np.count_nonzero(w < 0.99) / len(w), "product": float(np.prod(w))}
 
 
 def at(d, col, t):
@@ -180,6 +180,8 @@ def expected(rec, args):
                 assert f"In {sr}, LQ-RVI's modulator m was below 0.99 on {ri['below']:.1f} %" in t, t
                 assert f"lowest {ri['min']:.2f}, mean {ri['mean']:.3f}" in t, t
                 assert (f"t = 0 to {ri['t']:.2f} s" in t) == ri["reached"], t
+                if cfg["reading"] == "recursive":
+                    assert f"the product of m over the rise is {g4(ri['product'])}" in t, t
                 if eps_lqi is not None:
                     assert f"eps was {g4(eps_rvi)} deg s, the LQI's {g4(eps_lqi)} deg s" in t, t
             out["modulator_rise"] = rise_text

@@ -158,7 +158,6 @@ def test_the_rig_is_described_as_the_rig(tmp_path):
     (["--plant-set", "Kt=-1"], "outside the declared range of AeroPendulum.Kt, (0, inf)"),
     (["--plant-set", "tau_c=nan"], "must be a finite number"),
     (["--plant-set", "gravity=cos"], "not an item of gravity (linear, sin)"),
-    (["--plant-set", "Kt=0.2", "--plant-set", "Kt=0.3"], "give it once"),
     (["--plant-set", "nope=1"], "AeroPendulum has no variable 'nope'"),
     (["--scenario", "D,E,F", "--duration", "20"], "ends before D's first pulse at 20 s"),
     (["--duration", "1000000"], "of CSV into"),

@@ -374,18 +374,21 @@ def test_the_robustness_monte_carlo_and_the_sensor_sweeps_are_reported(study):
 
 
 def test_the_readme_and_the_book_carry_the_committed_full_study():
-    """Issue 25.6: the committed full study's tables are the README's, its summary the book's,
-    each a copy of a file the study generated (docs/book/src/study/), and it is a full run."""
+    """Issue 25.6 (34.7: the tables in the book, the README a sentence and a link): the committed
+    full study's tables and summary are the book's, each a copy of a file the study generated
+    (docs/book/src/study/), and it is a full run."""
     committed = ROOT / "docs" / "book" / "src" / "study"
     doc = json.loads((committed / "study.json").read_text())
     assert doc["quick"] is False and doc["robustness"]["samples"] >= 500
     assert all(p["samples"] == doc["robustness"]["samples"] for p in doc["robustness"]["plants"].values())
     tables = (committed / "study-tables.md").read_text()
     readme = (ROOT / "README.md").read_text()
-    block = readme.split("<!-- study-tables -->\n")[1].split("<!-- /study-tables -->")[0]
+    assert "<!-- study-tables -->" not in readme and "](docs/book/src/study.md#the-committed-full-study)" in readme
+    chapter = (ROOT / "docs" / "book" / "src" / "study.md").read_text()
+    block = chapter.split("<!-- study-tables -->\n")[1].split("<!-- /study-tables -->")[0]
     assert block.strip() == tables.strip()
     summary = (committed / "study-readme.md").read_text()
-    book = (ROOT / "docs" / "book" / "src" / "study.md").read_text().split("<!-- study -->\n")[1]
+    book = chapter.split("<!-- study -->\n")[1]
     assert summary.strip() in book
     for sentence in doc["conclusion"]:
         assert sentence["text"] in summary

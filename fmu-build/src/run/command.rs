@@ -49,7 +49,7 @@ pub struct RunArgs {
     port: Option<String>,
     /// Pace the model to the wall clock, simulated seconds per second, 0.01 to 1000 (e.g. 1:
     /// as the rig runs, to try the live view without hardware). The rig paces itself.
-    #[arg(long, value_parser = parse_factor)]
+    #[arg(long, value_parser = parse_factor, allow_negative_numbers = true)]
     realtime: Option<f64>,
     /// What to show while it runs: auto is the live view for runs paced in real time on a
     /// terminal, one status line a second on stderr off a terminal, else a progress bar.

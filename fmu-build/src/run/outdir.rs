@@ -1,5 +1,5 @@
 //! The output folder of `fmu-build run`, written as a whole: a run writes every file into a
-//! staging folder inside it (`.fmu-build-run-<pid>/`, where the CSVs grow row by row, so a
+//! staging folder inside it (`unfinished-run-<pid>/`, where the CSVs grow row by row, so a
 //! killed run still leaves every row it measured), and commits at the end: each file moves
 //! into place with a rename (atomic on one file system), the files an earlier run of this
 //! tool listed in the folder's manifest and this run did not write are removed, and the new
@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// The manifest: the files the last run wrote, one relative path a line.
 pub const MANIFEST: &str = ".fmu-build-run.manifest";
 /// The staging folders' prefix.
-const STAGING: &str = ".fmu-build-run-";
+const STAGING: &str = "unfinished-run-";
 
 /// A run's outputs while it runs.
 pub struct Staging {

@@ -2,7 +2,8 @@
 //! against the FMU's own declaration before anything is loaded or written: the variable
 //! exists, is a parameter (an input the loop connects would be overwritten at every step, an
 //! output is computed), its value is an item, an integer or a finite number inside the
-//! declared range, it is given once, and no option of the command line owns it.
+//! declared range, and no option of the command line owns it. Given twice, the last wins (a
+//! script's defaults followed by a user's override), and the record lists the last only.
 
 use vtol_fmi::fmu::variables::Access;
 use vtol_fmi::fmu::{Causality, FmuModel};
@@ -67,9 +68,6 @@ pub fn check<M: FmuModel>(flag: &str, pairs: &[(String, String)], owned: &[Owned
         if let Some((_, why)) = owned.iter().find(|(n, _)| n == name) {
             return Err(format!("{given}: {name} {why}"));
         }
-        if let Some(first) = out.iter().find(|s| &s.name == name) {
-            return Err(format!("{given}: {name} is already set to {} by the same option; give it once", first.text));
-        }
         let v = M::variable(name).ok_or_else(|| {
             format!("{given}: {id} has no variable '{name}' (its variables: docs/book/src/reference/{id}.md)")
         })?;
@@ -128,6 +126,7 @@ pub fn check<M: FmuModel>(flag: &str, pairs: &[(String, String)], owned: &[Owned
                 format!("{given}: {name} must be a finite number")
             });
         }
+        out.retain(|s| &s.name != name);
         out.push(Setting { name: name.clone(), value, text: shown });
     }
     Ok(out)
@@ -170,6 +169,14 @@ mod tests {
     }
 
     #[test]
+    fn the_last_of_two_settings_of_one_variable_wins() {
+        let s = check::<LqRviController>("--controller-set", &pairs(&[("Ka", "1"), ("Ka", "2")]), CONTROLLER_OWNED)
+            .expect("valid");
+        assert_eq!(s.len(), 1);
+        assert_eq!(s[0].value, 2.0);
+    }
+
+    #[test]
     fn each_bad_setting_is_refused_with_its_reason() {
         let refused = |p: &[(&str, &str)]| {
             check::<LqRviController>("--controller-set", &pairs(p), CONTROLLER_OWNED).expect_err("refused")
@@ -182,7 +189,6 @@ mod tests {
         assert!(refused(&[("alpha_max", "nan")]).contains("finite"));
         assert!(refused(&[("alpha_max", "-1")]).contains("[0, inf)"));
         assert!(refused(&[("gain_source", "magic")]).contains("riccati"));
-        assert!(refused(&[("alpha_max", "1"), ("alpha_max", "2")]).contains("give it once"));
         assert!(refused(&[("nope", "1")]).contains("has no variable 'nope'"));
         let plant = check::<AeroPendulum>("--plant-set", &pairs(&[("u", "3")]), PLANT_OWNED).expect_err("refused");
         assert!(plant.contains("controller's u") && plant.contains("overwritten"), "{plant}");

@@ -1,52 +1,160 @@
-//! A run's recorded signals, read back from the CSV it wrote: the report's claims are
-//! predicates over these rows (every one of them, not the plot's thinned copy), so a test
-//! that reads the same file recomputes them exactly.
+//! A run's recorded signals, read back from the CSV it wrote, row by row: the report's claims
+//! are predicates over these rows (every one of them, not the plot's thinned copy), so a test
+//! that reads the same file recomputes them exactly; and reading streams, so a run of any
+//! length is summarised in the same memory.
 
 use std::path::Path;
 
-/// The columns of one CSV.
-#[derive(Debug, Clone, Default)]
-pub struct Recorded {
-    names: Vec<String>,
-    columns: Vec<Vec<f64>>,
+/// The rise of a run: theta's first approach to within 10 % of the first step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rise {
+    /// When it ended (the run's last t if theta never came that close).
+    pub t: f64,
+    /// Whether theta came within 10 % of the step.
+    pub reached: bool,
+    /// Mean and lowest m over the rows before it.
+    pub mean_m: f64,
+    /// See mean_m.
+    pub min_m: f64,
+    /// The share of those rows with m below 0.99.
+    pub below: f64,
+    /// The product of m over those rows: what the recursive reading leaves of an integral
+    /// present at the start.
+    pub product_m: f64,
+    /// eps at the row that ends the rise, rad s.
+    pub eps: f64,
 }
 
-impl Recorded {
-    /// Reads `path` (a header line, then numbers; "NaN" where a value was not available).
-    pub fn load(path: &Path) -> Result<Recorded, String> {
-        let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-        let mut reader = csv::Reader::from_path(path).map_err(|e| err(&e))?;
-        let names: Vec<String> = reader.headers().map_err(|e| err(&e))?.iter().map(str::to_string).collect();
-        let mut columns = vec![Vec::new(); names.len()];
-        for (row, record) in reader.records().enumerate() {
-            let record = record.map_err(|e| err(&e))?;
-            for (i, field) in record.iter().enumerate().take(names.len()) {
-                let x = field.parse::<f64>().map_err(|e| err(&format!("row {}, {}: {e}", row + 1, names[i])))?;
-                columns[i].push(x);
+/// The rise ends when theta first comes within this share of the step.
+pub const RISE_BAND: f64 = 0.1;
+
+/// What the claims need of one run's rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Rows read.
+    pub rows: usize,
+    /// The largest |theta_ref|, rad.
+    pub max_abs_ref: f64,
+    /// The last theta_ref, rad.
+    pub last_ref: f64,
+    /// The lowest m (1 for a run with no m column).
+    pub min_m: f64,
+    /// The largest |brk|, rad/s^2.
+    pub max_abs_brk: f64,
+    /// The standard deviation of e_noise over the rows, rad.
+    pub noise_std: f64,
+    /// The rise (None for a run with no rows).
+    pub rise: Option<Rise>,
+}
+
+/// Calls `f` with the values of `columns` (NaN where the CSV has no such column) for every
+/// row of `path`, in order; stops early when `f` returns false.
+pub fn scan(path: &Path, columns: &[&str], mut f: impl FnMut(&[f64]) -> bool) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let mut reader = csv::Reader::from_path(path).map_err(|e| err(&e))?;
+    let headers = reader.headers().map_err(|e| err(&e))?.clone();
+    let index: Vec<Option<usize>> = columns.iter().map(|c| headers.iter().position(|h| h == *c)).collect();
+    let mut record = csv::StringRecord::new();
+    let mut row = vec![f64::NAN; columns.len()];
+    let mut n = 0usize;
+    while reader.read_record(&mut record).map_err(|e| err(&e))? {
+        n += 1;
+        for (slot, i) in row.iter_mut().zip(&index) {
+            *slot = match i.and_then(|i| record.get(i)) {
+                Some(field) => field.parse::<f64>().map_err(|e| err(&format!("row {n}: {e}")))?,
+                None => f64::NAN,
+            };
+        }
+        if !f(&row) {
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// The summary of the run recorded in `path`.
+pub fn summarise(path: &Path) -> Result<Summary, String> {
+    let mut s = Summary {
+        rows: 0,
+        max_abs_ref: 0.0,
+        last_ref: f64::NAN,
+        min_m: f64::INFINITY,
+        max_abs_brk: 0.0,
+        noise_std: 0.0,
+        rise: None,
+    };
+    let (mut step, mut rising) = (f64::NAN, true);
+    let (mut m_sum, mut m_min, mut m_below, mut m_prod, mut m_n) = (0.0, f64::INFINITY, 0usize, 1.0, 0usize);
+    let (mut noise_sum, mut noise_sq) = (0.0, 0.0);
+    let (mut t_last, mut eps_last, mut m_first) = (f64::NAN, f64::NAN, 1.0);
+    let mut rise_end: Option<(f64, f64)> = None;
+    scan(path, &["t", "theta_ref", "theta", "m", "brk", "e_noise", "eps"], |r| {
+        let [t, theta_ref, theta, m, brk, noise, eps] = [r[0], r[1], r[2], r[3], r[4], r[5], r[6]];
+        if s.rows == 0 {
+            step = theta_ref;
+            m_first = m;
+        }
+        s.rows += 1;
+        s.max_abs_ref = s.max_abs_ref.max(theta_ref.abs());
+        s.last_ref = theta_ref;
+        if !m.is_nan() {
+            s.min_m = s.min_m.min(m);
+        }
+        if !brk.is_nan() {
+            s.max_abs_brk = s.max_abs_brk.max(brk.abs());
+        }
+        let noise = if noise.is_nan() { 0.0 } else { noise };
+        noise_sum += noise;
+        noise_sq += noise * noise;
+        if rising {
+            if (theta_ref - theta).abs() <= RISE_BAND * step.abs() {
+                rising = false;
+                rise_end = Some((t, eps));
+            } else {
+                m_sum += m;
+                m_min = m_min.min(m);
+                m_below += usize::from(m < 0.99);
+                m_prod *= m;
+                m_n += 1;
             }
         }
-        Ok(Recorded { names, columns })
+        t_last = t;
+        eps_last = eps;
+        true
+    })?;
+    if s.rows == 0 {
+        return Ok(s);
     }
+    if s.min_m == f64::INFINITY {
+        s.min_m = 1.0;
+    }
+    let n = s.rows as f64;
+    s.noise_std = (noise_sq / n - (noise_sum / n).powi(2)).max(0.0).sqrt();
+    let (t, eps) = rise_end.unwrap_or((t_last, eps_last));
+    // A rise that ended at its first row has that row in its window, as a test reads it.
+    let (count, sum, min, below, prod) = if m_n == 0 {
+        (1, m_first, m_first, usize::from(m_first < 0.99), m_first)
+    } else {
+        (m_n, m_sum, m_min, m_below, m_prod)
+    };
+    s.rise = Some(Rise {
+        t,
+        reached: rise_end.is_some(),
+        mean_m: sum / count as f64,
+        min_m: min,
+        below: below as f64 / count as f64,
+        product_m: prod,
+        eps,
+    });
+    Ok(s)
+}
 
-    /// A column, empty if the run has none of that name.
-    pub fn col(&self, name: &str) -> &[f64] {
-        self.names.iter().position(|n| n == name).map_or(&[], |i| &self.columns[i])
-    }
-
-    /// Rows recorded.
-    pub fn len(&self) -> usize {
-        self.columns.first().map_or(0, Vec::len)
-    }
-
-    /// Whether no row was recorded.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The value of `name` at the row whose t is closest to `t` (the rows are 2 ms apart).
-    pub fn at(&self, name: &str, t: f64) -> Option<f64> {
-        let ts = self.col("t");
-        let i = ts.partition_point(|&x| x < t - 1e-9);
-        self.col(name).get(i.min(ts.len().saturating_sub(1))).copied()
-    }
+/// The value of `column` at the first row whose t is at or after `t` (the last row if none).
+pub fn value_at(path: &Path, column: &str, t: f64) -> Result<Option<f64>, String> {
+    let mut found = None;
+    scan(path, &["t", column], |r| {
+        found = Some(r[1]);
+        r[0] < t - 1e-9
+    })?;
+    Ok(found)
 }

@@ -38,6 +38,15 @@ const KEY: u8 = 9;
 static REQUESTED: AtomicU8 = AtomicU8::new(NONE);
 /// What restores the terminal before an emergency exit (the live view's raw mode).
 static ON_EMERGENCY: Mutex<Option<fn()>> = Mutex::new(None);
+/// Where the running suite's rows are (its staging folder), for the emergency exit's message.
+static ROWS_IN: Mutex<Option<std::path::PathBuf>> = Mutex::new(None);
+
+/// Registers where the rows of the running suite are written (None once it has committed).
+pub fn rows_in(dir: Option<std::path::PathBuf>) {
+    if let Ok(mut g) = ROWS_IN.lock() {
+        *g = dir;
+    }
+}
 
 /// Installs the signal handlers (once per process): a thread waits for the signals.
 pub fn install() -> Result<(), String> {
@@ -110,9 +119,14 @@ fn emergency_exit(by: Request) -> ! {
     if let Some(f) = ON_EMERGENCY.try_lock().ok().and_then(|g| *g) {
         f();
     }
+    let kept = ROWS_IN
+        .try_lock()
+        .ok()
+        .and_then(|g| g.clone())
+        .map_or_else(|| "are kept".to_string(), |d| format!("are kept in {}", d.display()));
     super::console::err(&format!(
         "fmu-build: emergency stop by {} (a second stop request): ESTOP to the rig, exiting without writing the \
-         outputs (the CSV rows written so far are kept)",
+         outputs (the CSV rows written so far {kept})",
         by.name()
     ));
     std::process::exit(EMERGENCY_EXIT_CODE)

@@ -72,6 +72,7 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     super::stop::install()?;
     let archives = Archives::open(opts)?;
     let staging = Staging::create(out)?;
+    super::stop::rows_in(Some(staging.dir().to_path_buf()));
     for dir in outdir::leftovers(out) {
         console::err(&format!(
             "fmu-build: note: {} holds the rows of an earlier run that never finished (kept as it is)",
@@ -158,6 +159,7 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     md.push_str(&study_link(out));
     staging.write("report.md", &md)?;
     staging.commit()?;
+    super::stop::rows_in(None);
     console::out(&format!("Run: {header}"));
     console::out(&report::compares(&config));
     for (id, what) in &scenarios {

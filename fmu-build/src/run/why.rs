@@ -9,7 +9,7 @@ use vtol_fmi::scenario::{Event, Scenario, ScenarioId, ScenarioSignals};
 use super::config::{label, RunConfig};
 use super::presets::{Controller, RviForm};
 use super::readback::{model_with, Params};
-use super::signals::Recorded;
+use super::signals::{self, Summary};
 use super::RunResult;
 use crate::claims::{g4, Claim};
 
@@ -17,8 +17,6 @@ use crate::claims::{g4, Claim};
 const KT_TABLE1: f64 = vtol_fmi::arm::MotorArm::TABLE1.kt;
 /// Standard gravity, as the plant's added mass uses it.
 const GRAVITY: f64 = 9.81;
-/// The rise ends when theta first comes within this share of the step.
-const RISE_BAND: f64 = 0.1;
 /// Two times within this share of each other are a tie.
 const TIE: f64 = 0.05;
 /// The calibrated torque constant (SPEC.md section 2).
@@ -34,43 +32,21 @@ fn f2(x: f64) -> String {
     format!("{x:.2}")
 }
 
-/// One run's record and rows.
+/// One run's record and the summary of its rows.
 struct Run<'a> {
     result: &'a RunResult,
-    rows: Recorded,
+    rows: Summary,
 }
 
 impl Run<'_> {
     fn params(&self) -> Option<&super::readback::ReadBack> {
         self.result.read_back.as_ref()
     }
-}
 
-/// The rise of a run: theta's first approach to within 10 % of the first step.
-struct Rise {
-    /// When it ended (the run's last t if theta never came that close).
-    t: f64,
-    /// Whether theta came within 10 % of the step.
-    reached: bool,
-    /// Mean and lowest m over the rows before it, and the share of them below 0.99.
-    mean_m: f64,
-    min_m: f64,
-    below: f64,
-}
-
-fn rise(rows: &Recorded) -> Option<Rise> {
-    let (t, r, th, m) = (rows.col("t"), rows.col("theta_ref"), rows.col("theta"), rows.col("m"));
-    let step = *r.first()?;
-    let end = (0..t.len()).find(|&i| (r[i] - th[i]).abs() <= RISE_BAND * step.abs());
-    let n = end.unwrap_or(t.len()).max(1).min(m.len());
-    let window = &m[..n];
-    Some(Rise {
-        t: end.map_or(*t.last()?, |i| t[i]),
-        reached: end.is_some(),
-        mean_m: window.iter().sum::<f64>() / window.len() as f64,
-        min_m: window.iter().copied().fold(f64::INFINITY, f64::min),
-        below: window.iter().filter(|&&x| x < 0.99).count() as f64 / window.len() as f64,
-    })
+    /// eps at the first row at or after `t`, rad s.
+    fn eps_at(&self, t: f64) -> Option<f64> {
+        signals::value_at(self.result.csv.as_deref()?, "eps", t).ok().flatten()
+    }
 }
 
 /// A scenario with the parameters its signal source reported.
@@ -125,8 +101,8 @@ pub fn claims(config: &RunConfig, results: &[RunResult]) -> Result<Vec<Claim>, S
     let mut runs = Vec::new();
     for r in results {
         let rows = match &r.csv {
-            Some(p) => Recorded::load(p)?,
-            None => Recorded::default(),
+            Some(p) => signals::summarise(p)?,
+            None => continue,
         };
         runs.push(Run { result: r, rows });
     }
@@ -237,7 +213,7 @@ fn actuator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
     let hold = |run: &Run| -> Option<(f64, f64, f64, f64)> {
         let rb = run.params()?;
         let p = &rb.plant;
-        let r = run.rows.col("theta_ref").iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let r = run.rows.max_abs_ref;
         let stiff = p.num("K")? + p.num("m_p").unwrap_or(0.0) * GRAVITY * p.num("l_p").unwrap_or(0.0);
         let g = if p.item("gravity") == Some("sin") { r.sin() } else { r };
         let kt = p.num("Kt")?;
@@ -417,8 +393,7 @@ fn tuned(config: &RunConfig, t: &super::config::TunedFrom) -> Claim {
 
 /// What the modulator and the braking term did, from m and brk in the LQ-RVI's rows.
 fn modulator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
-    let rvi: Vec<&Run> =
-        runs.iter().filter(|r| r.result.controller == Controller::LqRvi && !r.rows.is_empty()).collect();
+    let rvi: Vec<&Run> = runs.iter().filter(|r| r.result.controller == Controller::LqRvi && r.rows.rows > 0).collect();
     let Some(first) = rvi.first() else { return };
     let reading = config.reading();
     if let Some(reading) = reading {
@@ -452,9 +427,9 @@ fn modulator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
             ));
         }
     }
-    let min_m = rvi.iter().flat_map(|r| r.rows.col("m")).copied().fold(f64::INFINITY, f64::min);
-    let max_brk = rvi.iter().flat_map(|r| r.rows.col("brk")).fold(0.0f64, |a, b| a.max(b.abs()));
-    if let Some(rise) = rise(&first.rows).filter(|r| r.min_m < 0.99) {
+    let min_m = rvi.iter().map(|r| r.rows.min_m).fold(f64::INFINITY, f64::min);
+    let max_brk = rvi.iter().map(|r| r.rows.max_abs_brk).fold(0.0f64, f64::max);
+    if let Some(rise) = first.rows.rise.filter(|r| r.min_m < 0.99) {
         let id = first.result.scenario;
         let window = if rise.reached {
             format!("t = 0 to {} s, until theta came within 10 % of the step", f2(rise.t))
@@ -462,9 +437,11 @@ fn modulator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
             format!("the whole run, {} s: theta never came within 10 % of the step", f2(rise.t))
         };
         let phrase = match reading {
-            Some(RviForm::Recursive) => {
-                "; the recursive reading multiplies the whole integral by m at every sample".into()
-            }
+            Some(RviForm::Recursive) => format!(
+                "; the recursive reading multiplies the whole integral by m at every sample, and the product of m \
+                 over the rise is {}",
+                g4(rise.product_m)
+            ),
             Some(RviForm::OutputModulation) => {
                 "; the output-modulation reading scales the integral that enters u by m".into()
             }
@@ -473,9 +450,9 @@ fn modulator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
             }
             None => String::new(),
         };
-        let eps_rvi = first.rows.at("eps", rise.t).unwrap_or(f64::NAN).to_degrees();
+        let eps_rvi = rise.eps.to_degrees();
         let lqi = runs.iter().find(|r| r.result.scenario == id && r.result.controller == Controller::Lqi);
-        let eps_lqi = lqi.and_then(|r| r.rows.at("eps", rise.t)).map(f64::to_degrees);
+        let eps_lqi = lqi.and_then(|r| r.eps_at(rise.t)).map(f64::to_degrees);
         let eps = eps_lqi.map_or(String::new(), |l| {
             format!("; at t = {} s its integral eps was {} deg s, the LQI's {} deg s", f2(rise.t), g4(eps_rvi), g4(l))
         });
@@ -491,6 +468,7 @@ fn modulator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
             ),
         )
         .with("below_pct", 100.0 * rise.below)
+        .with("product_m", rise.product_m)
         .with("mean_m", rise.mean_m)
         .with("min_m", rise.min_m)
         .with("t_rise", rise.t)
@@ -549,7 +527,7 @@ fn creep(config: &RunConfig, runs: &[Run], first: &Run, eps_rvi: f64, eps_lqi: O
     }
     let p = &rb.plant;
     let (Some(k), Some(rm), Some(kt)) = (p.num("K"), p.num("Rm"), p.num("Kt")) else { return };
-    let r = first.rows.col("theta_ref").last().copied().unwrap_or(0.0);
+    let r = first.rows.last_ref;
     let stiff = k + p.num("m_p").unwrap_or(0.0) * GRAVITY * p.num("l_p").unwrap_or(0.0);
     let u_hold = stiff * if p.item("gravity") == Some("sin") { r.sin() } else { r } * rm / kt;
     let fb = g.k[0] * r;
@@ -730,9 +708,7 @@ fn scenario_notes(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
                 );
             }
             ScenarioId::C => {
-                let n = run.rows.col("e_noise");
-                let mean = n.iter().sum::<f64>() / n.len().max(1) as f64;
-                let std = (n.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n.len().max(1) as f64).sqrt();
+                let std = run.rows.noise_std;
                 out.push(
                     Claim::new(
                         "noise:C",
