@@ -204,31 +204,44 @@ fn plant(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
     );
 }
 
+/// What holding a run's largest reference takes on its plant.
+struct Hold {
+    /// The holding voltage, V.
+    u: f64,
+    /// The reference, rad.
+    r: f64,
+    /// The plant's torque constant, N m/A.
+    kt: f64,
+    /// The controller's saturation, V.
+    u_max: f64,
+}
+
+fn hold(run: &Run) -> Option<Hold> {
+    let rb = run.params()?;
+    let p = &rb.plant;
+    let r = run.rows.max_abs_ref;
+    let stiff = p.num("K")? + p.num("m_p").unwrap_or(0.0) * GRAVITY * p.num("l_p").unwrap_or(0.0);
+    let g = if p.item("gravity") == Some("sin") { r.sin() } else { r };
+    let kt = p.num("Kt")?;
+    Some(Hold { u: stiff * g * p.num("Rm")? / kt, r, kt, u_max: rb.controller.num("u_max")? })
+}
+
 /// What holding the reference takes, and the calibrated preset's factor (model plants).
 fn actuator(config: &RunConfig, runs: &[Run], out: &mut Vec<Claim>) {
     if config.rig {
         return;
     }
-    // The hardest hold of the run: the largest holding voltage over its runs.
-    let hold = |run: &Run| -> Option<(f64, f64, f64, f64)> {
-        let rb = run.params()?;
-        let p = &rb.plant;
-        let r = run.rows.max_abs_ref;
-        let stiff = p.num("K")? + p.num("m_p").unwrap_or(0.0) * GRAVITY * p.num("l_p").unwrap_or(0.0);
-        let g = if p.item("gravity") == Some("sin") { r.sin() } else { r };
-        let kt = p.num("Kt")?;
-        Some((stiff * g * p.num("Rm")? / kt, r, kt, rb.controller.num("u_max")?))
-    };
-    // (The first of equal holds: the earliest scenario.)
-    let mut best: Option<(&Run, (f64, f64, f64, f64))> = None;
+    // The hardest hold of the run: the largest holding voltage over its runs (the first of
+    // equal ones: the earliest scenario).
+    let mut best: Option<(&Run, Hold)> = None;
     for run in runs {
         if let Some(h) = hold(run) {
-            if best.is_none_or(|b| h.0 > b.1 .0) {
+            if best.as_ref().is_none_or(|b| h.u > b.1.u) {
                 best = Some((run, h));
             }
         }
     }
-    let Some((run, (u_hold, r, kt, u_max))) = best else { return };
+    let Some((run, Hold { u: u_hold, r, kt, u_max })) = best else { return };
     let ratio = kt / KT_TABLE1;
     let feasible = u_hold <= u_max;
     out.push(
