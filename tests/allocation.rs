@@ -88,7 +88,7 @@ impl EachModel for NoAllocation {
 fn no_model_allocates_per_step() {
     let mut seen = NoAllocation(Vec::new());
     visit_all(&mut seen);
-    assert_eq!(seen.0.len(), 3, "{:?}", seen.0);
+    assert_eq!(seen.0.len(), 4, "{:?}", seen.0);
 }
 
 #[test]

@@ -35,7 +35,7 @@ impl EachModel for RoundTrip {
 fn every_enumeration_variable_round_trips_every_item() {
     let mut all = RoundTrip(Vec::new());
     visit_all(&mut all);
-    assert_eq!(all.0.len(), 3, "every model visited: {:?}", all.0);
+    assert_eq!(all.0.len(), 4, "every model visited: {:?}", all.0);
 }
 
 macro_rules! both_ways {

@@ -245,8 +245,8 @@ fn every_function_in_every_reachable_state_of_both_interfaces() {
             }
         }
     }
-    // 70 functions; CS: 3 FMUs x 4 states + the rig's 3; ME: 3 FMUs x 5 states.
-    assert_eq!(cases, 70 * (3 * 4 + 3 + 3 * 5));
+    // 70 functions; CS: 4 FMUs x 4 states + the rig's 3; ME: 4 FMUs x 5 states.
+    assert_eq!(cases, 70 * (4 * 4 + 3 + 4 * 5));
 }
 
 #[test]

@@ -154,7 +154,7 @@ fn every_function_in_every_reachable_state_of_every_fmu() {
             }
         }
     }
-    assert_eq!(cases, 30 * (4 * 3 + 3));
+    assert_eq!(cases, 30 * (4 * 4 + 3));
 }
 
 #[test]

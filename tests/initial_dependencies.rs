@@ -59,7 +59,7 @@ impl EachModel for DefaultConfiguration {
 fn every_models_initial_dependencies_are_the_true_ones() {
     let mut seen = DefaultConfiguration(Vec::new());
     visit_all(&mut seen);
-    assert_eq!(seen.0.len(), 3, "{:?}", seen.0);
+    assert_eq!(seen.0.len(), 4, "{:?}", seen.0);
 }
 
 #[test]
@@ -92,6 +92,29 @@ fn controller_initial_dependencies_are_the_true_ones() {
             c.params.law.alpha_max = 0.01;
             c.params.law.thd_max = 200.0;
             c.params.law.thdd_max = 1e5;
+        },
+    ]);
+}
+
+#[test]
+fn loop_initial_dependencies_are_the_true_ones() {
+    use vtol_fmi::closed_loop::{AeroPendulumLoop, LoopScenario};
+    // The external inputs reach the tick at t0 when the scenario says external: LQI sees e
+    // directly; LQ-RVI with a gentle modulator (as for the controller above) shows the
+    // reference through m as well.
+    let external = |l: &mut AeroPendulumLoop| l.settings.scenario = LoopScenario::External;
+    check::<AeroPendulumLoop>(&[
+        &|_| {},
+        &external,
+        &|l: &mut AeroPendulumLoop| {
+            external(l);
+            l.controller.params.law.kind = ControllerKind::Lqi;
+        },
+        &|l: &mut AeroPendulumLoop| {
+            external(l);
+            l.controller.params.law.alpha_max = 0.01;
+            l.controller.params.law.thd_max = 200.0;
+            l.controller.params.law.thdd_max = 1e5;
         },
     ]);
 }

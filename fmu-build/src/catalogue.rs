@@ -147,6 +147,7 @@ pub fn all() -> Vec<FmuSpec> {
         spec::<vtol_fmi::controller::LqRviController>(Icon::Controller, false),
         spec::<vtol_fmi::scenario::ScenarioSignals>(Icon::Signals, false),
         spec::<rig_adapter::model::RigAdapter>(Icon::Rig, true),
+        spec::<vtol_fmi::closed_loop::AeroPendulumLoop>(Icon::Loop, false),
     ]
 }
 

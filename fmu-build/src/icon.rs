@@ -15,6 +15,8 @@ pub enum Icon {
     Signals,
     /// The arm wired to a board (the rig).
     Rig,
+    /// The arm inside its feedback loop (the closed loop in one FMU).
+    Loop,
 }
 
 /// Side of the square icon, pixels.
@@ -68,6 +70,16 @@ fn draw(icon: Icon, area: &DrawingArea<BitMapBackend, plotters::coord::Shift>) -
                 .map_err(e)?;
             area.draw(&line(vec![(8, 120), (120, 120)], INK, 2)).map_err(e)?;
         }
+        Icon::Loop => {
+            // The arm on its pivot, its angle fed back around it to a gain block.
+            let (px, py) = (64, 40);
+            area.draw(&line(vec![(px, py), (px, 84)], INK, 4)).map_err(e)?;
+            area.draw(&line(vec![(px - 40, py + 20), (px + 40, py - 20)], ACCENT, 5)).map_err(e)?;
+            area.draw(&Circle::new((px, py), 5, INK.filled())).map_err(e)?;
+            area.draw(&Rectangle::new([(48, 96), (80, 120)], ACCENT.filled())).map_err(e)?;
+            area.draw(&line(vec![(px + 40, py - 20), (120, 20), (120, 108), (80, 108)], INK, 3)).map_err(e)?;
+            area.draw(&line(vec![(48, 108), (8, 108), (8, 60), (px - 40, py + 20)], INK, 3)).map_err(e)?;
+        }
     }
     Ok(())
 }
@@ -96,7 +108,7 @@ mod tests {
 
     #[test]
     fn icons_are_png_and_the_same_every_time() {
-        for icon in [Icon::Arm, Icon::Controller, Icon::Signals, Icon::Rig] {
+        for icon in [Icon::Arm, Icon::Controller, Icon::Signals, Icon::Rig, Icon::Loop] {
             let a = png(icon).expect("drawn");
             assert_eq!(&a[..8], b"\x89PNG\r\n\x1a\n");
             assert_eq!(a, png(icon).expect("drawn"));

@@ -219,6 +219,17 @@ impl LqRviController {
         self.clock.upcoming()
     }
 
+    /// Whether the next sample instant lies in a step that ends at `end` (the sample clock's
+    /// rule, so a model that steps the controller agrees with it about the instants).
+    pub fn tick_due_by(&self, end: f64) -> bool {
+        self.clock.due_by(end)
+    }
+
+    /// The next sample instant not yet committed (t0 + k T, computed from k).
+    pub fn next_instant(&self) -> f64 {
+        self.clock.upcoming()
+    }
+
     /// Number of ticks committed so far.
     pub fn ticks(&self) -> u64 {
         self.clock.ticks()

@@ -283,10 +283,12 @@ fn write_variable<M>(
 
 /// terminalsAndIcons/terminalsAndIcons.xml (section 2.4.9): the closed loop's bus (`loop`:
 /// the plant's inputs u, u_dist, tau_d and outputs theta, thetadot, thetaddot) as one
-/// terminal, for a model that has all six; None otherwise.
+/// terminal, for a model that has all six with those causalities (the loop FMU has the
+/// names, all as outputs: it is the whole loop, not its plant side); None otherwise.
 pub fn terminals_and_icons<M: FmuModel>() -> Option<String> {
     const BUS: [&str; 6] = ["u", "u_dist", "tau_d", "theta", "thetadot", "thetaddot"];
-    if !BUS.iter().all(|n| M::variable(n).is_some()) {
+    let causality = |i: usize| if i < 3 { Causality::Input } else { Causality::Output };
+    if !BUS.iter().enumerate().all(|(i, n)| M::variable(n).is_some_and(|v| v.causality == causality(i))) {
         return None;
     }
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);

@@ -431,6 +431,8 @@ pub struct UnitDef {
     pub name: &'static str,
     /// SI base-unit exponents, for example `[("rad", 1), ("s", -1)]`.
     pub base: &'static [(&'static str, i32)],
+    /// The value in the base units is `factor` times the value in this unit (1 for SI units).
+    pub factor: f64,
     /// Display units with their factor (display = factor * value).
     pub display: &'static [(&'static str, f64)],
 }

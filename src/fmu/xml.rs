@@ -8,10 +8,14 @@ use super::variables::{Causality, UnitDef, Variable};
 /// Name and version of this generator, written as generationTool.
 pub const GENERATION_TOOL: &str = concat!("vtol-fmi ", env!("CARGO_PKG_VERSION"));
 
-/// Writes `<tag kg="1" m="2" .../>`, the SI exponents of `unit` (the FMI `BaseUnit`; the SSP
+/// Writes `<tag kg="1" m="2" .../>`, the SI exponents of `unit` and its factor when it is not 1
+/// (the FMI `BaseUnit`; the SSP
 /// `ssc:BaseUnit` has the same attributes).
 pub fn write_base_unit<W: std::io::Write>(w: &mut Writer<W>, tag: &str, unit: &UnitDef) -> std::io::Result<()> {
-    let exps: Vec<(&str, String)> = unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
+    let mut exps: Vec<(&str, String)> = unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
+    if unit.factor != 1.0 {
+        exps.push(("factor", num(unit.factor)));
+    }
     w.create_element(tag).with_attributes(exps.iter().map(|(b, e)| (*b, e.as_str()))).write_empty()?;
     Ok(())
 }

@@ -78,7 +78,7 @@ impl ScenarioId {
 }
 
 /// What the metrics need to know of an event: a reference step or a disturbance.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Event {
     /// The reference jumps at `t` from `from` to `to` (rad).
     Step {

@@ -3,8 +3,6 @@
 use vtol_fmi::controller::params::{GainSource, K_PUBLISHED};
 use vtol_fmi::scenario::Scenario;
 
-/// The actuator-strength factor of the calibrated preset (SPEC.md section 2).
-pub const CALIBRATION: f64 = 7.14;
 /// The calibrated plant torque constant 7.14 * 0.029, as the golden files write it.
 pub const KT_CALIBRATED: f64 = vtol_fmi::arm::MotorArm::CALIBRATED.kt;
 
@@ -93,20 +91,22 @@ pub use vtol_fmi::controller::law::ControllerKind as Controller;
 pub use vtol_fmi::controller::law::RviForm;
 
 impl Preset {
+    /// The same preset as the loop FMU declares it (its numbers are stated there once).
+    pub fn model(self) -> vtol_fmi::closed_loop::Preset {
+        match self {
+            Preset::Calibrated => vtol_fmi::closed_loop::Preset::Calibrated,
+            Preset::Table1 => vtol_fmi::closed_loop::Preset::Table1,
+        }
+    }
+
     /// The plant torque constant.
     pub fn kt(self) -> f64 {
-        match self {
-            Preset::Calibrated => KT_CALIBRATED,
-            Preset::Table1 => vtol_fmi::arm::MotorArm::TABLE1.kt,
-        }
+        self.model().kt().unwrap_or(KT_CALIBRATED)
     }
 
     /// The controller gains: K_pub, divided by 7.14 when calibrated.
     pub fn gains(self) -> [f64; 4] {
-        match self {
-            Preset::Calibrated => K_PUBLISHED.map(|k| k / CALIBRATION),
-            Preset::Table1 => K_PUBLISHED,
-        }
+        self.model().gains().unwrap_or(K_PUBLISHED)
     }
 
     /// Name used in the report.
