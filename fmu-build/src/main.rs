@@ -393,8 +393,13 @@ fn run(cli: Cli) -> Result<(), String> {
             let manifest = layout.dist.join("catalogue.json");
             std::fs::write(&manifest, catalogue::manifest(&specs))
                 .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;
-            println!("packaged {}", ssp::pack_model_loop(&layout.dist)?.display());
-            println!("packaged {}", ssp::pack_rig_loop(&layout.dist)?.display());
+            // The loops of both standards' FMUs (dist-integer/ has FMI 2.0 FMUs only).
+            let fmi3 = layout.dist.join("fmi3");
+            let dirs = if integer_enumerations { vec![&layout.dist] } else { vec![&layout.dist, &fmi3] };
+            for dir in dirs {
+                println!("packaged {}", ssp::pack_model_loop(dir)?.display());
+                println!("packaged {}", ssp::pack_rig_loop(dir)?.display());
+            }
             Ok(())
         }
         Cmd::Run(args) => run_command(&root, args),

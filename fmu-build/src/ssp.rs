@@ -1,5 +1,7 @@
 //! `dist/AeroPendulumLoop.ssp`: the closed loop as an SSP 1.0 system (SystemStructure.ssd at
-//! the root, the FMUs under resources/), so any SSP master can run an experiment.
+//! the root, the FMUs under resources/), so any SSP master can run an experiment; and the same
+//! system of the FMI 3.0 FMUs, `dist/fmi3/AeroPendulumLoop.ssp` (the same SSD: SSP 1.0's
+//! connectors and bindings name variables, which both standards' FMUs declare alike).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -89,9 +91,16 @@ pub fn bound_parameters<P: FmuModel>() -> Vec<(String, f64, bool)> {
     out
 }
 
+/// The name of the parameter set the SSD binds: what it binds ("calibrated_lqi_A" in the rig
+/// loop, "calibrated_lqrvi_A" in the model loop).
+pub fn parameter_set_name<P: FmuModel>() -> String {
+    format!("calibrated_{}_A", bound_controller::<P>().name())
+}
+
 fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, String> {
     let components = components::<P>(plant_fmu)?;
     let bindings = bound_parameters::<P>();
+    let set = parameter_set_name::<P>();
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail.
     let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -114,10 +123,10 @@ fn ssd<P: FmuModel>(name: &str, plant_fmu: &'static str) -> Result<String, Strin
                     ("description", "Scenario signals, LQI / LQ-RVI controller and aero-pendulum in a loop"),
                 ])
                 .write_inner_content(|w| {
-                    write_bindings(w, &bindings)?;
+                    write_bindings(w, &set, &bindings)?;
                     w.create_element("ssd:Elements").write_inner_content(|w| {
                         for c in &components {
-                            write_component(w, c, &bindings)?;
+                            write_component(w, c, &set, &bindings)?;
                         }
                         Ok(())
                     })?;
@@ -200,7 +209,12 @@ fn write_default_experiment(w: &mut Writer<Vec<u8>>, name: &str) -> std::io::Res
 
 /// A component with its connectors and its own bindings (the system's, named relative to it:
 /// libcosim applies bindings on components only, OMSimulator those on the system too).
-fn write_component(w: &mut Writer<Vec<u8>>, c: &Component, bindings: &[(String, f64, bool)]) -> std::io::Result<()> {
+fn write_component(
+    w: &mut Writer<Vec<u8>>,
+    c: &Component,
+    set: &str,
+    bindings: &[(String, f64, bool)],
+) -> std::io::Result<()> {
     let prefix = format!("{}.", c.name());
     let own: Vec<(String, f64, bool)> = bindings
         .iter()
@@ -227,7 +241,7 @@ fn write_component(w: &mut Writer<Vec<u8>>, c: &Component, bindings: &[(String, 
                 Ok(())
             })?;
             if !own.is_empty() {
-                write_bindings(w, &own)?;
+                write_bindings(w, set, &own)?;
             }
             Ok(())
         })?;
@@ -250,13 +264,12 @@ fn nested(
     }
 }
 
-/// Inline parameter values (the preset); masters that ignore bindings, like fmpy's
-/// simulate_ssp, take the same set through their own argument.
-fn write_bindings(w: &mut Writer<Vec<u8>>, bindings: &[(String, f64, bool)]) -> std::io::Result<()> {
+/// Inline parameter values (the preset), in the set `set`; masters that ignore bindings, like
+/// fmpy's simulate_ssp, take the same set through their own argument.
+fn write_bindings(w: &mut Writer<Vec<u8>>, set: &str, bindings: &[(String, f64, bool)]) -> std::io::Result<()> {
     nested(w, &["ssd:ParameterBindings", "ssd:ParameterBinding", "ssd:ParameterValues"], &|w| {
-        w.create_element("ssv:ParameterSet")
-            .with_attributes([("version", "1.0"), ("name", "calibrated_lqrvi_A")])
-            .write_inner_content(|w| {
+        w.create_element("ssv:ParameterSet").with_attributes([("version", "1.0"), ("name", set)]).write_inner_content(
+            |w| {
                 nested(w, &["ssv:Parameters"], &|w| {
                     for (name, value, integer) in bindings {
                         let (tag, v) = if *integer {
@@ -273,7 +286,8 @@ fn write_bindings(w: &mut Writer<Vec<u8>>, bindings: &[(String, f64, bool)]) -> 
                     }
                     Ok(())
                 })
-            })?;
+            },
+        )?;
         Ok(())
     })
 }
@@ -310,14 +324,15 @@ fn write_oms_annotation(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     })
 }
 
-/// Packs `<dist>/AeroPendulumLoop.ssp` from the packaged FMUs.
-pub fn pack_model_loop(dist: &Path) -> Result<PathBuf, String> {
-    pack::<AeroPendulum>(dist, "AeroPendulumLoop", "AeroPendulum.fmu")
+/// Packs `<dir>/AeroPendulumLoop.ssp` from the FMUs packaged in `dir` (`dist/` for FMI 2.0,
+/// `dist/fmi3/` for FMI 3.0).
+pub fn pack_model_loop(dir: &Path) -> Result<PathBuf, String> {
+    pack::<AeroPendulum>(dir, "AeroPendulumLoop", "AeroPendulum.fmu")
 }
 
-/// Packs `<dist>/AeroPendulumRigLoop.ssp`: AeroPendulumLoop with the rig as the plant.
-pub fn pack_rig_loop(dist: &Path) -> Result<PathBuf, String> {
-    pack::<RigAdapter>(dist, "AeroPendulumRigLoop", "RigAdapter.fmu")
+/// Packs `<dir>/AeroPendulumRigLoop.ssp`: AeroPendulumLoop with the rig as the plant.
+pub fn pack_rig_loop(dir: &Path) -> Result<PathBuf, String> {
+    pack::<RigAdapter>(dir, "AeroPendulumRigLoop", "RigAdapter.fmu")
 }
 
 fn pack<P: FmuModel>(dist: &Path, name: &str, plant_fmu: &'static str) -> Result<PathBuf, String> {

@@ -158,3 +158,4 @@ def test_archives_are_the_same_bytes_for_the_same_sources(tmp_path):
         assert (tmp_path / "fmi3" / f"{name}.fmu").read_bytes() == (DIST / "fmi3" / f"{name}.fmu").read_bytes(), name
     for ssp in ["AeroPendulumLoop.ssp", "AeroPendulumRigLoop.ssp"]:
         assert (tmp_path / ssp).read_bytes() == (DIST / ssp).read_bytes(), ssp
+        assert (tmp_path / "fmi3" / ssp).read_bytes() == (DIST / "fmi3" / ssp).read_bytes(), ssp
