@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigAdapter" guid="{853eaff3-ee53-538d-a3b1-fb4c5e7f5b1e}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigAdapter" guid="{cccdb71b-9072-561d-999a-cd57a94234ee}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigAdapter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -150,7 +150,7 @@
     <ScalarVariable name="velocity_filter_tau" valueReference="35" description="Low-pass of the rate estimates" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.005"/>
     </ScalarVariable>
-    <ScalarVariable name="auto_arm" valueReference="36" description="Arm the motors at initialisation" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="auto_arm" valueReference="36" description="Arm the motors in the first step, once its size is one the rig keeps" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="arm_delay" valueReference="37" description="ESC arming time after ARMED" causality="parameter" variability="fixed" initial="exact">

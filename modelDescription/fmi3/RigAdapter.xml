@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigAdapter" instantiationToken="{eab22e1b-e919-563e-b15e-7db56d85b345}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="RigAdapter" instantiationToken="{b5f22431-06ca-5611-8dea-2d8ee5f5fc44}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="RigAdapter" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -85,7 +85,7 @@
     <Float64 name="realtime_factor" valueReference="33" description="Simulated seconds per wall second" causality="parameter" variability="fixed" initial="exact" min="0" start="1"/>
     <Float64 name="max_lateness" valueReference="34" description="Lateness beyond which the motors stop" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.02"/>
     <Float64 name="velocity_filter_tau" valueReference="35" description="Low-pass of the rate estimates" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.005"/>
-    <Boolean name="auto_arm" valueReference="36" description="Arm the motors at initialisation" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Boolean name="auto_arm" valueReference="36" description="Arm the motors in the first step, once its size is one the rig keeps" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Float64 name="arm_delay" valueReference="37" description="ESC arming time after ARMED" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="3"/>
     <Int32 name="max_consecutive_bad" valueReference="38" description="Consecutive bad frames before a fault" causality="parameter" variability="fixed" initial="exact" min="1" start="10"/>
     <Int32 name="stale_steps" valueReference="39" description="Steps whose telemetry sample was older than three periods (within comm_timeout: outputs hold, the step succeeds)" causality="output" variability="discrete"/>

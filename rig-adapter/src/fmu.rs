@@ -135,7 +135,7 @@ static VARS: &[Variable<RigAdapter>] = &[
         .unit("s")
         .min(0.0)
         .describe("Low-pass of the rate estimates"),
-    bool_param!("auto_arm", auto_arm).describe("Arm the motors at initialisation"),
+    bool_param!("auto_arm", auto_arm).describe("Arm the motors in the first step, once its size is one the rig keeps"),
     real_var!(R, "arm_delay", params.arm_delay).parameter().unit("s").min(0.0).describe("ESC arming time after ARMED"),
     int_param!("max_consecutive_bad", max_consecutive_bad).min(1.0).describe("Consecutive bad frames before a fault"),
     // Appended last so that every other value reference stays what it was.

@@ -413,3 +413,50 @@ fn stale_telemetry_is_counted_and_reported_once_not_a_warning() {
         assert_last_frames_stop(emu);
     });
 }
+
+/// A paced step the rig cannot keep is refused in the first fmi2DoStep, before the rig is
+/// armed, with a message naming the step, the limit and the parameter: the FMI Compliance
+/// Checker's default step (0.12 s) against the default 100 ms watchdog, and 60 ms against a
+/// comm_timeout of 50 ms. No ARM command reaches the rig, the refusal is latched (the next
+/// step fails too, and nothing arms), and a step the rig can keep arms it and runs.
+#[test]
+fn a_step_the_rig_cannot_keep_is_refused_before_arming() {
+    let is_arm =
+        |f: &Frame| matches!(f, Frame::Cmd(Cmd { flags, .. }) if flags & rig_adapter::protocol::flags::ARM != 0);
+    // (Real settings, rig_watchdog_ms, the step, what the message says.)
+    type Case = (&'static [(&'static str, f64)], i32, f64, &'static [&'static str]);
+    let cases: [Case; 2] = [
+        (&[], 100, 0.12, &["0.12 s", "watchdog is 100 ms", "rig_watchdog_ms", "shorter than 0.1 s", "not armed"]),
+        (&[("comm_timeout", 0.05)], 300, 0.06, &["0.06 s", "comm_timeout = 0.05 s", "at most 0.05 s", "not armed"]),
+    ];
+    for (reals, watchdog_ms, h, says) in cases {
+        with_emulator(FaultPlan::default(), |emu| {
+            let rig = rig_for(&emu.path);
+            set_reals(&rig, reals);
+            assert_eq!(rig.set_integer(&[vr::<RigAdapter>("rig_watchdog_ms")], &[watchdog_ms]), Fmi2Status::Ok);
+            assert_eq!(start(&rig), Fmi2Status::Ok, "{}", rig.log_text());
+            assert_eq!(rig.step(0.0, h), Fmi2Status::Error);
+            let log = rig.log_text();
+            for s in says {
+                assert!(log.contains(s), "{s}: {log}");
+            }
+            assert_ne!(rig.step(0.0, 0.002), Fmi2Status::Ok, "latched");
+            std::thread::sleep(Duration::from_millis(50));
+            let armed: Vec<Frame> = emu.last_frames(1_000_000).into_iter().filter(is_arm).collect();
+            assert!(armed.is_empty(), "ARM reached the rig: {armed:?}");
+            drop(rig);
+            assert_last_frames_stop(emu);
+        });
+    }
+    // The same settings with a step the rig keeps: armed in the first step, and it runs.
+    with_emulator(FaultPlan::default(), |emu| {
+        let rig = rig_for(&emu.path);
+        assert_eq!(start(&rig), Fmi2Status::Ok);
+        assert!(emu.last_frames(1_000_000).iter().all(|f| !is_arm(f)), "armed at initialisation");
+        assert_eq!(run(&rig, 20, 0.0).0, Fmi2Status::Ok, "{}", rig.log_text());
+        assert!(rig.log_text().contains("armed at the first step"), "{}", rig.log_text());
+        assert!(emu.last_frames(1_000_000).iter().any(is_arm));
+        drop(rig);
+        assert_last_frames_stop(emu);
+    });
+}

@@ -57,6 +57,10 @@ def test_rig_ssp_differs_only_in_the_plant_component():
         assert re.search(law, model).group(2) == str(item("LqRviController", "controller", "lqrvi"))
         assert re.search(law, rig).group(2) == str(item("LqRviController", "controller", "lqi"))
         rig = re.sub(law, lambda m: m.group(1) + re.search(law, model).group(2) + m.group(3), rig)
+    # The parameter sets are named for what they bind (issue 37: the rig's was named LQ-RVI).
+    assert rig.count('name="calibrated_lqi_A"') == 3 and 'calibrated_lqrvi' not in rig
+    assert model.count('name="calibrated_lqrvi_A"') == 4
+    rig = rig.replace('name="calibrated_lqi_A"', 'name="calibrated_lqrvi_A"')
     assert (rig.replace("AeroPendulumRigLoop", "AeroPendulumLoop").replace("RigAdapter.fmu", "AeroPendulum.fmu")
             == model_without_plant_bindings)
     assert sorted(f.replace("RigAdapter", "AeroPendulum") for f in rig_files) == model_files

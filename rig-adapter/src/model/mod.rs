@@ -103,6 +103,8 @@ pub struct RigAdapter {
     cpr: u32,
     zero_count: i32,
     armed: bool,
+    /// `auto_arm`: the rig arms in the first step, once that step is one it can keep.
+    arm_at_first_step: bool,
     pacer: Pacer,
     rates: Rates,
     warned_tau_d: bool,
@@ -144,7 +146,9 @@ impl RigAdapter {
         fault
     }
 
-    /// Opens the port, handshakes, checks the rig, captures the zero, arms (RIG.md lifecycle).
+    /// Opens the port, handshakes, checks the rig, captures the zero (RIG.md lifecycle). The
+    /// rig is armed in the first step: only then is the communication step known, and a step
+    /// the rig cannot keep is refused before anything is armed (`check_step`).
     pub fn initialize(&mut self, start_time: f64, log: &mut RigLog) -> Result<(), RigFault> {
         self.params.validate().map_err(RigFault::Error)?;
         let p = self.params.clone();
@@ -184,17 +188,59 @@ impl RigAdapter {
         // the arm to be at rest (a monitor of a swinging arm, between two runs).
         self.zero_count = if p.zero_capture { self.capture_zero()?.enc_count } else { 0 };
         self.limit_rig_angle(&p, log)?;
-        if p.auto_arm {
-            self.arm(&p)?;
-        }
         self.update_outputs(false)?;
-        // The final update must still see the rig armed and not rebooted (a reset during
-        // initialisation moved the encoder zero).
+        // The final update must not see a reboot (a reset during initialisation moved the
+        // encoder zero).
         if let Some((tlm, _)) = self.link()?.summary().latest {
-            faults::check_status(&p, &tlm, None, p.auto_arm).map_err(|f| self.fail(f))?;
+            faults::check_status(&p, &tlm, None, false).map_err(|f| self.fail(f))?;
         }
-        self.pacer.start(start_time);
+        self.arm_at_first_step = p.auto_arm;
+        if !p.auto_arm {
+            self.pacer.start(start_time);
+        }
         Ok(())
+    }
+
+    /// Refuses a communication step the rig cannot keep, naming the step, the limit and the
+    /// parameter to change; the motors are stopped (in the first step they were never armed).
+    /// A step paced to the wall clock sends one command (the heartbeat) and reads the
+    /// telemetry once, so its wall time must be shorter than the rig's watchdog (as the rig
+    /// acknowledged it) and no longer than `comm_timeout`. With `realtime = false` the master
+    /// keeps the pace, and the rig's watchdog guards it.
+    fn check_step(&mut self, h: f64) -> Result<(), RigFault> {
+        let p = &self.params;
+        if !p.realtime {
+            return Ok(());
+        }
+        let wall = h / p.realtime_factor;
+        let watchdog_ms = self.ack.map_or(p.rig_watchdog_ms, |a| i32::from(a.watchdog_ms));
+        let watchdog = f64::from(watchdog_ms) * 1e-3;
+        let why = if wall.is_nan() || wall >= watchdog {
+            format!(
+                "the rig's watchdog is {watchdog_ms} ms (rig_watchdog_ms), and the adapter sends one command per \
+                 step, so the rig would trip between two: take steps shorter than {} s, or raise \
+                 rig_watchdog_ms (the rig clamps it to 20-500)",
+                watchdog * p.realtime_factor
+            )
+        } else if wall > p.comm_timeout {
+            format!(
+                "the adapter checks the telemetry once per step, so with comm_timeout = {} s it could not notice a \
+                 lost link in time: take steps of at most {} s, or raise comm_timeout",
+                p.comm_timeout,
+                p.comm_timeout * p.realtime_factor
+            )
+        } else {
+            return Ok(());
+        };
+        let paced = if p.realtime_factor == 1.0 {
+            String::new()
+        } else {
+            format!(" ({:.1} ms of wall time at realtime_factor = {})", wall * 1e3, p.realtime_factor)
+        };
+        let state = if self.arm_at_first_step { "the rig was not armed" } else { "motors stopped" };
+        Err(self.stop_with(RigFault::Error(format!(
+            "refused: a communication step of {h} s{paced} is too long for the rig: {why}; {state}"
+        ))))
     }
 
     /// Gives the rig its angle limit around the captured zero (protocol 1.1): the rig's own
@@ -205,7 +251,8 @@ impl RigAdapter {
         let cpr = f64::from(self.cpr.max(1));
         if ack.proto_minor < 1 {
             log.warnings.push(format!(
-                "the rig's firmware speaks protocol 1.{}: its own angle limit ({} counts) counts from where the                  arm was at boot, not from the captured zero; update the firmware",
+                "the rig's firmware speaks protocol 1.{}: its own angle limit ({} counts) counts from where the \
+                 arm was at boot, not from the captured zero; update the firmware",
                 ack.proto_minor, ack.angle_limit_counts
             ));
             return Ok(());
@@ -444,6 +491,20 @@ impl RigAdapter {
     }
 
     fn step_checked(&mut self, t: f64, h: f64, log: &mut RigLog) -> Result<(), RigFault> {
+        // A step the rig cannot keep is refused before any command (in the first step, before
+        // the rig is armed).
+        self.check_step(h)?;
+        if self.arm_at_first_step {
+            self.arm_at_first_step = false;
+            let p = self.params.clone();
+            self.arm(&p)?;
+            // Armed and not rebooted while arming; the pacing clock starts now.
+            if let Some((tlm, _)) = self.link()?.summary().latest {
+                faults::check_status(&p, &tlm, None, true).map_err(|f| self.fail(f))?;
+            }
+            log.events.push(format!("armed at the first step (t = {t} s, a step of {h} s)"));
+            self.pacer.start(t);
+        }
         // The faults the last sample shows stop the motors before a new command goes out.
         if self.armed {
             let summary = self.link()?.summary();
