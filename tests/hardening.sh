@@ -22,7 +22,7 @@ row() {
 
 # 1. Misuse, 10,000 cycles, threads (Rust, dlopen of every packaged FMU).
 if timeout -k 10 900 cargo test --release --locked -q --test hardening -- --nocapture > "$tmp/hardening.log" 2>&1; then
-  row "misuse: every call x state, bad args (4 FMUs)" pass "$(grep -Eo '[0-9]+ passed' "$tmp/hardening.log" | tail -1)"
+  row "misuse: every call x state, bad args ($(grep -c '"identifier"' dist/catalogue.json) FMUs)" pass "$(grep -Eo '[0-9]+ passed' "$tmp/hardening.log" | tail -1)"
 else
   cat "$tmp/hardening.log"; row "misuse / cycles / threads" FAIL "see log"; fail=1
 fi
@@ -70,6 +70,19 @@ if "${vg[@]}" target/release/fmu-build linearize "$ROOT/dist/AeroPendulum.fmu" -
   row "valgrind: AeroPendulum as Model Exchange" pass "0 errors, 0 bytes definitely lost"
 else
   cat "$tmp/vglin.log"; row "valgrind: Model Exchange" FAIL "see log"; fail=1
+fi
+
+# The loop FMU (signals, controller and plant in one instance) in the bench's C host: A with
+# LQ-RVI, its defaults, 60 s (30,000 cycles of fmi2DoStep and fmi2GetReal).
+loop_fmu=dist/AeroPendulumLoop.fmu
+python3 -c "import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extract('binaries/linux64/AeroPendulumLoop.so', sys.argv[2])" \
+  "$loop_fmu" "$tmp/loop"
+guid=$(python3 -c "import re, sys, zipfile; print(re.search(r'guid=\"([^\"]+)\"', zipfile.ZipFile(sys.argv[1]).read('modelDescription.xml').decode()).group(1))" "$loop_fmu")
+if cc -O2 -o "$tmp/cycle_host" fmu-build/bench/cycle_host.c -ldl -lm &&
+   "${vg[@]}" "$tmp/cycle_host" "$tmp/loop/binaries/linux64/AeroPendulumLoop.so" "$guid" 30000 "" 1 > "$tmp/vgloop.log" 2>&1; then
+  row "valgrind: AeroPendulumLoop in the C host, A 60 s" pass "0 errors, 0 bytes definitely lost"
+else
+  cat "$tmp/vgloop.log"; row "valgrind: AeroPendulumLoop" FAIL "see log"; fail=1
 fi
 
 # FMI 3.0: the three simulation FMUs through the runner's FMI 3.0 importer (C, both

@@ -419,6 +419,24 @@ mod tests {
         assert!(a.plant.theta() > 0.3, "the arm rose: {}", a.plant.theta());
     }
 
+    /// The FMU state (canGetAndSetFMUstate) holds the whole loop: restored into a new
+    /// instance inside D's first pulse, between two instants, it goes on as the original.
+    #[test]
+    fn a_saved_state_goes_on_as_the_run_it_was_saved_from() {
+        use crate::fmu::SavedState;
+        let mut a = started(|m| m.settings.scenario = LoopScenario::D);
+        a.advance_to(20.051).expect("to the pulse");
+        let mut b = AeroPendulumLoop::default();
+        b.restore_state(&a.save_state().expect("saved")).expect("restored");
+        for k in 1..=500 {
+            let t = 20.051 + k as f64 * 0.002;
+            a.advance_to(t).expect("a");
+            b.advance_to(t).expect("b");
+        }
+        assert_eq!((a.plant_shown().state(), a.summary()), (b.plant_shown().state(), b.summary()));
+        assert_eq!(a.sampled(), b.sampled());
+    }
+
     #[test]
     fn a_value_a_preset_fixes_is_refused_by_name() {
         let mut m = AeroPendulumLoop::default();
