@@ -287,14 +287,14 @@ fn item<E: std::str::FromStr<Err = String>>(name: &str) -> Result<E, String> {
     name.parse()
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<run::suite::Exit, String> {
     let root = cli.root.unwrap_or_else(default_root);
     let root = root.canonicalize().map_err(|e| format!("workspace root {}: {e}", root.display()))?;
     let specs = catalogue::all();
     if matches!(cli.command, Cmd::Build { .. } | Cmd::Xml { .. } | Cmd::Doc { .. }) {
         catalogue::check_all(&specs)?;
     }
-    match cli.command {
+    let done: Result<(), String> = match cli.command {
         Cmd::Build { out, portable, integer_enumerations } => {
             let out = out.unwrap_or_else(|| PathBuf::from(if integer_enumerations { "dist-integer" } else { "dist" }));
             let dist = if out.is_absolute() { out } else { root.join(out) };
@@ -323,7 +323,7 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Cmd::Run(args) => run::command::run_command(&root, args),
+        Cmd::Run(args) => return run::command::run_command(&root, args),
         Cmd::Tune(a) => {
             let base = model_options(&root, &a.model, run::settings::TUNE_OWNED)?;
             let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
@@ -415,7 +415,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 Ok(())
             }
         }
-    }
+    };
+    done.map(|()| run::suite::Exit::ok())
 }
 
 pub(crate) fn parse_assignment(s: &str) -> Result<(String, String), String> {
@@ -471,7 +472,12 @@ const MAX_STEPS: f64 = 1e9;
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(exit) => {
+            if let Some(note) = exit.note {
+                run::console::err(&format!("fmu-build: {note}"));
+            }
+            ExitCode::from(exit.code)
+        }
         Err(e) => {
             run::console::err(&format!("fmu-build: error: {e}"));
             ExitCode::FAILURE

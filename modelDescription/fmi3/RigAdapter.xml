@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigAdapter" instantiationToken="{b5f22431-06ca-5611-8dea-2d8ee5f5fc44}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="RigAdapter" instantiationToken="{585bbcc2-3c63-5e52-8115-85644caaef4e}" description="The aero-pendulum rig over a serial link (protocol v1): the AeroPendulum FMU&apos;s interface backed by hardware, with wall-clock pacing, interlocks and the fault handling of RIG.md." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="RigAdapter" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -46,7 +46,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="41" description="Simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="time" valueReference="44" description="Simulation time" causality="independent" variability="continuous"/>
     <Float64 name="u" valueReference="0" description="Motor voltage command from the controller" causality="input" variability="continuous" declaredType="V" start="0"/>
     <Float64 name="u_dist" valueReference="1" description="Actuator disturbance added to u before the clamp" causality="input" variability="continuous" declaredType="V" start="0"/>
     <Float64 name="tau_d" valueReference="2" description="Disturbance torque: the rig cannot apply one (a non-zero value is warned about)" causality="input" variability="continuous" declaredType="N.m" start="0"/>
@@ -90,6 +90,9 @@
     <Int32 name="max_consecutive_bad" valueReference="38" description="Consecutive bad frames before a fault" causality="parameter" variability="fixed" initial="exact" min="1" start="10"/>
     <Int32 name="stale_steps" valueReference="39" description="Steps whose telemetry sample was older than three periods (within comm_timeout: outputs hold, the step succeeds)" causality="output" variability="discrete"/>
     <Float64 name="lateness" valueReference="40" description="How late the last step&apos;s wall-clock deadline was when its command had gone out" causality="output" variability="continuous" declaredType="s"/>
+    <Int32 name="stop_frames" valueReference="41" description="STOP frames written to the rig (3 per stop; readable after fmi2Terminate or an error)" causality="output" variability="discrete"/>
+    <Int32 name="estop_frames" valueReference="42" description="ESTOP frames written to the rig" causality="output" variability="discrete"/>
+    <Int32 name="stop_verified" valueReference="43" description="1: telemetry showed the motors disarmed after the last stop; 0: none did within 100 ms; -1: no stop yet" causality="output" variability="discrete"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="3" dependencies=""/>
@@ -105,6 +108,9 @@
     <Output valueReference="13" dependencies=""/>
     <Output valueReference="39" dependencies=""/>
     <Output valueReference="40" dependencies=""/>
+    <Output valueReference="41" dependencies=""/>
+    <Output valueReference="42" dependencies=""/>
+    <Output valueReference="43" dependencies=""/>
     <InitialUnknown valueReference="3" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
     <InitialUnknown valueReference="4" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
     <InitialUnknown valueReference="5" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
@@ -118,5 +124,8 @@
     <InitialUnknown valueReference="13" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
     <InitialUnknown valueReference="39" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
     <InitialUnknown valueReference="40" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
+    <InitialUnknown valueReference="41" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
+    <InitialUnknown valueReference="42" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
+    <InitialUnknown valueReference="43" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38"/>
   </ModelStructure>
 </fmiModelDescription>

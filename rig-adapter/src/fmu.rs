@@ -143,6 +143,15 @@ static VARS: &[Variable<RigAdapter>] = &[
         "Steps whose telemetry sample was older than three periods (within comm_timeout: outputs hold, the step succeeds)",
     ),
     out!("lateness", lateness).unit("s").describe("How late the last step's wall-clock deadline was when its command had gone out"),
+    Variable::integer("stop_frames", |m: &R| m.outputs().stop_frames, None)
+        .output(&[])
+        .describe("STOP frames written to the rig (3 per stop; readable after fmi2Terminate or an error)"),
+    Variable::integer("estop_frames", |m: &R| m.outputs().estop_frames, None)
+        .output(&[])
+        .describe("ESTOP frames written to the rig"),
+    Variable::integer("stop_verified", |m: &R| m.outputs().stop_verified, None)
+        .output(&[])
+        .describe("1: telemetry showed the motors disarmed after the last stop; 0: none did within 100 ms; -1: no stop yet"),
 ];
 
 fn flush(rig: RigLog, log: &mut ModelLog) {

@@ -3,6 +3,7 @@
 
 pub mod emulator;
 pub mod exit_guard;
+pub mod extension;
 mod fmu;
 pub mod link;
 pub mod model;

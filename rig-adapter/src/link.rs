@@ -65,6 +65,18 @@ pub struct Link {
     seq: u16,
     /// The off pulse, for STOP frames.
     pub off_pulse: u16,
+    /// What went out to stop the rig: the record a master reads back.
+    pub sent_stops: SentStops,
+}
+
+/// The stop frames a link wrote (STOP: disarm with both pulses off; ESTOP: latched until the
+/// next HELLO).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SentStops {
+    /// STOP frames written.
+    pub stop: u32,
+    /// ESTOP frames written.
+    pub estop: u32,
 }
 
 /// The error a failed open gives: path, OS error, available ports, hints.
@@ -99,7 +111,18 @@ impl Link {
                 .map_err(|e| format!("cannot start the reader thread: {e}"))?
         };
         let out = Vec::with_capacity(crate::protocol::MAX_RAW + 4);
-        Ok(Link { writer: port, out, state, sent, stop, flush, reader: Some(reader), seq: 0, off_pulse: 1000 })
+        Ok(Link {
+            writer: port,
+            out,
+            state,
+            sent,
+            stop,
+            flush,
+            reader: Some(reader),
+            seq: 0,
+            off_pulse: 1000,
+            sent_stops: SentStops::default(),
+        })
     }
 
     /// A copy of what the reader has seen.
@@ -165,6 +188,9 @@ impl Link {
     pub fn command(&mut self, flags_: u8, pulse_a_us: u16, pulse_b_us: u16) -> Result<u16, String> {
         let seq = self.next_seq();
         self.send(&Frame::Cmd(Cmd { seq, flags: flags_, pulse_a_us, pulse_b_us }))?;
+        if flags_ & flags::ESTOP != 0 {
+            self.sent_stops.estop += 1;
+        }
         Ok(seq)
     }
 
@@ -172,8 +198,9 @@ impl Link {
     pub fn stop(&mut self) -> Result<(), String> {
         let mut result = Ok(());
         for _ in 0..3 {
-            if let Err(e) = self.command(0, self.off_pulse, self.off_pulse) {
-                result = Err(e);
+            match self.command(0, self.off_pulse, self.off_pulse) {
+                Ok(_) => self.sent_stops.stop += 1,
+                Err(e) => result = Err(e),
             }
         }
         let _ = self.writer.flush();

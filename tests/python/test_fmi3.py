@@ -79,6 +79,12 @@ def test_each_binary_exports_the_75_fmi3_functions_and_no_fmi2_one(name):
     assert len(declared) == 75
     assert set(s for s in syms if s.startswith("fmi3")) == declared
     assert not [s for s in syms if s.startswith("fmi2")]
+    # Beside them only RigAdapter's two documented extension functions (rig_adapter::extension).
+    extra = sorted(s for s in syms if not s.startswith("fmi3"))
+    assert extra == (RIG_EXTENSIONS if name == "RigAdapter" else []), extra
+
+
+RIG_EXTENSIONS = ["rigAdapterCancelArming", "rigAdapterEmergencyStop"]
 
 
 @pytest.mark.parametrize("name,start,inputs", [

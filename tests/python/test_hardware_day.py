@@ -120,28 +120,32 @@ def test_sigint_stops_within_20_ms_keeps_every_row_and_says_when(tmp_path):
     assert "PARTIAL" in (out / "report.md").read_text() and "PARTIAL" in stdout
 
 
-def test_a_second_signal_sends_estop_at_once_and_exits(tmp_path):
-    """Two SIGINTs during the 3 s ESC arming time (the first would wait for it to end): the
-    process exits at once with ESTOP frames on the line, from RigAdapter's unload hook."""
+def test_two_signals_during_the_arming_end_it_at_once(tmp_path):
+    """Two SIGINTs during the 3 s ESC arming time: the first cancels the arming within a
+    heartbeat (RigAdapter's rigAdapterCancelArming: STOP, not armed), so the process ends at
+    once, well before the arming would have; if the second finds the instances still live it
+    is the emergency (exit 3, ESTOP frames on the line), and the record says which."""
     emu = Rig("emulator", tmp_path)
     try:
         settings = [("arm_delay=3" if a == "arm_delay=0.05" else a) for a in RIG_SETTINGS]
         p = subprocess.Popen(run_cmd(emu.port, tmp_path / "out", "--scenario", "A", "--controller", "lqi",
                                      settings=settings), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         time.sleep(1.5)
+        t0 = time.monotonic()
         p.send_signal(signal.SIGINT)
         time.sleep(0.3)
-        t0 = time.monotonic()
         p.send_signal(signal.SIGINT)
         _, stderr = p.communicate(timeout=10)
         exited_in = time.monotonic() - t0
         lines = emu.lines()
     finally:
         emu.close()
-    assert p.returncode == 3 and "emergency stop" in stderr, stderr
-    assert exited_in < 1.0, exited_in
     estops = [c for c in host_cmds(lines) if c[1] == 2]
-    assert len(estops) >= 3, lines[-10:]
+    assert exited_in < 1.5, exited_in
+    if p.returncode == 3:
+        assert "emergency stop" in stderr and len(estops) >= 3, (stderr, estops)
+    else:
+        assert p.returncode == 4 and "cancelled by the master during" in stderr and not estops, (stderr, estops)
 
 
 # The fault table of RIG.md through the CLI: each mid-run fault keeps the rows measured so
@@ -170,6 +174,8 @@ def test_a_fault_mid_run_keeps_every_row_and_names_the_time(tmp_path, name, emu_
         emu.close()
     assert r.returncode != 0
     assert says in r.stderr, r.stderr
+    # After fmi2Error the runner calls only what FMI 2.0 allows (no fmi2Terminate).
+    assert "Illegal call sequence" not in r.stderr, r.stderr
     m = re.search(r"A lqi: step (\d+) of 4000 \(t = ([\d.]+) -> ([\d.]+) s\) failed", r.stderr)
     assert m, r.stderr
     step, t = int(m.group(1)), float(m.group(2))
@@ -392,7 +398,7 @@ def test_live_view_in_a_real_terminal_stops_on_its_key(tmp_path):
     finally:
         tmux("kill-server", check=False)
         sim.close()
-    assert (tmp_path / "exit.txt").read_text().strip() == "EXIT=1"
+    assert (tmp_path / "exit.txt").read_text().strip() == "EXIT=4"  # stopped by a request, outputs written
     stderr = (tmp_path / "stderr.txt").read_text()
     m = re.search(r"stopped at t = ([\d.]+) s \(step (\d+) of 15000\) by the stop key", stderr)
     assert m, stderr
@@ -440,7 +446,10 @@ def test_a_wrong_firmware_fails_at_initialisation_with_its_reason(tmp_path):
     assert "initialisation failed, nothing was recorded" in r.stderr and "protocol 2." in r.stderr, r.stderr
 
 
-def test_single_bad_and_lost_frames_are_counted_and_the_run_completes(tmp_path):
+def test_single_bad_and_lost_frames_are_counted_the_run_completes_and_the_link_is_judged(tmp_path):
+    """Every 50th telemetry frame dropped and every 70th corrupted: the run completes with every
+    row, and its link is judged degraded (2 % lost > 1 %, 1.4 % CRC errors > 0.5 %), in the
+    exit status (5), the console, the report (cells marked *) and metrics.json."""
     emu = Rig("emulator", tmp_path, "--drop-every", "50", "--corrupt-every", "70")
     try:
         out = tmp_path / "out"
@@ -448,10 +457,20 @@ def test_single_bad_and_lost_frames_are_counted_and_the_run_completes(tmp_path):
                            capture_output=True, text=True, timeout=60)
     finally:
         emu.close()
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 5, r.stderr
+    assert "the rig link was degraded in A lqi" in r.stderr
     d = csv(out / "A" / "lqi.csv")
     assert len(d) == 2001
     assert d["crc_errors"][-1] >= 10 and d["lost_telemetry"][-1] >= 10, (d["crc_errors"][-1], d["lost_telemetry"][-1])
+    m = json.loads((out / "metrics.json").read_text())
+    link = m["A"]["lqi"]["link"]
+    assert link["verdict"] == "degraded" and link["lost_telemetry"] == d["lost_telemetry"][-1]
+    assert any(e.startswith("lost telemetry") for e in link["exceeded"])
+    assert any(e.startswith("host CRC errors") for e in link["exceeded"])
+    assert m["outcome"]["status"] == "complete" and m["outcome"]["link_degraded"] == ["A/lqi"]
+    report = (out / "report.md").read_text()
+    assert "LINK DEGRADED" in report and re.search(r"\| E_ss \[deg\] \| [\d.]+\* \|", report), report
+    assert re.search(r"E_ss \[deg\]\s+[\d.]+\*", r.stdout), r.stdout
 
 
 def test_a_killed_runner_loses_at_most_the_last_100_ms(tmp_path):

@@ -82,6 +82,36 @@ def missed(rec, s):
     return [t for t in times if t >= d]
 
 
+def link_text(d, period):
+    """The link claim's check, from the rig run's diagnostic columns: the counters at the last
+    row (the rig's wrapping one summed mod 256), the round trip's percentiles on 10 us bins,
+    and the stated thresholds (lost telemetry 1 %, CRC 0.5 %, rig rx 0.5 %, stale and late
+    steps 1 %, p99 10 ms)."""
+    steps = len(d) - 1
+    frames = round(steps * 0.002 / period)
+    rx = float(np.sum(np.mod(np.diff(d["rig_rx_errors"]), 256)))
+    rtt = d["rtt"][np.isfinite(d["rtt"]) & (d["rtt"] > 0)]
+    bins = np.minimum((rtt / 10e-6).astype(int), 10_000)
+    hist = np.bincount(bins, minlength=10_001)
+    cum = np.cumsum(hist)
+
+    def pct(q):
+        want = max(math.ceil(q * len(rtt)), 1)
+        return (int(np.searchsorted(cum, want)) + 0.5) * 10e-6
+    last = {k: d[k][-1] for k in ("lost_telemetry", "crc_errors", "stale_steps", "late_steps")}
+    share = lambda n, of: 100.0 * n / of if of > 0 else 0.0  # noqa: E731
+    degraded = (share(last["lost_telemetry"], frames) > 1.0 or share(last["crc_errors"], frames) > 0.5
+                or share(rx, steps) > 0.5 or share(last["stale_steps"], steps) > 1.0
+                or share(last["late_steps"], steps) > 1.0 or pct(0.99) > 0.010)
+
+    def check(t):
+        assert (" was degraded (" in t) == degraded and (" was good" in t) == (not degraded), t
+        assert f"lost telemetry {last['lost_telemetry']:g} of {frames:g} frames" in t, t
+        assert f"stale steps {last['stale_steps']:g} of {steps}" in t, t
+        assert f"round trip p50 {pct(0.5) * 1e3:.2f} ms, p99 {pct(0.99) * 1e3:.2f} ms" in t, t
+    return check
+
+
 def expected(rec, args):
     """Every claim id whose predicate holds on this record, with a check of its text."""
     cfg, out = rec.config, {}
@@ -99,6 +129,8 @@ def expected(rec, args):
         out["plant"] = plant_text
     else:
         out["rig"] = lambda t: "The plant is the rig through RigAdapter.fmu" in t
+        for s, c in rec.runs:
+            out[f"link:{s}/{c}"] = link_text(rec.csv(s, c), rec.rb(s, c, "plant")["telemetry_period_us"] * 1e-6)
 
     def sensor_text(t):
         cpr = ctrl["encoder_cpr"]
@@ -319,7 +351,7 @@ def test_every_claim_holds_on_its_run_and_none_is_missing(records, name):
 # "disturbance" are written whenever their laws ran and vary in their wording instead.
 FAMILIES = {"plant", "rig", "master", "actuator", "calibrated", "graded", "not_graded", "stiction", "modulator_rise",
             "creep", "modulator_idle", "braking_idle", "braking", "as_lqi", "short", "mass", "payload", "noise",
-            "tuned", "reading"}
+            "tuned", "reading", "link"}
 
 
 def test_the_matrix_makes_every_predicate_both_true_and_false(records):

@@ -73,7 +73,7 @@ def test_xsd_schema_with_xmllint(name, tmp_path):
 @pytest.mark.parametrize("name", FMUS)
 def test_exports_exactly_the_fmi_functions_of_its_interfaces(name, build, tmp_path):
     """34 for a Co-Simulation FMU; 44 (the 10 Model Exchange functions too) for one whose
-    modelDescription also declares <ModelExchange>."""
+    modelDescription also declares <ModelExchange>; RigAdapter adds its two extensions."""
     with zipfile.ZipFile(fmu_path(name, build)) as z:
         names = z.namelist()
         assert names[0] == "modelDescription.xml"
@@ -87,7 +87,10 @@ def test_exports_exactly_the_fmi_functions_of_its_interfaces(name, build, tmp_pa
     header = (pathlib.Path(__import__("fmpy").__file__).parent / "c-code" / "fmi2FunctionTypes.h").read_text()
     assert set(re.findall(r"(fmi2[A-Z]\w*)TYPE", header)) == set(FMI2_CS_FUNCTIONS + FMI2_ME_FUNCTIONS)
     me = read_model_description(fmu_path(name, build)).modelExchange is not None
-    assert symbols == sorted(FMI2_CS_FUNCTIONS + (FMI2_ME_FUNCTIONS if me else []))
+    # Beside the FMI functions only RigAdapter's two documented extension functions
+    # (rig_adapter::extension: a master cancels a rig's arming and writes ESTOP through them).
+    extensions = ["rigAdapterCancelArming", "rigAdapterEmergencyStop"] if name == "RigAdapter" else []
+    assert symbols == sorted(FMI2_CS_FUNCTIONS + (FMI2_ME_FUNCTIONS if me else []) + extensions)
     assert me == (name != "RigAdapter")
 
 

@@ -86,7 +86,7 @@ impl Archive {
             !cs.canNotUseMemoryManagementFunctions,
         )
         .map_err(|e| format!("{}: instantiate: {e}", self.identifier))?;
-        Ok(Instance { archive: self, fmu, name: name.to_string() })
+        Ok(Instance { archive: self, fmu, name: name.to_string(), failed: std::cell::Cell::new(false) })
     }
 
     /// The modelDescription as fmi-rs read it.
@@ -141,16 +141,26 @@ pub struct Instance<'a> {
     archive: &'a Archive,
     fmu: Arc<FMU2<CS>>,
     name: String,
-}
-
-fn check(status: fmi2Status, what: &str, who: &str) -> Result<(), String> {
-    match status {
-        fmi2Status::Ok | fmi2Status::Warning => Ok(()),
-        other => Err(super::messages::call_failed(who, what, &format!("{other:?}"))),
-    }
+    /// A call returned fmi2Error or fmi2Fatal: FMI 2.0 (section 2.1.3's state machine) then
+    /// allows only fmi2FreeInstance, fmi2Reset and the getters, so no fmi2Terminate follows.
+    failed: std::cell::Cell<bool>,
 }
 
 impl Instance<'_> {
+    /// Ok for fmi2OK and fmi2Warning, else the error naming the call (and, for fmi2Error or
+    /// fmi2Fatal, the instance marked failed).
+    fn check(&self, status: fmi2Status, what: &str) -> Result<(), String> {
+        match status {
+            fmi2Status::Ok | fmi2Status::Warning => Ok(()),
+            other => {
+                if matches!(other, fmi2Status::Error | fmi2Status::Fatal) {
+                    self.failed.set(true);
+                }
+                Err(super::messages::call_failed(&self.name, what, &format!("{other:?}")))
+            }
+        }
+    }
+
     /// The value reference of `name`, or an error naming the FMU and the variable.
     pub fn vr(&self, name: &str) -> Result<u32, String> {
         self.archive.vr(name).ok_or_else(|| format!("{} has no variable '{name}'", self.archive.identifier))
@@ -166,11 +176,11 @@ impl Instance<'_> {
         params: &[(&str, f64)],
         strings: &[(&str, &str)],
     ) -> Result<(), String> {
-        check(self.fmu.setupExperiment(None, start, stop), "fmi2SetupExperiment", &self.name)?;
-        check(self.fmu.enterInitializationMode(), "fmi2EnterInitializationMode", &self.name)?;
+        self.check(self.fmu.setupExperiment(None, start, stop), "fmi2SetupExperiment")?;
+        self.check(self.fmu.enterInitializationMode(), "fmi2EnterInitializationMode")?;
         for (name, value) in strings {
             let vr = self.vr(name)?;
-            check(self.fmu.setString(&[vr], &[value]), &format!("setting {name} = {value}"), &self.name)?;
+            self.check(self.fmu.setString(&[vr], &[value]), &format!("setting {name} = {value}"))?;
         }
         for (name, value) in params {
             let vr = self.vr(name)?;
@@ -181,45 +191,48 @@ impl Instance<'_> {
             } else {
                 self.fmu.setReal(&[vr], &[*value])
             };
-            check(status, &format!("setting {name} = {value}"), &self.name)?;
+            self.check(status, &format!("setting {name} = {value}"))?;
         }
         Ok(())
     }
 
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization(&self) -> Result<(), String> {
-        check(self.fmu.exitInitializationMode(), "fmi2ExitInitializationMode", &self.name)
+        self.check(self.fmu.exitInitializationMode(), "fmi2ExitInitializationMode")
     }
 
     /// fmi2SetReal.
     pub fn set(&self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        check(self.fmu.setReal(vrs, values), "fmi2SetReal", &self.name)
+        self.check(self.fmu.setReal(vrs, values), "fmi2SetReal")
     }
 
     /// fmi2GetReal into `out`.
     pub fn get(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
-        check(self.fmu.getReal(vrs, out), "fmi2GetReal", &self.name)
+        self.check(self.fmu.getReal(vrs, out), "fmi2GetReal")
     }
 
     /// fmi2GetInteger of one variable by name.
     pub fn get_integer(&self, name: &str) -> Result<i64, String> {
         let mut out = [0];
-        check(self.fmu.getInteger(&[self.vr(name)?], &mut out), "fmi2GetInteger", &self.name)?;
+        self.check(self.fmu.getInteger(&[self.vr(name)?], &mut out), "fmi2GetInteger")?;
         Ok(i64::from(out[0]))
     }
 
     /// fmi2GetInteger into `out`.
     pub fn get_integers(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
-        check(self.fmu.getInteger(vrs, out), "fmi2GetInteger", &self.name)
+        self.check(self.fmu.getInteger(vrs, out), "fmi2GetInteger")
     }
 
     /// fmi2DoStep.
     pub fn step(&self, t: f64, h: f64) -> Result<(), String> {
-        check(self.fmu.doStep(t, h, 1), "fmi2DoStep", &self.name)
+        self.check(self.fmu.doStep(t, h, 1), "fmi2DoStep")
     }
 
-    /// fmi2Terminate (errors are reported by the FMU's log; the instance is freed on drop).
+    /// fmi2Terminate, unless a call failed with fmi2Error (then only the free on drop is
+    /// allowed); errors are reported by the FMU's log.
     pub fn terminate(&self) {
-        let _ = self.fmu.terminate();
+        if !self.failed.get() {
+            let _ = self.fmu.terminate();
+        }
     }
 }

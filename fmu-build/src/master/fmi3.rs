@@ -52,6 +52,8 @@ unsafe extern "C" fn log_to_stderr(env: *mut c_void, status: c_uint, category: F
 
 /// One packaged FMI 3.0 FMU, unzipped; instances are made from it.
 pub struct Archive {
+    /// Its binary, unzipped.
+    so: PathBuf,
     _dir: tempfile::TempDir,
     resources: CString,
     _binary: Binary,
@@ -155,6 +157,7 @@ impl Archive {
         let resources: PathBuf = dir.path().join("resources");
         let resources = CString::new(format!("{}/", resources.display())).map_err(|e| e.to_string())?;
         Ok(Archive {
+            so,
             _dir: dir,
             resources,
             _binary: binary,
@@ -194,7 +197,7 @@ impl Archive {
         if c.is_null() {
             return Err(format!("{}: fmi3InstantiateCoSimulation returned NULL (see its log above)", self.identifier));
         }
-        Ok(Instance { archive: self, c, name: name.to_string() })
+        Ok(Instance { archive: self, c, name: name.to_string(), failed: std::cell::Cell::new(false) })
     }
 
     /// The value reference and type element of a variable.
@@ -211,6 +214,11 @@ impl Archive {
     pub fn identifier(&self) -> &str {
         &self.identifier
     }
+
+    /// Its binary, unzipped.
+    pub fn binary(&self) -> &Path {
+        &self.so
+    }
 }
 
 /// A running FMI 3.0 instance; freed on drop.
@@ -218,6 +226,9 @@ pub struct Instance<'a> {
     archive: &'a Archive,
     c: Fmi3Instance,
     name: String,
+    /// A call returned fmi3Error or fmi3Fatal: FMI 3.0 (section 2.3.1's state machine) then
+    /// allows only fmi3FreeInstance, fmi3Reset and the getters, so no fmi3Terminate follows.
+    failed: std::cell::Cell<bool>,
 }
 
 impl Drop for Instance<'_> {
@@ -231,7 +242,12 @@ impl Instance<'_> {
     fn check(&self, status: Fmi3Status, what: &str) -> Result<(), String> {
         match status {
             Fmi3Status::Ok | Fmi3Status::Warning => Ok(()),
-            other => Err(super::messages::call_failed(&self.name, what, &format!("{other:?}"))),
+            other => {
+                if matches!(other, Fmi3Status::Error | Fmi3Status::Fatal) {
+                    self.failed.set(true);
+                }
+                Err(super::messages::call_failed(&self.name, what, &format!("{other:?}")))
+            }
         }
     }
 
@@ -327,9 +343,12 @@ impl Instance<'_> {
         Ok(())
     }
 
-    /// fmi3Terminate (errors are reported by the FMU's log).
+    /// fmi3Terminate, unless a call failed with fmi3Error (then only the free on drop is
+    /// allowed); errors are reported by the FMU's log.
     pub fn terminate(&self) {
-        // SAFETY: a live instance.
-        let _ = unsafe { (self.archive.api.terminate)(self.c) };
+        if !self.failed.get() {
+            // SAFETY: a live instance.
+            let _ = unsafe { (self.archive.api.terminate)(self.c) };
+        }
     }
 }

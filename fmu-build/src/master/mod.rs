@@ -122,6 +122,14 @@ impl Archive {
         }
     }
 
+    /// Its unzipped binary.
+    pub fn binary(&self) -> std::path::PathBuf {
+        match self {
+            Archive::V2(a) => a.dir().join("binaries").join("linux64").join(format!("{}.so", a.identifier())),
+            Archive::V3(a) => a.binary().to_path_buf(),
+        }
+    }
+
     /// A new Co-Simulation instance.
     pub fn instantiate(&self, name: &str) -> Result<Instance<'_>, String> {
         self.instantiate_with(name, true)

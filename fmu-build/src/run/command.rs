@@ -164,7 +164,7 @@ fn resolve<T: PartialEq + Copy>(
 }
 
 /// Runs `fmu-build run` with `root` the workspace (the default FMUs' folder).
-pub fn run_command(root: &Path, args: RunArgs) -> Result<(), String> {
+pub fn run_command(root: &Path, args: RunArgs) -> Result<super::suite::Exit, String> {
     let scenarios: Vec<ScenarioId> = if args.scenario.eq_ignore_ascii_case("all") {
         ScenarioId::ALL.to_vec()
     } else {

@@ -5,6 +5,7 @@ pub mod command;
 pub mod config;
 pub mod console;
 pub mod cosim;
+pub mod link;
 pub mod live;
 pub mod outdir;
 pub mod output;
@@ -15,6 +16,7 @@ pub mod readback;
 pub mod record;
 pub mod report;
 pub mod rest;
+pub mod rig_hooks;
 pub mod settings;
 pub mod signals;
 pub mod stop;
@@ -144,6 +146,48 @@ pub struct RunResult {
     pub csv: Option<PathBuf>,
     /// The simulated time of the last row recorded, s.
     pub t_end: f64,
+    /// What the rig adapter wrote to stop the rig, read back from it after the run.
+    pub rig_stop: Option<RigStop>,
+    /// The rig link judged (rig runs).
+    pub link: Option<link::Verdict>,
+}
+
+/// The rig adapter's own record of the frames it wrote to stop the rig (its outputs
+/// `stop_frames`, `estop_frames`, `stop_verified`, read after fmi2Terminate or an error).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RigStop {
+    /// STOP frames written.
+    pub stop: i64,
+    /// ESTOP frames written.
+    pub estop: i64,
+    /// 1: telemetry showed the motors disarmed after the last stop; 0: not; -1: no stop.
+    pub verified: i64,
+}
+
+impl RigStop {
+    /// Reads the record from the rig adapter `inst` (None for a plant without one).
+    fn read(inst: &Instance) -> Option<RigStop> {
+        Some(RigStop {
+            stop: inst.get_integer("stop_frames").ok()?,
+            estop: inst.get_integer("estop_frames").ok()?,
+            verified: inst.get_integer("stop_verified").ok()?,
+        })
+    }
+
+    /// In words: "STOP x3 (the motors verified disarmed)".
+    pub fn words(&self) -> String {
+        let verified = match self.verified {
+            1 => " (telemetry then showed the motors disarmed)",
+            0 => " (no telemetry confirmed the motors disarmed)",
+            _ => "",
+        };
+        match (self.stop, self.estop) {
+            (0, 0) => "no STOP or ESTOP frame".into(),
+            (s, 0) => format!("STOP x{s}{verified}"),
+            (0, e) => format!("ESTOP x{e}"),
+            (s, e) => format!("STOP x{s}{verified} and ESTOP x{e}"),
+        }
+    }
 }
 
 impl RunResult {
@@ -309,6 +353,8 @@ pub fn run_one(
         events: scenario.events(),
         csv: None,
         t_end: n as f64 * STEP,
+        rig_stop: None,
+        link: None,
     })
 }
 
@@ -396,17 +442,32 @@ pub fn run_recorded(
         }
         // The instances are freed as they are (fmi2FreeInstance is legal in every state); the
         // rig adapter stopped and closed its port when its initialisation failed.
-        Err(why) => End::Stopped {
-            t: 0.0,
-            steps: 0,
-            why: format!("initialisation failed, nothing was recorded: {why}"),
-            requested: false,
+        Err(why) => match stop::requested() {
+            Some(by) => End::Stopped {
+                t: 0.0,
+                steps: 0,
+                why: format!("stopped by {} during the initialisation, nothing was recorded ({why})", by.name()),
+                requested: true,
+            },
+            None => End::Stopped {
+                t: 0.0,
+                steps: 0,
+                why: format!("initialisation failed, nothing was recorded: {why}"),
+                requested: false,
+            },
         },
     };
     if let Some(l) = &shadow_loop {
         l.terminate();
     }
+    let rig_stop = if archives.model.is_some() { RigStop::read(&i.plant) } else { None };
     recorder.finish()?;
+    let link = if archives.model.is_some() {
+        let period = read_back.plant.num("telemetry_period_us").unwrap_or(2000.0) * 1e-6;
+        signals::link_figures(&csv)?.map(|f| link::judge(f, STEP, period))
+    } else {
+        None
+    };
     Ok(RunResult {
         scenario: id,
         controller,
@@ -419,6 +480,8 @@ pub fn run_recorded(
         events,
         csv: Some(csv),
         t_end: recorder.rows.saturating_sub(1) as f64 * STEP,
+        rig_stop,
+        link,
     })
 }
 
@@ -484,12 +547,18 @@ fn drive(
         return stopped(0, e, false);
     }
     for k in 0..n {
+        stop::at_step(k);
         if let Some(by) = stop::requested() {
             let t = k as f64 * STEP;
             return stopped(k, format!("stopped at t = {t:.3} s (step {k} of {n}) by {}", by.name()), true);
         }
         if let Err(e) = closed_loop.step(master, k, STEP) {
             let t = k as f64 * STEP;
+            // A stop request that cancelled the rig's arming inside this step is the request's.
+            if let Some(by) = stop::requested() {
+                let why = format!("stopped at t = {t:.3} s (step {k} of {n}) by {} ({e})", by.name());
+                return stopped(k, why, true);
+            }
             let why = format!("step {} of {n} (t = {t:.3} -> {:.3} s) failed: {e}", k + 1, t + STEP);
             return stopped(k, why, false);
         }

@@ -59,6 +59,11 @@ impl Cell {
     }
 }
 
+/// Whether `c`'s run of `id` had a degraded rig link (its cells are marked "*").
+pub fn degraded(results: &[RunResult], id: ScenarioId, c: Controller) -> bool {
+    find(results, id, c).and_then(|r| r.link.as_ref()).is_some_and(|l| l.degraded())
+}
+
 /// The cell of `metric` in `r` (None: the controller did not run).
 pub fn cell(r: Option<&RunResult>, metric: Metric) -> Cell {
     match r {
@@ -124,12 +129,19 @@ pub fn table(results: &[RunResult], id: ScenarioId, what: &str, source: &str) ->
         "LQ-RVI paper",
         "impr.%"
     ));
+    let mark = |c: Controller, cell: &Cell| {
+        if degraded(results, id, c) {
+            format!("{}*", cell.short())
+        } else {
+            cell.short()
+        }
+    };
     for row in rows(results, id) {
         out.push_str(&format!(
             "{:<14}{:>10}{:>12}{:>9}  |{:>11.2}{:>14.2}{:>9}\n",
             format!("{} [{}]", row.metric.key(), row.metric.unit()),
-            row.lqi.short(),
-            row.lqrvi.short(),
+            mark(Controller::Lqi, &row.lqi),
+            mark(Controller::LqRvi, &row.lqrvi),
             row.sim_improvement().map_or("-".into(), |v| format!("{v:.1}")),
             row.paper.0,
             row.paper.1,
@@ -177,6 +189,25 @@ pub fn notes(r: &RunResult) -> String {
             super::plot::label(r.controller)
         ));
     }
+    if let Some(link) = &r.link {
+        let label = super::plot::label(r.controller);
+        if link.degraded() {
+            out.push_str(&format!(
+                "{label}: LINK DEGRADED ({}): its numbers measure the link as much as the controller (*); {}\n",
+                link.exceeded.join(", "),
+                link.words()
+            ));
+        } else {
+            out.push_str(&format!("{label}: link good ({})\n", link.words()));
+        }
+    }
+    if let Some(stop) = &r.rig_stop {
+        out.push_str(&format!(
+            "{}: the rig adapter wrote {} (its own record, read back after the run)\n",
+            super::plot::label(r.controller),
+            stop.words()
+        ));
+    }
     if let Some(vs) = r.vs_model.filter(|v| v.n > 0) {
         out.push_str(&format!(
             "{} on the rig against the model run of the same scenario and controller: max |theta_rig - theta_model| \
@@ -221,6 +252,9 @@ pub fn metrics_json(
         }
         if let Some(rb) = &r.read_back {
             entry.insert("read_back".into(), rb.json());
+        }
+        if let Some(link) = &r.link {
+            entry.insert("link".into(), link.json());
         }
         if let super::End::Stopped { t, why, .. } = &r.end {
             entry.insert("partial".into(), json!(true));

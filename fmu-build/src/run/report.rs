@@ -120,6 +120,14 @@ pub fn report(
     );
     let graded = config.not_the_article().is_empty();
     let _ = writeln!(md, "{}\n", compares(config));
+    // A run on a degraded rig link has its cells marked: its numbers measure the link too.
+    let mark = |id: ScenarioId, c: Controller, cell: &Cell| {
+        if super::output::degraded(results, id, c) {
+            format!("{}*", fmt(cell))
+        } else {
+            fmt(cell)
+        }
+    };
     let (mut agree, mut total, mut both_close, mut lqi_close) = (0, 0, 0, 0);
     for (id, what) in scenarios {
         let _ = writeln!(md, "## Scenario {}: {what}\n", id.letter());
@@ -147,8 +155,8 @@ pub fn report(
                 "| {} [{}] | {} | {} | {} | {:.2} | {:.2} | {} | {} | {} |",
                 row.metric.key(),
                 row.metric.unit(),
-                fmt(&row.lqi),
-                fmt(&row.lqrvi),
+                mark(*id, Controller::Lqi, &row.lqi),
+                mark(*id, Controller::LqRvi, &row.lqrvi),
                 if compared { row.sim_improvement().map_or("-".into(), |v| format!("{v:.1}")) } else { "-".into() },
                 row.paper.0,
                 row.paper.1,

@@ -158,3 +158,78 @@ pub fn value_at(path: &Path, column: &str, t: f64) -> Result<Option<f64>, String
     })?;
     Ok(found)
 }
+
+/// The link's figures over one rig run, from its CSV's diagnostic columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkFigures {
+    /// Steps recorded.
+    pub steps: usize,
+    /// Telemetry frames missing from the sequence (the adapter's count at the last row).
+    pub lost_telemetry: f64,
+    /// Bad frames the host received.
+    pub crc_errors: f64,
+    /// Bad frames and lost bytes the rig received (its counter wraps at 256: summed mod 256).
+    pub rig_rx_errors: f64,
+    /// Steps whose sample was older than three telemetry periods.
+    pub stale_steps: f64,
+    /// Steps that ended after their deadline.
+    pub late_steps: f64,
+    /// Median and 99th percentile of the round trip, s (to 10 us; NaN without samples).
+    pub rtt_p50: f64,
+    /// See rtt_p50.
+    pub rtt_p99: f64,
+}
+
+/// The round trip's histogram: 10 us bins up to 100 ms (and one beyond), fixed memory.
+const RTT_BIN: f64 = 10e-6;
+const RTT_BINS: usize = 10_001;
+
+/// The link figures of the rig run in `path` (None for a run without the rig's columns).
+pub fn link_figures(path: &Path) -> Result<Option<LinkFigures>, String> {
+    let mut hist = vec![0u64; RTT_BINS];
+    let (mut n, mut last, mut rx, mut prev_rx, mut any) = (0usize, [0.0; 5], 0.0, f64::NAN, false);
+    scan(path, &["rtt", "lost_telemetry", "crc_errors", "rig_rx_errors", "stale_steps", "late_steps"], |r| {
+        n += 1;
+        if r[1].is_nan() {
+            return true;
+        }
+        any = true;
+        if r[0].is_finite() && r[0] > 0.0 {
+            hist[((r[0] / RTT_BIN) as usize).min(RTT_BINS - 1)] += 1;
+        }
+        if !prev_rx.is_nan() {
+            rx += (r[3] - prev_rx).rem_euclid(256.0);
+        }
+        prev_rx = r[3];
+        last = [r[1], r[2], r[3], r[4], r[5]];
+        true
+    })?;
+    if !any {
+        return Ok(None);
+    }
+    let total: u64 = hist.iter().sum();
+    let pct = |q: f64| -> f64 {
+        if total == 0 {
+            return f64::NAN;
+        }
+        let want = (q * total as f64).ceil().max(1.0) as u64;
+        let mut seen = 0;
+        for (i, c) in hist.iter().enumerate() {
+            seen += c;
+            if seen >= want {
+                return (i as f64 + 0.5) * RTT_BIN;
+            }
+        }
+        f64::NAN
+    };
+    Ok(Some(LinkFigures {
+        steps: n.saturating_sub(1),
+        lost_telemetry: last[0],
+        crc_errors: last[1],
+        rig_rx_errors: rx,
+        stale_steps: last[3],
+        late_steps: last[4],
+        rtt_p50: pct(0.5),
+        rtt_p99: pct(0.99),
+    }))
+}

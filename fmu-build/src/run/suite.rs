@@ -47,6 +47,31 @@ impl SuiteOptions {
     }
 }
 
+/// How `fmu-build run` ended when it wrote its outputs: the exit status and what to say.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Exit {
+    /// The process's exit status: 0 complete, `stop::STOPPED_EXIT_CODE` stopped by a request,
+    /// `stop::DEGRADED_EXIT_CODE` complete on a degraded rig link.
+    pub code: u8,
+    /// What to say on stderr, if anything.
+    pub note: Option<String>,
+}
+
+impl Exit {
+    /// Complete, nothing to say.
+    pub fn ok() -> Exit {
+        Exit { code: 0, note: None }
+    }
+
+    /// The error a caller that wants a complete run sees (tune's comparison).
+    pub fn into_result(self) -> Result<(), String> {
+        match (self.code, self.note) {
+            (0, _) => Ok(()),
+            (_, note) => Err(note.unwrap_or_else(|| "the run did not complete".into())),
+        }
+    }
+}
+
 /// How the command ended, for metrics.json's "outcome" and the report's first line.
 fn outcome(failure: Option<&str>, results: &[RunResult], stopped_by_request: bool) -> serde_json::Value {
     let partial: Vec<String> = results
@@ -59,7 +84,27 @@ fn outcome(failure: Option<&str>, results: &[RunResult], stopped_by_request: boo
         (Some(_), true) => "stopped",
         (Some(_), false) => "failed",
     };
-    serde_json::json!({"status": status, "error": failure, "runs": results.len(), "partial": partial})
+    let by = if stopped_by_request { super::stop::requested().map(|r| r.word()) } else { None };
+    let rig_stops: serde_json::Map<String, serde_json::Value> = results
+        .iter()
+        .filter_map(|r| {
+            let s = r.rig_stop?;
+            let key = format!("{}/{}", r.scenario.letter(), r.controller.name());
+            Some((
+                key,
+                serde_json::json!({"stop_frames": s.stop, "estop_frames": s.estop, "stop_verified": s.verified}),
+            ))
+        })
+        .collect();
+    let degraded: Vec<String> = results
+        .iter()
+        .filter(|r| r.link.as_ref().is_some_and(|l| l.degraded()))
+        .map(|r| format!("{}/{}", r.scenario.letter(), r.controller.name()))
+        .collect();
+    serde_json::json!({
+        "status": status, "error": failure, "by": by, "runs": results.len(), "partial": partial,
+        "rig_stop_frames": rig_stops, "link_degraded": degraded,
+    })
 }
 
 /// Runs every combination, prints the tables, writes CSVs (as the runs go), plots,
@@ -67,10 +112,13 @@ fn outcome(failure: Option<&str>, results: &[RunResult], stopped_by_request: boo
 /// (`outdir`). A stop request or a failure ends the suite: what was recorded is committed
 /// with the outcome said first in report.md and metrics.json and the partial run marked; a
 /// suite that recorded nothing leaves `out` as it was.
-pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<(), String> {
+pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<Exit, String> {
     let started = Instant::now();
     super::stop::install()?;
     let archives = Archives::open(opts)?;
+    if let Some(rig) = archives.rig() {
+        super::rig_hooks::install(rig);
+    }
     let staging = Staging::create(out)?;
     super::stop::rows_in(Some(staging.dir().to_path_buf()));
     for dir in outdir::leftovers(out) {
@@ -87,6 +135,7 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     let n = super::steps(opts.duration);
     let mut failure: Option<String> = None;
     let mut requested = false;
+    super::stop::set_phase(super::stop::Phase::Live);
     'runs: for &id in &opts.scenarios {
         for &c in &opts.controllers {
             let label = format!("{} {}", id.letter(), c.name());
@@ -125,13 +174,21 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
             }
         }
     }
+    // Every instance is freed: a second stop request has nothing left to stop.
+    super::stop::set_phase(super::stop::Phase::Writing);
     view.close();
     drop(view);
     let simulated = started.elapsed();
     if results.is_empty() {
         staging.abandon()?;
+        super::stop::rows_in(None);
         let why = failure.unwrap_or_else(|| "no run recorded a row".into());
-        return Err(format!("{why}; nothing was recorded, and {} is as it was", out.display()));
+        let note = format!("{why}; nothing was recorded, and {} is as it was", out.display());
+        return if requested {
+            Ok(Exit { code: super::stop::STOPPED_EXIT_CODE as u8, note: Some(note) })
+        } else {
+            Err(note)
+        };
     }
     let config = RunConfig::new(opts, &results, archives.identities());
     let header = config.header();
@@ -176,19 +233,32 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
         started.elapsed().as_secs_f64(),
         out.display()
     ));
+    let partial = results.iter().any(|r| r.end != End::Complete);
+    let kept = match (partial, requested) {
+        (true, _) => " (the run cut short is marked partial in metrics.json and report.md)",
+        (false, true) => " (no run was cut short; report.md and metrics.json say what ended the command)",
+        (false, false) => " (report.md and metrics.json say what ended the command)",
+    };
+    let degraded: Vec<String> = results
+        .iter()
+        .filter(|r| r.link.as_ref().is_some_and(|l| l.degraded()))
+        .map(|r| format!("{} {}", r.scenario.letter(), r.controller.name()))
+        .collect();
     match failure {
-        None => Ok(()),
-        Some(why) => {
-            let partial = results.iter().any(|r| r.end != End::Complete);
-            Err(format!(
-                "{why}; every row recorded so far is in {}{}",
-                out.display(),
-                if partial {
-                    " (the run cut short is marked partial in metrics.json and report.md)"
-                } else {
-                    " (report.md and metrics.json say what ended the command)"
-                }
-            ))
-        }
+        None if !degraded.is_empty() => Ok(Exit {
+            code: super::stop::DEGRADED_EXIT_CODE as u8,
+            note: Some(format!(
+                "every run completed, but the rig link was degraded in {} (marked * in the tables; the figures are \
+                 in report.md and metrics.json's \"link\"): check the cable, the USB hub and the machine's load, and \
+                 run again",
+                degraded.join(", ")
+            )),
+        }),
+        None => Ok(Exit::ok()),
+        Some(why) if requested => Ok(Exit {
+            code: super::stop::STOPPED_EXIT_CODE as u8,
+            note: Some(format!("{why}; every row recorded so far is in {}{kept}", out.display())),
+        }),
+        Some(why) => Err(format!("{why}; every row recorded so far is in {}{kept}", out.display())),
     }
 }

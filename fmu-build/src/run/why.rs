@@ -108,6 +108,25 @@ pub fn claims(config: &RunConfig, results: &[RunResult]) -> Result<Vec<Claim>, S
     }
     let mut out = Vec::new();
     plant(config, &runs, &mut out);
+    for r in &runs {
+        if let Some(v) = &r.result.link {
+            let who = format!("{}/{}", r.result.scenario.letter(), r.result.controller.name());
+            let verdict = if v.degraded() {
+                format!("degraded ({}); the run's cells are marked *", v.exceeded.join(", "))
+            } else {
+                "good: no threshold exceeded".into()
+            };
+            out.push(
+                Claim::new(format!("link:{who}"), format!("The rig link in {who} was {verdict}: {}.", v.words()))
+                    .with("lost_telemetry", v.figures.lost_telemetry)
+                    .with("crc_errors", v.figures.crc_errors)
+                    .with("rig_rx_errors", v.figures.rig_rx_errors)
+                    .with("stale_steps", v.figures.stale_steps)
+                    .with("late_steps", v.figures.late_steps)
+                    .with("rtt_p99", v.figures.rtt_p99),
+            );
+        }
+    }
     out.extend(config.master.what_it_adds().map(|w| {
         let instead = if !config.rig && config.plant_model == super::presets::PlantModel::RigLike {
             ""

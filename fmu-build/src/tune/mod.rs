@@ -312,7 +312,8 @@ pub fn tune(base: &RunOptions, limits: Limits, out: &Path, compare: bool, fair: 
         opts.tuned = Some(from);
         println!("\nA-F (60 s each), the LQI column and the LQ-RVI column: {label}\n");
         write(&out.join("compare.md"), &format!("Columns: {label}.\n"))?;
-        crate::run::suite::run_suite(&opts, &crate::run::suite::SuiteOptions::quiet(), &out.join("compare"))?;
+        crate::run::suite::run_suite(&opts, &crate::run::suite::SuiteOptions::quiet(), &out.join("compare"))?
+            .into_result()?;
     }
     Ok(())
 }

@@ -62,6 +62,13 @@ pub struct RigOutputs {
     /// How late the last step's wall-clock deadline already was when its command had gone
     /// out, s (0 when on time or not paced).
     pub lateness: f64,
+    /// STOP frames this instance wrote (STOP x3 at each stop, and an emergency's).
+    pub stop_frames: i32,
+    /// ESTOP frames this instance wrote.
+    pub estop_frames: i32,
+    /// The last stop's confirmation: 1 telemetry showed the motors disarmed after it, 0 none
+    /// did within 100 ms, -1 no stop yet (or no link to stop).
+    pub stop_verified: i32,
 }
 
 /// The duplicated port handle for emergency stops, registered with the exit guard (the
@@ -142,14 +149,25 @@ impl RigAdapter {
         if let Some(l) = self.link.as_mut() {
             let _ = l.stop();
         }
+        self.record_stops();
         self.armed = false;
         fault
+    }
+
+    /// Copies the link's count of stop frames into the outputs (read back after fmi2Terminate
+    /// or fmi2Error, when the link is gone).
+    fn record_stops(&mut self) {
+        if let Some(l) = self.link.as_ref() {
+            self.outputs.stop_frames = i32::try_from(l.sent_stops.stop).unwrap_or(i32::MAX);
+            self.outputs.estop_frames = i32::try_from(l.sent_stops.estop).unwrap_or(i32::MAX);
+        }
     }
 
     /// Opens the port, handshakes, checks the rig, captures the zero (RIG.md lifecycle). The
     /// rig is armed in the first step: only then is the communication step known, and a step
     /// the rig cannot keep is refused before anything is armed (`check_step`).
     pub fn initialize(&mut self, start_time: f64, log: &mut RigLog) -> Result<(), RigFault> {
+        self.outputs.stop_verified = -1;
         self.params.validate().map_err(RigFault::Error)?;
         let p = self.params.clone();
         let baud =
@@ -292,6 +310,7 @@ impl RigAdapter {
             .map_err(RigFault::Error)?;
             let wait = Instant::now() + Duration::from_millis(100);
             while Instant::now() < wait.min(until) {
+                self.check_cancelled("the handshake")?;
                 let state = self.link()?.state();
                 if let Some(a) = state.acks.iter().rev().find(|a| a.seq == seq) {
                     self.solicited_acks = state.acks.len();
@@ -372,6 +391,7 @@ impl RigAdapter {
         let until = Instant::now() + Duration::from_secs(2);
         let mut steady: Option<(i32, Instant)> = None;
         while Instant::now() < until {
+            self.check_cancelled("the zero capture")?;
             self.link()?.command(0, off, off).map_err(RigFault::Error)?;
             if let Some((t, _)) = self.link()?.state().latest {
                 match steady {
@@ -394,6 +414,7 @@ impl RigAdapter {
         let off = self.off();
         let until = Instant::now() + Duration::from_secs(2);
         loop {
+            self.check_cancelled("the arming")?;
             self.link()?.command(protocol::flags::ARM, off, off).map_err(RigFault::Error)?;
             if self.link()?.state().latest.is_some_and(|(t, _)| t.status & status::ARMED != 0) {
                 break;
@@ -406,6 +427,7 @@ impl RigAdapter {
         // ESC arming time, with heartbeats; a reset or a disarm meanwhile is a fault.
         let wait = Instant::now() + Duration::from_secs_f64(p.arm_delay.max(0.0));
         while Instant::now() < wait {
+            self.check_cancelled("the ESCs' arming time (arm_delay)")?;
             self.link()?.command(protocol::flags::ARM, off, off).map_err(RigFault::Error)?;
             if let Some((t, _)) = self.link()?.summary().latest {
                 if t.status & status::JUST_BOOTED != 0 || t.status & status::ARMED == 0 {
@@ -418,6 +440,17 @@ impl RigAdapter {
             std::thread::sleep(Duration::from_millis(10));
         }
         self.armed = true;
+        Ok(())
+    }
+
+    /// STOP and fail when the master cancelled the waits before the rig runs
+    /// (`extension::rigAdapterCancelArming`), naming the wait it ended.
+    fn check_cancelled(&mut self, during: &str) -> Result<(), RigFault> {
+        if crate::extension::cancelled() {
+            return Err(self.stop_with(RigFault::Error(format!(
+                "cancelled by the master during {during}: STOP sent, the rig is not armed"
+            ))));
+        }
         Ok(())
     }
 
@@ -599,10 +632,22 @@ impl RigAdapter {
     pub fn shutdown(&mut self, log: &mut RigLog) {
         self.summarise(log);
         if let Some(mut link) = self.link.take() {
-            match link.stop_and_verify(Duration::from_millis(100)) {
-                Ok(true) => log.events.push("rig stopped and disarmed".into()),
-                Ok(false) => log.warnings.push("STOP sent, but no telemetry confirmed the motors disarmed".into()),
-                Err(e) => log.warnings.push(format!("STOP could not be sent: {e}")),
+            let verified = link.stop_and_verify(Duration::from_millis(100));
+            self.outputs.stop_frames = i32::try_from(link.sent_stops.stop).unwrap_or(i32::MAX);
+            self.outputs.estop_frames = i32::try_from(link.sent_stops.estop).unwrap_or(i32::MAX);
+            match verified {
+                Ok(true) => {
+                    self.outputs.stop_verified = 1;
+                    log.events.push("rig stopped and disarmed".into())
+                }
+                Ok(false) => {
+                    self.outputs.stop_verified = 0;
+                    log.warnings.push("STOP sent, but no telemetry confirmed the motors disarmed".into())
+                }
+                Err(e) => {
+                    self.outputs.stop_verified = 0;
+                    log.warnings.push(format!("STOP could not be sent: {e}"))
+                }
             }
         }
         self.emergency = None;
@@ -619,7 +664,9 @@ impl RigAdapter {
         let frame = stop_frame(self.off());
         if let Some(w) = self.emergency.as_mut() {
             for _ in 0..3 {
-                let _ = w.port.write_all(&frame);
+                if w.port.write_all(&frame).is_ok() {
+                    self.outputs.stop_frames = self.outputs.stop_frames.saturating_add(1);
+                }
             }
         }
     }
