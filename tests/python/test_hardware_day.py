@@ -153,7 +153,10 @@ def test_two_signals_during_the_arming_end_it_at_once(tmp_path):
 # extra runner option, what the error says)
 FAULTS = [
     ("stall", ["--stall", "3,2"], [], "telemetry timeout"),
-    ("reset", ["--reset-at", "3"], [], "rig"),
+    ("reset", ["--reset-at", "3"], [], "the rig reset"),
+    # At the default comm_timeout the telemetry times out long before the rig's boot ends:
+    # the adapter waits for it to come back and still names the reset (issue 35.3).
+    ("reset, default comm_timeout", ["--reset-at", "3"], ["--plant-set", "comm_timeout=0.1"], "the rig reset"),
     ("unplug", ["--unplug-at", "3"], [], "link broke"),
     ("ignored commands", ["--ignore-commands-from", "3"], [], "watchdog"),
     ("bad frames in a row", ["--corrupt-all-from", "3"], [], "consecutive bad frames"),

@@ -13,6 +13,9 @@ pub struct Fault {
     pub fault: RigFault,
     /// Send STOP (false when the port itself is gone).
     pub stop: bool,
+    /// A telemetry timeout: the rig may be rebooting (its bootloader is silent for 1-2 s),
+    /// which only the telemetry after it tells.
+    pub timeout: bool,
 }
 
 /// The port is gone, seen by the reader (hang-up, EOF) or by a failed write: one fault, one
@@ -25,7 +28,7 @@ pub fn link_broke(detail: &str) -> RigFault {
 }
 
 fn stop(fault: RigFault) -> Fault {
-    Fault { fault, stop: true }
+    Fault { fault, stop: true, timeout: false }
 }
 
 /// The link-level checks: port, bad frames, resets seen as HELLO_ACKs, telemetry present and
@@ -38,7 +41,7 @@ pub fn check_link(
     broken: impl Fn() -> String,
 ) -> Result<(Tlm, f64), Fault> {
     if s.broken {
-        return Err(Fault { fault: link_broke(&broken()), stop: false });
+        return Err(Fault { fault: link_broke(&broken()), stop: false, timeout: false });
     }
     if s.consecutive_bad >= u32::try_from(p.max_consecutive_bad.max(1)).unwrap_or(10) {
         return Err(stop(RigFault::Error(format!(
@@ -54,11 +57,12 @@ pub fn check_link(
     };
     let age = at.elapsed().as_secs_f64();
     if age > p.comm_timeout {
-        return Err(stop(RigFault::Error(format!(
+        let fault = RigFault::Error(format!(
             "telemetry timeout: the newest sample is {:.1} ms old (comm_timeout = {} s)",
             age * 1e3,
             p.comm_timeout
-        ))));
+        ));
+        return Err(Fault { fault, stop: true, timeout: true });
     }
     Ok((tlm, age))
 }

@@ -130,6 +130,10 @@ pub struct RigAdapter {
     latched: Option<String>,
 }
 
+/// How long a telemetry timeout waits for the telemetry to come back, to tell a rig that
+/// reset (the Uno's bootloader takes 1-2 s) from a silent one.
+const RESET_GRACE: Duration = Duration::from_millis(2500);
+
 fn stop_frame(off: u16) -> Vec<u8> {
     Frame::Cmd(protocol::Cmd { seq: 0xFFFF, flags: 0, pulse_a_us: off, pulse_b_us: off }).encode()
 }
@@ -454,6 +458,50 @@ impl RigAdapter {
         Ok(())
     }
 
+    /// A telemetry timeout while running: STOP first, then up to `RESET_GRACE` for the
+    /// telemetry to come back, which tells a rig that reset (it comes back from a boot:
+    /// JUST_BOOTED, its clock restarted, or an unsolicited HELLO_ACK) from a silent one,
+    /// whatever `comm_timeout` is.
+    fn diagnose_timeout(&mut self, f: Fault) -> RigFault {
+        let fault = self.stop_with(f.fault);
+        let since = Instant::now();
+        let last_t_us = self.last_t_us;
+        let stale_at = self.link.as_ref().and_then(|l| l.summary().latest).map(|(_, at)| at);
+        while since.elapsed() < RESET_GRACE && !crate::extension::cancelled() {
+            let Some(link) = self.link.as_ref() else { break };
+            let s = link.summary();
+            if s.acks > self.solicited_acks {
+                return RigFault::Error(format!(
+                    "the rig reset: its telemetry stopped, then it sent an unsolicited HELLO_ACK {:.0} ms later (a \
+                     boot); the zero reference is lost, motors stopped",
+                    since.elapsed().as_secs_f64() * 1e3
+                ));
+            }
+            if let Some((tlm, at)) = s.latest.filter(|(_, at)| Some(*at) != stale_at) {
+                let clock_back = last_t_us.is_some_and(|last| (tlm.t_us.wrapping_sub(last) as i32) < 0);
+                if tlm.status & status::JUST_BOOTED != 0 || clock_back {
+                    let gap = stale_at.map_or(0.0, |s| at.duration_since(s).as_secs_f64());
+                    return RigFault::Error(format!(
+                        "the rig reset: its telemetry stopped for {:.0} ms and came back from a boot ({}); the zero \
+                         reference is lost, motors stopped",
+                        gap * 1e3,
+                        if clock_back { "its clock restarted" } else { "JUST_BOOTED" }
+                    ));
+                }
+                // Telemetry is back without a boot: the link stalled.
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        match fault {
+            RigFault::Error(m) => RigFault::Error(format!(
+                "{m}; motors stopped (no sign of a rig reset within {} s after it)",
+                RESET_GRACE.as_secs_f64()
+            )),
+            other => other,
+        }
+    }
+
     /// A fault the table says stops the motors: STOP first.
     fn fail(&mut self, f: Fault) -> RigFault {
         if f.stop {
@@ -476,7 +524,11 @@ impl RigAdapter {
         let broken = || link.as_ref().and_then(|l| l.state().broken).unwrap_or_default();
         let checked =
             faults::check_link(&self.params, &summary, running && self.ack.is_some(), self.solicited_acks, broken);
-        let (tlm, age) = checked.map_err(|f| self.fail(f))?;
+        let (tlm, age) = match checked {
+            Ok(x) => x,
+            Err(f) if f.timeout && running => return Err(self.diagnose_timeout(f)),
+            Err(f) => return Err(self.fail(f)),
+        };
         self.outputs.sample_age = age;
         self.outputs.rig_status = i32::from(tlm.status);
         self.outputs.rig_rx_errors = i32::from(tlm.rx_err);
