@@ -49,7 +49,10 @@ fn me_in(st: Me) -> Inst<P> {
             assert_eq!(p.terminate(), Fmi2Status::Ok);
         }
         Me::E => {
-            set(&p, &[("J", 0.0)]);
+            // The exact zero-order hold with Coulomb friction: refused when initialisation ends.
+            set(&p, &[("tau_c", 0.01)]);
+            let zoh = vtol_fmi::plant::params::Integrator::Zoh.item();
+            assert_eq!(p.set_integer(&[vr::<P>("integrator")], &[zoh]), Fmi2Status::Ok);
             assert_eq!(p.exit_init(), Fmi2Status::Error);
         }
         Me::X => unreachable!(),

@@ -98,6 +98,12 @@ enum Cmd {
     },
     /// Run the article's experiments through the packaged FMUs: tables, CSVs, plots, report.
     Run(run::command::RunArgs),
+    /// Rebuild metrics.json, report.md and the plots of a run's folder from its CSVs and records
+    /// (a sitting ended by an emergency stop or a kill, summarised after the fact).
+    Report {
+        /// The run's folder (its --out).
+        dir: PathBuf,
+    },
     /// Section 4's offline tuning of LQ-RVI, in simulation through the FMUs (parallel trials).
     Tune(TuneArgs),
     /// Table 3: Ka, alpha_max and delta_max at +-10 %, experiment A, beside the article.
@@ -287,7 +293,7 @@ fn item<E: std::str::FromStr<Err = String>>(name: &str) -> Result<E, String> {
     name.parse()
 }
 
-fn run(cli: Cli) -> Result<run::suite::Exit, String> {
+fn run(cli: Cli) -> Result<run::summary::Exit, String> {
     let root = cli.root.unwrap_or_else(default_root);
     let root = root.canonicalize().map_err(|e| format!("workspace root {}: {e}", root.display()))?;
     let specs = catalogue::all();
@@ -324,6 +330,7 @@ fn run(cli: Cli) -> Result<run::suite::Exit, String> {
             Ok(())
         }
         Cmd::Run(args) => return run::command::run_command(&root, args),
+        Cmd::Report { dir } => return run::rebuild::report_command(&dir),
         Cmd::Tune(a) => {
             let base = model_options(&root, &a.model, run::settings::TUNE_OWNED)?;
             let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
@@ -416,7 +423,7 @@ fn run(cli: Cli) -> Result<run::suite::Exit, String> {
             }
         }
     };
-    done.map(|()| run::suite::Exit::ok())
+    done.map(|()| run::summary::Exit::ok())
 }
 
 pub(crate) fn parse_assignment(s: &str) -> Result<(String, String), String> {

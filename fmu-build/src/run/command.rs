@@ -77,9 +77,15 @@ pub struct RunArgs {
     /// controller uses its derivatives).
     #[arg(long = "signals-set", value_parser = crate::parse_assignment)]
     signals_set: Vec<(String, String)>,
-    /// Output folder (relative to the current directory).
-    #[arg(long, default_value = "out")]
-    out: PathBuf,
+    /// Output folder (relative to the current directory) [default: out, or for the rig a new
+    /// folder per sitting, out/rig-<UTC date>-<time>]. A folder that holds a rig sitting is
+    /// never written over: it is refused unless --continue.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Add this run's scenarios and controllers to the rig sitting in --out (same settings; a
+    /// run already measured there is refused); the summary then covers the whole sitting.
+    #[arg(long = "continue", requires = "out")]
+    continue_sitting: bool,
     /// Folder of the packaged FMUs [default: dist/ of the workspace this tool was built from].
     #[arg(long)]
     dist: Option<PathBuf>,
@@ -112,6 +118,23 @@ enum PlantChoice {
     Rig,
 }
 
+/// The folder of a new rig sitting: rig-<UTC date>-<time>.
+fn sitting_folder() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    let (days, rem) = (secs / 86400, secs % 86400);
+    // The civil date of a day count (Howard Hinnant's days_from_civil, inverted).
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("rig-{year:04}{month:02}{day:02}-{:02}{:02}{:02}", rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
 /// The default wait for rest between two rig runs, s.
 const REST_TIMEOUT: f64 = 60.0;
 /// About what a row of the run's CSV takes on disk (every column in full precision).
@@ -133,6 +156,11 @@ pub fn parse_factor(s: &str) -> Result<f64, String> {
 struct Tuned {
     values: crate::tune::TunedValues,
     from: super::config::TunedFrom,
+}
+
+/// The word `tuned_on[key]`, if the file says.
+fn tuned_name<'a>(tuned: Option<&'a Tuned>, key: &str) -> Option<&'a str> {
+    tuned?.from.tuned_on.get(key)?.as_str()
 }
 
 /// The value of `tuned_on[key]` as an item of `T`, if the file says.
@@ -164,7 +192,7 @@ fn resolve<T: PartialEq + Copy>(
 }
 
 /// Runs `fmu-build run` with `root` the workspace (the default FMUs' folder).
-pub fn run_command(root: &Path, args: RunArgs) -> Result<super::suite::Exit, String> {
+pub fn run_command(root: &Path, args: RunArgs) -> Result<super::summary::Exit, String> {
     let scenarios: Vec<ScenarioId> = if args.scenario.eq_ignore_ascii_case("all") {
         ScenarioId::ALL.to_vec()
     } else {
@@ -203,7 +231,7 @@ pub fn run_command(root: &Path, args: RunArgs) -> Result<super::suite::Exit, Str
         None => None,
     };
     let tuned = tuned.as_ref();
-    let from_file = tuned_item::<PresetName>(tuned, "preset").map(|p| p.0);
+    let from_file = tuned_name(tuned, "preset").and_then(Preset::from_name);
     let preset = resolve("--preset", args.preset, tuned, from_file, Preset::Calibrated, |p| p.name().to_string())?;
     let rvi_form = args.rvi_form.as_deref().map(str::parse::<RviForm>).transpose()?;
     let rvi_form = resolve("--rvi-form", rvi_form, tuned, tuned_item(tuned, "reading"), RviForm::Recursive, |r| {
@@ -216,11 +244,11 @@ pub fn run_command(root: &Path, args: RunArgs) -> Result<super::suite::Exit, Str
             "--plant-model",
             args.plant_model,
             tuned,
-            tuned_item::<PlantModelName>(tuned, "plant_model").map(|m| m.0),
+            tuned_name(tuned, "plant_model").and_then(PlantModel::from_name),
             PlantModel::Linear,
             |m| m.name().to_string(),
         )?;
-        let from_file = tuned_item::<MasterName>(tuned, "master").map(|m| m.0);
+        let from_file = tuned_name(tuned, "master").and_then(Master::from_name);
         // The rig-like model always runs Jacobi: the file's master follows from its model.
         let master = resolve("--master", args.master, tuned, from_file, Master::GaussSeidel, |m| m.name().to_string())?;
         (model, master)
@@ -282,7 +310,28 @@ pub fn run_command(root: &Path, args: RunArgs) -> Result<super::suite::Exit, Str
     } else {
         (fmus.join("AeroPendulum.fmu"), vec![])
     };
-    check_space(&args.out, args.duration, scenarios.len() * controllers.len(), rig)?;
+    if args.continue_sitting && !rig {
+        return Err("--continue adds runs to a rig sitting: it needs --plant rig".into());
+    }
+    let out =
+        args.out
+            .clone()
+            .unwrap_or_else(|| if rig { PathBuf::from("out").join(sitting_folder()) } else { "out".into() });
+    let sitting = super::sitting::rig_sitting(&out)?;
+    match (&sitting, args.continue_sitting) {
+        (Some(what), false) => {
+            return Err(format!(
+                "{} holds a rig sitting ({what}): what a sitting measured is never written over. Choose another --out \
+                 (without --out each sitting gets a folder of its own), or add --continue to add runs to it",
+                out.display()
+            ))
+        }
+        (None, true) => {
+            return Err(format!("--continue: {} holds no rig sitting to continue", out.display()));
+        }
+        _ => {}
+    }
+    check_space(&out, args.duration, scenarios.len() * controllers.len(), rig)?;
     let mut record: Vec<Override> = [
         overrides::users(Target::Plant, &plant_settings),
         overrides::users(Target::Controller, &controller_settings),
@@ -321,38 +370,15 @@ pub fn run_command(root: &Path, args: RunArgs) -> Result<super::suite::Exit, Str
         tuned: tuned.map(|t| t.from.clone()),
         realtime: args.realtime,
     };
-    let suite = super::suite::SuiteOptions { view: args.view, rest_timeout: args.rest_timeout.unwrap_or(REST_TIMEOUT) };
-    super::suite::run_suite(&opts, &suite, &args.out)
-}
-
-/// A plant model's name as `tuned_on` writes it.
-struct PlantModelName(PlantModel);
-
-impl std::str::FromStr for PlantModelName {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        [PlantModel::Linear, PlantModel::RigLike]
-            .into_iter()
-            .find(|m| m.name() == s)
-            .map(PlantModelName)
-            .ok_or_else(|| format!("no plant model '{s}'"))
+    let suite = super::suite::SuiteOptions {
+        view: args.view,
+        rest_timeout: args.rest_timeout.unwrap_or(REST_TIMEOUT),
+        continue_sitting: args.continue_sitting,
+    };
+    if args.continue_sitting {
+        super::sitting::check_continue(&out, &opts)?;
     }
-}
-
-/// A master's name as `tuned_on` writes it.
-struct MasterName(Master);
-
-impl std::str::FromStr for MasterName {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        [Master::GaussSeidel, Master::Jacobi, Master::JacobiZeroStart]
-            .into_iter()
-            .find(|m| m.name() == s)
-            .map(MasterName)
-            .ok_or_else(|| format!("no master '{s}'"))
-    }
+    super::suite::run_suite(&opts, &suite, &out)
 }
 
 /// A NAME=VALUE as given.
@@ -382,9 +408,8 @@ fn file_settings(tuned_on: &Value) -> (Vec<Pair>, Vec<Pair>) {
 fn read_tuned(path: &Path, preset: Option<Preset>) -> Result<Tuned, String> {
     let doc = crate::tune::read_json(path)?;
     let tuned_on = doc.get("tuned_on").cloned().unwrap_or(Value::Null);
-    let preset = preset
-        .or_else(|| tuned_on.get("preset")?.as_str()?.parse::<PresetName>().ok().map(|p| p.0))
-        .unwrap_or(Preset::Calibrated);
+    let preset =
+        preset.or_else(|| tuned_on.get("preset")?.as_str().and_then(Preset::from_name)).unwrap_or(Preset::Calibrated);
     let values = crate::tune::tuned_values(path, preset.kt())?;
     let searched = values.searched.clone();
     let lqi_tuned = !values.lqi.is_empty();
@@ -398,21 +423,6 @@ fn read_tuned(path: &Path, preset: Option<Preset>) -> Result<Tuned, String> {
         },
         values,
     })
-}
-
-/// A preset's name as `tuned_on` writes it.
-struct PresetName(Preset);
-
-impl std::str::FromStr for PresetName {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        [Preset::Calibrated, Preset::Table1]
-            .into_iter()
-            .find(|p| p.name() == s)
-            .map(PresetName)
-            .ok_or_else(|| format!("no preset '{s}'"))
-    }
 }
 
 /// Refuses a duration that ends before a scenario's events, naming them, unless allowed.

@@ -28,6 +28,14 @@ pub enum Master {
 }
 
 impl Master {
+    /// Every master.
+    pub const ALL: [Master; 3] = [Master::GaussSeidel, Master::Jacobi, Master::JacobiZeroStart];
+
+    /// The master named `name` (the command line's word).
+    pub fn from_name(name: &str) -> Option<Master> {
+        Master::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// The master's name as the command line spells it (clap's derived value name: a test
     /// holds the two equal).
     pub fn name(self) -> &'static str {

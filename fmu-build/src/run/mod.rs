@@ -13,14 +13,17 @@ pub mod overrides;
 pub mod plot;
 pub mod presets;
 pub mod readback;
+pub mod rebuild;
 pub mod record;
 pub mod report;
 pub mod rest;
 pub mod rig_hooks;
 pub mod settings;
 pub mod signals;
+pub mod sitting;
 pub mod stop;
 pub mod suite;
+pub mod summary;
 pub mod view;
 pub mod why;
 
@@ -427,6 +430,11 @@ pub fn run_recorded(
     let columns =
         if shadow_loop.is_some() { with_model_column(closed_loop.columns()) } else { closed_loop.columns().to_vec() };
     let mut recorder = Recorder::create(&csv, &columns, &events)?;
+    let record = |read_back: &readback::ReadBack, gains, end, rig_stop| {
+        let r = sitting::RunRecordFile { scenario: id, controller, read_back, gains, end, rig_stop };
+        sitting::save_run(dir, &r)
+    };
+    record(&read_back, None, None, None)?;
     let mut gains = None;
     let end = match closed_loop.initialize(master) {
         Ok(()) => {
@@ -462,6 +470,7 @@ pub fn run_recorded(
     }
     let rig_stop = if archives.model.is_some() { RigStop::read(&i.plant) } else { None };
     recorder.finish()?;
+    record(&read_back, gains, Some(&end), rig_stop)?;
     let link = if archives.model.is_some() {
         let period = read_back.plant.num("telemetry_period_us").unwrap_or(2000.0) * 1e-6;
         signals::link_figures(&csv)?.map(|f| link::judge(f, STEP, period))

@@ -37,19 +37,20 @@ impl Staging {
         &self.dir
     }
 
-    /// Writes one file (relative path) into the staging folder.
-    pub fn write(&self, name: &str, text: &str) -> Result<(), String> {
-        let p = self.dir.join(name);
-        if let Some(parent) = p.parent() {
-            fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
-        }
-        fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
-    }
-
     /// Moves every staged file into the output folder, removes what the previous manifest
     /// listed and this run did not write, writes the new manifest and removes the staging
     /// folder. Returns the files written, relative to the output folder.
     pub fn commit(self) -> Result<Vec<String>, String> {
+        self.commit_with(false)
+    }
+
+    /// As `commit`, but keeping every file the previous manifest listed (a summary rebuilt
+    /// over a folder's runs, a sitting continued): the new manifest lists both.
+    pub fn commit_keeping(self) -> Result<Vec<String>, String> {
+        self.commit_with(true)
+    }
+
+    fn commit_with(self, keep: bool) -> Result<Vec<String>, String> {
         let mut files = Vec::new();
         collect(&self.dir, &self.dir, &mut files)?;
         files.sort();
@@ -60,9 +61,10 @@ impl Staging {
             }
             fs::rename(self.dir.join(f), &to).map_err(|e| format!("{}: {e}", to.display()))?;
         }
-        for old in previous(&self.out) {
-            if !files.contains(&old) && is_plain_relative(&old) {
-                let p = self.out.join(&old);
+        let before = previous(&self.out);
+        for old in before.iter().filter(|_| !keep) {
+            if !files.contains(old) && is_plain_relative(old) {
+                let p = self.out.join(old);
                 if p.is_file() {
                     fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
                 }
@@ -76,11 +78,35 @@ impl Staging {
                 }
             }
         }
+        if keep {
+            for old in before {
+                if !files.contains(&old) && self.out.join(&old).is_file() {
+                    files.push(old);
+                }
+            }
+            files.sort();
+        }
         let manifest = self.out.join(MANIFEST);
         let tmp = self.out.join(format!("{MANIFEST}.tmp"));
         fs::write(&tmp, files.join("\n") + "\n").map_err(|e| format!("{}: {e}", tmp.display()))?;
         fs::rename(&tmp, &manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
         fs::remove_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
+        Ok(files)
+    }
+
+    /// Takes over an unfinished run's staging folder `dir` (left by a run that was killed or
+    /// emergency-stopped): its files become this staging's, to be committed with it.
+    pub fn adopt(&self, dir: &Path) -> Result<Vec<String>, String> {
+        let mut files = Vec::new();
+        collect(dir, dir, &mut files)?;
+        for f in &files {
+            let to = self.dir.join(f);
+            if let Some(parent) = to.parent() {
+                fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+            }
+            fs::rename(dir.join(f), &to).map_err(|e| format!("{}: {e}", to.display()))?;
+        }
+        fs::remove_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         Ok(files)
     }
 
@@ -147,6 +173,16 @@ pub fn free_bytes(path: &Path) -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl Staging {
+        fn write(&self, name: &str, text: &str) -> Result<(), String> {
+            let p = self.dir.join(name);
+            if let Some(parent) = p.parent() {
+                fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+            }
+            fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))
+        }
+    }
 
     #[test]
     fn a_commit_replaces_the_previous_runs_files_and_keeps_the_users() {

@@ -41,6 +41,14 @@ pub const RIG_LIKE_CPR: f64 = 2400.0;
 pub const RIG_LIKE_TAU: f64 = 0.02;
 
 impl PlantModel {
+    /// Every model.
+    pub const ALL: [PlantModel; 2] = [PlantModel::Linear, PlantModel::RigLike];
+
+    /// The model named `name` (the command line's word).
+    pub fn from_name(name: &str) -> Option<PlantModel> {
+        PlantModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// The word the command line and the reports use.
     pub fn name(self) -> &'static str {
         match self {
@@ -91,6 +99,14 @@ pub use vtol_fmi::controller::law::ControllerKind as Controller;
 pub use vtol_fmi::controller::law::RviForm;
 
 impl Preset {
+    /// Every preset.
+    pub const ALL: [Preset; 2] = [Preset::Calibrated, Preset::Table1];
+
+    /// The preset named `name` (the command line's word).
+    pub fn from_name(name: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.name() == name)
+    }
+
     /// The same preset as the loop FMU declares it (its numbers are stated there once).
     pub fn model(self) -> vtol_fmi::closed_loop::Preset {
         match self {

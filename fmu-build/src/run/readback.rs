@@ -144,6 +144,53 @@ pub fn parameters(identifier: &str, inst: &Instance, calculated: bool) -> Result
     }
 }
 
+/// The parameters a record saved (`Params::json`) as `M` declares them.
+fn from_json<M: FmuModel>(v: &Value) -> Result<Params, String> {
+    let id = M::info().identifier;
+    let obj = v.as_object().ok_or_else(|| format!("{id}'s saved parameters are not an object"))?;
+    let mut out = BTreeMap::new();
+    for (k, x) in obj {
+        let var = M::variable(k).ok_or_else(|| format!("{id} has no variable '{k}' (a record of another version?)"))?;
+        let p = match &var.access {
+            Access::Real { .. } => Param::Real(x.as_f64().unwrap_or(f64::NAN)),
+            Access::Integer { .. } => Param::Int(x.as_i64().ok_or_else(|| format!("{id}.{k} is not an integer"))?),
+            Access::Enumeration { type_name, .. } => {
+                let items = M::info().enumeration(type_name).map(|t| t.items).unwrap_or(&[]);
+                let name = x.as_str().unwrap_or_default();
+                let item =
+                    items.iter().find(|i| i.name == name).ok_or_else(|| format!("{id}.{k} = {x}: no such item"))?;
+                Param::Item(item.name)
+            }
+            Access::Boolean { .. } | Access::Str { .. } => continue,
+        };
+        out.insert(var.name, p);
+    }
+    Ok(Params(out))
+}
+
+/// The parameters of the FMU `identifier` a record saved.
+pub fn params_from_json(identifier: &str, v: &Value) -> Result<Params, String> {
+    match identifier {
+        "ScenarioSignals" => from_json::<vtol_fmi::scenario::ScenarioSignals>(v),
+        "LqRviController" => from_json::<vtol_fmi::controller::LqRviController>(v),
+        "AeroPendulum" => from_json::<vtol_fmi::plant::AeroPendulum>(v),
+        "RigAdapter" => from_json::<rig_adapter::model::RigAdapter>(v),
+        other => Err(format!("{other} is not one of this project's FMUs")),
+    }
+}
+
+impl ReadBack {
+    /// The three instances' parameters a record saved (`ReadBack::json`); `plant`: the plant
+    /// FMU's identifier.
+    pub fn from_json(v: &Value, plant: &str) -> Result<ReadBack, String> {
+        Ok(ReadBack {
+            signals: params_from_json("ScenarioSignals", &v["signals"])?,
+            controller: params_from_json("LqRviController", &v["controller"])?,
+            plant: params_from_json(plant, &v["plant"])?,
+        })
+    }
+}
+
 /// `M` with the start values `values` set through its declared setters, in order (what the
 /// FMU does with them before initialisation), e.g. a scenario whose events follow.
 pub fn model_with<M: FmuModel>(values: &[(String, f64)]) -> M {

@@ -143,9 +143,10 @@ impl VsModel {
     }
 }
 
-/// What `fmu-build run` does with each row of a run.
+/// What `fmu-build run` does with each row of a run (and `fmu-build report` with each row
+/// of a CSV it reads back, with no CSV to write).
 pub struct Recorder {
-    csv: CsvRows,
+    csv: Option<CsvRows>,
     metrics: Accumulator,
     /// The thinned rows for the plot.
     pub plot: Thinned,
@@ -169,6 +170,14 @@ fn position(columns: &[&str], name: &str) -> Result<usize, String> {
 impl Recorder {
     /// A recorder writing `csv` with `columns`, computing the metrics of `events`.
     pub fn create(csv: &Path, columns: &[&'static str], events: &[Event]) -> Result<Recorder, String> {
+        let mut r = Recorder::tally(columns, events)?;
+        r.csv = Some(CsvRows::create(csv, columns)?);
+        Ok(r)
+    }
+
+    /// A recorder of rows read back (no CSV written): the same metrics, plot rows and rig
+    /// comparison as the run that wrote them.
+    pub fn tally(columns: &[&'static str], events: &[Event]) -> Result<Recorder, String> {
         let index = [
             position(columns, "t")?,
             position(columns, "theta_ref")?,
@@ -177,7 +186,7 @@ impl Recorder {
         ];
         let model_index = columns.iter().position(|c| *c == "theta_model");
         Ok(Recorder {
-            csv: CsvRows::create(csv, columns)?,
+            csv: None,
             metrics: Accumulator::new(events),
             plot: Thinned::new(columns.to_vec(), 8192),
             vs_model: model_index.map(|_| VsModel::default()),
@@ -197,7 +206,7 @@ impl Recorder {
 
     /// Ends the recording: the CSV reaches the disk.
     pub fn finish(&mut self) -> Result<(), String> {
-        self.csv.flush()
+        self.csv.as_mut().map_or(Ok(()), CsvRows::flush)
     }
 }
 
@@ -212,7 +221,9 @@ impl RowSink for Recorder {
         if let (Some(vs), Some(im)) = (r.vs_model.as_mut(), r.model_index) {
             vs.push(row[ith] - row[im]);
         }
-        r.csv.push(row)?;
+        if let Some(csv) = r.csv.as_mut() {
+            csv.push(row)?;
+        }
         r.plot.push(row);
         r.latest.clear();
         r.latest.extend_from_slice(row);

@@ -1,36 +1,16 @@
 //! Runs the chosen scenarios and controllers and writes every output of `fmu-build run`.
 
-use std::fs;
 use std::path::Path;
 use std::time::Instant;
-
-use vtol_fmi::scenario::ScenarioId;
 
 use super::config::RunConfig;
 use super::console;
 use super::outdir::{self, Staging};
 use super::record::Recorder;
+use super::sitting::{self, Ending};
+use super::summary::{self, Exit};
 use super::view::{self, ViewChoice};
-use super::{output, plot, report, run_recorded, why, Archives, End, RunOptions, RunResult};
-
-/// The fair study's verdict and a link to it, when `fmu-build study` has written one beside
-/// this report (out/study/study.json); else nothing.
-fn study_link(out: &Path) -> String {
-    let Ok(text) = fs::read_to_string(out.join("study").join("study.json")) else { return String::new() };
-    let Ok(doc) = serde_json::from_str::<serde_json::Value>(&text) else { return String::new() };
-    let lines = doc["conclusion"].as_array().cloned().unwrap_or_default();
-    let verdict = lines
-        .iter()
-        .filter_map(|l| l["text"].as_str())
-        .find(|t| t.starts_with("Verdict") || t.starts_with("No verdict"))
-        .unwrap_or("(the study has no verdict)");
-    let quick =
-        if doc["quick"].as_bool() == Some(true) { " (the quick variant: too few trials to conclude)" } else { "" };
-    format!(
-        "\n## Does the rate-varying integral help? The fair study{quick}\n\nThe tables above compare the preset \
-         gains, as printed. Tuned against tuned ([study/study.md](study/study.md)): {verdict}\n"
-    )
-}
+use super::{run_recorded, Archives, End, RunOptions, RunResult};
 
 /// How the suite runs: the view, the wait for rest between rig runs.
 pub struct SuiteOptions {
@@ -38,73 +18,15 @@ pub struct SuiteOptions {
     pub view: ViewChoice,
     /// Longest wait for the arm to come to rest between two rig runs, s.
     pub rest_timeout: f64,
+    /// Add the runs to the rig sitting already in the folder (`--continue`).
+    pub continue_sitting: bool,
 }
 
 impl SuiteOptions {
     /// A progress bar, the default rest timeout (the tuner's comparison runs).
     pub fn quiet() -> SuiteOptions {
-        SuiteOptions { view: ViewChoice::Bar, rest_timeout: 60.0 }
+        SuiteOptions { view: ViewChoice::Bar, rest_timeout: 60.0, continue_sitting: false }
     }
-}
-
-/// How `fmu-build run` ended when it wrote its outputs: the exit status and what to say.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Exit {
-    /// The process's exit status: 0 complete, `stop::STOPPED_EXIT_CODE` stopped by a request,
-    /// `stop::DEGRADED_EXIT_CODE` complete on a degraded rig link.
-    pub code: u8,
-    /// What to say on stderr, if anything.
-    pub note: Option<String>,
-}
-
-impl Exit {
-    /// Complete, nothing to say.
-    pub fn ok() -> Exit {
-        Exit { code: 0, note: None }
-    }
-
-    /// The error a caller that wants a complete run sees (tune's comparison).
-    pub fn into_result(self) -> Result<(), String> {
-        match (self.code, self.note) {
-            (0, _) => Ok(()),
-            (_, note) => Err(note.unwrap_or_else(|| "the run did not complete".into())),
-        }
-    }
-}
-
-/// How the command ended, for metrics.json's "outcome" and the report's first line.
-fn outcome(failure: Option<&str>, results: &[RunResult], stopped_by_request: bool) -> serde_json::Value {
-    let partial: Vec<String> = results
-        .iter()
-        .filter(|r| r.end != End::Complete)
-        .map(|r| format!("{}/{}", r.scenario.letter(), r.controller.name()))
-        .collect();
-    let status = match (failure, stopped_by_request) {
-        (None, _) => "complete",
-        (Some(_), true) => "stopped",
-        (Some(_), false) => "failed",
-    };
-    let by = if stopped_by_request { super::stop::requested().map(|r| r.word()) } else { None };
-    let rig_stops: serde_json::Map<String, serde_json::Value> = results
-        .iter()
-        .filter_map(|r| {
-            let s = r.rig_stop?;
-            let key = format!("{}/{}", r.scenario.letter(), r.controller.name());
-            Some((
-                key,
-                serde_json::json!({"stop_frames": s.stop, "estop_frames": s.estop, "stop_verified": s.verified}),
-            ))
-        })
-        .collect();
-    let degraded: Vec<String> = results
-        .iter()
-        .filter(|r| r.link.as_ref().is_some_and(|l| l.degraded()))
-        .map(|r| format!("{}/{}", r.scenario.letter(), r.controller.name()))
-        .collect();
-    serde_json::json!({
-        "status": status, "error": failure, "by": by, "runs": results.len(), "partial": partial,
-        "rig_stop_frames": rig_stops, "link_degraded": degraded,
-    })
 }
 
 /// Runs every combination, prints the tables, writes CSVs (as the runs go), plots,
@@ -121,6 +43,11 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     }
     let staging = Staging::create(out)?;
     super::stop::rows_in(Some(staging.dir().to_path_buf()));
+    if suite.continue_sitting {
+        sitting::save_continued(staging.dir(), out, opts, &archives.identities(), None)?;
+    } else {
+        sitting::save_suite(staging.dir(), opts, &archives.identities(), None)?;
+    }
     for dir in outdir::leftovers(out) {
         console::err(&format!(
             "fmu-build: note: {} holds the rows of an earlier run that never finished (kept as it is)",
@@ -139,7 +66,10 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
     'runs: for &id in &opts.scenarios {
         for &c in &opts.controllers {
             let label = format!("{} {}", id.letter(), c.name());
-            if let (Some(rig), false) = (archives.rig(), results.is_empty()) {
+            // Between two rig runs, and before the first of a continued sitting (its last run
+            // may have just ended), the arm must come to rest for the next zero capture.
+            let first = results.is_empty() && !suite.continue_sitting;
+            if let (Some(rig), false) = (archives.rig(), first) {
                 let mut show = |w: f64, th: f64, rate: f64| view.resting(w, th, rate);
                 if let Err(e) = super::rest::wait(rig, opts, suite.rest_timeout, &mut show) {
                     failure = Some(format!("before {label}: {e}"));
@@ -190,39 +120,21 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
             Err(note)
         };
     }
-    let config = RunConfig::new(opts, &results, archives.identities());
-    let header = config.header();
-    // Each scenario as its signal source's parameters describe it.
-    let scenarios: Vec<(ScenarioId, String)> = opts
-        .scenarios
-        .iter()
-        .filter_map(|id| {
-            let r = results.iter().find(|r| r.scenario == *id)?;
-            let what = r.read_back.as_ref().map_or_else(|| id.what().to_string(), |rb| why::describe(*id, &rb.signals));
-            Some((*id, what))
-        })
-        .collect();
-    // The files first: the console may be gone (SIGHUP), the files are what count.
-    for (id, what) in &scenarios {
-        let runs: Vec<&RunResult> = results.iter().filter(|r| r.scenario == *id).collect();
-        let title = config.title(id.letter(), what);
-        plot::plot(&staging.dir().join(id.letter()).join("plot.png"), &title, &runs)?;
+    let ending = Ending { failure, requested, by: super::stop::requested().map(|r| r.word().to_string()) };
+    if suite.continue_sitting {
+        // The new runs join the sitting's; the summary covers them all.
+        sitting::save_continued(staging.dir(), out, opts, &archives.identities(), Some(&ending))?;
+        staging.commit_keeping()?;
+        super::stop::rows_in(None);
+        return super::rebuild::summarise(out);
     }
-    let claims = why::claims(&config, &results)?;
-    let outcome = outcome(failure.as_deref(), &results, requested);
-    staging.write("metrics.json", &output::metrics_json(&results, &config, &claims, &outcome))?;
-    let status = if requested { "STOPPED" } else { "FAILED" };
-    let mut md = report::report(&results, &config, &scenarios, &claims, failure.as_deref().map(|f| (status, f)));
-    md.push_str(&study_link(out));
-    staging.write("report.md", &md)?;
+    let config = RunConfig::new(opts, &results, archives.identities());
+    // The files first: the console may be gone (SIGHUP), the files are what count.
+    sitting::save_suite(staging.dir(), opts, &archives.identities(), Some(&ending))?;
+    summary::write(staging.dir(), out, &results, &config, &opts.scenarios, &ending)?;
     staging.commit()?;
     super::stop::rows_in(None);
-    console::out(&format!("Run: {header}"));
-    console::out(&report::compares(&config));
-    for (id, what) in &scenarios {
-        console::out("");
-        console::out(output::table(&results, *id, what, opts.source()).trim_end_matches('\n'));
-    }
+    summary::print(&results, &config, &opts.scenarios, opts.source());
     let runs = results.len();
     console::out(&format!(
         "\n{runs} {} of {} s at 500 Hz {} in {:.2} s (all outputs written in {:.2} s) -> {}",
@@ -233,32 +145,5 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
         started.elapsed().as_secs_f64(),
         out.display()
     ));
-    let partial = results.iter().any(|r| r.end != End::Complete);
-    let kept = match (partial, requested) {
-        (true, _) => " (the run cut short is marked partial in metrics.json and report.md)",
-        (false, true) => " (no run was cut short; report.md and metrics.json say what ended the command)",
-        (false, false) => " (report.md and metrics.json say what ended the command)",
-    };
-    let degraded: Vec<String> = results
-        .iter()
-        .filter(|r| r.link.as_ref().is_some_and(|l| l.degraded()))
-        .map(|r| format!("{} {}", r.scenario.letter(), r.controller.name()))
-        .collect();
-    match failure {
-        None if !degraded.is_empty() => Ok(Exit {
-            code: super::stop::DEGRADED_EXIT_CODE as u8,
-            note: Some(format!(
-                "every run completed, but the rig link was degraded in {} (marked * in the tables; the figures are \
-                 in report.md and metrics.json's \"link\"): check the cable, the USB hub and the machine's load, and \
-                 run again",
-                degraded.join(", ")
-            )),
-        }),
-        None => Ok(Exit::ok()),
-        Some(why) if requested => Ok(Exit {
-            code: super::stop::STOPPED_EXIT_CODE as u8,
-            note: Some(format!("{why}; every row recorded so far is in {}{kept}", out.display())),
-        }),
-        Some(why) => Err(format!("{why}; every row recorded so far is in {}{kept}", out.display())),
-    }
+    summary::exit(&results, &ending, out)
 }
