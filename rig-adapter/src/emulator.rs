@@ -57,6 +57,9 @@ pub struct EmulatorConfig {
     pub angle_limit_counts: u32,
     /// Faults.
     pub faults: FaultPlan,
+    /// The Uno's reset on open (`host_line`): the bootloader's time after a host opens the port
+    /// with DTR down (zero: no reset on open).
+    pub boot_on_open: Duration,
     /// Where to write the trace: every frame received, every change of the pulses and of the
     /// arm state, `time kind details` with the time in 1/16 us since the emulator started
     /// (rig-sim's cycle unit at 16 MHz, so one parser reads both traces).
@@ -72,10 +75,14 @@ impl Default for EmulatorConfig {
             plant,
             angle_limit_counts: 640,
             faults: FaultPlan::default(),
+            boot_on_open: Duration::ZERO,
             trace: None,
         }
     }
 }
+
+/// The bootloader's time of the rig's stand-ins by default: an Uno's is 1-2 s.
+pub const BOOT_ON_OPEN: Duration = Duration::from_millis(1200);
 
 /// A running emulator with the device path a host opens.
 pub struct EmulatorHandle {
@@ -435,8 +442,16 @@ impl Firmware {
     }
 
     fn run(mut self, mut master: TTYPort, slave: TTYPort, received: Arc<Mutex<Vec<Frame>>>, stop: Arc<AtomicBool>) {
-        // Keeping the slave open too means reads on the master never fail between hosts.
-        let mut slave = Some(slave);
+        // Without a reset on open the emulator holds the slave too, so that reads on the
+        // master never fail between hosts; with one it must see each host's open and close.
+        let mut line = crate::host_line::HostLine::new(self.cfg.boot_on_open);
+        let mut slave = if self.cfg.boot_on_open.is_zero() {
+            Some(slave)
+        } else {
+            drop(slave);
+            None
+        };
+        let mut booting: Option<Instant> = None;
         let mut deframer = Deframer::default();
         let mut buf = [0u8; 256];
         let mut next_tlm = Instant::now();
@@ -458,7 +473,31 @@ impl Firmware {
                 silent_until = Some(Instant::now() + Duration::from_millis(1500));
                 self.reboot();
             }
-            let silent = silent_until.is_some_and(|t| Instant::now() < t);
+            if slave.is_none() {
+                match line.look(&master) {
+                    Some(crate::host_line::LineEvent::Opened { boot_until }) => {
+                        if let Some(t) = self.trace.as_mut() {
+                            t.line(format_args!("host open: DTR up, the board resets (bootloader, bytes lost)"));
+                        }
+                        booting = boot_until;
+                        self.disarm();
+                    }
+                    Some(crate::host_line::LineEvent::Closed) => {
+                        if let Some(t) = self.trace.as_mut() {
+                            t.line(format_args!("host close"));
+                        }
+                    }
+                    None => {}
+                }
+                if booting.is_some_and(|until| Instant::now() >= until) {
+                    booting = None;
+                    if let Some(t) = self.trace.as_mut() {
+                        t.line(format_args!("boot"));
+                    }
+                    self.reboot();
+                }
+            }
+            let silent = silent_until.is_some_and(|t| Instant::now() < t) || booting.is_some();
             let mut out = Vec::new();
             match master.read(&mut buf) {
                 Ok(n) if n > 0 => {
@@ -539,9 +578,12 @@ impl Firmware {
                     }
                 }
             }
-            for w in out {
-                // A full buffer (no host reading) drops the frame, as Serial.availableForWrite would.
-                let _ = master.write(&w);
+            // No host: nothing is written (the bridge has nobody to send to).
+            if slave.is_some() || line.is_open() {
+                for w in out {
+                    // A full buffer (no host reading) drops the frame, as Serial.availableForWrite would.
+                    let _ = master.write(&w);
+                }
             }
         }
         drop(slave);

@@ -66,6 +66,9 @@ pub fn estop_all() -> usize {
                 sent += 1;
             }
         }
+        // Onto the wire before the process goes on to exit: the last close of a tty may drop
+        // what is still queued (a pseudo-terminal's does).
+        let _ = rustix::termios::tcdrain(&*port);
     }
     sent
 }

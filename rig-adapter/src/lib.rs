@@ -5,6 +5,7 @@ pub mod emulator;
 pub mod exit_guard;
 pub mod extension;
 mod fmu;
+pub mod host_line;
 pub mod link;
 pub mod model;
 pub mod params;

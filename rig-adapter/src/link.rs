@@ -51,9 +51,35 @@ pub struct LinkSummary {
     pub lost_frames: u64,
 }
 
+/// A port a link left open for the next link of the same path and baud (the next instance of
+/// a sitting: the rest monitor, the next run), so that reopening does not reset the Uno (its
+/// DTR reset on open, `host_line`): the rig was stopped and disarmed when it was parked, and its
+/// watchdog latches while nobody sends; the next HELLO clears that. A link of another port, or
+/// one after `PARK_FOR`, closes it.
+struct Parked {
+    path: String,
+    baud: u32,
+    port: TTYPort,
+    since: Instant,
+}
+
+static PARKED: Mutex<Option<Parked>> = Mutex::new(None);
+/// How long a parked port waits for the next link.
+const PARK_FOR: Duration = Duration::from_secs(600);
+
+/// The parked port of `path` at `baud`, if any (another one is closed).
+fn unpark(path: &str, baud: u32) -> Option<TTYPort> {
+    let mut slot = PARKED.lock().ok()?;
+    let p = slot.take()?;
+    (p.path == path && p.baud == baud && p.since.elapsed() < PARK_FOR).then_some(p.port)
+}
+
 /// An open link to the rig.
 pub struct Link {
+    /// The port (taken out only when the link ends, to be parked).
     writer: TTYPort,
+    path: String,
+    baud: u32,
     /// The encoded frame being sent, reused so that a command allocates nothing.
     out: Vec<u8>,
     state: Arc<Mutex<LinkState>>,
@@ -93,11 +119,20 @@ pub fn open_error(path: &str, e: &serialport::Error) -> String {
 impl Link {
     /// Opens `path` at `baud` with exclusive access.
     pub fn open(path: &str, baud: u32) -> Result<Link, String> {
-        let mut port = serialport::new(path, baud)
-            .timeout(Duration::from_millis(5))
-            .open_native()
-            .map_err(|e| open_error(path, &e))?;
-        port.set_exclusive(true).map_err(|e| open_error(path, &e))?;
+        let port = match unpark(path, baud) {
+            Some(p) => p,
+            None => {
+                let mut p = serialport::new(path, baud)
+                    .timeout(Duration::from_millis(5))
+                    .open_native()
+                    .map_err(|e| open_error(path, &e))?;
+                p.set_exclusive(true).map_err(|e| open_error(path, &e))?;
+                p
+            }
+        };
+        // Closing with HUPCL drops DTR, and the next open resets the Uno: keep DTR up, so only
+        // the first open of a sitting costs the bootloader's 1-2 s (which HELLO's retries wait).
+        let _ = crate::host_line::keep_dtr_on_close(&port);
         let reader_port = port.try_clone_native().map_err(|e| format!("cannot clone the port handle: {e}"))?;
         let state = Arc::new(Mutex::new(LinkState::default()));
         let sent = Arc::new(Mutex::new(Vec::with_capacity(65)));
@@ -113,6 +148,8 @@ impl Link {
         let out = Vec::with_capacity(crate::protocol::MAX_RAW + 4);
         Ok(Link {
             writer: port,
+            path: path.to_string(),
+            baud,
             out,
             state,
             sent,
@@ -242,6 +279,14 @@ impl Drop for Link {
         self.stop.store(true, Ordering::SeqCst);
         if let Some(h) = self.reader.take() {
             let _ = h.join();
+        }
+        // A port that still works is left open for the next link (a clone of the handle: this
+        // one closes with the link).
+        let broken = self.state.lock().map_or(true, |s| s.broken.is_some());
+        if !broken {
+            if let (Ok(port), Ok(mut slot)) = (self.writer.try_clone_native(), PARKED.lock()) {
+                *slot = Some(Parked { path: self.path.clone(), baud: self.baud, port, since: Instant::now() });
+            }
         }
     }
 }

@@ -249,8 +249,10 @@ fn telemetry_timeout_stops_the_motors() {
 }
 
 #[test]
-fn rig_reset_mid_run_is_an_error() {
-    fault_case(FaultPlan { reset_at: Some(0.8), ..Default::default() }, Fmi2Status::Error, "telemetry timeout");
+fn rig_reset_mid_run_is_an_error_named_a_reset() {
+    // The telemetry times out first (comm_timeout) while the rig boots; the adapter waits for it
+    // to come back and names the reset, whatever comm_timeout is.
+    fault_case(FaultPlan { reset_at: Some(0.8), ..Default::default() }, Fmi2Status::Error, "the rig reset");
 }
 
 #[test]

@@ -508,8 +508,13 @@ def test_a_killed_runner_loses_at_most_the_last_100_ms(tmp_path):
     measured = t1 + (w2 - w1)
     # 100 ms, plus this VM's scheduling slack between the runner's flush and this poll.
     assert measured - kept <= 0.1 + 0.1, (measured, kept)
-    # The next run into the folder keeps those rows where they are and says where they are.
+    # The folder holds an unfinished rig sitting: a new run into it is refused, and `report`
+    # takes those rows in and summarises them, every one kept.
     r = subprocess.run([str(RUNNER), "run", "--dist", str(DIST), "--out", str(out), "--scenario", "A",
                         "--controller", "lqi", "--duration", "1"], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0 and f"unfinished-run-{p.pid}" in r.stderr and "never finished" in r.stderr, r.stderr
+    assert r.returncode != 0 and "unfinished: `fmu-build report` summarises it" in r.stderr, r.stderr
     assert last_t(csv_path) == kept
+    r = subprocess.run([str(RUNNER), "report", str(out)], capture_output=True, text=True, timeout=60)
+    assert "took in" in r.stderr and last_t(out / "A" / "lqi.csv") == kept, r.stderr
+    m = json.loads((out / "metrics.json").read_text())["A"]["lqi"]
+    assert m["partial"] is True and m["t_end"] == pytest.approx(kept)

@@ -233,6 +233,15 @@ int rs_uart_push(rs_sim *s, uint8_t byte) {
     return 1;
 }
 
+/* Resets the MCU, as the Uno's RESET pin does (the sketch starts again from its first
+ * instruction; the flash is kept, the peripherals and the RAM start over). */
+void rs_reset(rs_sim *s) {
+    avr_reset(s->avr);
+    s->pwm_start = 0;
+    s->uart_xoff = 0;
+    s->last_loop = 0;
+}
+
 /* Frees the simulator. */
 void rs_free(rs_sim *s) {
     if (!s) return;

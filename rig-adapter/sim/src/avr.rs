@@ -56,6 +56,7 @@ mod sys {
         pub fn rs_set_encoder(s: *mut RsSim, a: u32, b: u32);
         pub fn rs_uart_push(s: *mut RsSim, byte: u8) -> c_int;
         pub fn rs_free(s: *mut RsSim);
+        pub fn rs_reset(s: *mut RsSim);
     }
 }
 
@@ -180,6 +181,12 @@ impl Avr {
     pub fn set_encoder(&mut self, a: bool, b: bool) {
         // SAFETY: self.sim is live.
         unsafe { sys::rs_set_encoder(self.sim, u32::from(a), u32::from(b)) };
+    }
+
+    /// Resets the MCU (the RESET pin): the firmware starts again.
+    pub fn reset(&mut self) {
+        // SAFETY: self.sim is live.
+        unsafe { sys::rs_reset(self.sim) };
     }
 
     /// Offers a byte to the UART receiver; false if its FIFO is full.

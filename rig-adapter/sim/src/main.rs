@@ -27,9 +27,16 @@ use sim::Sim;
 #[derive(Parser)]
 #[command(version, about)]
 struct Args {
-    /// The firmware ELF (built by rig-adapter/firmware/build_avr.sh).
-    #[arg(long, default_value = "target/firmware/rig_firmware.elf")]
-    elf: PathBuf,
+    /// The firmware ELF (built by rig-adapter/firmware/build_avr.sh) [default: the one tests/run.sh
+    /// builds into target/firmware/ of the checkout this tool was built from, found from any
+    /// directory].
+    #[arg(long)]
+    elf: Option<PathBuf>,
+    /// The Uno's reset on open: the bootloader's time, ms, after a host opens the port with DTR
+    /// down (the first open, or after a close with HUPCL set), during which bytes are lost and
+    /// after which the MCU resets; 0: no reset on open.
+    #[arg(long, default_value_t = rig_adapter::emulator::BOOT_ON_OPEN.as_millis() as u64)]
+    boot_on_open_ms: u64,
     /// Stop after this many seconds of simulated time (default: run until killed).
     #[arg(long)]
     duration: Option<f64>,
@@ -89,7 +96,8 @@ fn run(a: &Args) -> Result<(), String> {
         None => None,
     };
     let profile = a.report.is_some();
-    let mut sim = Sim::new(&a.elf, a.kt, a.seed, Trace::new(trace), profile)?;
+    let elf = a.elf.clone().unwrap_or_else(default_elf);
+    let mut sim = Sim::new(&elf, a.kt, a.seed, Trace::new(trace), profile)?;
     sim.to_rig = ByteFaults { drop: a.drop_to_rig, corrupt: a.corrupt_to_rig };
     sim.to_host = ByteFaults { drop: a.drop_to_host, corrupt: a.corrupt_to_host };
     let started = Instant::now();
@@ -107,6 +115,11 @@ fn run(a: &Args) -> Result<(), String> {
     result
 }
 
+/// The ELF tests/run.sh builds: target/firmware/ of this tool's checkout.
+fn default_elf() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/firmware/rig_firmware.elf")
+}
+
 /// The pseudo-terminal mode.
 fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
     let (mut master, slave) = TTYPort::pair().map_err(|e| format!("cannot open a pseudo-terminal pair: {e}"))?;
@@ -114,8 +127,18 @@ fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
     master.set_timeout(Duration::from_millis(0)).map_err(|e| e.to_string())?;
     println!("{path}");
     let _ = std::io::stdout().flush();
-    // Keeping the slave open too means reads on the master never fail between hosts.
+    // Without a reset on open rig-sim holds the slave too, so that reads on the master never
+    // fail between hosts; with one it must see each host's open and close.
+    let boot = Duration::from_millis(a.boot_on_open_ms);
+    let mut dtr = rig_adapter::host_line::HostLine::new(boot);
+    let slave = if boot.is_zero() {
+        Some(slave)
+    } else {
+        drop(slave);
+        None
+    };
     let mut line = Some((master, slave));
+    let mut booting: Option<Instant> = None;
     let mut buf = [0u8; 512];
     let mark = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     signal_hook::flag::register(signal_hook::consts::SIGUSR1, mark.clone())
@@ -136,18 +159,37 @@ fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
             line = None;
             sim.event(format_args!("unplug"));
         }
+        let mut open = true;
+        if let Some((master, None)) = line.as_ref() {
+            use rig_adapter::host_line::LineEvent;
+            match dtr.look(master) {
+                Some(LineEvent::Opened { boot_until }) => {
+                    sim.event(format_args!("host open: DTR up, the board resets (bootloader, bytes lost)"));
+                    booting = boot_until;
+                }
+                Some(LineEvent::Closed) => sim.event(format_args!("host close")),
+                None => {}
+            }
+            if booting.is_some_and(|until| Instant::now() >= until) {
+                booting = None;
+                sim.reset_board();
+            }
+            open = dtr.is_open();
+        }
         if let Some((master, _)) = line.as_mut() {
             loop {
                 match master.read(&mut buf) {
                     Ok(0) => break,
-                    Ok(n) => sim.host_sends(&buf[..n]),
+                    // The bootloader: what the host sends is lost.
+                    Ok(n) if booting.is_none() => sim.host_sends(&buf[..n]),
+                    Ok(_) => {}
                     Err(e) if matches!(e.kind(), ErrorKind::TimedOut | ErrorKind::WouldBlock) => break,
                     Err(_) => break,
                 }
             }
         }
         let out = sim.slice()?;
-        if let Some((master, _)) = line.as_mut() {
+        if let (Some((master, _)), true, None) = (line.as_mut(), open, booting) {
             // A full pty (no host reading) loses the bytes, as a USB bridge without a reader does.
             let _ = master.write(&out);
         }

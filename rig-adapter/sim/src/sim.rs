@@ -72,6 +72,13 @@ impl Sim {
         })
     }
 
+    /// Resets the board's MCU (the Uno's DTR reset): the firmware boots again.
+    pub fn reset_board(&mut self) {
+        self.avr.reset();
+        self.pending.clear();
+        self.tlm_bytes = 0;
+    }
+
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.avr.cycle() as f64 / F_CPU as f64

@@ -41,6 +41,11 @@ struct Args {
     /// Answer HELLO with this protocol major version.
     #[arg(long)]
     wrong_version: Option<u8>,
+    /// The Uno's reset on open: the bootloader's time, ms, after a host opens the port with DTR
+    /// down (the first open, or after a close with HUPCL set), during which bytes are lost; 0:
+    /// no reset on open.
+    #[arg(long, default_value_t = rig_adapter::emulator::BOOT_ON_OPEN.as_millis() as u64)]
+    boot_on_open_ms: u64,
     /// Stop after this many seconds (default: run until killed).
     #[arg(long)]
     duration: Option<f64>,
@@ -57,7 +62,12 @@ fn main() -> std::process::ExitCode {
         let (t, d) = s.split_once(',')?;
         Some((t.trim().parse().ok()?, d.trim().parse().ok()?))
     });
-    let mut cfg = EmulatorConfig { cpr: a.cpr, trace: a.trace.clone(), ..Default::default() };
+    let mut cfg = EmulatorConfig {
+        cpr: a.cpr,
+        trace: a.trace.clone(),
+        boot_on_open: std::time::Duration::from_millis(a.boot_on_open_ms),
+        ..Default::default()
+    };
     cfg.plant.arm.kt = a.kt;
     cfg.faults = FaultPlan {
         seed: a.seed,
