@@ -130,7 +130,23 @@ def expected(rec, args):
     else:
         out["rig"] = lambda t: "The plant is the rig through RigAdapter.fmu" in t
         for s, c in rec.runs:
-            out[f"link:{s}/{c}"] = link_text(rec.csv(s, c), rec.rb(s, c, "plant")["telemetry_period_us"] * 1e-6)
+            d = rec.csv(s, c)
+            out[f"link:{s}/{c}"] = link_text(d, rec.rb(s, c, "plant")["telemetry_period_us"] * 1e-6)
+            # The two models beside the rig: which is closer (RMS over every row), and where the
+            # rig's E_ss (the rows but the last) is a model's within 10 %.
+            lin = math.degrees(np.sqrt(np.mean((d["theta"] - d["theta_model"]) ** 2)))
+            rl = math.degrees(np.sqrt(np.mean((d["theta"] - d["theta_model_rig_like"]) ** 2)))
+            tie = abs(lin - rl) / max(lin, rl) <= 0.1
+            near = "rig-like" if rl < lin else "linear"
+            out[f"model_fit:{s}/{c}"] = (lambda t, tie=tie, near=near, lin=lin, rl=rl:
+                                         (f"as close to the rig-like model as to the linear one" in t) if tie
+                                         else f"closer to the {near} model" in t)
+            e = lambda col: math.degrees(np.sqrt(np.mean((d["theta_ref"][:-1] - d[col][:-1]) ** 2)))  # noqa: E731
+            ess = e("theta")
+            for mname, col in [("linear", "theta_model"), ("rig-like", "theta_model_rig_like")]:
+                if abs(e(col) - ess) <= 0.1 * abs(ess):
+                    out[f"same_on_model:{s}/{c}:{mname}"] = (lambda t, ess=ess, m=e(col):
+                                                             f"E_ss {ess:.2f} deg on the rig, {m:.2f} deg" in t)
 
     def sensor_text(t):
         cpr = ctrl["encoder_cpr"]
@@ -351,7 +367,7 @@ def test_every_claim_holds_on_its_run_and_none_is_missing(records, name):
 # "disturbance" are written whenever their laws ran and vary in their wording instead.
 FAMILIES = {"plant", "rig", "master", "actuator", "calibrated", "graded", "not_graded", "stiction", "modulator_rise",
             "creep", "modulator_idle", "braking_idle", "braking", "as_lqi", "short", "mass", "payload", "noise",
-            "tuned", "reading", "link"}
+            "tuned", "reading", "link", "model_fit"}
 
 
 def test_the_matrix_makes_every_predicate_both_true_and_false(records):

@@ -105,8 +105,12 @@ pub const PLANT_RECORDED: [(&str, bool); 10] = [
     ("crc_errors", true),
 ];
 
+/// The models stepped beside a rig run, each with its theta's column: the linear model the
+/// rig's settings describe, and SPEC.md section 3's rig-like one.
+pub const MODEL_COLUMNS: [&str; 2] = ["theta_model", "theta_model_rig_like"];
+
 /// Most columns a row has.
-pub const MAX_COLUMNS: usize = BASE_COLUMNS.len() + PLANT_RECORDED.len() + 1;
+pub const MAX_COLUMNS: usize = BASE_COLUMNS.len() + PLANT_RECORDED.len() + MODEL_COLUMNS.len();
 
 /// A recorded run, row after row of `columns` (what `tune` and `study` keep in memory; `run`
 /// streams its rows to disk instead).

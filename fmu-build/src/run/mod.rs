@@ -139,6 +139,8 @@ pub struct RunResult {
     pub end: End,
     /// max and RMS |theta - theta_model| (rig runs, with the model run beside them).
     pub vs_model: Option<record::VsModel>,
+    /// max and RMS |theta - theta_model_rig_like| (rig runs): the rig against the rig-like model.
+    pub vs_rig_like: Option<record::VsModel>,
     /// The gains the controller reported after its initialisation.
     pub gains: Option<config::Gains>,
     /// Every parameter the three FMUs reported before the run (`fmu-build run`'s runs).
@@ -336,7 +338,7 @@ pub fn run_one(
     closed_loop.initialize(master)?;
     let gains = reported_gains(&i.ctrl);
     let mut on_step = on_step;
-    let result = drive(&closed_loop, None, master, n, &mut trace, None, &mut on_step);
+    let result = drive(&closed_loop, &[], master, n, &mut trace, None, &mut on_step);
     closed_loop.terminate();
     if let End::Stopped { why, .. } = result {
         return Err(why);
@@ -351,6 +353,7 @@ pub fn run_one(
         metrics,
         end: End::Complete,
         vs_model: None,
+        vs_rig_like: None,
         gains,
         read_back: None,
         events: scenario.events(),
@@ -361,16 +364,19 @@ pub fn run_one(
     })
 }
 
-/// Where theta_model goes among a loop's columns: right after thref_ddot (at the end if none).
+/// Where the models' theta go among a loop's columns: right after thref_ddot (at the end if
+/// none).
 fn model_column(columns: &[&'static str]) -> usize {
     columns.iter().position(|n| *n == "thref_ddot").map_or(columns.len(), |i| i + 1)
 }
 
-/// The columns of a rig run beside which the model runs: theta_model after thref_ddot.
-fn with_model_column(columns: &[&'static str]) -> Vec<&'static str> {
+/// The columns of a rig run beside which `models` models run: their theta after thref_ddot.
+fn with_model_columns(columns: &[&'static str], models: usize) -> Vec<&'static str> {
     let mut c = columns.to_vec();
     let at = model_column(&c);
-    c.insert(at, "theta_model");
+    for (i, name) in cosim::MODEL_COLUMNS.iter().take(models).enumerate() {
+        c.insert(at + i, name);
+    }
     c
 }
 
@@ -389,17 +395,23 @@ pub fn run_recorded(
 ) -> Result<RunResult, String> {
     let master = opts.plant_model.master(opts.master);
     let n = steps(opts.duration);
-    // The model first: nothing on the rig has moved if it cannot start.
-    let shadow = match &archives.model {
-        Some(model) => Some(instances(archives, model, opts, id, controller, "_model", false)?),
-        None => None,
-    };
-    let shadow_loop = match &shadow {
-        Some(s) => Some(Loop::new(&s.signals, &s.ctrl, &s.plant)?),
-        None => None,
-    };
-    if let Some(l) = &shadow_loop {
-        l.initialize(master)?;
+    // The models first: nothing on the rig has moved if they cannot start. The linear model
+    // of the rig's settings, and the rig-like one (SPEC.md section 3: friction, dead zone,
+    // encoder, one sample of delay, so the Jacobi master), each stepped beside the rig.
+    let rig_like = RunOptions { plant_model: presets::PlantModel::RigLike, ..opts.clone() };
+    let shadow_opts = [opts, &rig_like];
+    let mut shadows = Vec::new();
+    if let Some(model) = &archives.model {
+        for (o, tag) in shadow_opts.iter().zip(["_model", "_rig_like"]) {
+            shadows.push((instances(archives, model, o, id, controller, tag, false)?, o.plant_model.master(o.master)));
+        }
+    }
+    let shadow_loops: Vec<(Loop, Master)> = shadows
+        .iter()
+        .map(|(s, m)| Loop::new(&s.signals, &s.ctrl, &s.plant).map(|l| (l, *m)))
+        .collect::<Result<_, _>>()?;
+    for (l, m) in &shadow_loops {
+        l.initialize(*m)?;
     }
     let i = instances(archives, &archives.plant, opts, id, controller, "", true)?;
     let mut read_back = readback::ReadBack {
@@ -427,8 +439,7 @@ pub fn run_recorded(
     let events = scenario.events();
     let csv = dir.join(id.letter()).join(format!("{}.csv", controller.name()));
     let closed_loop = Loop::new(&i.signals, &i.ctrl, &i.plant)?;
-    let columns =
-        if shadow_loop.is_some() { with_model_column(closed_loop.columns()) } else { closed_loop.columns().to_vec() };
+    let columns = with_model_columns(closed_loop.columns(), shadow_loops.len());
     let mut recorder = Recorder::create(&csv, &columns, &events)?;
     let record = |read_back: &readback::ReadBack, gains, end, rig_stop| {
         let r = sitting::RunRecordFile { scenario: id, controller, read_back, gains, end, rig_stop };
@@ -444,7 +455,7 @@ pub fn run_recorded(
                 read_back.controller.0.extend(calculated.0);
             }
             let mut sink = Observed { recorder: &mut recorder, on_row };
-            let end = drive(&closed_loop, shadow_loop.as_ref(), master, n, &mut sink, opts.realtime, &mut |_| {});
+            let end = drive(&closed_loop, &shadow_loops, master, n, &mut sink, opts.realtime, &mut |_| {});
             closed_loop.terminate();
             end
         }
@@ -465,7 +476,7 @@ pub fn run_recorded(
             },
         },
     };
-    if let Some(l) = &shadow_loop {
+    for (l, _) in &shadow_loops {
         l.terminate();
     }
     let rig_stop = if archives.model.is_some() { RigStop::read(&i.plant) } else { None };
@@ -484,6 +495,7 @@ pub fn run_recorded(
         trace: std::mem::take(&mut recorder.plot.trace),
         end,
         vs_model: recorder.vs_model,
+        vs_rig_like: recorder.vs_rig_like,
         gains,
         read_back: Some(read_back),
         events,
@@ -517,12 +529,13 @@ impl RowSink for Observed<'_, '_> {
     }
 }
 
-/// Steps `closed_loop` (and the model loop beside it, whose theta goes into the row after
-/// the loop's columns' thref_ddot) for `n` steps from t = 0, every row into `sink`, until a
-/// stop request, a failure or the end. `realtime`: paced to the wall clock at that factor.
+/// Steps `closed_loop` (and the model loops beside it, each with its master, whose theta go
+/// into the row after the loop's columns' thref_ddot) for `n` steps from t = 0, every row into
+/// `sink`, until a stop request, a failure or the end. `realtime`: paced to the wall clock at
+/// that factor.
 fn drive(
     closed_loop: &Loop,
-    shadow: Option<&Loop>,
+    shadows: &[(Loop, Master)],
     master: Master,
     n: usize,
     sink: &mut dyn RowSink,
@@ -534,25 +547,24 @@ fn drive(
     let mut merged = [0.0; MAX_COLUMNS];
     let model_at = model_column(closed_loop.columns());
     let theta_at = closed_loop.columns().iter().position(|c| *c == "theta").unwrap_or(2);
-    let mut shadow_ok = shadow.is_some();
+    let mut shadow_ok = vec![true; shadows.len()];
     let started = Instant::now();
-    let mut push = |t: f64, k: usize, shadow_ok: bool| -> Result<(), String> {
+    let mut push = |t: f64, k: usize, shadow_ok: &[bool]| -> Result<(), String> {
         let r = closed_loop.row(t, &mut row);
-        match shadow {
-            Some(s) => {
-                let theta_model = if shadow_ok { s.row(t, &mut model_row)[theta_at] } else { f64::NAN };
-                merged[..model_at].copy_from_slice(&r[..model_at]);
-                merged[model_at] = theta_model;
-                merged[model_at + 1..=r.len()].copy_from_slice(&r[model_at..]);
-                sink.push(&merged[..=r.len()])
-            }
-            None => sink.push(r),
+        if shadows.is_empty() {
+            return sink.push(r).map_err(|e| format!("recording the row of step {k}: {e}"));
         }
-        .map_err(|e| format!("recording the row of step {k}: {e}"))
+        let m = shadows.len();
+        merged[..model_at].copy_from_slice(&r[..model_at]);
+        for (i, (s, _)) in shadows.iter().enumerate() {
+            merged[model_at + i] = if shadow_ok[i] { s.row(t, &mut model_row)[theta_at] } else { f64::NAN };
+        }
+        merged[model_at + m..r.len() + m].copy_from_slice(&r[model_at..]);
+        sink.push(&merged[..r.len() + m]).map_err(|e| format!("recording the row of step {k}: {e}"))
     };
     let stopped =
         |k: usize, why: String, requested: bool| End::Stopped { t: k as f64 * STEP, steps: k, why, requested };
-    if let Err(e) = push(0.0, 0, shadow_ok) {
+    if let Err(e) = push(0.0, 0, &shadow_ok) {
         return stopped(0, e, false);
     }
     for k in 0..n {
@@ -571,10 +583,12 @@ fn drive(
             let why = format!("step {} of {n} (t = {t:.3} -> {:.3} s) failed: {e}", k + 1, t + STEP);
             return stopped(k, why, false);
         }
-        if let Some(s) = shadow.filter(|_| shadow_ok) {
-            if let Err(e) = s.step(master, k, STEP) {
-                crate::master::messages::emit(format!("the model run beside the rig stopped: {e}"), true);
-                shadow_ok = false;
+        for (i, (s, m)) in shadows.iter().enumerate() {
+            if shadow_ok[i] {
+                if let Err(e) = s.step(*m, k, STEP) {
+                    crate::master::messages::emit(format!("a model run beside the rig stopped: {e}"), true);
+                    shadow_ok[i] = false;
+                }
             }
         }
         if let Some(factor) = realtime {
@@ -588,7 +602,7 @@ fn drive(
                 std::thread::sleep((due - now).min(PACING_SLICE));
             }
         }
-        if let Err(e) = push((k + 1) as f64 * STEP, k + 1, shadow_ok) {
+        if let Err(e) = push((k + 1) as f64 * STEP, k + 1, &shadow_ok) {
             return stopped(k + 1, e, false);
         }
         on_step(k);

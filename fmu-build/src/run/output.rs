@@ -208,17 +208,19 @@ pub fn notes(r: &RunResult) -> String {
             stop.words()
         ));
     }
-    if let Some(vs) = r.vs_model.filter(|v| v.n > 0) {
-        out.push_str(&format!(
-            "{} on the rig against the model run of the same scenario and controller: max |theta_rig - theta_model| \
-             = {:.4} rad ({:.2} deg), RMS {:.4} rad ({:.2} deg) over {} rows\n",
-            super::plot::label(r.controller),
-            vs.max,
-            vs.max.to_degrees(),
-            vs.rms(),
-            vs.rms().to_degrees(),
-            vs.n
-        ));
+    for (vs, model) in [(r.vs_model, "the linear model"), (r.vs_rig_like, "the rig-like model")] {
+        if let Some(vs) = vs.filter(|v| v.n > 0) {
+            out.push_str(&format!(
+                "{} on the rig against {model} run beside it (same scenario and controller): max |theta_rig - \
+                 theta_model| = {:.4} rad ({:.2} deg), RMS {:.4} rad ({:.2} deg) over {} rows\n",
+                super::plot::label(r.controller),
+                vs.max,
+                vs.max.to_degrees(),
+                vs.rms(),
+                vs.rms().to_degrees(),
+                vs.n
+            ));
+        }
     }
     out
 }
@@ -228,7 +230,7 @@ pub fn notes(r: &RunResult) -> String {
 /// reported), "config": the record of the run (`config::RunConfig`), "claims": the report's
 /// explanations with their numbers, "outcome": how the whole command ended; a run
 /// cut short also has `"partial": true`, `"t_end"` (s) and `"stopped"` (why), and a rig run
-/// `theta_vs_model_max` and `theta_vs_model_rms` (rad).
+/// `theta_vs_model_max` and `theta_vs_model_rms` (rad; the linear model) and `theta_vs_rig_like_*`.
 pub fn metrics_json(
     results: &[RunResult],
     config: &super::config::RunConfig,
@@ -264,6 +266,10 @@ pub fn metrics_json(
         if let Some(vs) = &r.vs_model {
             entry.insert("theta_vs_model_max".into(), json!(vs.max));
             entry.insert("theta_vs_model_rms".into(), json!(vs.rms()));
+        }
+        if let Some(vs) = &r.vs_rig_like {
+            entry.insert("theta_vs_rig_like_max".into(), json!(vs.max));
+            entry.insert("theta_vs_rig_like_rms".into(), json!(vs.rms()));
         }
     }
     for (scenario, controllers) in runs {

@@ -83,7 +83,11 @@ pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Resul
     fonts();
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let disturbed = runs.first().map(|r| disturbances(&r.trace)).unwrap_or_default();
-    let height = if disturbed.is_empty() { 1000 } else { 1250 };
+    // A rig run's models: the rig minus each, on a panel of its own (where the lines coincide
+    // on the theta panel, the difference still shows).
+    let differences = model_differences(runs);
+    let panels = 3 + usize::from(!disturbed.is_empty()) + usize::from(!differences.is_empty());
+    let height = 1000 + 250 * (panels as u32 - 3);
     let head_font = FontDesc::new(FontFamily::SansSerif, 20.0, FontStyle::Normal);
     let sub_font = FontDesc::new(FontFamily::SansSerif, 14.0, FontStyle::Normal);
     let head = wrap(&title.0, &head_font, WIDTH - 2 * TITLE_MARGIN);
@@ -101,7 +105,7 @@ pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Resul
             y += step;
         }
     }
-    let areas = rest.split_evenly((if disturbed.is_empty() { 3 } else { 4 }, 1));
+    let areas = rest.split_evenly((panels, 1));
     let t_end = runs.iter().filter_map(|r| r.trace.last()).map(|r| r[0]).fold(0.0, f64::max).max(1e-3);
     let deg = 1f64.to_degrees();
     // theta: the controllers, the model twins of a rig run, then the reference and its band on top.
@@ -109,17 +113,36 @@ pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Resul
         .iter()
         .map(|r| line(&r.trace, "theta", deg, colour(r.controller).into(), 2, label(r.controller)))
         .collect();
+    // The models beside a rig run, dashed over the rig's line in a darker and a lighter shade
+    // of its colour, so that they stay visible where they coincide with it.
     for r in runs {
-        let twin = line(
-            &r.trace,
-            "theta_model",
-            deg,
-            colour(r.controller).mix(0.5),
-            1,
-            &format!("{} model", label(r.controller)),
-        );
-        if !twin.points.is_empty() {
-            theta.push(Line { dashed: true, ..twin });
+        for (col, name, shade) in
+            [("theta_model", "linear model", 0.45), ("theta_model_rig_like", "rig-like model", 1.6)]
+        {
+            let c = colour(r.controller);
+            let twin = line(&r.trace, col, deg, scale(c, shade).into(), 2, &format!("{} {name}", label(r.controller)));
+            if !twin.points.is_empty() {
+                theta.push(Line { dashed: true, ..twin });
+            }
+        }
+    }
+    // A run cut short: where it stopped.
+    for r in runs {
+        if let super::End::Stopped { t, .. } = &r.end {
+            let (lo, hi) = theta
+                .iter()
+                .flat_map(|l| l.points.iter().map(|p| p.1))
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            if lo <= hi {
+                theta.push(Line {
+                    points: vec![(*t, lo), (*t, hi)],
+                    colour: RGBColor(200, 0, 0).into(),
+                    width: 2,
+                    dashed: true,
+                    label: format!("{} PARTIAL: stopped at {:.2} s", label(r.controller), t),
+                });
+            }
         }
     }
     if let Some(r) = runs.first() {
@@ -143,10 +166,49 @@ pub fn plot(path: &Path, title: &(String, String), runs: &[&RunResult]) -> Resul
     let eps: Vec<Line> =
         runs.iter().map(|r| line(&r.trace, "eps", deg, colour(r.controller).into(), 2, label(r.controller))).collect();
     panel(&areas[2], "eps [deg s]", t_end, eps, None).map_err(|e| err(&e))?;
+    let mut next = 3;
+    if !differences.is_empty() {
+        panel(&areas[next], "rig - model [deg]", t_end, differences, None).map_err(|e| err(&e))?;
+        next += 1;
+    }
     if !disturbed.is_empty() {
-        panel(&areas[3], "disturbance", t_end, disturbed, None).map_err(|e| err(&e))?;
+        panel(&areas[next], "disturbance", t_end, disturbed, None).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
+}
+
+/// `c` darker (factor < 1) or lighter (> 1, towards white).
+fn scale(c: RGBColor, f: f64) -> RGBColor {
+    let ch = |v: u8| {
+        let v = f64::from(v);
+        let out = if f <= 1.0 { v * f } else { v + (255.0 - v) * (f - 1.0).min(1.0) * 0.6 };
+        out.round().clamp(0.0, 255.0) as u8
+    };
+    RGBColor(ch(c.0), ch(c.1), ch(c.2))
+}
+
+/// theta_rig - theta_model of each model beside each rig run, deg.
+fn model_differences(runs: &[&RunResult]) -> Vec<Line> {
+    let mut out = Vec::new();
+    for r in runs {
+        let theta = r.trace.column("theta");
+        for (col, name, shade, dashed) in
+            [("theta_model", "linear model", 0.45, false), ("theta_model_rig_like", "rig-like model", 1.6, true)]
+        {
+            let model = r.trace.column(col);
+            if model.is_empty() {
+                continue;
+            }
+            let mut diff = Trace::new(vec!["t", "d"]);
+            for ((t, a), b) in r.trace.column("t").iter().zip(&theta).zip(&model) {
+                diff.push(&[*t, a - b]);
+            }
+            let c = scale(colour(r.controller), shade);
+            let l = line(&diff, "d", 1f64.to_degrees(), c.into(), 2, &format!("{} - {name}", label(r.controller)));
+            out.push(Line { dashed, ..l });
+        }
+    }
+    out
 }
 
 /// The scenario's disturbances that are not zero throughout, each in its own unit.

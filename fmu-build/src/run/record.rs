@@ -150,10 +150,13 @@ pub struct Recorder {
     metrics: Accumulator,
     /// The thinned rows for the plot.
     pub plot: Thinned,
-    /// The rig against the model, when a model runs beside the rig.
+    /// The rig against the linear model, when models run beside the rig.
     pub vs_model: Option<VsModel>,
+    /// The rig against the rig-like model.
+    pub vs_rig_like: Option<VsModel>,
     index: [usize; 4],
     model_index: Option<usize>,
+    rig_like_index: Option<usize>,
     /// Rows recorded.
     pub rows: usize,
     /// A copy of the latest row (the live view reads it).
@@ -185,13 +188,16 @@ impl Recorder {
             position(columns, "u")?,
         ];
         let model_index = columns.iter().position(|c| *c == "theta_model");
+        let rig_like_index = columns.iter().position(|c| *c == "theta_model_rig_like");
         Ok(Recorder {
             csv: None,
             metrics: Accumulator::new(events),
             plot: Thinned::new(columns.to_vec(), 8192),
             vs_model: model_index.map(|_| VsModel::default()),
+            vs_rig_like: rig_like_index.map(|_| VsModel::default()),
             index,
             model_index,
+            rig_like_index,
             rows: 0,
             latest: vec![f64::NAN; columns.len()],
             pending: None,
@@ -219,6 +225,9 @@ impl RowSink for Recorder {
         let [it, ir, ith, iu] = r.index;
         r.pending = Some([row[it], row[ir], row[ith], row[iu]]);
         if let (Some(vs), Some(im)) = (r.vs_model.as_mut(), r.model_index) {
+            vs.push(row[ith] - row[im]);
+        }
+        if let (Some(vs), Some(im)) = (r.vs_rig_like.as_mut(), r.rig_like_index) {
             vs.push(row[ith] - row[im]);
         }
         if let Some(csv) = r.csv.as_mut() {

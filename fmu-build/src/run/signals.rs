@@ -45,6 +45,9 @@ pub struct Summary {
     pub noise_std: f64,
     /// The rise (None for a run with no rows).
     pub rise: Option<Rise>,
+    /// E_ss (RMS of theta_ref - theta over the rows but the last, as the metrics), deg, of the
+    /// run and of the models beside a rig run (NaN without them).
+    pub ess: [f64; 3],
 }
 
 /// Calls `f` with the values of `columns` (NaN where the CSV has no such column) for every
@@ -82,14 +85,21 @@ pub fn summarise(path: &Path) -> Result<Summary, String> {
         max_abs_brk: 0.0,
         noise_std: 0.0,
         rise: None,
+        ess: [f64::NAN; 3],
     };
+    let (mut sq, mut last_sq) = ([0.0f64; 3], [0.0f64; 3]);
     let (mut step, mut rising) = (f64::NAN, true);
     let (mut m_sum, mut m_min, mut m_below, mut m_prod, mut m_n) = (0.0, f64::INFINITY, 0usize, 1.0, 0usize);
     let (mut noise_sum, mut noise_sq) = (0.0, 0.0);
     let (mut t_last, mut eps_last, mut m_first) = (f64::NAN, f64::NAN, 1.0);
     let mut rise_end: Option<(f64, f64)> = None;
-    scan(path, &["t", "theta_ref", "theta", "m", "brk", "e_noise", "eps"], |r| {
+    let columns = ["t", "theta_ref", "theta", "m", "brk", "e_noise", "eps", "theta_model", "theta_model_rig_like"];
+    scan(path, &columns, |r| {
         let [t, theta_ref, theta, m, brk, noise, eps] = [r[0], r[1], r[2], r[3], r[4], r[5], r[6]];
+        for (i, th) in [theta, r[7], r[8]].into_iter().enumerate() {
+            last_sq[i] = (theta_ref - th).to_degrees().powi(2);
+            sq[i] += last_sq[i];
+        }
         if s.rows == 0 {
             step = theta_ref;
             m_first = m;
@@ -129,6 +139,9 @@ pub fn summarise(path: &Path) -> Result<Summary, String> {
         s.min_m = 1.0;
     }
     let n = s.rows as f64;
+    // The last row (at the stop time) closes the run and is no sample of the metrics.
+    let samples = (s.rows - 1).max(1) as f64;
+    s.ess = [0, 1, 2].map(|i| ((sq[i] - if s.rows > 1 { last_sq[i] } else { 0.0 }) / samples).sqrt());
     s.noise_std = (noise_sq / n - (noise_sum / n).powi(2)).max(0.0).sqrt();
     let (t, eps) = rise_end.unwrap_or((t_last, eps_last));
     // A rise that ended at its first row has that row in its window, as a test reads it.

@@ -443,6 +443,7 @@ fn result_from_files(csv: &Path, side: &Value, plant: &str, duration: f64) -> Re
         trace: std::mem::take(&mut tally.plot.trace),
         end,
         vs_model: tally.vs_model,
+        vs_rig_like: tally.vs_rig_like,
         gains,
         read_back,
         events,
@@ -459,7 +460,7 @@ fn column_name(c: &str) -> &'static str {
         .iter()
         .copied()
         .chain(super::cosim::PLANT_RECORDED.iter().map(|(n, _)| *n))
-        .chain(["theta_model"])
+        .chain(super::cosim::MODEL_COLUMNS)
         .find(|n| *n == c)
         .unwrap_or("unknown")
 }

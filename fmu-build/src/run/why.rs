@@ -109,6 +109,9 @@ pub fn claims(config: &RunConfig, results: &[RunResult]) -> Result<Vec<Claim>, S
     let mut out = Vec::new();
     plant(config, &runs, &mut out);
     for r in &runs {
+        models_beside_the_rig(r, &mut out);
+    }
+    for r in &runs {
         if let Some(v) = &r.result.link {
             let who = format!("{}/{}", r.result.scenario.letter(), r.result.controller.name());
             let verdict = if v.degraded() {
@@ -155,6 +158,52 @@ pub fn claims(config: &RunConfig, results: &[RunResult]) -> Result<Vec<Claim>, S
     comparisons(config, &runs, &mut out);
     scenario_notes(config, &runs, &mut out);
     Ok(out)
+}
+
+/// A rig run against the two models stepped beside it: which one it is closer to, and where
+/// its tracking (E_ss) is the model's (within 10 %).
+fn models_beside_the_rig(r: &Run, out: &mut Vec<Claim>) {
+    let (Some(lin), Some(rl)) = (r.result.vs_model.filter(|v| v.n > 0), r.result.vs_rig_like.filter(|v| v.n > 0))
+    else {
+        return;
+    };
+    let who = format!("{}/{}", r.result.scenario.letter(), r.result.controller.name());
+    let (a, b) = (lin.rms().to_degrees(), rl.rms().to_degrees());
+    let text = if ((a - b) / a.max(b)).abs() <= 0.1 {
+        format!(
+            "On the rig, {who} is as close to the rig-like model as to the linear one (RMS |theta_rig - theta_model| \
+             {} deg and {} deg, within 10 %).",
+            f2(b),
+            f2(a)
+        )
+    } else {
+        let (near, nv, far, fv) = if b < a { ("rig-like", b, "linear", a) } else { ("linear", a, "rig-like", b) };
+        format!(
+            "On the rig, {who} is closer to the {near} model (RMS |theta_rig - theta_model| {} deg) than to the {far} \
+             one ({} deg).",
+            f2(nv),
+            f2(fv)
+        )
+    };
+    out.push(Claim::new(format!("model_fit:{who}"), text).with("rms_linear_deg", a).with("rms_rig_like_deg", b));
+    let [rig, ess_lin, ess_rl] = r.rows.ess;
+    for (model, ess) in [("linear", ess_lin), ("rig-like", ess_rl)] {
+        if ess.is_finite() && (ess - rig).abs() <= 0.1 * rig.abs() {
+            out.push(
+                Claim::new(
+                    format!("same_on_model:{who}:{model}"),
+                    format!(
+                        "{who} tracks on the rig as on the {model} model: E_ss {} deg on the rig, {} deg on the model \
+                         (within 10 %), so the model shows the same result.",
+                        f2(rig),
+                        f2(ess)
+                    ),
+                )
+                .with("ess_rig_deg", rig)
+                .with("ess_model_deg", ess),
+            );
+        }
+    }
 }
 
 /// The plant as it reported its parameters, and how the controller reads it.
