@@ -276,6 +276,7 @@ fn model_options(
         ignored: vec![],
         tuned: None,
         realtime: None,
+        landing: None,
     })
 }
 
@@ -390,6 +391,7 @@ fn run(cli: Cli) -> Result<run::summary::Exit, String> {
                 ignored: vec![],
                 tuned: None,
                 realtime: None,
+                landing: None,
             };
             let python = (!no_python).then(|| bench::default_python(&root, python));
             let bo =

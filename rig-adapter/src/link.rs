@@ -51,8 +51,9 @@ pub struct LinkSummary {
     pub lost_frames: u64,
 }
 
-/// A port a link left open for the next link of the same path and baud (the next instance of
-/// a sitting: the rest monitor, the next run), so that reopening does not reset the Uno (its
+/// A port a link left open, when the master asked (`keep_ports_open`), for the next link of the
+/// same path and baud (the next instance of a sitting: the rest monitor, the next run), so
+/// that reopening does not reset the Uno (its
 /// DTR reset on open, `host_line`): the rig was stopped and disarmed when it was parked, and its
 /// watchdog latches while nobody sends; the next HELLO clears that. A link of another port, or
 /// one after `PARK_FOR`, closes it.
@@ -64,6 +65,22 @@ struct Parked {
 }
 
 static PARKED: Mutex<Option<Parked>> = Mutex::new(None);
+/// Whether a link that ends parks its port: only when the master asked for it
+/// (`rigAdapterKeepPortOpen`), since a parked port stays open, and exclusive, in the master's
+/// process (another program, the Arduino IDE flashing, cannot open it meanwhile).
+static KEEP_OPEN: AtomicBool = AtomicBool::new(false);
+
+/// Parks the port of every link that ends from now on (`keep`), or stops parking and closes
+/// the parked port.
+pub fn keep_ports_open(keep: bool) {
+    KEEP_OPEN.store(keep, Ordering::SeqCst);
+    if !keep {
+        if let Ok(mut slot) = PARKED.lock() {
+            // The rig was stopped and disarmed when its port was parked: closing is all.
+            slot.take();
+        }
+    }
+}
 /// How long a parked port waits for the next link.
 const PARK_FOR: Duration = Duration::from_secs(600);
 
@@ -283,7 +300,7 @@ impl Drop for Link {
         // A port that still works is left open for the next link (a clone of the handle: this
         // one closes with the link).
         let broken = self.state.lock().map_or(true, |s| s.broken.is_some());
-        if !broken {
+        if !broken && KEEP_OPEN.load(Ordering::SeqCst) {
             if let (Ok(port), Ok(mut slot)) = (self.writer.try_clone_native(), PARKED.lock()) {
                 *slot = Some(Parked { path: self.path.clone(), baud: self.baud, port, since: Instant::now() });
             }

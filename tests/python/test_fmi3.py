@@ -84,7 +84,7 @@ def test_each_binary_exports_the_75_fmi3_functions_and_no_fmi2_one(name):
     assert extra == (RIG_EXTENSIONS if name == "RigAdapter" else []), extra
 
 
-RIG_EXTENSIONS = ["rigAdapterCancelArming", "rigAdapterEmergencyStop"]
+RIG_EXTENSIONS = ["rigAdapterCancelArming", "rigAdapterEmergencyStop", "rigAdapterKeepPortOpen"]
 
 
 @pytest.mark.parametrize("name,start,inputs", [

@@ -24,8 +24,10 @@ RIG_SIM = ROOT / "target" / "release" / "rig-sim"
 ELF = ROOT / "target" / "firmware" / "rig_firmware.elf"
 CYCLES_PER_S = 16e6
 # The test machine's timing allowances for the rig adapter (as in test_rig_swap.py).
+# The runs stop at the experiment's end (--land-rate 0): the landing that a rig run does by
+# default is tested in test_landing.py.
 RIG_SETTINGS = ["--plant-set", "arm_delay=0.05", "--plant-set", "max_lateness=0.5",
-                "--plant-set", "comm_timeout=0.5", "--plant-set", "rig_watchdog_ms=400"]
+                "--plant-set", "comm_timeout=0.5", "--plant-set", "rig_watchdog_ms=400", "--land-rate", "0"]
 
 
 class Rig:

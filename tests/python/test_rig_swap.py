@@ -83,7 +83,7 @@ def swap_run(tmp_path, server, master="gauss-seidel"):
                               # Generous timing: this VM's ptys pause for up to ~0.1 s.
                               "--plant-set", "arm_delay=0.05", "--plant-set", "max_lateness=0.5",
                               "--plant-set", "comm_timeout=0.5", "--plant-set", "rig_watchdog_ms=400",
-                              "--out", str(tmp_path / "rig"), *common], capture_output=True, text=True)
+                              "--land-rate", "0", "--out", str(tmp_path / "rig"), *common], capture_output=True, text=True)
         wall = time.monotonic() - t0
         assert rig.returncode == 0, rig.stdout + rig.stderr
         model = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--out", str(tmp_path / "model"),

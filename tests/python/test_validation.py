@@ -89,7 +89,7 @@ def test_exports_exactly_the_fmi_functions_of_its_interfaces(name, build, tmp_pa
     me = read_model_description(fmu_path(name, build)).modelExchange is not None
     # Beside the FMI functions only RigAdapter's two documented extension functions
     # (rig_adapter::extension: a master cancels a rig's arming and writes ESTOP through them).
-    extensions = ["rigAdapterCancelArming", "rigAdapterEmergencyStop"] if name == "RigAdapter" else []
+    extensions = ["rigAdapterCancelArming", "rigAdapterEmergencyStop", "rigAdapterKeepPortOpen"] if name == "RigAdapter" else []
     assert symbols == sorted(FMI2_CS_FUNCTIONS + (FMI2_ME_FUNCTIONS if me else []) + extensions)
     assert me == (name != "RigAdapter")
 

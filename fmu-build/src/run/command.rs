@@ -97,6 +97,22 @@ pub struct RunArgs {
     /// second step): the metrics those events define are then "-".
     #[arg(long)]
     allow_short: bool,
+    /// After each experiment the reference ramps from where it ended to 0 (the arm's rest) at
+    /// this rate, deg/s, up to 180, and the motors stop once the arm has stayed within 3 deg
+    /// of 0 for --land-hold (or after --land-timeout); the landing's rows go to
+    /// <scenario>/<controller>.landing.csv, outside the metrics. 0: no landing (the motors stop
+    /// at the experiment's end and the arm falls from where it is) [default: 10 on the rig, 0
+    /// for the model].
+    #[arg(long, value_parser = parse_land_rate, allow_negative_numbers = true)]
+    land_rate: Option<f64>,
+    /// How long the arm must stay within 3 deg of rest after the ramp before the motors stop,
+    /// s, 0 to 60 [default: 2].
+    #[arg(long, value_parser = parse_land_seconds, allow_negative_numbers = true)]
+    land_hold: Option<f64>,
+    /// The longest wait after the ramp for the arm to land and be held, s, 0 to 60; the motors
+    /// stop then wherever the arm is, and the report says so [default: 30].
+    #[arg(long, value_parser = parse_land_seconds, allow_negative_numbers = true)]
+    land_timeout: Option<f64>,
     /// Which FMUs: FMI 2.0 (dist/) or FMI 3.0 (dist/fmi3/); the same models, the same
     /// master and ordering.
     #[arg(long, value_enum, default_value = "2")]
@@ -150,6 +166,59 @@ pub fn parse_factor(s: &str) -> Result<f64, String> {
         Ok(f) => Err(format!("{f} is not a pace from 0.01 to 1000 simulated seconds per second")),
         Err(e) => Err(format!("'{s}': {e}")),
     }
+}
+
+/// A landing rate, deg/s: 0 (none) to 180.
+fn parse_land_rate(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(r) if (0.0..=180.0).contains(&r) => Ok(r),
+        Ok(r) => Err(format!("{r} is not a landing rate from 0 (no landing) to 180 deg/s")),
+        Err(e) => Err(format!("'{s}': {e}")),
+    }
+}
+
+/// A landing's hold or longest wait, s: 0 to 60.
+fn parse_land_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(h) if (0.0..=60.0).contains(&h) => Ok(h),
+        Ok(h) => Err(format!("{h} is not a time from 0 to 60 s")),
+        Err(e) => Err(format!("'{s}': {e}")),
+    }
+}
+
+/// The rig's landing by default: 10 deg/s, 6 s from A's 60 deg, slow beside the LQ-RVI's
+/// tracking; the calibrated LQI lags it (its integral unwinds slowly) and lands about 14 s
+/// after the ramp began on the model, well inside the longest wait.
+const RIG_LAND_RATE: f64 = 10.0;
+/// The time the arm stays within 3 deg of rest before the motors stop, by default, s.
+const LAND_HOLD: f64 = 2.0;
+/// The longest wait after the ramp, by default, s.
+const LAND_TIMEOUT: f64 = 30.0;
+
+/// The landing `--land-rate`, `--land-hold` and `--land-timeout` ask for (None: no landing).
+fn landing(
+    rig: bool,
+    rate: Option<f64>,
+    hold: Option<f64>,
+    timeout: Option<f64>,
+) -> Result<Option<super::landing::Landing>, String> {
+    let rate = rate.unwrap_or(if rig { RIG_LAND_RATE } else { 0.0 });
+    if rate == 0.0 {
+        return match (hold, timeout) {
+            (None, None) => Ok(None),
+            _ => Err("--land-hold and --land-timeout set the landing, and there is no landing (--land-rate 0, \
+                      the model's default): give --land-rate too, or drop them"
+                .into()),
+        };
+    }
+    let (hold, timeout) = (hold.unwrap_or(LAND_HOLD), timeout.unwrap_or(LAND_TIMEOUT));
+    if timeout < hold {
+        return Err(format!(
+            "--land-timeout {timeout} s is shorter than --land-hold {hold} s: the arm could never be held that long \
+             before the longest wait ends"
+        ));
+    }
+    Ok(Some(super::landing::Landing { rate: rate.to_radians(), hold, timeout }))
 }
 
 /// A tuned-parameters file with what it was tuned on.
@@ -369,6 +438,7 @@ pub fn run_command(root: &Path, args: RunArgs) -> Result<super::summary::Exit, S
         ignored: super::config::ignored_settings(&args.controller_set),
         tuned: tuned.map(|t| t.from.clone()),
         realtime: args.realtime,
+        landing: landing(rig, args.land_rate, args.land_hold, args.land_timeout)?,
     };
     let suite = super::suite::SuiteOptions {
         view: args.view,

@@ -194,6 +194,10 @@ pub struct Loop<'a> {
     plant_ints: Vec<u32>,
     ints: Cell<[i32; PLANT_RECORDED.len()]>,
     columns: Vec<&'static str>,
+    /// After the experiment, the landing's reference (theta_ref, its rate and acceleration at
+    /// the step's end) stands in for the signal source, which is no longer stepped: the
+    /// scenario's disturbances and noise end with the experiment (`landing`).
+    landing: Cell<Option<[f64; 3]>>,
 }
 
 fn vrs(inst: &Instance, names: &[&str]) -> Result<Vec<u32>, String> {
@@ -246,7 +250,8 @@ impl<'a> Loop<'a> {
         }
         let [signals, controller, plant] = sides;
         let ints = Cell::new([0; PLANT_RECORDED.len()]);
-        Ok(Loop { signals, controller, plant, wires, plant_reals, plant_ints, ints, columns })
+        let landing = Cell::new(None);
+        Ok(Loop { signals, controller, plant, wires, plant_reals, plant_ints, ints, columns, landing })
     }
 
     /// The columns of this loop's rows: the base columns with the plant's recorded outputs.
@@ -276,9 +281,28 @@ impl<'a> Loop<'a> {
         Ok(())
     }
 
-    /// Reads the outputs of `role` and puts its connected ones on their wires.
+    /// The plant's theta last read, rad.
+    pub fn theta(&self) -> f64 {
+        self.plant.out.get()[0]
+    }
+
+    /// The landing's reference for the next step's end (None: the signal source's own).
+    pub fn land(&self, reference: Option<[f64; 3]>) {
+        self.landing.set(reference);
+    }
+
+    /// Reads the outputs of `role` and puts its connected ones on their wires (the signal
+    /// source's, while landing, from the landing's reference).
     fn fetch(&self, role: Role) -> Result<(), String> {
-        self.read(role)?;
+        match (role, self.landing.get()) {
+            (Role::Signals, Some([r, r_dot, r_ddot])) => {
+                let mut out = self.signals.out.get();
+                // theta_ref, u_dist, tau_d, e_noise, theta_ref_dot, theta_ref_ddot (SIG_OUT).
+                out[..SIG_OUT.len()].copy_from_slice(&[r, 0.0, 0.0, 0.0, r_dot, r_ddot]);
+                self.signals.out.set(out);
+            }
+            _ => self.read(role)?,
+        }
         let out = self.side(role).out.get();
         for w in self.wires.iter().filter(|w| w.from == role) {
             w.value.set(out[w.from_slot]);
@@ -366,7 +390,7 @@ impl<'a> Loop<'a> {
                 // The plant holds u(t) and the disturbances at t over (t, t + h]; the
                 // controller's tick at t + h then sees the plant and signals at t + h.
                 self.deliver(Role::Plant)?;
-                self.signals.inst.step(t, h)?;
+                self.step_signals(t, h)?;
                 self.plant.inst.step(t, h)?;
                 self.fetch(Role::Signals)?;
                 self.fetch(Role::Plant)?;
@@ -376,7 +400,7 @@ impl<'a> Loop<'a> {
             }
             Master::Jacobi | Master::JacobiZeroStart => {
                 // Every instance steps with the values of t; then all are read.
-                self.signals.inst.step(t, h)?;
+                self.step_signals(t, h)?;
                 self.deliver(Role::Controller)?;
                 self.controller.inst.step(t, h)?;
                 self.deliver(Role::Plant)?;
@@ -387,6 +411,15 @@ impl<'a> Loop<'a> {
             }
         }
         Ok(())
+    }
+
+    /// Steps the signal source, unless the landing stands in for it (it ends at the
+    /// experiment's stop time).
+    fn step_signals(&self, t: f64, h: f64) -> Result<(), String> {
+        match self.landing.get() {
+            Some(_) => Ok(()),
+            None => self.signals.inst.step(t, h),
+        }
     }
 
     /// Terminates the three instances (RigAdapter stops the motors and verifies it).

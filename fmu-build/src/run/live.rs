@@ -61,6 +61,8 @@ struct Shared {
     /// The latest values of `SHOWN`.
     latest: [f64; SHOWN.len()],
     resting: Option<(f64, f64, f64)>,
+    /// While landing, the simulated time at which the landing ends.
+    landing_until: Option<f64>,
     ended: Option<String>,
     log: VecDeque<String>,
     rows: usize,
@@ -145,6 +147,7 @@ impl View for Live {
             s.series.iter_mut().for_each(VecDeque::clear);
             s.latest = [f64::NAN; SHOWN.len()];
             s.resting = None;
+            s.landing_until = None;
             s.ended = None;
             s.rows = 0;
         });
@@ -155,8 +158,10 @@ impl View for Live {
         // columns are looked up once per run.
         let index = *self.index.get_or_insert_with(|| SHOWN.map(|name| column(rec, name)));
         let values = index.map(|i| i.and_then(|i| rec.latest.get(i).copied()).unwrap_or(f64::NAN));
+        let landing_until = rec.landing_until;
         self.with(|s| {
-            s.phase = Some(Phase::Running);
+            s.phase = Some(if landing_until.is_some() { Phase::Landing } else { Phase::Running });
+            s.landing_until = landing_until;
             s.rows += 1;
             s.t = values[0];
             s.latest = values;
@@ -290,7 +295,16 @@ fn draw_loop<B: Backend>(
     }
 }
 
+/// The smallest terminal the full view fits: every chart at least 3 rows of plot with the
+/// theta chart's legend, the header, the link and messages panels and the key line.
+pub const MIN_SIZE: (u16, u16) = (80, 32);
+
 fn draw(f: &mut Frame, s: &Shared, rig: bool) {
+    let area = f.area();
+    if area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1 {
+        draw_compact(f, s, rig);
+        return;
+    }
     let rows = Layout::default()
         .direction(Direction::Vertical)
         .constraints([Constraint::Length(3), Constraint::Min(12), Constraint::Length(8), Constraint::Length(1)])
@@ -343,21 +357,56 @@ fn draw(f: &mut Frame, s: &Shared, rig: bool) {
     f.render_widget(Paragraph::new(keys), rows[3]);
 }
 
+/// A terminal too small for the charts: the state, the latest values and the keys, and what
+/// size the full view needs (the run goes on either way).
+fn draw_compact(f: &mut Frame, s: &Shared, rig: bool) {
+    let area = f.area();
+    let phase = s.phase.map_or("starting", |p| p.word(rig));
+    let v = &s.latest;
+    let mut lines = vec![
+        Line::from(format!("run {} of {}: {} [{phase}] t = {:.2} s", s.run.0, s.run.1, s.label, s.t)),
+        Line::from(format!(
+            "theta_ref {:.1} deg  theta {:.1} deg  u {:.2} V",
+            v[1].to_degrees(),
+            v[2].to_degrees(),
+            v[3]
+        )),
+        Line::from(vec![
+            Span::styled(" s ", Style::default().add_modifier(Modifier::REVERSED)),
+            Span::raw(" stop  "),
+            Span::styled(" e ", Style::default().add_modifier(Modifier::REVERSED).fg(Color::Red)),
+            Span::raw(" emergency stop"),
+        ]),
+        Line::from(format!(
+            "This terminal is {} x {}: the charts need {} x {} or more (enlarge it; the run goes on).",
+            area.width, area.height, MIN_SIZE.0, MIN_SIZE.1
+        )),
+    ];
+    if let Some(e) = &s.ended {
+        lines.insert(1, Line::from(e.as_str()));
+    }
+    f.render_widget(Paragraph::new(lines).wrap(ratatui::widgets::Wrap { trim: true }), area);
+}
+
 fn draw_status(f: &mut Frame, area: Rect, s: &Shared, rig: bool) {
     let phase = s.phase.map_or("starting", |p| p.word(rig));
     let colour = match s.phase {
-        Some(Phase::Running) if rig => Color::Red,
+        Some(Phase::Running | Phase::Landing) if rig => Color::Red,
         Some(Phase::Running) => Color::Green,
         Some(Phase::Stopped) => Color::Gray,
         Some(Phase::Fault) => Color::LightRed,
         _ => Color::Yellow,
     };
     let elapsed = s.started.map_or(0.0, |t| t.elapsed().as_secs_f64());
-    let remaining = (s.n as f64 * STEP - s.t).max(0.0);
+    let remaining = (s.landing_until.unwrap_or(s.n as f64 * STEP) - s.t).max(0.0);
     let mut spans = vec![
         Span::raw(format!(" run {} of {}: {}  ", s.run.0, s.run.1, s.label)),
         Span::styled(format!(" {phase} "), Style::default().bg(colour).fg(Color::Black)),
-        Span::raw(format!("  t = {:.2} s   elapsed {elapsed:.1} s   remaining {remaining:.1} s", s.t)),
+        Span::raw(format!(
+            "  t = {:.2} s   elapsed {elapsed:.1} s   remaining {}{remaining:.1} s",
+            s.t,
+            if s.landing_until.is_some() { "at most " } else { "" }
+        )),
     ];
     if let (Some(Phase::Resting), Some((w, th, rate))) = (s.phase, s.resting) {
         spans.push(Span::raw(format!(
@@ -417,4 +466,75 @@ fn chart(f: &mut Frame, area: Rect, title: &str, series: &[Series], t: f64) {
                 .labels([format!("{:.1}", lo - pad), format!("{:.1}", hi + pad)]),
         );
     f.render_widget(c, area);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ratatui::backend::TestBackend;
+
+    /// The screen's text at `width` x `height`, drawing a run 12 s in, landing after it.
+    fn screen(width: u16, height: u16, phase: Phase) -> String {
+        let mut s =
+            Shared { label: "A lqi".into(), run: (1, 2), phase: Some(phase), n: 30_000, t: 12.0, ..Default::default() };
+        for k in 0..600 {
+            let t = k as f64 * 0.02;
+            s.series[0].push_back((t, 60.0));
+            s.series[1].push_back((t, 60.0 * (1.0 - (-t).exp())));
+            s.series[2].push_back((t, 5.0));
+            s.series[3].push_back((t, 0.1));
+        }
+        s.latest = [12.0, 1.0, 0.9, 5.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        if phase == Phase::Landing {
+            s.landing_until = Some(20.0);
+        }
+        let mut terminal = Terminal::new(TestBackend::new(width, height)).expect("a test terminal");
+        terminal.draw(|f| draw(f, &s, true)).expect("draws");
+        let buffer = terminal.backend().buffer().clone();
+        let mut text = String::new();
+        for y in 0..height {
+            for x in 0..width {
+                text.push_str(buffer[(x, y)].symbol());
+            }
+            text.push('\n');
+        }
+        text
+    }
+
+    #[test]
+    fn the_smallest_full_view_shows_every_part() {
+        let (w, h) = MIN_SIZE;
+        let text = screen(w, h, Phase::Running);
+        for part in [
+            "run 1 of 2: A lqi",
+            "armed",
+            "theta [deg]",
+            "theta_ref",
+            "u [V]",
+            "eps [deg s]",
+            " link ",
+            " messages ",
+            "emergency stop",
+        ] {
+            assert!(text.contains(part), "{part} missing at {w}x{h}:\n{text}");
+        }
+        assert!(!text.contains("This terminal is"), "{text}");
+    }
+
+    #[test]
+    fn a_smaller_terminal_says_so_and_keeps_the_state_and_keys() {
+        for (w, h) in [(MIN_SIZE.0 - 1, MIN_SIZE.1), (MIN_SIZE.0, MIN_SIZE.1 - 1), (80, 24), (40, 10)] {
+            let text = screen(w, h, Phase::Running);
+            let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
+            let size = format!("This terminal is {w} x {h}: the charts need {} x {} or more", MIN_SIZE.0, MIN_SIZE.1);
+            assert!(flat.contains(&size), "{w}x{h}:\n{text}");
+            assert!(flat.contains("[armed]") && flat.contains("emergency stop"), "{w}x{h}:\n{text}");
+        }
+    }
+
+    #[test]
+    fn the_landing_is_shown_with_its_own_time_left() {
+        let text = screen(MIN_SIZE.0 + 20, MIN_SIZE.1, Phase::Landing);
+        assert!(text.contains(" landing ") && text.contains("remaining at most 8.0 s"), "{text}");
+    }
 }

@@ -5,6 +5,7 @@ pub mod command;
 pub mod config;
 pub mod console;
 pub mod cosim;
+pub mod landing;
 pub mod link;
 pub mod live;
 pub mod outdir;
@@ -91,6 +92,9 @@ pub struct RunOptions {
     /// Pace the master to the wall clock at this many simulated seconds per second (the
     /// model runs as the rig would; the rig adapter paces itself). None: as fast as it goes.
     pub realtime: Option<f64>,
+    /// How `fmu-build run`'s runs land after the experiment (the rig's by default); None: the
+    /// motors stop at the experiment's end, wherever the arm is.
+    pub landing: Option<landing::Landing>,
 }
 
 impl RunOptions {
@@ -155,6 +159,8 @@ pub struct RunResult {
     pub rig_stop: Option<RigStop>,
     /// The rig link judged (rig runs).
     pub link: Option<link::Verdict>,
+    /// How the run landed after the experiment (`fmu-build run`'s runs with a landing).
+    pub landing: Option<landing::Landed>,
 }
 
 /// The rig adapter's own record of the frames it wrote to stop the rig (its outputs
@@ -293,6 +299,10 @@ fn instances<'a>(
     let plant = plant.instantiate(&format!("plant_{name}"))?;
     let n = steps(opts.duration);
     let stop = Some(n as f64 * STEP);
+    // The controller and the plant go on through the landing, whose length depends on where
+    // the experiment ends: their stop time is then left undefined (FMI 2.0 section 2.1.6);
+    // the signal source ends with the experiment.
+    let loop_stop = if opts.landing.is_some() { None } else { stop };
     // Every instance enters initialisation mode with its start values; the loop then
     // resolves the initial values and ends initialisation (Loop::initialize).
     let mut signal_params = presets::signal_params(&scenario);
@@ -302,7 +312,7 @@ fn instances<'a>(
     ctrl_params.extend(opts.plant_model.controller_params());
     let extra = if controller == Controller::LqRvi { &opts.lqrvi_extra } else { &opts.lqi_extra };
     ctrl_params.extend(extra.iter().map(|(k, v)| (k.as_str(), *v)));
-    ctrl.enter(0.0, stop, &ctrl_params, &[])?;
+    ctrl.enter(0.0, loop_stop, &ctrl_params, &[])?;
     let mut plant_params = presets::plant_params(opts.preset, &scenario);
     plant_params.extend(opts.plant_model.plant_params());
     plant_params.retain(|(name, _)| plant.has(name));
@@ -311,7 +321,7 @@ fn instances<'a>(
         plant_params.extend(opts.plant_extra.iter().map(|(k, v)| (k.as_str(), *v)));
         strings.extend(opts.plant_strings.iter().map(|(k, v)| (k.as_str(), v.as_str())));
     }
-    plant.enter(0.0, stop, &plant_params, &strings)?;
+    plant.enter(0.0, loop_stop, &plant_params, &strings)?;
     Ok(Instances { signals, ctrl, plant })
 }
 
@@ -361,6 +371,7 @@ pub fn run_one(
         t_end: n as f64 * STEP,
         rig_stop: None,
         link: None,
+        landing: None,
     })
 }
 
@@ -441,12 +452,13 @@ pub fn run_recorded(
     let closed_loop = Loop::new(&i.signals, &i.ctrl, &i.plant)?;
     let columns = with_model_columns(closed_loop.columns(), shadow_loops.len());
     let mut recorder = Recorder::create(&csv, &columns, &events)?;
-    let record = |read_back: &readback::ReadBack, gains, end, rig_stop| {
-        let r = sitting::RunRecordFile { scenario: id, controller, read_back, gains, end, rig_stop };
+    let record = |read_back: &readback::ReadBack, gains, end, rig_stop, landing| {
+        let r = sitting::RunRecordFile { scenario: id, controller, read_back, gains, end, rig_stop, landing };
         sitting::save_run(dir, &r)
     };
-    record(&read_back, None, None, None)?;
+    record(&read_back, None, None, None, None)?;
     let mut gains = None;
+    let mut landed = None;
     let end = match closed_loop.initialize(master) {
         Ok(()) => {
             gains = reported_gains(&i.ctrl);
@@ -454,8 +466,20 @@ pub fn run_recorded(
             if let Ok(calculated) = readback::parameters("LqRviController", &i.ctrl, true) {
                 read_back.controller.0.extend(calculated.0);
             }
+            let mut stepper = Stepper::new(&closed_loop, &shadow_loops, master, opts.realtime);
             let mut sink = Observed { recorder: &mut recorder, on_row };
-            let end = drive(&closed_loop, &shadow_loops, master, n, &mut sink, opts.realtime, &mut |_| {});
+            let end = stepper.experiment(n, &mut sink, &mut |_| {});
+            // The experiment's rows are on the disk before the landing begins.
+            recorder.finish()?;
+            if let (End::Complete, Some(l)) = (&end, &opts.landing) {
+                let from = recorder.latest.get(recorder.column("theta_ref").unwrap_or(1)).copied().unwrap_or(0.0);
+                let name = format!("{}/{}.landing.csv", id.letter(), controller.name());
+                let mut rows = Recorder::create(&dir.join(&name), &columns, &[])?;
+                rows.landing_until = Some((n + l.max_steps(from)) as f64 * STEP);
+                let mut sink = Observed { recorder: &mut rows, on_row };
+                landed = Some(stepper.land(n, from, l, &mut sink, name));
+                rows.finish()?;
+            }
             closed_loop.terminate();
             end
         }
@@ -481,7 +505,7 @@ pub fn run_recorded(
     }
     let rig_stop = if archives.model.is_some() { RigStop::read(&i.plant) } else { None };
     recorder.finish()?;
-    record(&read_back, gains, Some(&end), rig_stop)?;
+    record(&read_back, gains, Some(&end), rig_stop, landed.as_ref())?;
     let link = if archives.model.is_some() {
         let period = read_back.plant.num("telemetry_period_us").unwrap_or(2000.0) * 1e-6;
         signals::link_figures(&csv)?.map(|f| link::judge(f, STEP, period))
@@ -503,6 +527,7 @@ pub fn run_recorded(
         t_end: recorder.rows.saturating_sub(1) as f64 * STEP,
         rig_stop,
         link,
+        landing: landed,
     })
 }
 
@@ -542,70 +567,178 @@ fn drive(
     realtime: Option<f64>,
     on_step: &mut dyn FnMut(usize),
 ) -> End {
-    let mut row = [0.0; MAX_COLUMNS];
-    let mut model_row = [0.0; MAX_COLUMNS];
-    let mut merged = [0.0; MAX_COLUMNS];
-    let model_at = model_column(closed_loop.columns());
-    let theta_at = closed_loop.columns().iter().position(|c| *c == "theta").unwrap_or(2);
-    let mut shadow_ok = vec![true; shadows.len()];
-    let started = Instant::now();
-    let mut push = |t: f64, k: usize, shadow_ok: &[bool]| -> Result<(), String> {
-        let r = closed_loop.row(t, &mut row);
-        if shadows.is_empty() {
+    Stepper::new(closed_loop, shadows, master, realtime).experiment(n, sink, on_step)
+}
+
+/// Steps a loop and the models beside it, paced from one start, row after row into a sink.
+struct Stepper<'s, 'l> {
+    closed_loop: &'s Loop<'l>,
+    shadows: &'s [(Loop<'l>, Master)],
+    master: Master,
+    realtime: Option<f64>,
+    started: Instant,
+    shadow_ok: Vec<bool>,
+    row: [f64; MAX_COLUMNS],
+    model_row: [f64; MAX_COLUMNS],
+    merged: [f64; MAX_COLUMNS],
+}
+
+/// Where a stretch of steps stopped: the step, why, and whether by a stop request.
+type Cut = (usize, String, bool);
+
+impl<'s, 'l> Stepper<'s, 'l> {
+    fn new(
+        closed_loop: &'s Loop<'l>,
+        shadows: &'s [(Loop<'l>, Master)],
+        master: Master,
+        realtime: Option<f64>,
+    ) -> Stepper<'s, 'l> {
+        Stepper {
+            closed_loop,
+            shadows,
+            master,
+            realtime,
+            started: Instant::now(),
+            shadow_ok: vec![true; shadows.len()],
+            row: [0.0; MAX_COLUMNS],
+            model_row: [0.0; MAX_COLUMNS],
+            merged: [0.0; MAX_COLUMNS],
+        }
+    }
+
+    /// The row at `t` (step `k`) into `sink`, the models' theta merged in.
+    fn push(&mut self, t: f64, k: usize, sink: &mut dyn RowSink) -> Result<(), String> {
+        let r = self.closed_loop.row(t, &mut self.row);
+        if self.shadows.is_empty() {
             return sink.push(r).map_err(|e| format!("recording the row of step {k}: {e}"));
         }
-        let m = shadows.len();
-        merged[..model_at].copy_from_slice(&r[..model_at]);
-        for (i, (s, _)) in shadows.iter().enumerate() {
-            merged[model_at + i] = if shadow_ok[i] { s.row(t, &mut model_row)[theta_at] } else { f64::NAN };
+        let model_at = model_column(self.closed_loop.columns());
+        let theta_at = self.closed_loop.columns().iter().position(|c| *c == "theta").unwrap_or(2);
+        let m = self.shadows.len();
+        self.merged[..model_at].copy_from_slice(&r[..model_at]);
+        for (i, (s, _)) in self.shadows.iter().enumerate() {
+            self.merged[model_at + i] =
+                if self.shadow_ok[i] { s.row(t, &mut self.model_row)[theta_at] } else { f64::NAN };
         }
-        merged[model_at + m..r.len() + m].copy_from_slice(&r[model_at..]);
-        sink.push(&merged[..r.len() + m]).map_err(|e| format!("recording the row of step {k}: {e}"))
-    };
-    let stopped =
-        |k: usize, why: String, requested: bool| End::Stopped { t: k as f64 * STEP, steps: k, why, requested };
-    if let Err(e) = push(0.0, 0, &shadow_ok) {
-        return stopped(0, e, false);
+        self.merged[model_at + m..r.len() + m].copy_from_slice(&r[model_at..]);
+        sink.push(&self.merged[..r.len() + m]).map_err(|e| format!("recording the row of step {k}: {e}"))
     }
-    for k in 0..n {
-        stop::at_step(k);
-        if let Some(by) = stop::requested() {
-            let t = k as f64 * STEP;
-            return stopped(k, format!("stopped at t = {t:.3} s (step {k} of {n}) by {}", by.name()), true);
+
+    /// The experiment: the row at t = 0, then `n` steps.
+    fn experiment(&mut self, n: usize, sink: &mut dyn RowSink, on_step: &mut dyn FnMut(usize)) -> End {
+        let stopped = |(k, why, requested): Cut| End::Stopped { t: k as f64 * STEP, steps: k, why, requested };
+        if let Err(e) = self.push(0.0, 0, sink) {
+            return stopped((0, e, false));
         }
-        if let Err(e) = closed_loop.step(master, k, STEP) {
-            let t = k as f64 * STEP;
-            // A stop request that cancelled the rig's arming inside this step is the request's.
+        let mut over = |k: usize, _theta: f64| {
+            on_step(k);
+            false
+        };
+        match self.steps(0..n, ("step", "of "), None, sink, &mut over) {
+            Ok(()) => End::Complete,
+            Err(cut) => stopped(cut),
+        }
+    }
+
+    /// Steps `ks` (`word` names a step in the messages: "step 12 of 30000"), each row into
+    /// `sink`, until `over` says so after a step (given its index and theta); `reference`:
+    /// the landing's reference at the end of step k stands in for the signal source's.
+    fn steps(
+        &mut self,
+        ks: std::ops::Range<usize>,
+        word: (&str, &str),
+        reference: Option<&dyn Fn(usize) -> [f64; 3]>,
+        sink: &mut dyn RowSink,
+        over: &mut dyn FnMut(usize, f64) -> bool,
+    ) -> Result<(), Cut> {
+        let (first, total) = (ks.start, ks.len());
+        let (word, of_at_most) = word;
+        for k in ks {
+            let of = format!("{word} {} {of_at_most}{total}", k - first);
+            stop::at_step(k);
             if let Some(by) = stop::requested() {
-                let why = format!("stopped at t = {t:.3} s (step {k} of {n}) by {} ({e})", by.name());
-                return stopped(k, why, true);
+                let t = k as f64 * STEP;
+                return Err((k, format!("stopped at t = {t:.3} s ({of}) by {}", by.name()), true));
             }
-            let why = format!("step {} of {n} (t = {t:.3} -> {:.3} s) failed: {e}", k + 1, t + STEP);
-            return stopped(k, why, false);
-        }
-        for (i, (s, m)) in shadows.iter().enumerate() {
-            if shadow_ok[i] {
-                if let Err(e) = s.step(*m, k, STEP) {
-                    crate::master::messages::emit(format!("a model run beside the rig stopped: {e}"), true);
-                    shadow_ok[i] = false;
+            if let Some(reference) = reference {
+                let r = reference(k);
+                self.closed_loop.land(Some(r));
+                self.shadows.iter().for_each(|(s, _)| s.land(Some(r)));
+            }
+            if let Err(e) = self.closed_loop.step(self.master, k, STEP) {
+                let t = k as f64 * STEP;
+                // A stop request that cancelled the rig's arming inside this step is the request's.
+                if let Some(by) = stop::requested() {
+                    let why = format!("stopped at t = {t:.3} s ({of}) by {} ({e})", by.name());
+                    return Err((k, why, true));
+                }
+                let why = format!(
+                    "{word} {} {of_at_most}{total} (t = {t:.3} -> {:.3} s) failed: {e}",
+                    k - first + 1,
+                    t + STEP
+                );
+                return Err((k, why, false));
+            }
+            for (i, (s, m)) in self.shadows.iter().enumerate() {
+                if self.shadow_ok[i] {
+                    if let Err(e) = s.step(*m, k, STEP) {
+                        crate::master::messages::emit(format!("a model run beside the rig stopped: {e}"), true);
+                        self.shadow_ok[i] = false;
+                    }
                 }
             }
-        }
-        if let Some(factor) = realtime {
-            // In slices, so that a stop request is honoured within one at any pace.
-            let due = started + Duration::from_secs_f64((k + 1) as f64 * STEP / factor);
-            loop {
-                let now = Instant::now();
-                if due <= now || stop::requested().is_some() {
-                    break;
+            if let Some(factor) = self.realtime {
+                // In slices, so that a stop request is honoured within one at any pace.
+                let due = self.started + Duration::from_secs_f64((k + 1) as f64 * STEP / factor);
+                loop {
+                    let now = Instant::now();
+                    if due <= now || stop::requested().is_some() {
+                        break;
+                    }
+                    std::thread::sleep((due - now).min(PACING_SLICE));
                 }
-                std::thread::sleep((due - now).min(PACING_SLICE));
+            }
+            if let Err(e) = self.push((k + 1) as f64 * STEP, k + 1, sink) {
+                return Err((k + 1, e, false));
+            }
+            if over(k, self.closed_loop.theta()) {
+                break;
             }
         }
-        if let Err(e) = push((k + 1) as f64 * STEP, k + 1, &shadow_ok) {
-            return stopped(k + 1, e, false);
-        }
-        on_step(k);
+        Ok(())
     }
-    End::Complete
+
+    /// The landing after `n` experiment steps whose last reference was `from`: the reference
+    /// ramps to 0 and is held until the arm has stayed near 0 for the hold, or the longest
+    /// wait is over (`landing`), every row into `sink` (the landing's CSV).
+    fn land(
+        &mut self,
+        n: usize,
+        from: f64,
+        landing: &landing::Landing,
+        sink: &mut Observed,
+        csv: String,
+    ) -> landing::Landed {
+        let reference = |k: usize| landing.reference(from, k + 1 - n);
+        let mut touchdown = landing::Touchdown::new(landing, from);
+        let mut over = |k: usize, theta: f64| touchdown.landed_after(k + 1 - n, theta);
+        let word = ("the landing's step", "of at most ");
+        let cut = self.steps(n..n + landing.max_steps(from), word, Some(&reference), sink, &mut over);
+        self.closed_loop.land(None);
+        self.shadows.iter().for_each(|(s, _)| s.land(None));
+        let rows = &sink.recorder;
+        let at = |name: &str| rows.latest.get(rows.column(name)?).copied();
+        let (t_end, theta_end) = (at("t").unwrap_or(n as f64 * STEP), at("theta").unwrap_or(f64::NAN));
+        landing::Landed {
+            landing: *landing,
+            from,
+            done: rows.rows,
+            within: touchdown.within,
+            theta_end,
+            t_end,
+            t_start: n as f64 * STEP,
+            cut: cut.err().map(|(_, why, requested)| (why, requested)),
+            csv,
+        }
+    }
 }

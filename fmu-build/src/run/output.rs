@@ -208,6 +208,10 @@ pub fn notes(r: &RunResult) -> String {
             stop.words()
         ));
     }
+    if let Some(l) = &r.landing {
+        out.push_str(&l.words(super::plot::label(r.controller)));
+        out.push('\n');
+    }
     for (vs, model) in [(r.vs_model, "the linear model"), (r.vs_rig_like, "the rig-like model")] {
         if let Some(vs) = vs.filter(|v| v.n > 0) {
             out.push_str(&format!(
@@ -229,7 +233,8 @@ pub fn notes(r: &RunResult) -> String {
 /// defined (then "undefined": {metric: why}), each run's "read_back" (what its FMUs
 /// reported), "config": the record of the run (`config::RunConfig`), "claims": the report's
 /// explanations with their numbers, "outcome": how the whole command ended; a run
-/// cut short also has `"partial": true`, `"t_end"` (s) and `"stopped"` (why), and a rig run
+/// cut short also has `"partial": true`, `"t_end"` (s) and `"stopped"` (why), a run that
+/// landed its `"landing"` (`landing::Landed::json`), and a rig run
 /// `theta_vs_model_max` and `theta_vs_model_rms` (rad; the linear model) and `theta_vs_rig_like_*`.
 pub fn metrics_json(
     results: &[RunResult],
@@ -257,6 +262,9 @@ pub fn metrics_json(
         }
         if let Some(link) = &r.link {
             entry.insert("link".into(), link.json());
+        }
+        if let Some(l) = &r.landing {
+            entry.insert("landing".into(), l.json());
         }
         if let super::End::Stopped { t, why, .. } = &r.end {
             entry.insert("partial".into(), json!(true));

@@ -164,6 +164,9 @@ pub struct Recorder {
     /// The latest row's t, theta_ref, theta, u: a sample of the metrics once the next row
     /// comes (the last row, at the stop time, is not one).
     pending: Option<[f64; 4]>,
+    /// A landing's recorder: the simulated time at which the landing ends (the views show
+    /// the landing, not the experiment).
+    pub landing_until: Option<f64>,
 }
 
 fn position(columns: &[&str], name: &str) -> Result<usize, String> {
@@ -201,6 +204,7 @@ impl Recorder {
             rows: 0,
             latest: vec![f64::NAN; columns.len()],
             pending: None,
+            landing_until: None,
         })
     }
 
@@ -208,6 +212,11 @@ impl Recorder {
     /// the last row, at the stop time, closes the run), however far it got.
     pub fn metrics(&self) -> Metrics {
         self.metrics.metrics()
+    }
+
+    /// Where `name` is among the rows' columns.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.plot.trace.columns.iter().position(|c| *c == name)
     }
 
     /// Ends the recording: the CSV reaches the disk.

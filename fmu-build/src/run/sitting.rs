@@ -77,6 +77,7 @@ pub fn save_suite(
         "fmi": opts.fmi.label(),
         "duration_s": opts.duration,
         "realtime": opts.realtime,
+        "landing": opts.landing.as_ref().map(super::landing::Landing::json),
         "overrides": overrides,
         "ignored": opts.ignored,
         "tuned": opts.tuned.as_ref().map(|t| json!({
@@ -111,6 +112,8 @@ pub struct RunRecordFile<'a> {
     pub end: Option<&'a End>,
     /// What the rig adapter wrote to stop the rig.
     pub rig_stop: Option<RigStop>,
+    /// How the run landed after the experiment.
+    pub landing: Option<&'a super::landing::Landed>,
 }
 
 /// Writes a run's record beside its CSV.
@@ -129,6 +132,7 @@ pub fn save_run(dir: &Path, r: &RunRecordFile) -> Result<(), String> {
         "gains": r.gains.map(|g| json!({"k": g.k, "residual": g.residual})),
         "end": end,
         "rig_stop": r.rig_stop.map(|s| json!({"stop": s.stop, "estop": s.estop, "verified": s.verified})),
+        "landing": r.landing.map(super::landing::Landed::json),
     });
     write(&sidecar(dir, r.scenario, r.controller), &v)
 }
@@ -329,6 +333,7 @@ pub fn load(dir: &Path) -> Result<Loaded, String> {
         ignored: v["ignored"].as_array().into_iter().flatten().filter_map(|s| s.as_str().map(str::to_string)).collect(),
         tuned,
         realtime: v["realtime"].as_f64(),
+        landing: super::landing::Landing::from_json(&v["landing"]),
     };
     let mut results = Vec::new();
     for &id in &scenarios {
@@ -451,6 +456,7 @@ fn result_from_files(csv: &Path, side: &Value, plant: &str, duration: f64) -> Re
         t_end: n.saturating_sub(1) as f64 * STEP,
         rig_stop,
         link,
+        landing: super::landing::Landed::from_json(&side["landing"]),
     }))
 }
 

@@ -93,6 +93,15 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
                     (Some(format!("{label}: {why}")), !by_request)
                 }
             };
+            // A landing cut short (a stop request, a fault) ends the suite too; the
+            // experiment's rows and metrics are whole.
+            let (stopped, fault) = match (stopped, r.landing.as_ref().and_then(|l| l.cut.as_ref())) {
+                (None, Some((why, by_request))) => {
+                    requested = *by_request;
+                    (Some(format!("{label}: the landing: {why}")), !by_request)
+                }
+                (stopped, _) => (stopped, fault),
+            };
             view.run_ended(stopped.as_deref(), fault);
             // A run that recorded nothing (its initialisation failed) has no metrics to show.
             if !r.trace.is_empty() {
@@ -104,8 +113,10 @@ pub fn run_suite(opts: &RunOptions, suite: &SuiteOptions, out: &Path) -> Result<
             }
         }
     }
-    // Every instance is freed: a second stop request has nothing left to stop.
+    // Every instance is freed: a second stop request has nothing left to stop, and the
+    // sitting's port is closed.
     super::stop::set_phase(super::stop::Phase::Writing);
+    super::rig_hooks::keep_port_open(false);
     view.close();
     drop(view);
     let simulated = started.elapsed();

@@ -15,6 +15,8 @@ pub enum Phase {
     Starting,
     /// Stepping.
     Running,
+    /// The reference ramping to 0 after the experiment, the motors still on.
+    Landing,
     /// Waiting for the arm to come to rest between two rig runs.
     Resting,
     /// Stopped (done, or by a stop request).
@@ -31,6 +33,7 @@ impl Phase {
             (Phase::Starting, false) => "starting",
             (Phase::Running, true) => "armed",
             (Phase::Running, false) => "running",
+            (Phase::Landing, _) => "landing",
             (Phase::Resting, _) => "waiting for rest",
             (Phase::Stopped, _) => "stopped",
             (Phase::Fault, _) => "FAULT",
@@ -145,10 +148,16 @@ impl Lines {
 pub fn status_line(rec: &Recorder, label: &str, n: usize, rig: bool) -> String {
     let at = |name: &str| column(rec, name).and_then(|i| rec.latest.get(i).copied()).unwrap_or(f64::NAN);
     let t = at("t");
-    let remaining = (n as f64 * super::STEP - t).max(0.0);
+    let (phase, end) = match rec.landing_until {
+        Some(end) => (Phase::Landing, end),
+        None => (Phase::Running, n as f64 * super::STEP),
+    };
+    let remaining = (end - t).max(0.0);
+    // A landing ends once the arm has been held at rest: its end is the longest wait's.
+    let at_most = if phase == Phase::Landing { " at most" } else { "" };
     let mut line = format!(
-        "{label}: {} t = {t:.1} s ({remaining:.1} s left) theta_ref {:.1} deg theta {:.1} deg u {:.2} V eps {:.3}",
-        Phase::Running.word(rig),
+        "{label}: {} t = {t:.1} s ({remaining:.1} s left{at_most}) theta_ref {:.1} deg theta {:.1} deg u {:.2} V eps {:.3}",
+        phase.word(rig),
         at("theta_ref").to_degrees(),
         at("theta").to_degrees(),
         at("u"),

@@ -116,6 +116,7 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
         ignored: vec![],
         tuned: None,
         realtime: None,
+        landing: None,
     }
 }
 

@@ -45,8 +45,12 @@ pub struct RigSim {
 }
 
 impl RigSim {
-    /// Starts rig-sim on the firmware ELF with extra arguments.
+    /// Starts rig-sim on the firmware ELF with extra arguments. The board does not reset when
+    /// the host opens the port (`--boot-on-open-ms 0`, unless `extra` says otherwise): these
+    /// tests hold the firmware's own timing from its first open, and the Uno's reset on open
+    /// (the bootloader's 1.2 s without pulses) is tests/python/test_uno_reset.py's subject.
     pub fn start(name: &str, extra: &[&str]) -> RigSim {
+        let boot: &[&str] = if extra.contains(&"--boot-on-open-ms") { &[] } else { &["--boot-on-open-ms", "0"] };
         let dir = std::env::temp_dir().join(format!("rig-sim-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("temp dir");
         let (trace, report) = (dir.join("trace.txt"), dir.join("report.json"));
@@ -57,6 +61,7 @@ impl RigSim {
             .arg(&trace)
             .arg("--report")
             .arg(&report)
+            .args(boot)
             .args(extra)
             .stdout(Stdio::piped())
             .spawn()
