@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{14f72a2e-25ca-5cf7-8619-553d8e292ed4}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LqRviController" guid="{09b91439-2098-5080-928f-527abeb5ee21}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), and an LQI with anti-windup as their rival (not the article&apos;s), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="LqRviController" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -64,6 +64,7 @@
       <Enumeration>
         <Item name="lqi" value="1" description="linear quadratic integral tracker (Eq. 26)"/>
         <Item name="lqrvi" value="2" description="LQI with the rate-varying integral (Eq. 27-37)"/>
+        <Item name="lqi_aw" value="3" description="LQI with anti-windup, clamping or back-calculation (SPEC.md section 3, not the article&apos;s)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="RviForm">
@@ -77,6 +78,12 @@
       <Enumeration>
         <Item name="riccati" value="1" description="K from the continuous ARE of (Kt..Lm, Q, R)"/>
         <Item name="explicit" value="2" description="K = [k_th, k_thd, k_thdd, k_eps]"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="AntiWindup">
+      <Enumeration>
+        <Item name="clamping" value="1" description="conditional integration: eps holds while u saturates and e pushes it further"/>
+        <Item name="back_calculation" value="2" description="eps += (T / t_track) (u - v) / (-k_eps) after the LQI&apos;s increment"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="MeasuredDerivative">
@@ -154,7 +161,7 @@
     <ScalarVariable name="thref_ddot" valueReference="16" description="Reference acceleration in use" causality="output" variability="continuous">
       <Real unit="rad/s2" displayUnit="deg/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="controller" valueReference="17" description="Control law: lqi or lqrvi" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="controller" valueReference="17" description="Control law: lqi, lqrvi or lqi_aw (the LQI with anti-windup, not the article&apos;s)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="ControllerKind" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="rvi_form" valueReference="18" description="Reading of Eq. 37: recursive (as printed), output modulation or increment" causality="parameter" variability="fixed" initial="exact">
@@ -262,6 +269,12 @@
     <ScalarVariable name="sensor_delay" valueReference="52" description="Sensor delay in samples: the law sees theta (and the measured derivative inputs) of this many ticks before" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="10" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="anti_windup" valueReference="53" description="Anti-windup of controller = lqi_aw: clamping (conditional integration) or back_calculation" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="AntiWindup" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_track" valueReference="54" description="Tracking time of the back-calculation anti-windup" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -277,21 +290,21 @@
       <Unknown index="17" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="9" dependencies="1 2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="10" dependencies="1 2 5 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="11" dependencies="1 2 3 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="12" dependencies="1 2 3 6 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="13" dependencies="1 6 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="14" dependencies="1 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="15" dependencies="6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="16" dependencies="1 6 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="17" dependencies="1 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="48" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="49" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="50" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="51" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
-      <Unknown index="52" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="10" dependencies="1 2 5 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="12" dependencies="1 2 3 6 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="13" dependencies="1 6 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="14" dependencies="1 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="15" dependencies="6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="16" dependencies="1 6 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="17" dependencies="1 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="48" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="49" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="50" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="51" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
+      <Unknown index="52" dependencies="18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 53 54 55"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,13 +1,16 @@
-//! The controller as plain Rust against ctrl_lqi.csv and estimators.csv (1e-12), and the
-//! sampling rules of SPEC.md section 6.
+//! The controller as plain Rust against ctrl_lqi.csv and estimators.csv (1e-12), the LQI with
+//! anti-windup in closed loop against closed_loop_A_lqi_aw_*.csv (1e-9), and the sampling
+//! rules of SPEC.md section 6.
 
 mod common;
 
 use common::Golden;
 use vtol_fmi::controller::estimators::{quantize, DoubleDerivative, Prefilter};
-use vtol_fmi::controller::law::ControllerKind;
+use vtol_fmi::controller::law::{AntiWindup, ControllerKind};
 use vtol_fmi::controller::params::{ControllerParams, GainSource, MeasuredDerivative};
 use vtol_fmi::controller::{ControllerInputs, LqRviController};
+use vtol_fmi::plant::params::PlantParams;
+use vtol_fmi::plant::AeroPendulum;
 
 const TOL: f64 = 1e-12;
 
@@ -67,6 +70,80 @@ fn lqi_ticks_match_ctrl_lqi_csv() {
         assert_close("u", i, out.u, row[cols[7]]);
     }
     assert_eq!(c.ticks(), g.rows.len() as u64);
+}
+
+/// The closed loop of a golden anti-windup file: the LQI with anti-windup `aw` (explicit gains,
+/// u_max, t_track from the header) on the linear plant with the header's Kt (exact ZOH), the
+/// reference held at its first row's value; returns (theta, thetadot, thetaddot, eps, u) per
+/// row, the plant state at t_k and the tick of sample k.
+fn anti_windup_loop(g: &Golden, kind: ControllerKind, aw: AntiWindup) -> Vec<[f64; 5]> {
+    let k = g.param_vec("K");
+    let t = g.param("T");
+    let mut c = lqi_with([k[0], k[1], k[2], k[3]], g.param("umax"));
+    c.params.law.kind = kind;
+    c.params.law.anti_windup = aw;
+    c.params.law.t_track = g.param("t_track");
+    c.params.law.t = t;
+    let mut p = PlantParams::default();
+    p.arm.kt = g.param("plant_Kt");
+    for (name, have) in [("plant_J", p.arm.j), ("plant_B", p.arm.b), ("plant_K", p.arm.k), ("plant_Rm", p.arm.rm)] {
+        assert_eq!(g.param(name), have, "{name}: the golden's plant is Table 1's but for Kt");
+    }
+    let mut plant = AeroPendulum::new(p);
+    plant.initialize().expect("valid plant");
+    let r = g.column("r");
+    let mut out = Vec::with_capacity(r.len());
+    for (i, &ri) in r.iter().enumerate() {
+        let x = [plant.theta(), plant.thetadot(), plant.thetaddot()];
+        c.set_inputs(ControllerInputs {
+            theta_ref: ri,
+            theta: x[0],
+            thetadot: x[1],
+            thetaddot: x[2],
+            ..Default::default()
+        });
+        if i == 0 {
+            c.initialize(0.0).expect("valid");
+        } else {
+            c.step((i - 1) as f64 * t, t);
+        }
+        let o = c.output();
+        out.push([x[0], x[1], x[2], o.state.eps, o.u]);
+        plant.inputs.u = o.u;
+        plant.step(t).expect("finite");
+    }
+    out
+}
+
+/// SPEC.md section 3's LQI with anti-windup, both variants, in closed loop on experiment A
+/// against the independent golden trajectories (1e-9, golden/README.md); the plain LQI with
+/// the same gains winds up and leaves them, so the test can fail.
+#[test]
+fn the_lqi_with_anti_windup_matches_closed_loop_a_goldens() {
+    const TOL_AW: f64 = 1e-9;
+    for (file, aw) in [
+        ("closed_loop_A_lqi_aw_clamping.csv", AntiWindup::Clamping),
+        ("closed_loop_A_lqi_aw_back_calculation.csv", AntiWindup::BackCalculation),
+    ] {
+        let g = Golden::load(file);
+        assert_eq!(g.params["anti_windup"], aw.name(), "{file}");
+        let cols = ["theta", "thetadot", "thetaddot", "eps", "u"].map(|n| g.col(n));
+        let got = anti_windup_loop(&g, ControllerKind::LqiAw, aw);
+        // The guard acts: clamping holds eps at some rows, back-calculation saturates u.
+        let (eps, u) = (g.column("eps"), g.column("u"));
+        let acts =
+            eps.windows(2).filter(|w| w[0] == w[1]).count() + u.iter().filter(|u| u.abs() >= g.param("umax")).count();
+        assert!(acts > 10, "{file}: the anti-windup never acts");
+        for (i, (row, want)) in got.iter().zip(&g.rows).enumerate() {
+            for (j, &c) in cols.iter().enumerate() {
+                let (a, b) = (row[j], want[c]);
+                assert!((a - b).abs() <= TOL_AW * b.abs().max(1.0), "{file} {} at row {i}: {a} vs {b}", g.columns[c]);
+            }
+        }
+        let lqi = anti_windup_loop(&g, ControllerKind::Lqi, aw);
+        let apart = lqi.iter().zip(&g.rows).map(|(r, w)| (r[3] - w[cols[3]]).abs()).fold(0.0, f64::max);
+        assert!(apart > 1e-3, "{file}: the plain LQI's eps stays within {apart:e} of the anti-windup's");
+    }
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Every Enumeration variable of every FMU round-trips each of its items through the
 //! declaration's setter and getter, and every `fmi_enum!` maps numbers and names both ways.
 
-use vtol_fmi::controller::law::{ControllerKind, RviForm};
+use vtol_fmi::controller::law::{AntiWindup, ControllerKind, RviForm};
 use vtol_fmi::controller::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use vtol_fmi::controller::LqRviController;
 use vtol_fmi::fmu::enumeration::check_round_trip;
@@ -58,6 +58,7 @@ fn numbers_and_names_map_both_ways() {
     both_ways!(
         ControllerKind,
         RviForm,
+        AntiWindup,
         GainSource,
         MeasuredDerivative,
         ReferenceDerivative,
@@ -71,7 +72,13 @@ fn numbers_and_names_map_both_ways() {
 fn the_items_the_presets_name_are_the_declared_numbers() {
     // What modelDescription.xml declares (TypeDefinitions) for the items the runner sets.
     let xml = vtol_fmi::fmi2::model_description::model_description::<LqRviController>();
-    for (name, v) in [("lqi", ControllerKind::Lqi.item()), ("lqrvi", ControllerKind::LqRvi.item())] {
+    for (name, v) in [
+        ("lqi", ControllerKind::Lqi.item()),
+        ("lqrvi", ControllerKind::LqRvi.item()),
+        ("lqi_aw", ControllerKind::LqiAw.item()),
+        ("clamping", AntiWindup::Clamping.item()),
+        ("back_calculation", AntiWindup::BackCalculation.item()),
+    ] {
         assert!(xml.contains(&format!("<Item name=\"{name}\" value=\"{v}\"")), "{name}");
     }
     assert!(xml.contains(&format!("<Item name=\"explicit\" value=\"{}\"", GainSource::Explicit.item())));

@@ -80,6 +80,16 @@ fn controller_initial_dependencies_are_the_true_ones() {
     check::<LqRviController>(&[
         &|_| {},
         &|c: &mut LqRviController| c.params.law.kind = ControllerKind::Lqi,
+        // The LQI with anti-windup, saturated at t0 by a large integral gain, both guards.
+        &|c: &mut LqRviController| {
+            c.params.law.kind = ControllerKind::LqiAw;
+            c.params.weights.q[3] = 1e6;
+        },
+        &|c: &mut LqRviController| {
+            c.params.law.kind = ControllerKind::LqiAw;
+            c.params.law.anti_windup = vtol_fmi::controller::law::AntiWindup::BackCalculation;
+            c.params.weights.q[3] = 1e6;
+        },
         &|c: &mut LqRviController| {
             c.params.reference_derivative = ReferenceDerivative::Inputs;
             c.params.measured_derivative = MeasuredDerivative::Inputs;

@@ -40,9 +40,9 @@ fn controller_declares_its_sampled_outputs_and_calculated_gains() {
     // input at the same communication point moves it.
     assert!(xml.contains("<Unknown index=\"8\" dependencies=\"\"/>"), "{xml}");
     // In initialisation mode it is the tick at t0 of all seven inputs and the parameters
-    // (indices 18..47, and sensor_delay, appended last at 53); e of theta_ref, theta and
-    // e_noise only.
-    let params: Vec<String> = (18..=47).chain([53]).map(|i| i.to_string()).collect();
+    // (indices 18..47, and sensor_delay, anti_windup and t_track, appended last at 53..55);
+    // e of theta_ref, theta and e_noise only.
+    let params: Vec<String> = (18..=47).chain(53..=55).map(|i| i.to_string()).collect();
     let params = params.join(" ");
     assert!(xml.contains(&format!("<Unknown index=\"8\" dependencies=\"1 2 3 4 5 6 7 {params}\"/>")), "{xml}");
     assert!(xml.contains(&format!("<Unknown index=\"10\" dependencies=\"1 2 5 {params}\"/>")), "{xml}");

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AeroPendulumLoop" instantiationToken="{d2cf80ab-d0c7-5297-8ac1-87b97468d3e2}" description="The article&apos;s closed loop in one FMU: scenario signals, LQI / LQ-RVI controller and aero-pendulum stepped in-process in fmu-build run&apos;s Gauss-Seidel order (no delay from theta to u), with the metrics of Table 2 as outputs that hold their final values at the stop time." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AeroPendulumLoop" instantiationToken="{a6cc316d-ff2e-5b31-8f83-b538e0db626c}" description="The article&apos;s closed loop in one FMU: scenario signals, LQI / LQ-RVI controller and aero-pendulum stepped in-process in fmu-build run&apos;s Gauss-Seidel order (no delay from theta to u), with the metrics of Table 2 as outputs that hold their final values at the stop time." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="AeroPendulumLoop" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="AeroPendulumLoop" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -113,11 +113,16 @@
     <EnumerationType name="ControllerKind">
       <Item name="lqi" value="1" description="linear quadratic integral tracker (Eq. 26)"/>
       <Item name="lqrvi" value="2" description="LQI with the rate-varying integral (Eq. 27-37)"/>
+      <Item name="lqi_aw" value="3" description="LQI with anti-windup, clamping or back-calculation (SPEC.md section 3, not the article&apos;s)"/>
     </EnumerationType>
     <EnumerationType name="RviForm">
       <Item name="recursive" value="1" description="Eq. 37 as printed: eps = (eps + (e + Ka brk) T) m"/>
       <Item name="output_modulation" value="2" description="unmodulated integrator z, eps = z m enters u"/>
       <Item name="increment" value="3" description="the rate is modulated: eps = eps + m (e + Ka brk) T"/>
+    </EnumerationType>
+    <EnumerationType name="AntiWindup">
+      <Item name="clamping" value="1" description="conditional integration: eps holds while u saturates and e pushes it further"/>
+      <Item name="back_calculation" value="2" description="eps += (T / t_track) (u - v) / (-k_eps) after the LQI&apos;s increment"/>
     </EnumerationType>
     <EnumerationType name="Preset">
       <Item name="calibrated" value="1" description="Kt = 0.20706 in the plant, the gains K_pub / 7.14 (SPEC.md section 2)"/>
@@ -147,7 +152,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="73" description="Simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="time" valueReference="75" description="Simulation time" causality="independent" variability="continuous"/>
     <Float64 name="theta_ref" valueReference="0" description="Reference pitch angle, sampled at the controller&apos;s instants" causality="output" variability="continuous" declaredType="rad in deg"/>
     <Float64 name="theta" valueReference="1" description="Arm pitch angle from the hanging vertical" causality="output" variability="continuous" declaredType="rad in deg"/>
     <Float64 name="thetadot" valueReference="2" description="Arm pitch rate" causality="output" variability="continuous" declaredType="rad/s in deg/s" derivative="1"/>
@@ -176,7 +181,7 @@
     <Float64 name="tau_d_ext" valueReference="25" description="Disturbance torque used when scenario = external" causality="input" variability="continuous" declaredType="N.m" start="0"/>
     <Float64 name="e_noise_ext" valueReference="26" description="Noise on the tracking error used when scenario = external" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
     <Enumeration name="scenario" valueReference="27" description="Which experiment (SPEC.md section 4), or external: the *_ext inputs" causality="parameter" variability="fixed" initial="exact" declaredType="LoopScenario" start="1"/>
-    <Enumeration name="controller" valueReference="28" description="Control law: lqi or lqrvi" causality="parameter" variability="fixed" initial="exact" declaredType="ControllerKind" start="2"/>
+    <Enumeration name="controller" valueReference="28" description="Control law: lqi, lqrvi or lqi_aw (the LQI with anti-windup, not the article&apos;s)" causality="parameter" variability="fixed" initial="exact" declaredType="ControllerKind" start="2"/>
     <Enumeration name="rvi_form" valueReference="29" description="Reading of Eq. 37: recursive (as printed), output modulation or increment" causality="parameter" variability="fixed" initial="exact" declaredType="RviForm" start="1"/>
     <Enumeration name="preset" valueReference="30" description="Plant strength with its gains: calibrated, table1, or custom (Kt and k_* as given)" causality="parameter" variability="fixed" initial="exact" declaredType="Preset" start="1"/>
     <Enumeration name="gain_source" valueReference="31" description="Where K comes from: explicit gains (the preset&apos;s) or the Riccati design from Q and R" causality="parameter" variability="fixed" initial="exact" declaredType="GainSource" start="2"/>
@@ -221,8 +226,10 @@
     <Float64 name="gain_thdd" valueReference="70" description="Gain on thetaddot in use" causality="calculatedParameter" variability="fixed" declaredType="V.s2/rad"/>
     <Float64 name="gain_eps" valueReference="71" description="Gain on the error integral in use" causality="calculatedParameter" variability="fixed" declaredType="V/(rad.s)"/>
     <Float64 name="der(I)" valueReference="72" description="Rate of change of the motor current (Model Exchange&apos;s third state derivative)" causality="local" variability="continuous" declaredType="A/s" derivative="4"/>
-    <Float64 name="z[1]" valueReference="74" description="Model Exchange event indicator: a change of sign is a state event" causality="local" variability="continuous"/>
-    <Float64 name="z[2]" valueReference="75" description="Model Exchange event indicator: a change of sign is a state event" causality="local" variability="continuous"/>
+    <Enumeration name="anti_windup" valueReference="73" description="Anti-windup of controller = lqi_aw: clamping (conditional integration) or back_calculation" causality="parameter" variability="fixed" initial="exact" declaredType="AntiWindup" start="1"/>
+    <Float64 name="t_track" valueReference="74" description="Tracking time of the back-calculation anti-windup" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.1"/>
+    <Float64 name="z[1]" valueReference="76" description="Model Exchange event indicator: a change of sign is a state event" causality="local" variability="continuous"/>
+    <Float64 name="z[2]" valueReference="77" description="Model Exchange event indicator: a change of sign is a state event" causality="local" variability="continuous"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="0" dependencies=""/>
@@ -251,35 +258,35 @@
     <ContinuousStateDerivative valueReference="2" dependencies="2"/>
     <ContinuousStateDerivative valueReference="3" dependencies="1 2 4"/>
     <ContinuousStateDerivative valueReference="72" dependencies="4"/>
-    <InitialUnknown valueReference="0" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="1" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="2" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="3" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="4" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="5" dependencies="23 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="6" dependencies="24 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="7" dependencies="25 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="8" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="9" dependencies="23 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="10" dependencies="23 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="11" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="12" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="13" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="14" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="15" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="16" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="17" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="18" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="19" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="20" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="21" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="22" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="68" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="69" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="70" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="71" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <InitialUnknown valueReference="72" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67"/>
-    <EventIndicator valueReference="74"/>
-    <EventIndicator valueReference="75"/>
+    <InitialUnknown valueReference="0" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="1" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="2" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="3" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="4" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="5" dependencies="23 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="6" dependencies="24 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="7" dependencies="25 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="8" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="9" dependencies="23 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="10" dependencies="23 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="11" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="12" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="13" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="14" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="15" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="16" dependencies="23 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="17" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="18" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="19" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="20" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="21" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="22" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="68" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="69" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="70" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="71" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <InitialUnknown valueReference="72" dependencies="27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 73 74"/>
+    <EventIndicator valueReference="76"/>
+    <EventIndicator valueReference="77"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{21678345-79b2-5571-8a8d-5add093a3568}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="LqRviController" instantiationToken="{02ecb93d-bb33-5a70-aaff-64d36b738a5e}" description="LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), and an LQI with anti-windup as their rival (not the article&apos;s), sampled at T with a zero-order-held, saturated output. Gains from the continuous Riccati equation of the augmented model or given explicitly." version="0.1.0" generationTool="vtol-fmi 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="LqRviController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -82,6 +82,7 @@
     <EnumerationType name="ControllerKind">
       <Item name="lqi" value="1" description="linear quadratic integral tracker (Eq. 26)"/>
       <Item name="lqrvi" value="2" description="LQI with the rate-varying integral (Eq. 27-37)"/>
+      <Item name="lqi_aw" value="3" description="LQI with anti-windup, clamping or back-calculation (SPEC.md section 3, not the article&apos;s)"/>
     </EnumerationType>
     <EnumerationType name="RviForm">
       <Item name="recursive" value="1" description="Eq. 37 as printed: eps = (eps + (e + Ka brk) T) m"/>
@@ -91,6 +92,10 @@
     <EnumerationType name="GainSource">
       <Item name="riccati" value="1" description="K from the continuous ARE of (Kt..Lm, Q, R)"/>
       <Item name="explicit" value="2" description="K = [k_th, k_thd, k_thdd, k_eps]"/>
+    </EnumerationType>
+    <EnumerationType name="AntiWindup">
+      <Item name="clamping" value="1" description="conditional integration: eps holds while u saturates and e pushes it further"/>
+      <Item name="back_calculation" value="2" description="eps += (T / t_track) (u - v) / (-k_eps) after the LQI&apos;s increment"/>
     </EnumerationType>
     <EnumerationType name="MeasuredDerivative">
       <Item name="inputs" value="1" description="thetadot and thetaddot inputs"/>
@@ -112,7 +117,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.002"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="53" description="Simulation time" causality="independent" variability="continuous"/>
+    <Float64 name="time" valueReference="55" description="Simulation time" causality="independent" variability="continuous"/>
     <Float64 name="theta_ref" valueReference="0" description="Reference pitch angle" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
     <Float64 name="theta" valueReference="1" description="Measured pitch angle" causality="input" variability="continuous" declaredType="rad in deg" start="0"/>
     <Float64 name="thetadot" valueReference="2" description="Measured pitch rate (used when derivative_source = inputs)" causality="input" variability="continuous" declaredType="rad/s in deg/s" start="0"/>
@@ -130,7 +135,7 @@
     <Float64 name="brk" valueReference="14" description="Braking acceleration (Eq. 34; 0 for LQI)" causality="output" variability="continuous" declaredType="rad/s2 in deg/s2"/>
     <Float64 name="thref_dot" valueReference="15" description="Reference rate in use" causality="output" variability="continuous" declaredType="rad/s in deg/s"/>
     <Float64 name="thref_ddot" valueReference="16" description="Reference acceleration in use" causality="output" variability="continuous" declaredType="rad/s2 in deg/s2"/>
-    <Enumeration name="controller" valueReference="17" description="Control law: lqi or lqrvi" causality="parameter" variability="fixed" initial="exact" declaredType="ControllerKind" start="2"/>
+    <Enumeration name="controller" valueReference="17" description="Control law: lqi, lqrvi or lqi_aw (the LQI with anti-windup, not the article&apos;s)" causality="parameter" variability="fixed" initial="exact" declaredType="ControllerKind" start="2"/>
     <Enumeration name="rvi_form" valueReference="18" description="Reading of Eq. 37: recursive (as printed), output modulation or increment" causality="parameter" variability="fixed" initial="exact" declaredType="RviForm" start="1"/>
     <Enumeration name="gain_source" valueReference="19" description="Where K comes from: riccati design or explicit gains" causality="parameter" variability="fixed" initial="exact" declaredType="GainSource" start="1"/>
     <Float64 name="q_th" valueReference="20" description="Q weight of theta (Riccati design)" causality="parameter" variability="fixed" initial="exact" min="0" start="65.82"/>
@@ -166,6 +171,8 @@
     <Float64 name="gain_eps" valueReference="50" description="Gain on the error integral in use" causality="calculatedParameter" variability="fixed" declaredType="V/(rad.s)"/>
     <Float64 name="riccati_residual" valueReference="51" description="Relative residual of the Riccati solution (0 for explicit gains)" causality="calculatedParameter" variability="fixed"/>
     <Int32 name="sensor_delay" valueReference="52" description="Sensor delay in samples: the law sees theta (and the measured derivative inputs) of this many ticks before" causality="parameter" variability="fixed" initial="exact" min="0" max="10" start="0"/>
+    <Enumeration name="anti_windup" valueReference="53" description="Anti-windup of controller = lqi_aw: clamping (conditional integration) or back_calculation" causality="parameter" variability="fixed" initial="exact" declaredType="AntiWindup" start="1"/>
+    <Float64 name="t_track" valueReference="54" description="Tracking time of the back-calculation anti-windup" causality="parameter" variability="fixed" initial="exact" declaredType="s" min="0" start="0.1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="7" dependencies=""/>
@@ -178,20 +185,20 @@
     <Output valueReference="14" dependencies=""/>
     <Output valueReference="15" dependencies=""/>
     <Output valueReference="16" dependencies=""/>
-    <InitialUnknown valueReference="7" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="8" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="9" dependencies="0 1 4 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="10" dependencies="0 1 2 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="11" dependencies="0 1 2 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="12" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="13" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="14" dependencies="5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="15" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="16" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="47" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="48" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="49" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="50" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
-    <InitialUnknown valueReference="51" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52"/>
+    <InitialUnknown valueReference="7" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="8" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="9" dependencies="0 1 4 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="10" dependencies="0 1 2 3 4 5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="11" dependencies="0 1 2 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="12" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="13" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="14" dependencies="5 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="15" dependencies="0 5 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="16" dependencies="0 6 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="47" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="48" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="49" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="50" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
+    <InitialUnknown valueReference="51" dependencies="17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 52 53 54"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -2,7 +2,7 @@
 //! get/set dispatch and modelDescription.xml.
 
 use super::{AeroPendulumLoop, LoopScenario, Preset, MAX_INSTANTS_PER_STEP};
-use crate::controller::law::{ControllerKind, RviForm};
+use crate::controller::law::{AntiWindup, ControllerKind, RviForm};
 use crate::controller::params::GainSource;
 use crate::fmu::{self, Capabilities, FmuModel, ModelEnv, ModelError, ModelExchange, ModelInfo, ModelLog, Variable};
 use crate::plant::params::{GravityModel, Integrator};
@@ -22,6 +22,7 @@ static INFO: ModelInfo = ModelInfo {
         LoopScenario::TYPE,
         ControllerKind::TYPE,
         RviForm::TYPE,
+        AntiWindup::TYPE,
         Preset::TYPE,
         GainSource::TYPE,
         GravityModel::TYPE,
@@ -141,7 +142,7 @@ static VARS: &[Variable<AeroPendulumLoop>] = &[
         .describe("Which experiment (SPEC.md section 4), or external: the *_ext inputs"),
     enum_var!(L, "controller", ControllerKind, controller.params.law.kind)
         .parameter()
-        .describe("Control law: lqi or lqrvi"),
+        .describe("Control law: lqi, lqrvi or lqi_aw (the LQI with anti-windup, not the article's)"),
     enum_var!(L, "rvi_form", RviForm, controller.params.law.form)
         .parameter()
         .describe("Reading of Eq. 37: recursive (as printed), output modulation or increment"),
@@ -244,6 +245,15 @@ static VARS: &[Variable<AeroPendulumLoop>] = &[
         .derivative("I", &["I"])
         .unit("A/s")
         .describe("Rate of change of the motor current (Model Exchange's third state derivative)"),
+    // Appended last, so that every other value reference and index stays what it was.
+    enum_var!(L, "anti_windup", AntiWindup, controller.params.law.anti_windup)
+        .parameter()
+        .describe("Anti-windup of controller = lqi_aw: clamping (conditional integration) or back_calculation"),
+    real_var!(L, "t_track", controller.params.law.t_track)
+        .parameter()
+        .unit("s")
+        .greater_than(0.0)
+        .describe("Tracking time of the back-calculation anti-windup"),
 ];
 
 /// The continuous states under Model Exchange, in the order of x: the plant's.

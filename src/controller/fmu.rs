@@ -1,7 +1,7 @@
 //! The LqRviController FMU's variables: the one declaration behind its value references,
 //! get/set dispatch and modelDescription.xml.
 
-use super::law::{ControllerKind, RviForm};
+use super::law::{AntiWindup, ControllerKind, RviForm};
 use super::params::{GainSource, MeasuredDerivative, ReferenceDerivative};
 use super::LqRviController;
 use crate::fmu::{FmuModel, ModelEnv, ModelError, ModelInfo, ModelLog, Variable};
@@ -10,9 +10,10 @@ use crate::{enum_var, real_var};
 
 static INFO: ModelInfo = ModelInfo {
     identifier: "LqRviController",
-    description: "LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), \
-                  sampled at T with a zero-order-held, saturated output. Gains from the \
-                  continuous Riccati equation of the augmented model or given explicitly.",
+    description: "LQI and LQ-RVI pitch trackers of the VTOL aero-pendulum article (Eq. 18-37), and an \
+                  LQI with anti-windup as their rival (not the article's), sampled at T with a \
+                  zero-order-held, saturated output. Gains from the continuous Riccati equation \
+                  of the augmented model or given explicitly.",
     interface_date: crate::project::INTERFACE_DATE,
     default_experiment: crate::project::DEFAULT_EXPERIMENT,
     units: UNITS,
@@ -20,6 +21,7 @@ static INFO: ModelInfo = ModelInfo {
         ControllerKind::TYPE,
         RviForm::TYPE,
         GainSource::TYPE,
+        AntiWindup::TYPE,
         MeasuredDerivative::TYPE,
         ReferenceDerivative::TYPE,
     ],
@@ -75,7 +77,8 @@ static VARS: &[Variable<LqRviController>] = &[
     tick_output!("e", e; &["theta_ref", "theta", "e_noise"])
         .unit_display("rad", "deg")
         .describe("Tracking error e = theta_ref - theta + e_noise"),
-    tick_output!("eps", state.eps; &["theta_ref", "theta", "thetadot", "e_noise", "theta_ref_dot", "theta_ref_ddot"])
+    // The anti-windup's guard reads v, so with controller = lqi_aw eps moves with every input.
+    tick_output!("eps", state.eps; ALL_INPUTS)
         .unit_display("rad.s", "deg.s")
         .describe("Error integral that enters u"),
     tick_output!("m", m; &["theta_ref", "theta", "thetadot", "theta_ref_dot"])
@@ -91,7 +94,7 @@ static VARS: &[Variable<LqRviController>] = &[
     tick_output!("thref_ddot", r_ddot; REF_ACC_ONLY)
         .unit_display("rad/s2", "deg/s2")
         .describe("Reference acceleration in use"),
-    enum_var!(C, "controller", ControllerKind, params.law.kind).parameter().describe("Control law: lqi or lqrvi"),
+    enum_var!(C, "controller", ControllerKind, params.law.kind).parameter().describe("Control law: lqi, lqrvi or lqi_aw (the LQI with anti-windup, not the article's)"),
     enum_var!(C, "rvi_form", RviForm, params.law.form)
         .parameter()
         .describe("Reading of Eq. 37: recursive (as printed), output modulation or increment"),
@@ -179,6 +182,15 @@ static VARS: &[Variable<LqRviController>] = &[
         .min(0.0)
         .max(super::delay::MAX_SENSOR_DELAY as f64)
         .describe("Sensor delay in samples: the law sees theta (and the measured derivative inputs) of this many ticks before"),
+    // Appended after sensor_delay for the same reason.
+    enum_var!(C, "anti_windup", AntiWindup, params.law.anti_windup)
+        .parameter()
+        .describe("Anti-windup of controller = lqi_aw: clamping (conditional integration) or back_calculation"),
+    real_var!(C, "t_track", params.law.t_track)
+        .parameter()
+        .unit("s")
+        .greater_than(0.0)
+        .describe("Tracking time of the back-calculation anti-windup"),
 ];
 
 impl FmuModel for LqRviController {

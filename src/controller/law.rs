@@ -21,7 +21,28 @@ crate::fmi_enum! {
         /// LQI with the rate-varying integral.
         #[default]
         LqRvi = "lqrvi": "LQI with the rate-varying integral (Eq. 27-37)",
+        /// LQI with anti-windup (SPEC.md section 3; not the article's: the rival a control
+        /// engineer would tune against the RVI).
+        LqiAw = "lqi_aw": "LQI with anti-windup, clamping or back-calculation (SPEC.md section 3, not the article's)",
     }
+}
+
+crate::fmi_enum! {
+    /// How the LQI with anti-windup guards its integral while u saturates (SPEC.md section 3).
+    pub enum AntiWindup: "AntiWindup" {
+        /// Conditional integration: the integral holds while |v| > u_max and e drives v further out.
+        #[default]
+        Clamping = "clamping": "conditional integration: eps holds while u saturates and e pushes it further",
+        /// Back-calculation with tracking time t_track: eps is pulled back by the saturation's excess.
+        BackCalculation = "back_calculation": "eps += (T / t_track) (u - v) / (-k_eps) after the LQI's increment",
+    }
+}
+
+/// The default tracking time of the back-calculation anti-windup, s (the golden's 0.1 s).
+pub const T_TRACK: f64 = 0.1;
+
+fn default_t_track() -> f64 {
+    T_TRACK
 }
 
 crate::fmi_enum! {
@@ -59,6 +80,12 @@ pub struct LawParams {
     pub t: f64,
     /// Saturation |u| <= u_max, V.
     pub u_max: f64,
+    /// The anti-windup of the LQI with anti-windup (states from before it read as clamping).
+    #[serde(default)]
+    pub anti_windup: AntiWindup,
+    /// Tracking time of the back-calculation, s (> 0).
+    #[serde(default = "default_t_track")]
+    pub t_track: f64,
 }
 
 /// What the law sees at sample k.
@@ -122,8 +149,18 @@ pub fn tick(p: &LawParams, k: &[f64; 4], prev: &LawState, x: &LawInputs) -> Tick
     let edot = x.r_dot - x.thetadot;
     let alpha = p.alpha_max * (0.01 + sech(x.r_dot.abs() / p.thd_max));
     let delta = p.delta_max * (0.01 + sech(x.r_ddot.abs() / p.thdd_max));
-    let (state, m, brk) = match p.kind {
-        ControllerKind::Lqi => (LawState { eps: prev.eps + e * p.t, z: prev.z + e * p.t }, 1.0, 0.0),
+    let fb = -(k[0] * x.theta + k[1] * x.thetadot + k[2] * x.thetaddot);
+    // The state, m, brk and the voltage before saturation (the integral's gain applied to
+    // the new state, except where the anti-windup decides v itself).
+    let (state, m, brk, u_raw) = match p.kind {
+        ControllerKind::Lqi => {
+            let state = LawState { eps: prev.eps + e * p.t, z: prev.z + e * p.t };
+            (state, 1.0, 0.0, fb - k[3] * state.eps)
+        }
+        ControllerKind::LqiAw => {
+            let (eps, v) = anti_windup(p, k[3], fb, prev.eps, e);
+            (LawState { eps, z: eps }, 1.0, 0.0, v)
+        }
         ControllerKind::LqRvi => {
             let q = x.r_ddot * x.r_dot;
             let brk = if q < 0.0 { x.r_ddot * (delta * q).tanh().powi(2) } else { 0.0 };
@@ -143,10 +180,9 @@ pub fn tick(p: &LawParams, k: &[f64; 4], prev: &LawState, x: &LawInputs) -> Tick
                     LawState { eps, z: eps }
                 }
             };
-            (state, m, brk)
+            (state, m, brk, fb - k[3] * state.eps)
         }
     };
-    let u_raw = -(k[0] * x.theta + k[1] * x.thetadot + k[2] * x.thetaddot) - k[3] * state.eps;
     TickOutput {
         u: u_raw.clamp(-p.u_max, p.u_max),
         u_raw,
@@ -159,6 +195,31 @@ pub fn tick(p: &LawParams, k: &[f64; 4], prev: &LawState, x: &LawInputs) -> Tick
         r_dot: x.r_dot,
         r_ddot: x.r_ddot,
         state,
+    }
+}
+
+/// The LQI with anti-windup's integral and the voltage before saturation (SPEC.md section 3):
+/// from eps_c = eps[k-1] + e T and v = fb - k_eps eps_c, clamping holds eps[k-1] (and
+/// recomputes v) when |v| > u_max and the error's increment pushes v further out
+/// ((-k_eps e) v > 0); back-calculation keeps v and corrects the integral by
+/// (T / t_track) (sat(v) - v) / (-k_eps) (no correction when k_eps = 0: then eps does not
+/// enter u). With u never saturated both are the LQI.
+fn anti_windup(p: &LawParams, k_eps: f64, fb: f64, prev: f64, e: f64) -> (f64, f64) {
+    let eps_c = prev + e * p.t;
+    let v = fb - k_eps * eps_c;
+    match p.anti_windup {
+        AntiWindup::Clamping => {
+            if v.abs() > p.u_max && (-k_eps * e) * v > 0.0 {
+                (prev, fb - k_eps * prev)
+            } else {
+                (eps_c, v)
+            }
+        }
+        AntiWindup::BackCalculation => {
+            let excess = v.clamp(-p.u_max, p.u_max) - v;
+            let eps = if k_eps == 0.0 || excess == 0.0 { eps_c } else { eps_c + (p.t / p.t_track) * excess / (-k_eps) };
+            (eps, v)
+        }
     }
 }
 
@@ -177,6 +238,8 @@ mod tests {
             thdd_max: 10.0,
             t: 0.002,
             u_max: 12.0,
+            anti_windup: AntiWindup::Clamping,
+            t_track: T_TRACK,
         }
     }
 
@@ -293,5 +356,56 @@ mod tests {
         let forms = [RviForm::Recursive, RviForm::OutputModulation, RviForm::Increment];
         let eps: Vec<f64> = forms.map(|f| tick(&params(ControllerKind::LqRvi, f), &K, &prev, &x).state.eps).to_vec();
         assert!(eps[0] != eps[1] && eps[1] != eps[2] && eps[0] != eps[2], "{eps:?}");
+    }
+
+    /// Clamping by hand: a tick that saturates with the error pushing further out holds the
+    /// integral and recomputes v from it; one whose error pulls back integrates.
+    #[test]
+    fn clamping_holds_the_integral_only_while_the_error_winds_it_up() {
+        let mut p = params(ControllerKind::LqiAw, RviForm::Recursive);
+        p.anti_windup = AntiWindup::Clamping;
+        let k = [1.0, 0.0, 0.0, -1000.0];
+        let close = |a: f64, b: f64| assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        // e = 1: eps_c = 0.017, v = 17 V > u_max and -k_eps e v > 0: held, v = 1000 * 0.015.
+        let x = LawInputs { r: 1.0, theta: 0.0, ..Default::default() };
+        let out = tick(&p, &k, &LawState { eps: 0.015, z: 0.015 }, &x);
+        assert_eq!(out.state.eps, 0.015);
+        close(out.u_raw, 15.0);
+        assert_eq!(out.u, 12.0);
+        // The same error with a smaller integral: v = 1000 (0.005 + 0.002) = 7 V: integrates.
+        let out = tick(&p, &k, &LawState { eps: 0.005, z: 0.005 }, &x);
+        assert_eq!(out.state.eps, 0.005 + 0.002);
+        close(out.u, 7.0);
+        // Saturated high (theta = -20 rad) while e < 0 pulls v back: integrates.
+        let x = LawInputs { r: -21.0, theta: -20.0, ..Default::default() };
+        let out = tick(&p, &k, &LawState { eps: 0.015, z: 0.015 }, &x);
+        assert!(out.u_raw > 12.0 && out.u == 12.0);
+        assert_eq!(out.state.eps, 0.015 - 0.002);
+    }
+
+    /// Back-calculation by hand, and both anti-windups equal to the LQI when u does not saturate.
+    #[test]
+    fn back_calculation_pulls_the_integral_back_by_the_excess() {
+        let mut p = params(ControllerKind::LqiAw, RviForm::Recursive);
+        p.anti_windup = AntiWindup::BackCalculation;
+        p.t_track = 0.1;
+        let k = [1.0, 0.5, 0.1, -1000.0];
+        let prev = LawState { eps: 0.02, z: 0.02 };
+        let x = LawInputs { r: 1.0, theta: 0.2, thetadot: 0.1, ..Default::default() };
+        let out = tick(&p, &k, &prev, &x);
+        let eps_c = 0.02 + 0.8 * 0.002;
+        let v = -(0.2 + 0.05) + 1000.0 * eps_c;
+        assert_eq!(out.u_raw, v);
+        assert_eq!(out.u, 12.0);
+        let want = eps_c + (0.002 / 0.1) * (12.0 - v) / 1000.0;
+        assert!((out.state.eps - want).abs() < 1e-15, "{} vs {want}", out.state.eps);
+        let small = LawInputs { r: 0.01, theta: 0.0, ..Default::default() };
+        let low = LawState { eps: 0.001, z: 0.001 };
+        let lqi = tick(&params(ControllerKind::Lqi, RviForm::Recursive), &k, &low, &small);
+        for aw in [AntiWindup::Clamping, AntiWindup::BackCalculation] {
+            p.anti_windup = aw;
+            let out = tick(&p, &k, &low, &small);
+            assert_eq!((out.u, out.u_raw, out.state.eps, out.m, out.brk), (lqi.u, lqi.u_raw, lqi.state.eps, 1.0, 0.0));
+        }
     }
 }

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::law::{ControllerKind, LawParams, RviForm};
+use super::law::{AntiWindup, ControllerKind, LawParams, RviForm, T_TRACK};
 use super::riccati::{DesignModel, Weights};
 
 crate::fmi_enum! {
@@ -85,6 +85,8 @@ impl Default for ControllerParams {
                 thdd_max: 10.0,
                 t: 0.002,
                 u_max: 12.0,
+                anti_windup: AntiWindup::Clamping,
+                t_track: T_TRACK,
             },
             gain_source: GainSource::Riccati,
             weights: Weights::PUBLISHED,
@@ -114,6 +116,7 @@ impl ControllerParams {
             ("u_max", self.law.u_max),
             ("thd_max", self.law.thd_max),
             ("thdd_max", self.law.thdd_max),
+            ("t_track", self.law.t_track),
         ];
         for (name, v) in positive {
             if v.is_nan() || v <= 0.0 {

@@ -1,12 +1,13 @@
 """The packaged LqRviController.fmu driven by fmpy: ctrl_lqi.csv and estimators.csv at
-1e-12, the Riccati design, initialisation errors, and sampling inside co-simulation."""
+1e-12, the LQI with anti-windup in closed loop against closed_loop_A_lqi_aw_*.csv at 1e-9, the
+Riccati design, initialisation errors, and sampling inside co-simulation."""
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 
-from conftest import SLAVES, Golden, Slave, fmu_path
+from conftest import SLAVES, Golden, Slave, fmu_path, strict_gauss_seidel
 
 
 
@@ -224,3 +225,35 @@ def test_increment_reading_integrates_at_the_modulated_rate():
     inc = m * ((r - th) + ka * brk) * T
     want = [(k + 1) * inc for k in range(10)]
     assert np.allclose(eps, want, rtol=1e-12, atol=0), (eps, want)
+
+
+@pytest.mark.parametrize("anti_windup", ["clamping", "back_calculation"])
+def test_the_lqi_with_anti_windup_matches_its_closed_loop_golden(anti_windup):
+    """SPEC.md section 3's LQI with anti-windup (controller = lqi_aw): the packaged signals,
+    controller and plant FMUs in the zero-delay loop on experiment A, the golden's explicit
+    high-gain design; theta, thetadot, thetaddot and u at every one of its 2000 rows (1e-9,
+    golden/README.md). The plain LQI with the same gains winds up and leaves it."""
+    g = Golden(f"closed_loop_A_lqi_aw_{anti_windup}.csv")
+    assert g.params["anti_windup"] == anti_windup
+    k = [float(x) for x in g.params["K"].split()]
+    T = g.param("T")
+
+    def loop(controller):
+        sig, ctl, plant = Slave("ScenarioSignals", "s"), Slave("LqRviController", "c"), Slave("AeroPendulum", "p")
+        sig.start({"scenario": "A"}, exit=False)
+        ctl.start({"controller": controller, "anti_windup": anti_windup, "t_track": g.param("t_track"),
+                   "gain_source": "explicit", "k_th": k[0], "k_thd": k[1], "k_thdd": k[2], "k_eps": k[3],
+                   "u_max": g.param("umax"), "T": T}, exit=False)
+        plant.start({"Kt": g.param("plant_Kt")}, exit=False)
+        rows = np.array(list(strict_gauss_seidel(sig, ctl, plant, len(g.data) - 1, T)))
+        for s in (sig, ctl, plant):
+            s.close()
+        return rows
+
+    rows = loop("lqi_aw")
+    assert np.abs(rows[:, 1] - g["r"]).max() == 0.0
+    for j, col in [(5, "theta"), (6, "thetadot"), (7, "thetaddot"), (8, "u")]:
+        err = np.abs(rows[:, j] - g[col]) / np.maximum(np.abs(g[col]), 1.0)
+        assert err.max() <= 1e-9, f"{col}: {err.max():.3e}"
+    plain = loop("lqi")
+    assert np.abs(plain[:, 8] - g["u"]).max() > 0.1

@@ -28,6 +28,7 @@ fn colour(c: Controller) -> RGBColor {
     match c {
         Controller::Lqi => RGBColor(214, 39, 40),
         Controller::LqRvi => RGBColor(31, 119, 180),
+        Controller::LqiAw => RGBColor(44, 160, 44),
     }
 }
 
@@ -36,6 +37,7 @@ pub fn label(c: Controller) -> &'static str {
     match c {
         Controller::Lqi => "LQI",
         Controller::LqRvi => "LQ-RVI",
+        Controller::LqiAw => "LQI-AW",
     }
 }
 
