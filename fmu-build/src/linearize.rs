@@ -252,8 +252,104 @@ fn solve(a: Vec<Vec<f64>>, b: Vec<f64>) -> Result<Vec<f64>, String> {
     })
 }
 
+/// A linearisation: the matrices and where they were taken.
+pub struct Linearization {
+    /// States, derivatives, inputs and outputs, with their value references.
+    layout: Layout,
+    /// The state.
+    pub x: Vec<f64>,
+    /// The inputs.
+    pub u: Vec<f64>,
+    /// The trim's largest state derivative (NaN: no trim).
+    pub residual: f64,
+    /// d der(x) / d x, rows by derivative.
+    pub a: Vec<Vec<f64>>,
+    /// d der(x) / d u.
+    pub b: Vec<Vec<f64>>,
+    /// d y / d x.
+    pub c: Vec<Vec<f64>>,
+    /// d y / d u.
+    pub d: Vec<Vec<f64>>,
+    /// For AeroPendulum: the controller's design model of (A, B).
+    pub design: Option<Vec<(&'static str, f64)>>,
+}
+
+impl Linearization {
+    /// The index of input `name`.
+    pub fn input(&self, name: &str) -> Option<usize> {
+        self.layout.inputs.iter().position(|i| i.0 == name)
+    }
+
+    /// The index of output `name`.
+    pub fn output(&self, name: &str) -> Option<usize> {
+        self.layout.outputs.iter().position(|i| i.0 == name)
+    }
+}
+
 /// Runs the command: prints the matrices and writes the JSON.
 pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
+    let lin = linearization(opts)?;
+    let (l, x, u_now, residual) = (&lin.layout, &lin.x, &lin.u, lin.residual);
+    let (a, b, c, d) = (&lin.a, &lin.b, &lin.c, &lin.d);
+    let is_state = |n: &str| l.states.iter().any(|s| s.0 == n);
+    let design = lin.design.clone();
+    let mut text = String::new();
+    let _ = writeln!(text, "Linearisation of {} at:", opts.fmu.display());
+    for (s, v) in l.states.iter().zip(x) {
+        let _ = writeln!(text, "  state {} = {v:.9}", s.0);
+    }
+    for (s, v) in l.inputs.iter().zip(u_now) {
+        let _ = writeln!(text, "  input {} = {v:.9}", s.0);
+    }
+    if residual.is_finite() {
+        let _ = writeln!(text, "  (trimmed: largest state derivative {residual:.2e})");
+    }
+    matrix("A = d der(x) / d x", &l.derivatives, &l.states, a, &mut text);
+    matrix("B = d der(x) / d u", &l.derivatives, &l.inputs, b, &mut text);
+    matrix("C = d y / d x", &l.outputs, &l.states, c, &mut text);
+    matrix("D = d y / d u", &l.outputs, &l.inputs, d, &mut text);
+    if let Some(dm) = &design {
+        let _ = writeln!(
+            text,
+            "\nThe controller's Riccati design model for this linearisation (LqRviController parameters):"
+        );
+        let pairs: Vec<String> = dm.iter().map(|(k, v)| format!("{k}={v:.9}")).collect();
+        let _ = writeln!(text, "  {}", pairs.join(" "));
+        let mut sets: Vec<String> = dm.iter().map(|(k, v)| format!("--controller-set {k}={v:.9}")).collect();
+        // The plant's own options from --at (not its states or inputs) go to the loop's plant.
+        for (k, v) in &opts.at {
+            if !is_state(k) && !l.inputs.iter().any(|i| &i.0 == k) {
+                sets.push(format!("--plant-set {k}={v}"));
+            }
+        }
+        let _ = writeln!(
+            text,
+            "Gains designed for it, in the loop: fmu-build run --controller-set gain_source=riccati {}",
+            sets.join(" ")
+        );
+    }
+    print!("{text}");
+    let named = |v: &[(String, Vr)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    let doc = json!({
+        "fmu": opts.fmu.display().to_string(),
+        "at": opts.at.iter().map(|(k, v)| json!([k, v])).collect::<Vec<_>>(),
+        "free": opts.free,
+        "states": named(&l.states), "derivatives": named(&l.derivatives),
+        "inputs": named(&l.inputs), "outputs": named(&l.outputs),
+        "x": x, "u": u_now, "trim_residual": if residual.is_finite() { json!(residual) } else { json!(null) },
+        "A": a, "B": b, "C": c, "D": d,
+        "design_model": design.map(|d| d.into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>()),
+    });
+    if let Some(dir) = opts.out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(&opts.out, format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    println!("wrote {}", opts.out.display());
+    Ok(())
+}
+
+/// The linearisation `opts` asks for (trimmed with `opts.free`), without printing.
+pub fn linearization(opts: &LinearizeOptions) -> Result<Linearization, String> {
     let archive = Archive::open(&opts.fmu)?;
     let l = layout(&archive)?;
     let me = Me::open(&archive)?;
@@ -360,60 +456,8 @@ pub fn linearize(opts: &LinearizeOptions) -> Result<(), String> {
     let c = me.jacobian(&y_vrs, &x_vrs)?;
     let d = me.jacobian(&y_vrs, &u_vrs)?;
     let u_now = me.get(&u_vrs)?;
-    let mut text = String::new();
-    let _ = writeln!(text, "Linearisation of {} at:", opts.fmu.display());
-    for (s, v) in l.states.iter().zip(&x) {
-        let _ = writeln!(text, "  state {} = {v:.9}", s.0);
-    }
-    for (s, v) in l.inputs.iter().zip(&u_now) {
-        let _ = writeln!(text, "  input {} = {v:.9}", s.0);
-    }
-    if residual.is_finite() {
-        let _ = writeln!(text, "  (trimmed: largest state derivative {residual:.2e})");
-    }
-    matrix("A = d der(x) / d x", &l.derivatives, &l.states, &a, &mut text);
-    matrix("B = d der(x) / d u", &l.derivatives, &l.inputs, &b, &mut text);
-    matrix("C = d y / d x", &l.outputs, &l.states, &c, &mut text);
-    matrix("D = d y / d u", &l.outputs, &l.inputs, &d, &mut text);
     let design = plant_design(&archive, &me, &l, &a, &b)?;
-    if let Some(dm) = &design {
-        let _ = writeln!(
-            text,
-            "\nThe controller's Riccati design model for this linearisation (LqRviController parameters):"
-        );
-        let pairs: Vec<String> = dm.iter().map(|(k, v)| format!("{k}={v:.9}")).collect();
-        let _ = writeln!(text, "  {}", pairs.join(" "));
-        let mut sets: Vec<String> = dm.iter().map(|(k, v)| format!("--controller-set {k}={v:.9}")).collect();
-        // The plant's own options from --at (not its states or inputs) go to the loop's plant.
-        for (k, v) in &opts.at {
-            if !is_state(k) && !l.inputs.iter().any(|i| &i.0 == k) {
-                sets.push(format!("--plant-set {k}={v}"));
-            }
-        }
-        let _ = writeln!(
-            text,
-            "Gains designed for it, in the loop: fmu-build run --controller-set gain_source=riccati {}",
-            sets.join(" ")
-        );
-    }
-    print!("{text}");
-    let named = |v: &[(String, Vr)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
-    let doc = json!({
-        "fmu": opts.fmu.display().to_string(),
-        "at": opts.at.iter().map(|(k, v)| json!([k, v])).collect::<Vec<_>>(),
-        "free": opts.free,
-        "states": named(&l.states), "derivatives": named(&l.derivatives),
-        "inputs": named(&l.inputs), "outputs": named(&l.outputs),
-        "x": x, "u": u_now, "trim_residual": if residual.is_finite() { json!(residual) } else { json!(null) },
-        "A": a, "B": b, "C": c, "D": d,
-        "design_model": design.map(|d| d.into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>()),
-    });
-    if let Some(dir) = opts.out.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    std::fs::write(&opts.out, format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", opts.out.display()))?;
-    println!("wrote {}", opts.out.display());
-    Ok(())
+    Ok(Linearization { layout: l, x, u: u_now, residual, a, b, c, d, design })
 }
 
 /// Event Mode, the event iteration, back to Continuous-Time Mode.

@@ -332,6 +332,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 coarse: a.coarse,
                 starts: a.starts.unwrap_or(cores),
                 threshold: a.threshold,
+                replicate: None,
             };
             let out = a.out;
             if a.fair && a.no_compare {

@@ -1,6 +1,6 @@
-//! The study's figure, against the friction of the rig-like plant, one line per reading of
-//! Eq. 37: above, the improvement in J_e of tuned LQ-RVI over tuned LQI; below, the share of
-//! the tuned LQI's J_e that the RVI terms alone remove (0 %: the best RVI is no RVI).
+//! The study's figure: per plant, each contender's margin over the LQI in each case with its
+//! 95 % interval (a bar that crosses 0 is a tie); below, the same against the rig-like plant's
+//! friction.
 
 use std::path::Path;
 
@@ -8,95 +8,124 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde_json::Value;
 
-const FORMS: [(&str, RGBColor); 3] = [
+const SERIES: [(&str, RGBColor); 4] = [
+    ("lqi_aw", RGBColor(120, 120, 120)),
     ("recursive", RGBColor(31, 119, 180)),
     ("output_modulation", RGBColor(214, 39, 40)),
     ("increment", RGBColor(44, 160, 44)),
 ];
 
-/// One line of a panel: reading, colour, (tau_s, value %) points.
-type Line<'a> = (&'a str, RGBColor, Vec<(f64, f64)>);
+/// One point with its interval: x, value, lo, hi.
+type Bar = (f64, f64, f64, f64);
 
-fn lines<'a>(doc: &Value, levels: &[f64], key: &str) -> Vec<Line<'a>> {
-    FORMS
-        .iter()
-        .map(|&(f, c)| {
-            let v: Vec<f64> = doc
-                .pointer(&format!("{key}/{f}"))
-                .and_then(Value::as_array)
-                .map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
-                .unwrap_or_default();
-            (f, c, levels.iter().copied().zip(v).filter(|p| p.1.is_finite()).collect())
-        })
-        .collect()
+fn bar(v: &Value, x: f64) -> Option<Bar> {
+    let g = |p: &str| v.pointer(p).and_then(Value::as_f64);
+    Some((x, g("/value")?, g("/ci95/0").unwrap_or(f64::NAN), g("/ci95/1").unwrap_or(f64::NAN)))
 }
 
+/// One panel: per series, its bars at the x positions `groups` gives (group i at x = i, the
+/// series side by side); `names` label the groups.
 fn panel(
     area: &DrawingArea<BitMapBackend, Shift>,
-    series: Vec<Line>,
     caption: &str,
-    y: &str,
-    x_hi: f64,
+    names: &[String],
+    series: &[(&str, RGBColor, Vec<Bar>)],
 ) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| e.to_string();
-    let ys: Vec<f64> = series.iter().flat_map(|s| s.2.iter().map(|p| p.1)).chain([0.0]).collect();
+    let ys: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.2.iter().flat_map(|b| [b.1, b.2, b.3]))
+        .filter(|y| y.is_finite())
+        .chain([0.0])
+        .collect();
     let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    let pad = ((hi - lo) * 0.1).max(1.0);
+    let pad = ((hi - lo) * 0.1).max(0.5);
+    let n = names.len().max(1);
     let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 18))
+        .caption(caption, ("sans-serif", 17))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0..x_hi * 1.02, (lo - pad)..(hi + pad))
+        .build_cartesian_2d(-0.5..(n as f64 - 0.5), (lo - pad)..(hi + pad))
         .map_err(|e| err(&e))?;
+    let labels = names.to_vec();
     chart
         .configure_mesh()
-        .x_desc("stiction tau_s [N m] (Coulomb tau_c = 0.6 tau_s)")
-        .y_desc(y)
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() > 1e-6 || i < 0.0 {
+                return String::new();
+            }
+            labels.get(i as usize).cloned().unwrap_or_default()
+        })
+        .y_desc("margin over the LQI [%] (> 0: cheaper), 95 % interval")
         .draw()
         .map_err(|e| err(&e))?;
     chart
-        .draw_series(LineSeries::new(vec![(0.0, 0.0), (x_hi * 1.02, 0.0)], BLACK.stroke_width(1)))
+        .draw_series([PathElement::new(vec![(-0.5, 0.0), (n as f64 - 0.5, 0.0)], BLACK.stroke_width(1))])
         .map_err(|e| err(&e))?;
-    for (name, colour, pts) in series {
+    for (name, colour, bars) in series {
+        let c = *colour;
         chart
-            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+            .draw_series(
+                bars.iter()
+                    .filter(|b| b.2.is_finite() && b.3.is_finite())
+                    .map(|b| PathElement::new(vec![(b.0, b.2), (b.0, b.3)], c.stroke_width(3))),
+            )
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(bars.iter().map(|b| Circle::new((b.0, b.1), 5, c.filled())))
             .map_err(|e| err(&e))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled()))).map_err(|e| err(&e))?;
+            .label(name.replace('_', " "))
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| err(&e))
 }
 
-/// Draws `path` from study.json's sweep.
+/// Draws `path` from study.json.
 pub fn plot(path: &Path, doc: &Value) -> Result<(), String> {
     crate::run::plot::fonts();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let levels: Vec<f64> = doc
-        .pointer("/sweep/tau_s")
-        .and_then(Value::as_array)
-        .map(|a| a.iter().filter_map(Value::as_f64).collect())
-        .unwrap_or_default();
-    let x_hi = levels.iter().copied().fold(0.0, f64::max).max(1e-3);
-    let root = BitMapBackend::new(path, (900, 900)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (top, bottom) = root.split_vertically(450);
-    panel(
-        &top,
-        lines(doc, &levels, "/sweep/improvement_eq40_pct"),
-        "Rig-like plant: tuned LQ-RVI against tuned LQI (same search and budget)",
-        "J_e improvement [%] (> 0: LQ-RVI better)",
-        x_hi,
-    )
-    .map_err(|e| err(&e))?;
-    panel(
-        &bottom,
-        lines(doc, &levels, "/sweep/rvi_only_removed_pct"),
-        "Rig-like plant: the RVI terms alone on the tuned LQI",
-        "share of the LQI's J_e removed [%]",
-        x_hi,
-    )
-    .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))
+    let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    let cases: Vec<String> = super::CASES.iter().map(|c| c.0.to_string()).collect();
+    let root = BitMapBackend::new(path, (1000, 380 * (plants.len() as u32 + 1))).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| at(&e))?;
+    let areas = root.split_evenly((plants.len() + 1, 1));
+    let offset = |j: usize| (j as f64 - 1.5) * 0.15;
+    for (area, plant) in areas.iter().zip(&plants) {
+        let series: Vec<(&str, RGBColor, Vec<Bar>)> = SERIES
+            .iter()
+            .enumerate()
+            .map(|(j, &(c, colour))| {
+                let bars = cases
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, case)| {
+                        bar(&doc["plants"][plant]["cases"][case]["vs_lqi_pct"][c], i as f64 + offset(j))
+                    })
+                    .collect();
+                (c, colour, bars)
+            })
+            .collect();
+        panel(area, &format!("{plant} plant: tuned against the tuned LQI, per case"), &cases, &series)
+            .map_err(|e| at(&e))?;
+    }
+    let levels = doc["sweep"]["levels"].as_array().cloned().unwrap_or_default();
+    let names: Vec<String> = levels.iter().map(|l| format!("tau_s {}", l["tau_s"])).collect();
+    let series: Vec<(&str, RGBColor, Vec<Bar>)> = SERIES
+        .iter()
+        .enumerate()
+        .map(|(j, &(c, colour))| {
+            let bars =
+                levels.iter().enumerate().filter_map(|(i, l)| bar(&l["vs_lqi_pct"][c], i as f64 + offset(j))).collect();
+            (c, colour, bars)
+        })
+        .collect();
+    if let Some(area) = areas.last() {
+        panel(area, "rig-like plant against friction (stiction tau_s N m, Coulomb 0.6 of it)", &names, &series)
+            .map_err(|e| at(&e))?;
+    }
+    root.present().map_err(|e| at(&e))
 }

@@ -1,5 +1,5 @@
 //! The robustness figure (J_e over the Monte Carlo, one box per controller, one panel per
-//! plant) and the sensor figure (the LQ-RVI's improvement over its own pair's LQI along each
+//! plant) and the sensor figure (the LQ-RVI's improvement over its own source's LQI along each
 //! sweep of the rig-like plant).
 
 use std::path::Path;
@@ -53,15 +53,15 @@ fn boxes(area: &DrawingArea<BitMapBackend, Shift>, plant: &str, p: &Value) -> Re
         .x_label_area_size(60)
         .y_label_area_size(80)
         // log10 of J_e on a linear axis: plotters' log scale labels only the decades here.
-        .build_cartesian_2d(-0.5..7.5f64, lo.log10()..hi.log10())
+        .build_cartesian_2d(-0.5..(CONTENDERS.len() as f64 - 0.5), lo.log10()..hi.log10())
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(8)
+        .x_labels(CONTENDERS.len())
         .x_label_formatter(&|x| {
             let i = x.round();
-            if (x - i).abs() > 1e-6 || !(0.0..8.0).contains(&i) {
+            if (x - i).abs() > 1e-6 || !(0.0..CONTENDERS.len() as f64).contains(&i) {
                 return String::new();
             }
             let (s, l) = CONTENDERS[i as usize];
@@ -74,7 +74,7 @@ fn boxes(area: &DrawingArea<BitMapBackend, Shift>, plant: &str, p: &Value) -> Re
         .map_err(|e| err(&e))?;
     for (i, s) in stats.iter().enumerate() {
         let x = i as f64;
-        let colour = if i < 4 { TUNED } else { ARTICLE };
+        let colour = if i < CONTENDERS.len() / 2 { TUNED } else { ARTICLE };
         let l = |k: &str| get(s, k).log10();
         let (q1, med, q3) = (l("q1"), l("median"), l("q3"));
         if !med.is_finite() {

@@ -1,21 +1,33 @@
-//! `fmu-build study`: does the rate-varying integral help? Tuned LQI against tuned LQ-RVI
-//! (same search, same budget, same cost) on the linear and the rig-like plant under each
-//! reading of Eq. 37, the RVI terms alone on top of the tuned LQI, a second cost that weighs
-//! settling and overshoot, Table 2 rows of both tuned controllers, and the improvement against
-//! friction. Writes out/study/{study.md, study.json, study.png}; the conclusion is generated
-//! from the numbers, each sentence with the study.json keys behind it.
+//! `fmu-build study`: does the rate-varying integral help, against the rival an engineer would
+//! pick, within the uncertainty of the searches that tune them? On the linear and the rig-like
+//! plant (both with one sample of delay), each contender (the LQI, the LQI with anti-windup,
+//! the LQ-RVI under each reading of Eq. 37) is tuned by several independent, equal searches per
+//! case (the step with Eq. 40's J_e, the step with J_e net of the holding voltage, a smooth
+//! reference); each optimum is ablated (its modulator, braking term or anti-windup off at the
+//! same Q), its margins taken on the plant's linearisation, its bounds probed beyond; the best
+//! designs run Table 2's experiments, references that excite the braking term, steps that do
+//! not saturate, a Monte Carlo of model error compared sample by sample, and sensor sweeps; the
+//! friction sweep tunes them again at each level. Writes out/study/{study.md, study.json,
+//! study-readme.md, study-tables.md, figures}; every sentence is a claim over study.json.
 
 mod conclusion;
 mod conclusion_robust;
 mod figure;
 mod figure_robust;
+pub mod margins;
+pub mod paired;
 pub mod plan;
+pub mod references;
 mod report;
 mod report_robust;
 pub mod robust;
+pub mod search_job;
+pub mod stats;
+pub mod summary;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -26,12 +38,13 @@ use vtol_fmi::scenario::ScenarioId;
 use crate::run::output::rows;
 use crate::run::overrides::{Override, Target};
 use crate::run::presets::{Controller, PlantModel, Preset, RviForm};
-use crate::run::{run_one, Archives, RunOptions};
-use crate::tune::cost::{lqrvi_values, CostKind, Trial, Tuning};
-use crate::tune::search::{search_with, Limits};
-use crate::tune::space::{Space, NAMES, Q, RVI, START};
-use crate::tune::{designed_gains, gains_json};
+use crate::run::{run_one, RunOptions};
+use crate::tune::archives::shared;
+use crate::tune::cost::CostKind;
+use crate::tune::search::Limits;
+use crate::tune::space::{NAMES, Q, RVI, STUDY_AXES};
 use plan::key;
+use search_job::CONTENDERS;
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -45,13 +58,14 @@ pub struct StudyOptions {
 /// Trials and coverage of one study.
 #[derive(Debug, Clone)]
 pub struct Budget {
-    /// Each main search: limits.
+    /// Independent searches per contender and case.
+    pub replicates: u64,
+    /// Each main search: limits (k_max is every search's exact number of trials).
     pub main: Limits,
+    /// Independent searches per contender at each friction level.
+    pub sweep_replicates: u64,
     /// Each search of the friction sweep.
     pub sweep: Limits,
-    /// Each search on the trials that excite every term (smooth, suite): the main searches'
-    /// in the full study; fewer in the quick one, whose A-F trials cost six runs each.
-    pub trials: Limits,
     /// Friction levels of the sweep: stiction tau_s, N m (Coulomb tau_c = 0.6 tau_s, the
     /// rig-like plant's ratio 0.03 / 0.05).
     pub levels: Vec<f64>,
@@ -61,47 +75,54 @@ pub struct Budget {
     pub samples: u64,
     /// The rig-like plant's sensor sweeps: name, unit, points.
     pub sensors: Vec<(&'static str, &'static str, Vec<f64>)>,
+    /// The references of issue 36.5.
+    pub references: Vec<references::Reference>,
 }
 
 impl Budget {
-    /// The full study or the quick one.
+    /// The full study or the quick one. The full one: 5 replicates of 300 trials (64 coarse)
+    /// per contender and case, 3 of 120 (32) per contender and friction level, 500 Monte Carlo
+    /// samples per plant: about 55 000 trials, within half an hour on two cores.
     pub fn new(quick: bool) -> Budget {
-        // One Nelder-Mead search per tuning (starts = 1) makes every search reproducible (with
-        // several side by side on one budget, which spends the last trials depends on
-        // scheduling); the parallelism is across the searches instead.
+        let limits = |k_max, coarse| Limits { k_max, coarse, starts: 1, threshold: Some(0.0), replicate: None };
         if quick {
             Budget {
-                main: Limits { k_max: 10, coarse: 4, starts: 1, threshold: Some(0.0) },
-                sweep: Limits { k_max: 6, coarse: 3, starts: 1, threshold: Some(0.0) },
-                trials: Limits { k_max: 4, coarse: 2, starts: 1, threshold: Some(0.0) },
+                replicates: 2,
+                main: limits(12, 4),
+                sweep_replicates: 2,
+                sweep: limits(5, 2),
                 levels: vec![0.0, 0.1],
                 scenarios: vec![ScenarioId::A, ScenarioId::D],
                 samples: 4,
                 sensors: robust::sweeps(true),
+                references: references::references(true),
             }
         } else {
             Budget {
-                main: Limits { k_max: 300, coarse: 64, starts: 1, threshold: Some(0.0) },
-                sweep: Limits { k_max: 120, coarse: 32, starts: 1, threshold: Some(0.0) },
-                trials: Limits { k_max: 300, coarse: 64, starts: 1, threshold: Some(0.0) },
+                replicates: 5,
+                main: limits(300, 64),
+                sweep_replicates: 3,
+                sweep: limits(120, 32),
                 levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
                 scenarios: ScenarioId::ALL.to_vec(),
                 samples: 500,
                 sensors: robust::sweeps(false),
+                references: references::references(false),
             }
         }
     }
 }
 
-/// The run options of a case: calibrated preset, Gauss-Seidel (Jacobi for the rig-like
-/// plant, its delay), the AeroPendulum FMU.
+/// The run options of a case: calibrated preset, the Jacobi master (one sample from the
+/// measurement to the voltage: the rig-like plant's transport delay, and on the linear plant
+/// the floor that keeps its optimum from infinite gain, issue 36.3), the AeroPendulum FMU.
 fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) -> RunOptions {
     RunOptions {
         scenarios: vec![ScenarioId::A],
         controllers: vec![Controller::LqRvi],
         preset: Preset::Calibrated,
         rvi_form: form,
-        master: crate::run::cosim::Master::GaussSeidel,
+        master: crate::run::cosim::Master::Jacobi,
         plant_fmu: dist.join("AeroPendulum.fmu"),
         plant_model: plant,
         plant_extra: stiction.map_or_else(Vec::new, |s| vec![("tau_s".into(), s), ("tau_c".into(), 0.6 * s)]),
@@ -124,23 +145,23 @@ fn base(dist: &Path, plant: PlantModel, form: RviForm, stiction: Option<f64>) ->
 /// have opposite signs once it decelerates, which the braking compensator needs.
 pub const SMOOTH_TAU: f64 = 0.5;
 
-/// The trials of the study (issue 25.1): "step" (experiment A's +60 deg step for 40 s, the
-/// article's), "smooth" (the same move through the prefilter, both controllers taking its
-/// derivatives: reference_derivative = inputs), "suite" (A to F, each on its own 60 s run,
-/// weighted equally).
-pub const TRIALS: [&str; 3] = ["step", "smooth", "suite"];
+/// The cases every contender is tuned on: name, trial, cost.
+pub const CASES: [(&str, &str, CostKind); 3] =
+    [("step", "step", CostKind::Eq40), ("step_net", "step", CostKind::Net), ("smooth", "smooth", CostKind::Eq40)];
 
-/// The run options and the trial of the study's trial `name` for a case.
-fn trial_base(
+/// The run options of the study's trial `name` ("step": experiment A's +60 deg step for
+/// 40 s; "smooth": the same move through the prefilter, both controllers taking its
+/// derivatives) for a case.
+fn case_base(
     dist: &Path,
     plant: PlantModel,
     form: RviForm,
     stiction: Option<f64>,
     name: &str,
-) -> Result<(RunOptions, Trial), String> {
+) -> Result<RunOptions, String> {
     let mut b = base(dist, plant, form, stiction);
     match name {
-        "step" => Ok((b, Trial::A)),
+        "step" => Ok(b),
         "smooth" => {
             b.signals_extra = vec![("prefilter_tau".into(), SMOOTH_TAU)];
             let inputs = f64::from(vtol_fmi::controller::params::ReferenceDerivative::Inputs.item());
@@ -152,35 +173,68 @@ fn trial_base(
                 Override::user(Target::Signals, "prefilter_tau", &SMOOTH_TAU.to_string()),
                 Override::user(Target::Controller, "reference_derivative", "inputs"),
             ];
-            Ok((b, Trial::A))
+            Ok(b)
         }
-        "suite" => {
-            b.scenarios = ScenarioId::ALL.to_vec();
-            Ok((b, Trial::Suite))
-        }
-        other => Err(format!("no trial {other} (the study's: {})", TRIALS.join(", "))),
+        other => Err(format!("no trial {other} (the study's: step, smooth)")),
     }
 }
 
+/// The plant's linearisation at the 60 deg set point, from `linearize` on the packaged
+/// AeroPendulum FMU (trimmed, u free): the linear plant with the calibrated Kt; the rig-like
+/// plant with its sin gravity (cos 60 deg halves the stiffness) and without its friction and
+/// dead zone, which have no small-signal model (a stuck arm has none at all). Cached per plant.
+pub fn linearization(dist: &Path, plant: PlantModel) -> Result<margins::Plant, String> {
+    static CACHE: OnceLock<Mutex<BTreeMap<(PathBuf, String), margins::Plant>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(BTreeMap::new()));
+    let k = (dist.to_path_buf(), plant.name().to_string());
+    if let Some(p) = cache.lock().map_err(|_| "the linearisation cache is poisoned")?.get(&k) {
+        return Ok(p.clone());
+    }
+    let mut at = vec![("Kt".to_string(), Preset::Calibrated.kt().to_string()), ("theta".into(), "60deg".into())];
+    if plant == PlantModel::RigLike {
+        at.push(("gravity".into(), "sin".into()));
+    }
+    let opts = crate::linearize::LinearizeOptions {
+        fmu: dist.join("AeroPendulum.fmu"),
+        at,
+        free: vec!["u".into()],
+        out: PathBuf::new(),
+    };
+    let l = crate::linearize::linearization(&opts)?;
+    let u = l.input("u").ok_or("AeroPendulum has no input u")?;
+    let rows: Vec<usize> = ["theta", "thetadot", "thetaddot"]
+        .iter()
+        .map(|n| l.output(n).ok_or_else(|| format!("AeroPendulum has no output {n}")))
+        .collect::<Result<_, _>>()?;
+    let n = l.a.len();
+    let p = margins::Plant {
+        a: nalgebra::DMatrix::from_fn(n, n, |i, j| l.a[i][j]),
+        b: nalgebra::DVector::from_fn(n, |i, _| l.b[i][u]),
+        c: nalgebra::DMatrix::from_fn(3, n, |i, j| l.c[rows[i]][j]),
+    };
+    cache.lock().map_err(|_| "the linearisation cache is poisoned")?.insert(k, p.clone());
+    Ok(p)
+}
+
 /// What every search ran on: the project's version and the FMUs (identifier and GUID), the
-/// preset, FMI version and trial (per search, its plant model, reading and master, which the
-/// plant model sets, are in its own "tuned_on").
+/// preset, FMI version and master (per search, its plant model and reading are in its own
+/// "tuned_on").
 fn config(dist: &Path) -> Result<Value, String> {
     let b = base(dist, PlantModel::Linear, RviForm::Recursive, None);
-    let fmus = Archives::open(&b)?.identities();
+    let fmus = shared(&b)?.identities();
     Ok(json!({
         "version": crate::run::config::VERSION,
         "fmus": fmus.iter().map(|(id, guid)| json!({"identifier": id, "guid": guid})).collect::<Vec<_>>(),
         "preset": b.preset.name(),
         "fmi": b.fmi.label(),
+        "master": b.master.name(),
         "trial": format!("experiment A, {} s", crate::tune::cost::TRIAL_SECONDS),
-        "overrides": b.overrides.iter().map(Override::record).collect::<Vec<_>>(),
     }))
 }
 
-/// Writes out/study/pairs/PLANT-READING.json: the tuned LQI and LQ-RVI (J_e searches) of one
-/// plant and reading, which `fmu-build run --controller-params` runs as they are; returns
-/// the file's path as study.json records it.
+/// Writes out/study/pairs/PLANT-READING.json: the best LQI and LQ-RVI of the step's J_e
+/// searches of one plant and reading, which `fmu-build run --controller-params` runs as they
+/// are; returns the file's path as study.json records it.
 fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Value, rvi: &Value) -> Result<String, String> {
     let dir = out.join("pairs");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -198,136 +252,50 @@ fn pair_file(out: &Path, plant: PlantModel, form: RviForm, lqi: &Value, rvi: &Va
         "tuned_on": rvi["tuned_on"],
         "searched": {"lqi": Q.map(|i| NAMES[i]), "lqrvi": Q.iter().chain(&RVI).map(|&i| NAMES[i]).collect::<Vec<_>>()},
         "designed_gains": {"lqi": lqi["designed_gains"], "lqrvi": rvi["designed_gains"]},
-        "on_range_bound": {"lqi": lqi["on_bound"], "lqrvi": rvi["on_bound"]},
+        "replicate": {"lqi": lqi["replicate"], "lqrvi": rvi["replicate"]},
         "units": "J_e in deg^2 s + V^2 s (e in deg, u in V, 40 s)",
-        "use": format!("fmu-build run --controller-params {} --plant-model {} --rvi-form {} (tuned LQI against tuned LQ-RVI)", path.display(), plant.name(), form.name()),
+        "use": format!("fmu-build run --controller-params {} --plant-model {} --rvi-form {} (the best tuned LQI against the best tuned LQ-RVI)", path.display(), plant.name(), form.name()),
     });
     std::fs::write(&path, format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(name)
 }
 
-/// One search's outcome as study.json keeps it (its best parameters as "vector", its cost as
-/// "cost").
-fn searched(base: &RunOptions, limits: Limits, tuning: &Tuning, bar: &ProgressBar) -> Result<Value, String> {
-    let o = search_with(base, limits, tuning, Some(bar))?;
-    let best = o.best().ok_or("a search ran no trial")?;
-    let params: serde_json::Map<String, Value> =
-        NAMES.iter().zip(best.params).map(|(n, v)| ((*n).to_string(), json!(v))).collect();
-    let given: Vec<Value> =
-        o.trials.iter().filter(|t| t.phase == "given").map(|t| json!({"params": t.params, "cost": t.cost})).collect();
-    Ok(json!({
-        "cost": best.cost,
-        "params": params,
-        "vector": best.params,
-        "start_cost": o.j0,
-        "trials": o.trials.len(),
-        "on_bound": tuning.space.on_bound(&best.params),
-        "bounds_hit": tuning.space.bounds_hit(&best.params).into_iter().map(|(name, upper)| json!({
-            "parameter": name,
-            "end": if upper { "upper" } else { "lower" },
-            "reason": bound_reason(name, upper),
-        })).collect::<Vec<_>>(),
-        "tuned_on": crate::tune::tuned_on(base, tuning.trial),
-        "activity": activity_json(base, tuning, &best.params)?,
-        "designed_gains": gains_json(designed_gains(base, tuning.controller, &best.params)),
-        "modulator_off": tuning.controller == Controller::LqRvi && best.params[6] < 0.01 * tuning.space.rvi_hi[1],
-        "given": given,
-    }))
-}
-
-/// How often the optimum's RVI terms acted on its own trial (null for an LQI, which has
-/// none): the shares of samples, in %, braking (|Ka brk| >= `cost::BRAKING`) and with m < 0.99.
-fn activity_json(base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> Result<Value, String> {
-    if tuning.controller != Controller::LqRvi {
-        return Ok(Value::Null);
-    }
-    let (brk, m) = crate::tune::cost::activity(&Archives::open(base)?, base, tuning, p)?;
-    Ok(json!({"brk_pct": 100.0 * brk, "m_below_0_99_pct": 100.0 * m}))
-}
-
-/// Why an optimum may sit on a range's end, where the end is no choice of ours; None: the
-/// optimum may lie beyond the range.
-fn bound_reason(name: &str, upper: bool) -> Option<&'static str> {
-    match (name, upper) {
-        ("Ka" | "alpha_max" | "delta_max", false) => Some("the term switched off (it is >= 0 by definition)"),
-        (q, false) if q.starts_with("q_") => {
-            Some("that state unweighed (a weight is >= 0; 1e-7 is 1e-6 of R's, nothing to the gains)")
-        }
-        _ => None,
-    }
-}
-
-/// The LQI's search: Q (R held at the start's 0.1, see `space::STUDY_LOG`).
-fn lqi_tuning(cost: CostKind, trial: Trial) -> Tuning {
-    Tuning { controller: Controller::Lqi, space: Space::study(&Q, START), cost, start: START, given: vec![], trial }
-}
-
-/// The LQ-RVI's search: Q and the three RVI terms (R held as for the LQI).
-fn lqrvi_tuning(cost: CostKind, trial: Trial) -> Tuning {
-    Tuning {
-        controller: Controller::LqRvi,
-        space: Space::study(&[Q.as_slice(), RVI.as_slice()].concat(), START),
-        cost,
-        start: START,
-        given: vec![],
-        trial,
-    }
-}
-
-/// The RVI terms alone on the tuned LQI's Q and R: starts at the article's start values of
-/// the three, and also tries no RVI at all (Ka = alpha_max = 0: exactly the LQI) and the
-/// article's published values.
-fn rvi_only_tuning(lqi: &[f64; 8], trial: Trial) -> Tuning {
-    let mut off = *lqi;
-    off[5..].copy_from_slice(&[0.0, 0.0, 0.0]);
-    let mut article = *lqi;
-    article[5..].copy_from_slice(&[8.18, 36.8, 25.6]);
-    let mut start = *lqi;
-    start[5..].copy_from_slice(&START[5..]);
-    Tuning {
-        controller: Controller::LqRvi,
-        space: Space::study(&RVI, start),
-        cost: CostKind::Eq40,
-        start,
-        given: vec![off, article],
-        trial,
-    }
-}
-
-/// Table 2 rows of the tuned LQI against the tuned LQ-RVI.
-fn table2(base: &RunOptions, lqi: &[f64; 8], lqrvi: &[f64; 8], scenarios: &[ScenarioId]) -> Result<Value, String> {
-    let mut opts = base.clone();
-    opts.duration = crate::run::DURATION;
-    opts.lqi_extra = lqrvi_values(base.preset.kt(), lqi);
-    opts.lqrvi_extra = lqrvi_values(base.preset.kt(), lqrvi);
-    let archives = Archives::open(&opts)?;
-    let mut results = Vec::new();
-    for &id in scenarios {
-        for c in [Controller::Lqi, Controller::LqRvi] {
-            results.push(run_one(&archives, &opts, id, c, |_| {})?);
-        }
-    }
+/// Table 2 rows of every contender's best design of the step (`designs`, CONTENDERS order):
+/// per scenario and metric, each contender's value and its improvement over the LQI's, and
+/// the article's improvement of LQ-RVI over LQI beside it.
+fn table2(base: &RunOptions, designs: &[[f64; 8]], scenarios: &[ScenarioId]) -> Result<Value, String> {
+    let archives = shared(base)?;
     let mut out = Vec::new();
     for &id in scenarios {
-        for row in rows(&results, id) {
-            let (sim, paper) = (row.sim_improvement(), row.paper_improvement());
-            out.push(json!({
-                "scenario": id.letter().to_string(),
-                "metric": row.metric.key(),
-                "unit": row.metric.unit(),
-                "lqi": row.lqi.value(),
-                "lqrvi": row.lqrvi.value(),
-                "improvement_pct": sim,
-                "paper_improvement_pct": paper,
-                "same_direction": sim.zip(paper).map(|(s, p)| s.signum() == p.signum() && s.abs() > 1e-9),
-            }));
+        // `rows` pairs an LQI run with an LQ-RVI run: each contender runs as the second.
+        let mut pair = Vec::with_capacity(2);
+        let mut per: BTreeMap<String, Value> = BTreeMap::new();
+        for (name, p) in CONTENDERS.iter().zip(designs) {
+            let (law, form) = search_job::law(name)?;
+            let mut opts = base.clone();
+            opts.duration = crate::run::DURATION;
+            opts.rvi_form = form;
+            let extra = if law == Controller::LqRvi { &mut opts.lqrvi_extra } else { &mut opts.lqi_extra };
+            extra.extend(search_job::values(base.preset.kt(), law, p));
+            let mut r = run_one(&archives, &opts, id, law, |_| {})?;
+            if *name == "lqi" {
+                pair.push(r);
+                continue;
+            }
+            r.controller = Controller::LqRvi;
+            pair.truncate(1);
+            pair.push(r);
+            for row in rows(&pair, id) {
+                let e = per.entry(row.metric.key().to_string()).or_insert_with(|| {
+                    json!({"scenario": id.letter(), "metric": row.metric.key(), "unit": row.metric.unit(),
+                           "lqi": row.lqi.value(), "paper_improvement_pct": row.paper_improvement()})
+                });
+                e[*name] = json!({"value": row.lqrvi.value(), "improvement_pct": row.sim_improvement()});
+            }
         }
+        out.extend(per.into_values());
     }
     Ok(Value::Array(out))
-}
-
-fn improvement(lqi: f64, rvi: f64) -> f64 {
-    100.0 * (lqi - rvi) / lqi
 }
 
 /// How `study` runs.
@@ -390,7 +358,7 @@ fn execute(
 }
 
 /// Runs the study (or its plan, a batch of its jobs, or its merge: `mode`) and writes
-/// `out/{study.md, study.json, study.png}`.
+/// `out/{study.md, study.json, ...}`.
 pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String> {
     let started = Instant::now();
     match mode {
@@ -398,7 +366,7 @@ pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String>
             let budget = Budget::new(opts.quick);
             let jobs = plan::plan(&budget);
             let results = execute(&opts.dist, &budget, &jobs, BTreeMap::new(), None)?;
-            write_study(opts, &budget, &jobs, &results, out, Some(started.elapsed().as_secs_f64()))
+            write_study(opts, &budget, &results, out, Some(started.elapsed().as_secs_f64()))
         }
         Mode::Plan(dir) => {
             let jobs = plan::plan(&Budget::new(opts.quick));
@@ -448,41 +416,23 @@ pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String>
                 ));
             }
             let o = StudyOptions { quick, dist: opts.dist.clone() };
-            write_study(&o, &Budget::new(quick), &jobs, &results, out, None)
+            write_study(&o, &Budget::new(quick), &results, out, None)
         }
     }
 }
 
-/// Every optimum on a range's end, search by search in the plan's order, with its reason
-/// when the end is no choice of ours (null: the optimum may lie beyond the range).
-fn bounds_hit(jobs: &[plan::Job], results: &BTreeMap<String, Value>) -> Value {
-    let mut out = Vec::new();
-    for j in jobs {
-        let Some(hits) = results.get(&j.key).and_then(|r| r["bounds_hit"].as_array()) else { continue };
-        for h in hits {
-            out.push(json!({"search": j.key, "parameter": h["parameter"], "end": h["end"], "reason": h["reason"]}));
-        }
-    }
-    Value::Array(out)
-}
-
-/// study.json's "robustness" (per plant, the Monte Carlo's statistics over all its jobs, in
-/// the plan's order) and "sensors" (the rig-like plant's sweeps: each contender's J_e per
-/// point and each LQ-RVI's improvement over its own pair's LQI, null where either is
-/// unstable).
-fn robustness_json(
-    budget: &Budget,
-    jobs: &[plan::Job],
-    results: &BTreeMap<String, Value>,
-) -> Result<(Value, Value), String> {
+/// study.json's "robustness" (per plant, the Monte Carlo's statistics over all its jobs) and
+/// "sensors" (the rig-like plant's sweeps: each contender's J_e per point and each one's
+/// improvement over its own source's LQI, null where either is unstable).
+fn robustness_json(budget: &Budget, results: &BTreeMap<String, Value>) -> Result<(Value, Value), String> {
     let mut plants = serde_json::Map::new();
-    for plant in plan::PLANTS {
-        let chunks: Vec<&Value> = jobs
-            .iter()
-            .filter(|j| j.work["kind"] == "robust" && j.work["plant"] == plant.name())
-            .map(|j| results.get(&j.key).ok_or_else(|| format!("no result for job {}", j.key)))
+    for (i, plant) in plan::PLANTS.iter().enumerate() {
+        let p = plant.name();
+        let chunk = robust::CHUNK as u64;
+        let chunks: Vec<&Value> = (0..budget.samples.div_ceil(chunk))
+            .map(|c| results.get(&key::robust(p, c)).ok_or_else(|| format!("no result for job {}", key::robust(p, c))))
             .collect::<Result<_, _>>()?;
-        plants.insert(plant.name().to_string(), robust::statistics(&chunks));
+        plants.insert(p.to_string(), robust::statistics(&chunks, 1000 * i as u64));
     }
     let robustness = json!({
         "trial": format!("experiment A, {} s, on each sample", crate::tune::cost::TRIAL_SECONDS),
@@ -490,34 +440,32 @@ fn robustness_json(
         "samples": budget.samples,
         "ranges": robust::ranges(),
         "definitions": {
+            "unsettled": format!("|e| leaves the {} deg band in the run's last {} s (or the run fails)", robust::BAND_DEG, robust::LAST_SECONDS),
             "unstable": format!(
-                "the run fails (non-finite values included), or the largest |e| over its last {} s is not below the \
-                 step's {} deg",
-                robust::LAST_SECONDS, robust::STEP_DEG
-            ),
-            "unsettled": "unstable, or not settled (2 %) within the trial",
+                "the run fails (non-finite values included), or it is unsettled and its error does not shrink: the \
+                 largest |e| of its last {0} s is at least that of the {0} s before", robust::LAST_SECONDS),
             "saturated": format!("|u| at u_max for more than {} s at a stretch", robust::SATURATED_FOR),
-            "statistics": "over the samples that did not go unstable; quantiles by the nearest rank; t_s of a run that never settles counts as 40 s",
-            "beats_lqi_pct": "share of the samples on which this LQ-RVI's J_e is below its own pair's LQI's on the same sample",
-            "worst_J_e_improvement_pct": "100 (worst LQI J_e - worst LQ-RVI J_e) / worst LQI J_e, > 0: the LQ-RVI's worst case is better",
+            "statistics": "J_e, E_ss, OS, t_s over the samples that did not go unstable; quantiles by the nearest rank; t_s of a run that never settles counts as 40 s",
+            "vs_lqi": "paired with its own source's LQI on the same samples: J / J_lqi - 1 in %, an unstable run's J infinite (+inf when only this one is, -1 when only the LQI is; both unstable: left out, counted apart); bootstrap (2000 draws, seeded) 95 % intervals of the median and of the mean over the samples both ran stably; the exact two-sided sign test; CVaR5: the mean J_e of the worst 5 % of the samples (null when an unstable run is among them), and its paired gain with a bootstrap interval",
+            "verdict": "lower or higher where the median's interval excludes 0 and the sign test gives p < 0.05, else a tie",
         },
         "plants": plants,
     });
     let mut sweeps = serde_json::Map::new();
     for (what, unit, points) in &budget.sensors {
-        let r = results.get(&plan::key::sensors(what)).ok_or_else(|| format!("no result for the sweep of {what}"))?;
+        let r = results.get(&key::sensors(what)).ok_or_else(|| format!("no result for the sweep of {what}"))?;
         let j = &r["J_e"];
         let mut imp = serde_json::Map::new();
         for source in ["tuned", "article"] {
-            for form in RviForm::ALL {
-                let (l, v) = (&j[format!("{source}/lqi")], &j[format!("{source}/{}", form.name())]);
+            for c in &CONTENDERS[1..] {
+                let (l, v) = (&j[format!("{source}/lqi")], &j[format!("{source}/{c}")]);
                 let pct: Vec<Value> = (0..points.len())
                     .map(|i| match (l[i].as_f64(), v[i].as_f64()) {
-                        (Some(a), Some(b)) => json!(improvement(a, b)),
+                        (Some(a), Some(b)) => json!(100.0 * (a - b) / a),
                         _ => Value::Null,
                     })
                     .collect();
-                imp.insert(format!("{source}/{}", form.name()), json!(pct));
+                imp.insert(format!("{source}/{c}"), json!(pct));
             }
         }
         let flat = j.as_object().cloned().unwrap_or_default();
@@ -534,127 +482,98 @@ fn robustness_json(
     Ok((robustness, sensors))
 }
 
-/// Assembles study.json from the results of every job of `jobs` (the plan) and writes the
-/// study's files.
+/// Assembles study.json from the results of every job and writes the study's files.
 fn write_study(
     opts: &StudyOptions,
     budget: &Budget,
-    jobs: &[plan::Job],
     results: &BTreeMap<String, Value>,
     out: &Path,
     seconds: Option<f64>,
 ) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let get = |key: &str| results.get(key).ok_or_else(|| format!("no result for job {key}"));
-    let cost = |key: &str| -> Result<f64, String> { get(key)?["cost"].as_f64().ok_or(format!("{key}: no cost")) };
-    let forms = RviForm::ALL;
+    let get = |k: &str| results.get(k).ok_or_else(|| format!("no result for job {k}"));
+    let n = budget.replicates;
     let mut plants_json = serde_json::Map::new();
     for plant in plan::PLANTS {
         let p = plant.name();
-        let (j_lqi, s_lqi) = (cost(&key::lqi(p, "eq40"))?, cost(&key::lqi(p, "so"))?);
-        let mut readings = serde_json::Map::new();
-        for &form in forms {
-            let f = form.name();
-            let (rvi, rvi_so, only) =
-                (get(&key::lqrvi(p, f, "eq40"))?, get(&key::lqrvi(p, f, "so"))?, get(&key::rvi_only(p, f))?);
-            let j_only = cost(&key::rvi_only(p, f))?.min(j_lqi);
-            let pair = pair_file(out, plant, form, get(&key::lqi(p, "eq40"))?, rvi)?;
-            readings.insert(
-                f.to_string(),
-                json!({
-                    "lqrvi_eq40": rvi,
-                    "lqrvi_so": rvi_so,
-                    "rvi_only": only,
-                    "improvement_eq40_pct": improvement(j_lqi, cost(&key::lqrvi(p, f, "eq40"))?),
-                    "improvement_so_pct": improvement(s_lqi, cost(&key::lqrvi(p, f, "so"))?),
-                    "rvi_only_removed_pct": improvement(j_lqi, j_only),
-                    "table2": get(&key::table2(p, f))?,
-                    "pair": pair,
-                }),
-            );
+        let mut cases = serde_json::Map::new();
+        for (case, trial, cost) in CASES {
+            let reps = summary::replicates(results, |c, r| key::search(p, case, c, r), n)?;
+            let mut s = summary::case(&reps);
+            s["trial"] = json!(trial);
+            s["cost"] = json!(cost.name());
+            cases.insert(case.to_string(), s);
         }
-        // The trials that excite every term: tuned vs tuned and the RVI terms alone, J_e.
-        let mut trials = serde_json::Map::new();
-        for trial in &TRIALS[1..] {
-            let j_lqi = cost(&key::trial_lqi(p, trial))?;
-            let mut per_form = serde_json::Map::new();
-            for &form in forms {
-                let f = form.name();
-                let (rvi_key, only_key) = (key::trial_lqrvi(p, f, trial), key::trial_rvi_only(p, f, trial));
-                per_form.insert(
-                    f.to_string(),
-                    json!({
-                        "lqrvi": get(&rvi_key)?,
-                        "rvi_only": get(&only_key)?,
-                        "improvement_pct": improvement(j_lqi, cost(&rvi_key)?),
-                        "rvi_only_removed_pct": improvement(j_lqi, cost(&only_key)?.min(j_lqi)),
-                    }),
-                );
-            }
-            trials.insert(trial.to_string(), json!({"lqi": get(&key::trial_lqi(p, trial))?, "readings": per_form}));
+        let mut pairs = serde_json::Map::new();
+        let step = &cases["step"]["contenders"];
+        let best_of = |c: &str| -> Value {
+            let r = step[c]["best"]["replicate"].as_u64().unwrap_or(0) as usize;
+            step[c]["replicates"][r].clone()
+        };
+        for form in RviForm::ALL {
+            pairs.insert(
+                form.name().to_string(),
+                json!(pair_file(out, plant, *form, &best_of("lqi"), &best_of(form.name()))?),
+            );
         }
         plants_json.insert(
             p.to_string(),
             json!({
-                "lqi_eq40": get(&key::lqi(p, "eq40"))?,
-                "lqi_so": get(&key::lqi(p, "so"))?,
-                "readings": readings,
-                "trials": trials,
+                "hold_voltage": search_job::holding_voltage(plant, Preset::Calibrated.kt(), 60f64.to_radians()),
+                "sensor_path": {"delay_samples": search_job::sensor_path(plant).delay, "dirty_tau": search_job::sensor_path(plant).dirty},
+                "cases": cases,
+                "table2": get(&key::table2(p))?,
+                "references": get(&key::references(p))?["references"],
+                "pairs": pairs,
             }),
         );
     }
-    // Per level: the tuned LQI's J_e, and per reading the improvement of the tuned LQ-RVI and
-    // the share the RVI terms alone remove.
-    let mut lqi_costs = Vec::new();
-    let mut per_form: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
-    let mut removed: Vec<Vec<f64>> = vec![Vec::new(); forms.len()];
-    for i in 0..budget.levels.len() {
-        let j_lqi = cost(&key::sweep_lqi(i))?;
-        lqi_costs.push(j_lqi);
-        for (k, form) in forms.iter().enumerate() {
-            let f = form.name();
-            per_form[k].push(improvement(j_lqi, cost(&key::sweep_lqrvi(i, f))?));
-            removed[k].push(improvement(j_lqi, cost(&key::sweep_rvi_only(i, f))?.min(j_lqi)));
-        }
+    let mut levels = Vec::new();
+    for (i, &tau_s) in budget.levels.iter().enumerate() {
+        let reps = summary::replicates(results, |c, r| key::sweep(i, c, r), budget.sweep_replicates)?;
+        let mut s = summary::case(&reps);
+        s["tau_s"] = json!(tau_s);
+        s["tau_c"] = json!(0.6 * tau_s);
+        levels.push(s);
     }
-    let mut sweep = serde_json::Map::new();
-    sweep.insert("tau_s".into(), json!(budget.levels));
-    sweep.insert("tau_c".into(), json!(budget.levels.iter().map(|s| 0.6 * s).collect::<Vec<_>>()));
-    sweep.insert("lqi_cost".into(), json!(lqi_costs));
-    let improvements: serde_json::Map<String, Value> =
-        forms.iter().zip(&per_form).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
-    sweep.insert("improvement_eq40_pct".into(), Value::Object(improvements));
-    let removed: serde_json::Map<String, Value> =
-        forms.iter().zip(&removed).map(|(f, v)| (f.name().to_string(), json!(v))).collect();
-    sweep.insert("rvi_only_removed_pct".into(), Value::Object(removed));
-    let (robustness, sensors) = robustness_json(budget, jobs, results)?;
+    let (robustness, sensors) = robustness_json(budget, results)?;
+    let limits = |l: &Limits| json!({"k_max": l.k_max, "coarse": l.coarse, "starts": l.starts});
     let mut doc = json!({
         "config": config(&opts.dist)?,
         "quick": opts.quick,
         "budget": {
-            "main": {"k_max": budget.main.k_max, "coarse": budget.main.coarse, "starts": budget.main.starts},
-            "sweep": {"k_max": budget.sweep.k_max, "coarse": budget.sweep.coarse, "starts": budget.sweep.starts},
-            "trials": {"k_max": budget.trials.k_max, "coarse": budget.trials.coarse, "starts": budget.trials.starts},
-            "trial": "experiment A, +60 deg, 40 s, calibrated preset, Riccati gains on the calibrated Kt",
+            "replicates": budget.replicates, "main": limits(&budget.main),
+            "sweep_replicates": budget.sweep_replicates, "sweep": limits(&budget.sweep),
+            "every_search": "exactly k_max trials: the start, the given points, the replicate's shifted Halton sample, then Nelder-Mead restarted until the budget is spent",
         },
-        "trials": {
-            "step": "experiment A's +60 deg step, 40 s (every search of plants.*.readings and the sweep)",
-            "smooth": format!(
-                "experiment A's move through the signals' prefilter w^2/(s+w)^2, tau = {SMOOTH_TAU} s, both \
-                 controllers with reference_derivative = inputs, 40 s"
-            ),
-            "suite": "experiments A to F, each on its own 60 s run, J_e the mean of the six",
+        "cases": {
+            "step": "experiment A's +60 deg step, 40 s, J_e of Eq. 40",
+            "step_net": "the same step, J_net: Eq. 40 with u - u_hold (the holding voltage at 60 deg, plants.*.hold_voltage)",
+            "smooth": format!("experiment A's move through the signals' prefilter w^2/(s+w)^2, tau = {SMOOTH_TAU} s, both controllers with reference_derivative = inputs, 40 s, J_e"),
         },
-        "ranges": {"q": [1e-7, 1e5], "R": 0.1, "Ka": [0.0, 20.0], "alpha_max": [0.0, 50.0], "delta_max": [0.0, 50.0]},
-        "bounds_hit": bounds_hit(jobs, results),
-        "costs": {"eq40": CostKind::Eq40.name(), "so": CostKind::SettleOvershoot.name()},
+        "contenders": {
+            "lqi": "the LQI (Eq. 26), Q tuned",
+            "lqi_aw": "the LQI with anti-windup by clamping (SPEC.md section 3, not the article's), Q tuned, also started from the LQI replicate's optimum",
+            "recursive": "the LQ-RVI, Eq. 37 as printed, Q and Ka, alpha_max, delta_max tuned, also started from the LQI replicate's optimum with every RVI term off (exactly that LQI)",
+            "output_modulation": "the LQ-RVI, output-modulation reading, as above",
+            "increment": "the LQ-RVI, increment reading, as above",
+        },
+        "axes": STUDY_AXES.iter().zip(NAMES).map(|(a, n)| (n.to_string(), json!(a.describe()))).collect::<serde_json::Map<_, _>>(),
+        "definitions": {
+            "cost": "each contender's tuned cost is the mean over its replicates (min, max, sd and the t interval beside it); the best replicate is the design an engineer would pick",
+            "margin": "vs_lqi_pct: 100 (mean J_lqi - mean J_c) / mean J_lqi, > 0: c cheaper; 95 % interval of the difference of means with the standard error sqrt(s_l^2 / n + s_c^2 / n) and Student's t with n - 1 degrees of freedom (unpaired, conservative); better or worse only where the interval excludes 0, else a tie",
+            "effect": "an ablation's effect: per replicate 100 (J_off - J_opt) / J_opt at the same Q (> 0: the term helps), the mean's t interval, beside the contender's replicate spread (100 sd / mean)",
+            "reevaluated": "the designs tuned for the case's cost, each measured on J_e, J_net, IAE, ITAE and J_err + rho J_u (rho 0.1, 10) and compared as vs_lqi_pct: not retuned for those costs",
+            "bounds": "an optimum within 1 % of an axis's end; where the end may bind, the cost one tenth of the axis beyond it is measured (beyond.cost)",
+            "margins": "gain, phase and delay margins of the designed gains on linearize's linearisation of the plant at 60 deg, the sampled loop broken at the plant's input with its sensor path (one sample of delay; the rig-like plant's dirty derivatives); the RVI terms vanish in it (m = 1 to first order, brk = 0)",
+        },
         "plants": plants_json,
-        "sweep": sweep,
+        "sweep": {"plant": PlantModel::RigLike.name(), "levels": levels},
         "robustness": robustness,
         "sensors": sensors,
     });
-    let conclusion = conclusion::sentences(&doc);
-    doc["conclusion"] = json!(conclusion.iter().map(|s| json!({"text": s.text, "keys": s.keys})).collect::<Vec<_>>());
+    let claims = conclusion::claims(&doc);
+    doc["conclusion"] = crate::claims::json(&claims);
     figure::plot(&out.join("study.png"), &doc)?;
     figure_robust::plot_robustness(&out.join("robustness.png"), &doc)?;
     figure_robust::plot_sensors(&out.join("sensors.png"), &doc)?;
@@ -664,13 +583,10 @@ fn write_study(
     if let Some(t) = seconds {
         shown["seconds"] = json!(t);
     }
-    let md = report::markdown(&shown, &conclusion);
+    let md = report::markdown(&shown, &claims);
     std::fs::write(out.join("study.md"), &md).map_err(|e| format!("{}: {e}", out.display()))?;
-    // The summary as the book's study chapter carries it (the figure copied to
-    // docs/book/src/study/study.png).
-    let readme = report::summary(&shown, &conclusion, "study/study.png");
+    let readme = report::summary(&shown, &claims, "study/study.png");
     std::fs::write(out.join("study-readme.md"), readme).map_err(|e| format!("{}: {e}", out.display()))?;
-    // The headline tables as the README carries them.
     let tables = report_robust::readme_tables(&doc);
     std::fs::write(out.join("study-tables.md"), tables).map_err(|e| format!("{}: {e}", out.display()))?;
     std::fs::write(out.join("study.json"), format!("{doc:#}\n")).map_err(|e| format!("{}: {e}", out.display()))?;

@@ -1,9 +1,10 @@
-//! The study as a plan of jobs (issue 25.4): every search and every Table 2 run is a job
-//! with a key, the keys of the jobs whose results it needs, and what to run, so that the jobs
-//! can run anywhere (`study --job`, on this machine or on a cluster's workers) and the
-//! results be assembled in one fixed order (`study --merge`), giving the study.json of a
-//! local run byte for byte. Every search is reproducible (one Nelder-Mead start, a Halton
-//! coarse sample), so where a job runs does not change its result.
+//! The study as a plan of jobs (issue 25.4): every replicate of every search and every
+//! evaluation is a job with a key, the keys of the jobs whose results it needs, and what to
+//! run, so that the jobs can run anywhere (`study --job`, on this machine or on a cluster's
+//! workers) and the results be assembled in one fixed order (`study --merge`), giving the
+//! study.json of a local run byte for byte. Every search is reproducible (one Nelder-Mead
+//! start, the replicate's shifted Halton sample, rankings that ignore completion order), so
+//! where a job runs does not change its result.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -11,9 +12,9 @@ use std::path::Path;
 use indicatif::ProgressBar;
 use serde_json::{json, Value};
 
-use super::{base, lqi_tuning, lqrvi_tuning, rvi_only_tuning, searched, table2, trial_base, Budget};
+use super::search_job::{self, CONTENDERS};
+use super::{case_base, Budget, CASES};
 use crate::run::presets::{PlantModel, RviForm};
-use crate::tune::cost::CostKind;
 
 /// The plants of the main comparison.
 pub const PLANTS: [PlantModel; 2] = [PlantModel::Linear, PlantModel::RigLike];
@@ -22,37 +23,15 @@ pub const PLANTS: [PlantModel; 2] = [PlantModel::Linear, PlantModel::RigLike];
 /// readable and a cluster's driver need not know our types).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job {
-    /// Unique within the plan, '/'-separated ("lqi/linear/eq40").
+    /// Unique within the plan, '/'-separated ("search/linear/step/lqi/0").
     pub key: String,
     /// Jobs whose results this one reads.
     pub needs: Vec<String>,
-    /// `{"kind": "search", "plant", "form", "stiction", "tuning", "cost", "limits"}` or
-    /// `{"kind": "table2", "plant", "form"}`.
+    /// `{"kind": "search" | "table2" | "references" | "robust" | "sensors", ...}`.
     pub work: Value,
 }
 
 impl Job {
-    fn search(key: String, needs: Vec<String>, case: Case, tuning: &str, cost: CostKind, limits: &str) -> Job {
-        Job::search_on(key, needs, case, tuning, cost, limits, "step")
-    }
-
-    /// A search on the study's trial `trial` (`super::TRIALS`).
-    fn search_on(
-        key: String,
-        needs: Vec<String>,
-        case: Case,
-        tuning: &str,
-        cost: CostKind,
-        limits: &str,
-        trial: &str,
-    ) -> Job {
-        let work = json!({
-            "kind": "search", "plant": case.0.name(), "form": case.1.name(), "stiction": case.2,
-            "tuning": tuning, "cost": cost_key(cost), "limits": limits, "trial": trial,
-        });
-        Job { key, needs, work }
-    }
-
     /// The job as a plan file holds it.
     pub fn to_json(&self) -> Value {
         json!({"key": self.key, "needs": self.needs, "work": self.work})
@@ -70,19 +49,16 @@ impl Job {
         Ok(Job { key, needs, work: v["work"].clone() })
     }
 
-    /// The trials this job runs at most (for the progress bar).
+    /// The trials or runs this job takes at most (for the progress bar).
     pub fn trials(&self, budget: &Budget) -> u64 {
         match self.work["limits"].as_str() {
             Some("main") => budget.main.k_max as u64,
             Some("sweep") => budget.sweep.k_max as u64,
-            Some("trials") => budget.trials.k_max as u64,
             _ => self.runs(budget),
         }
     }
-}
 
-impl Job {
-    /// The runs of a Monte Carlo or sweep job (every contender on each sample or point).
+    /// The runs of an evaluation job.
     fn runs(&self, budget: &Budget) -> u64 {
         let per = super::robust::contenders(&[]).len() as u64;
         match self.work["kind"].as_str() {
@@ -96,45 +72,19 @@ impl Job {
     }
 }
 
-/// Plant, reading, stiction level.
-type Case = (PlantModel, RviForm, Option<f64>);
-
-fn cost_key(c: CostKind) -> &'static str {
-    match c {
-        CostKind::Eq40 => "eq40",
-        CostKind::SettleOvershoot => "so",
-    }
-}
-
 /// The jobs' keys, stated once for the plan that makes them and the merge that reads them.
 pub mod key {
-    /// A main LQI search ("eq40" or "so").
-    pub fn lqi(plant: &str, cost: &str) -> String {
-        format!("lqi/{plant}/{cost}")
+    /// Replicate `r` of `contender`'s search on `case` of `plant`.
+    pub fn search(plant: &str, case: &str, contender: &str, r: u64) -> String {
+        format!("search/{plant}/{case}/{contender}/{r}")
     }
-    /// A main LQ-RVI search.
-    pub fn lqrvi(plant: &str, form: &str, cost: &str) -> String {
-        format!("lqrvi/{plant}/{form}/{cost}")
+    /// The Table 2 rows of a plant's best designs.
+    pub fn table2(plant: &str) -> String {
+        format!("table2/{plant}")
     }
-    /// The RVI terms alone on the tuned LQI.
-    pub fn rvi_only(plant: &str, form: &str) -> String {
-        format!("rvi_only/{plant}/{form}")
-    }
-    /// The Table 2 rows of a tuned pair.
-    pub fn table2(plant: &str, form: &str) -> String {
-        format!("table2/{plant}/{form}")
-    }
-    /// The LQI tuned on a trial other than the step ("smooth", "suite"; J_e).
-    pub fn trial_lqi(plant: &str, trial: &str) -> String {
-        format!("lqi/{plant}/{trial}")
-    }
-    /// The LQ-RVI tuned on such a trial.
-    pub fn trial_lqrvi(plant: &str, form: &str, trial: &str) -> String {
-        format!("lqrvi/{plant}/{form}/{trial}")
-    }
-    /// The RVI terms alone on the LQI tuned on such a trial.
-    pub fn trial_rvi_only(plant: &str, form: &str, trial: &str) -> String {
-        format!("rvi_only/{plant}/{form}/{trial}")
+    /// The references that excite the braking term, and steps that do not saturate.
+    pub fn references(plant: &str) -> String {
+        format!("references/{plant}")
     }
     /// Monte Carlo job `chunk` of a plant (samples chunk * robust::CHUNK on).
     pub fn robust(plant: &str, chunk: u64) -> String {
@@ -144,60 +94,45 @@ pub mod key {
     pub fn sensors(what: &str) -> String {
         format!("sensors/{what}")
     }
-    /// Friction level `i`'s LQI.
-    pub fn sweep_lqi(i: usize) -> String {
-        format!("sweep/{i}/lqi")
+    /// Replicate `r` of `contender`'s search at friction level `i`.
+    pub fn sweep(i: usize, contender: &str, r: u64) -> String {
+        format!("sweep/{i}/{contender}/{r}")
     }
-    /// Friction level `i`'s LQ-RVI.
-    pub fn sweep_lqrvi(i: usize, form: &str) -> String {
-        format!("sweep/{i}/lqrvi/{form}")
-    }
-    /// Friction level `i`'s RVI terms alone.
-    pub fn sweep_rvi_only(i: usize, form: &str) -> String {
-        format!("sweep/{i}/rvi_only/{form}")
-    }
+}
+
+/// What a replicate's search job runs: on `plant`'s `case`, at `stiction` (None: the plant's own).
+fn search_work(plant: PlantModel, case: &str, contender: &str, r: u64, limits: &str, stiction: Option<f64>) -> Value {
+    json!({"kind": "search", "plant": plant.name(), "case": case, "contender": contender,
+           "replicate": r, "limits": limits, "stiction": stiction})
+}
+
+/// The keys of every replicate of every contender on `plant`'s `case`, contender by contender.
+pub fn replicates(plant: &str, case: &str, n: u64) -> Vec<String> {
+    CONTENDERS.iter().flat_map(|c| (0..n).map(move |r| key::search(plant, case, c, r))).collect()
 }
 
 /// The jobs of a study, in the order the merge reads them.
 pub fn plan(budget: &Budget) -> Vec<Job> {
     let mut jobs = Vec::new();
+    let n = budget.replicates;
     for plant in PLANTS {
         let p = plant.name();
-        let lqi = key::lqi(p, "eq40");
-        for cost in [CostKind::Eq40, CostKind::SettleOvershoot] {
-            let key = key::lqi(p, cost_key(cost));
-            jobs.push(Job::search(key, vec![], (plant, RviForm::Recursive, None), "lqi", cost, "main"));
-        }
-        for &form in RviForm::ALL {
-            let f = form.name();
-            let case = (plant, form, None);
-            for cost in [CostKind::Eq40, CostKind::SettleOvershoot] {
-                let key = key::lqrvi(p, f, cost_key(cost));
-                jobs.push(Job::search(key, vec![], case, "lqrvi", cost, "main"));
-            }
-            jobs.push(Job::search(key::rvi_only(p, f), vec![lqi.clone()], case, "rvi_only", CostKind::Eq40, "main"));
-            jobs.push(Job {
-                key: key::table2(p, f),
-                needs: vec![lqi.clone(), key::lqrvi(p, f, "eq40")],
-                work: json!({"kind": "table2", "plant": p, "form": f}),
-            });
-        }
-        // The trials that excite every term (issue 25.1), J_e as on the step.
-        for trial in &super::TRIALS[1..] {
-            let lqi = key::trial_lqi(p, trial);
-            let case = (plant, RviForm::Recursive, None);
-            jobs.push(Job::search_on(lqi.clone(), vec![], case, "lqi", CostKind::Eq40, "trials", trial));
-            for &form in RviForm::ALL {
-                let (f, case) = (form.name(), (plant, form, None));
-                let key = key::trial_lqrvi(p, f, trial);
-                jobs.push(Job::search_on(key, vec![], case, "lqrvi", CostKind::Eq40, "trials", trial));
-                let key = key::trial_rvi_only(p, f, trial);
-                let needs = vec![lqi.clone()];
-                jobs.push(Job::search_on(key, needs, case, "rvi_only", CostKind::Eq40, "trials", trial));
+        for (case, ..) in CASES {
+            for contender in CONTENDERS {
+                for r in 0..n {
+                    let needs = if contender == "lqi" { vec![] } else { vec![key::search(p, case, "lqi", r)] };
+                    let work = search_work(plant, case, contender, r, "main", None);
+                    jobs.push(Job { key: key::search(p, case, contender, r), needs, work });
+                }
             }
         }
+        let step = replicates(p, "step", n);
+        jobs.push(Job { key: key::table2(p), needs: step.clone(), work: json!({"kind": "table2", "plant": p}) });
+        let mut both = replicates(p, "smooth", n);
+        both.extend(step.clone());
+        jobs.push(Job { key: key::references(p), needs: both, work: json!({"kind": "references", "plant": p}) });
     }
-    // Robustness (issue 25.3): the tuned pairs of the main searches and the article's pair.
+    // Robustness (issues 25.3, 36.4): each plant's best designs of the step and the article's.
     for plant in PLANTS {
         let p = plant.name();
         let chunk = super::robust::CHUNK as u64;
@@ -205,8 +140,8 @@ pub fn plan(budget: &Budget) -> Vec<Job> {
             let (first, count) = (c * chunk, chunk.min(budget.samples - c * chunk));
             jobs.push(Job {
                 key: key::robust(p, c),
-                needs: tuned_pair(p),
-                work: json!({"kind": "robust", "plant": p, "form": "recursive", "first": first, "count": count}),
+                needs: replicates(p, "step", n),
+                work: json!({"kind": "robust", "plant": p, "first": first, "count": count}),
             });
         }
     }
@@ -214,38 +149,24 @@ pub fn plan(budget: &Budget) -> Vec<Job> {
         let p = PlantModel::RigLike.name();
         jobs.push(Job {
             key: key::sensors(what),
-            needs: tuned_pair(p),
-            work: json!({"kind": "sensors", "plant": p, "form": "recursive", "what": what}),
+            needs: replicates(p, "step", n),
+            work: json!({"kind": "sensors", "plant": p, "what": what}),
         });
     }
     for (i, &level) in budget.levels.iter().enumerate() {
-        let lqi = key::sweep_lqi(i);
-        let rig = |form| (PlantModel::RigLike, form, Some(level));
-        jobs.push(Job::search(lqi.clone(), vec![], rig(RviForm::Recursive), "lqi", CostKind::Eq40, "sweep"));
-        for &form in RviForm::ALL {
-            let f = form.name();
-            jobs.push(Job::search(key::sweep_lqrvi(i, f), vec![], rig(form), "lqrvi", CostKind::Eq40, "sweep"));
-            let key = key::sweep_rvi_only(i, f);
-            jobs.push(Job::search(key, vec![lqi.clone()], rig(form), "rvi_only", CostKind::Eq40, "sweep"));
+        for contender in CONTENDERS {
+            for r in 0..budget.sweep_replicates {
+                let needs = if contender == "lqi" { vec![] } else { vec![key::sweep(i, "lqi", r)] };
+                let work = search_work(PlantModel::RigLike, "step", contender, r, "sweep", Some(level));
+                jobs.push(Job { key: key::sweep(i, contender, r), needs, work });
+            }
         }
     }
     jobs
 }
 
-/// The keys of a plant's tuned pair: its LQI, then its LQ-RVI under each reading (J_e, the
-/// step), in the order `robust::contenders` reads them.
-pub fn tuned_pair(plant: &str) -> Vec<String> {
-    let mut keys = vec![key::lqi(plant, "eq40")];
-    keys.extend(RviForm::ALL.iter().map(|f| key::lqrvi(plant, f.name(), "eq40")));
-    keys
-}
-
 fn plant_of(name: &str) -> Result<PlantModel, String> {
     PLANTS.into_iter().find(|p| p.name() == name).ok_or_else(|| format!("no plant model {name}"))
-}
-
-fn form_of(name: &str) -> Result<RviForm, String> {
-    RviForm::ALL.iter().copied().find(|f| f.name() == name).ok_or_else(|| format!("no reading {name}"))
 }
 
 /// The 8 parameters a search result found (its "vector").
@@ -253,6 +174,35 @@ pub fn params(result: &Value) -> Result<[f64; 8], String> {
     let v: Vec<f64> =
         result["vector"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
     v.try_into().map_err(|_| "a search result without its 8 parameters".to_string())
+}
+
+/// The best replicate (lowest cost; of equals the first) among `keys`' results.
+pub fn best<'a>(results: &'a BTreeMap<String, Value>, keys: &[String]) -> Result<&'a Value, String> {
+    let mut best: Option<&Value> = None;
+    for k in keys {
+        let r = results.get(k).ok_or_else(|| format!("no result for job {k}"))?;
+        let c = r["cost"].as_f64().unwrap_or(f64::INFINITY);
+        if best.is_none_or(|b| c < b["cost"].as_f64().unwrap_or(f64::INFINITY)) {
+            best = Some(r);
+        }
+    }
+    best.ok_or_else(|| "no replicate".to_string())
+}
+
+/// The best design of each contender on `plant`'s `case` (CONTENDERS order).
+pub fn best_designs(
+    results: &BTreeMap<String, Value>,
+    plant: &str,
+    case: &str,
+    n: u64,
+) -> Result<Vec<[f64; 8]>, String> {
+    CONTENDERS
+        .iter()
+        .map(|c| {
+            let keys: Vec<String> = (0..n).map(|r| key::search(plant, case, c, r)).collect();
+            params(best(results, &keys)?)
+        })
+        .collect()
 }
 
 /// Runs one job, the results of its needs given; returns its result.
@@ -263,42 +213,42 @@ pub fn run(
     results: &BTreeMap<String, Value>,
     bar: &ProgressBar,
 ) -> Result<Value, String> {
-    let need = |i: usize| -> Result<&Value, String> {
-        let key = job.needs.get(i).ok_or_else(|| format!("job {} names too few needs", job.key))?;
-        results.get(key).ok_or_else(|| format!("job {} needs the result of {key}, which has not run", job.key))
-    };
     let w = &job.work;
     let text = |k: &str| w[k].as_str().ok_or_else(|| format!("job {}: no {k}", job.key));
     let plant = plant_of(text("plant")?)?;
-    let form = form_of(text("form")?)?;
+    let p = plant.name();
+    let need = |k: &str| -> Result<&Value, String> {
+        results.get(k).ok_or_else(|| format!("job {} needs the result of {k}, which has not run", job.key))
+    };
     match text("kind")? {
-        "table2" => {
-            let b = base(dist, plant, form, None);
-            table2(&b, &params(need(0)?)?, &params(need(1)?)?, &budget.scenarios)
-        }
         "search" => {
-            let (b, trial) = trial_base(dist, plant, form, w["stiction"].as_f64(), text("trial")?)?;
-            let cost = match text("cost")? {
-                "eq40" => CostKind::Eq40,
-                "so" => CostKind::SettleOvershoot,
-                other => return Err(format!("job {}: no cost {other}", job.key)),
+            let contender = text("contender")?;
+            let (_, form) = search_job::law(contender)?;
+            let case = text("case")?;
+            let (_, trial, cost) = CASES.iter().find(|c| c.0 == case).copied().ok_or(format!("no case {case}"))?;
+            let b = case_base(dist, plant, form, w["stiction"].as_f64(), trial)?;
+            let lqi = match job.needs.first() {
+                Some(k) => Some(params(need(k)?)?),
+                None => None,
             };
-            let tuning = match text("tuning")? {
-                "lqi" => lqi_tuning(cost, trial),
-                "lqrvi" => lqrvi_tuning(cost, trial),
-                "rvi_only" => rvi_only_tuning(&params(need(0)?)?, trial),
-                other => return Err(format!("job {}: no tuning {other}", job.key)),
-            };
-            let limits = match text("limits")? {
-                "sweep" => budget.sweep,
-                "trials" => budget.trials,
-                _ => budget.main,
-            };
-            searched(&b, limits, &tuning, bar)
+            let limits = if text("limits")? == "sweep" { budget.sweep } else { budget.main };
+            let linear = super::linearization(dist, plant)?;
+            let r = w["replicate"].as_u64().ok_or_else(|| format!("job {}: no replicate", job.key))?;
+            let j = search_job::Job { contender, replicate: r, cost, lqi, plant, linear: &linear };
+            search_job::run(&b, limits, &j, bar)
+        }
+        "table2" => {
+            let b = super::base(dist, plant, RviForm::Recursive, None);
+            super::table2(&b, &best_designs(results, p, "step", budget.replicates)?, &budget.scenarios)
+        }
+        "references" => {
+            let step = best_designs(results, p, "step", budget.replicates)?;
+            let smooth = best_designs(results, p, "smooth", budget.replicates)?;
+            super::references::run(dist, plant, &step, &smooth, &budget.references)
         }
         kind @ ("robust" | "sensors") => {
-            let tuned = (0..job.needs.len()).map(|i| params(need(i)?)).collect::<Result<Vec<_>, _>>()?;
-            let b = base(dist, plant, form, None);
+            let tuned = best_designs(results, p, "step", budget.replicates)?;
+            let b = super::base(dist, plant, RviForm::Recursive, None);
             let r = if kind == "robust" {
                 let n = |k: &str| w[k].as_u64().ok_or_else(|| format!("job {}: no {k}", job.key));
                 super::robust::monte_carlo(&b, &tuned, n("first")?, n("count")?)

@@ -1,264 +1,284 @@
-//! study.md from study.json: what was compared, the tuned-against-tuned tables, the Table 2
-//! rows, the sweep, the figure and the generated conclusion.
+//! study.md from study.json: what was compared and how often, the claims, per plant and case
+//! the contenders' tuned costs with their spreads, the margins with their intervals, the
+//! ablations' effects, the bounds, the margins of the designs, then the references, the friction
+//! sweep and Table 2's rows.
 
 use std::fmt::Write as _;
 
 use serde_json::Value;
 
-use super::conclusion::Sentence;
-
-const FORMS: [&str; 3] = ["recursive", "output_modulation", "increment"];
+use super::conclusion::label;
+use super::search_job::CONTENDERS;
+use crate::claims::{g4, Claim};
 
 fn f(v: &Value) -> String {
-    v.as_f64().map_or("-".into(), |x| {
-        if x.abs() >= 1e4 || (x != 0.0 && x.abs() < 1e-2) {
-            format!("{x:.3e}")
-        } else {
-            format!("{x:.3}")
-        }
-    })
+    v.as_f64().map_or("-".into(), g4)
 }
 
-fn pct(v: &Value) -> String {
-    v.as_f64().map_or("-".into(), |x| format!("{x:.1}"))
-}
-
-fn params(v: &Value, names: &[&str]) -> String {
-    names.iter().map(|n| format!("{n} {}", f(&v["params"][*n]))).collect::<Vec<_>>().join(", ")
-}
-
-fn bounds(v: &Value) -> String {
-    let b: Vec<&str> =
-        v["on_bound"].as_array().map(|a| a.iter().filter_map(Value::as_str).collect()).unwrap_or_default();
-    if b.is_empty() {
-        "none".into()
-    } else {
-        b.join(", ")
+/// "x [lo, hi] verdict".
+fn iv(v: &Value) -> String {
+    if v.is_null() {
+        return "-".into();
     }
+    format!("{} [{}, {}] {}", f(&v["value"]), f(&v["ci95"][0]), f(&v["ci95"][1]), v["verdict"].as_str().unwrap_or(""))
 }
 
-/// The study's summary (what was compared, the conclusion, the tuned-against-tuned tables, the
-/// friction sweep), with the figure at `figure`; the book's study chapter carries it.
-pub fn summary(doc: &Value, conclusion: &[Sentence], figure: &str) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "# Does the rate-varying integral help? Tuned LQI against tuned LQ-RVI\n");
+fn params(p: &Value, names: &[&str]) -> String {
+    names.iter().map(|n| format!("{n} {}", f(&p[*n]))).collect::<Vec<_>>().join(", ")
+}
+
+fn case_section(s: &mut String, doc: &Value, plant: &str, case: &str) {
+    let c = &doc["plants"][plant]["cases"][case];
+    let _ = writeln!(s, "\n## {plant} plant, {case}: {}\n", doc["cases"][case].as_str().unwrap_or(""));
     let _ = writeln!(
         s,
-        "Every controller below is tuned by the same search (Halton coarse sample, then Nelder-Mead) with the same \
-         budget ({} trials per search{}) and the same cost on the same trial ({}). LQI tunes Q; LQ-RVI tunes Q, Ka, \
-         alpha_max and delta_max; R is held at 0.1, because the Riccati gains depend on Q / R only; ranges: q 1e-7..1e5 \
-         (log), Ka 0..20, alpha_max 0..50, delta_max 0..50 (the article's published 8.18, 36.8, 25.6 inside). The tables use the article's cost, J_e of Eq. 40 (deg^2 s + V^2 s); \
-         the J_so columns are the second cost (settling time plus overshoot / 6 deg, s), each controller tuned for it \
-         separately. The linear plant is Eq. 10 with the calibrated Kt; the rig-like plant is SPEC.md section 3's (sin \
-         gravity, tau_c 0.03 and tau_s 0.05 N m, dead zone 0.5 V, 2400-count encoder with a 20 ms dirty derivative, one \
-         sample of delay). The section on trials that excite every term tunes every pair again, the same way, on a smooth \
-         reference and on A to F.{}\n",
-        doc.pointer("/budget/main/k_max").map_or("-".into(), |v| v.to_string()),
-        if doc["quick"].as_bool() == Some(true) { ", the quick variant: far too few to conclude anything" } else { "" },
-        doc.pointer("/budget/trial").and_then(Value::as_str).unwrap_or(""),
-        doc["seconds"].as_f64().map_or(String::new(), |t| format!(" The study took {t:.0} s."))
+        "| contender | tuned cost: mean | sd | min | max | spread % | vs the LQI % [95 %] | vs the LQI-AW % [95 %] | best replicate | its Q (and Ka, alpha_max, delta_max) | gain / phase / delay margin |"
     );
-    let _ = writeln!(s, "## Conclusion (generated from study.json)\n");
-    for c in conclusion {
-        let _ = writeln!(s, "- {} <sub>[{}]</sub>", c.text, c.keys.join(", "));
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for x in CONTENDERS {
+        let k = &c["contenders"][x];
+        let b = &k["best"];
+        let names: &[&str] = if ["lqi", "lqi_aw"].contains(&x) {
+            &["q_th", "q_thd", "q_thdd", "q_eps"]
+        } else {
+            &["q_th", "q_thd", "q_thdd", "q_eps", "Ka", "alpha_max", "delta_max"]
+        };
+        let m = &b["margins"];
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} dB / {} deg / {} ms |",
+            label(x),
+            f(&k["cost"]["mean"]),
+            f(&k["cost"]["sd"]),
+            f(&k["cost"]["min"]),
+            f(&k["cost"]["max"]),
+            f(&k["cost"]["spread_pct"]),
+            if x == "lqi" { "-".into() } else { iv(&c["vs_lqi_pct"][x]) },
+            if ["lqi", "lqi_aw"].contains(&x) { "-".into() } else { iv(&c["vs_lqi_aw_pct"][x]) },
+            b["replicate"],
+            params(&b["params"], names),
+            f(&m["gain_up_db"]),
+            f(&m["phase_deg"]),
+            f(&m["delay_ms"]),
+        );
     }
-    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
-    for plant in &plants {
-        let p = &doc["plants"][plant];
-        let _ = writeln!(s, "\n## {plant} plant: tuned LQI against tuned LQ-RVI (experiment A, 40 s)\n");
-        let _ = writeln!(
-            s,
-            "Tuned LQI: J_e {} ({}; on a range bound: {}); J_so {}.\n",
-            f(&p["lqi_eq40"]["cost"]),
-            params(&p["lqi_eq40"], &["q_th", "q_thd", "q_thdd", "q_eps", "R"]),
-            bounds(&p["lqi_eq40"]),
-            f(&p["lqi_so"]["cost"])
-        );
-        let _ = writeln!(
-            s,
-            "| reading | J_e LQ-RVI | J_e improvement % | J_so LQ-RVI | J_so improvement % | RVI terms alone remove % | tuned Ka, alpha_max, delta_max | on a range bound | modulator off |"
-        );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
-        for form in FORMS {
-            let r = &p["readings"][form];
+    let _ = writeln!(
+        s,
+        "\nAblations at each replicate's optimum, at the same Q (effect: J off / J at the optimum - 1, > 0: the term helps):\n"
+    );
+    let _ = writeln!(s, "| contender | switched off | effect % [95 %] | replicate spread % | m < 0.99 % | m < 0.99 s | Ka brk acting % | u saturated % |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for x in &CONTENDERS[1..] {
+        let Some(e) = c["contenders"][*x]["effects"].as_object() else { continue };
+        for (name, v) in e {
+            let a = &v["activity"];
             let _ = writeln!(
                 s,
-                "| {form} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                f(&r["lqrvi_eq40"]["cost"]),
-                pct(&r["improvement_eq40_pct"]),
-                f(&r["lqrvi_so"]["cost"]),
-                pct(&r["improvement_so_pct"]),
-                pct(&r["rvi_only_removed_pct"]),
-                params(&r["lqrvi_eq40"], &["Ka", "alpha_max", "delta_max"]),
-                bounds(&r["lqrvi_eq40"]),
-                if r["lqrvi_eq40"]["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                label(x),
+                name.trim_end_matches("_off").replace('_', " "),
+                iv(&v["mean_pct"]),
+                f(&v["spread_pct"]),
+                f(&a["m_below_0_99_pct"]),
+                f(&a["m_below_0_99_s"]),
+                f(&a["brk_pct"]),
+                f(&a["saturated_pct"]),
             );
         }
     }
-    trials_section(&mut s, doc, &plants);
-    bounds_section(&mut s, doc);
-    let _ = writeln!(s, "\n## Against friction (rig-like plant, tuned against tuned, J_e)\n");
-    let _ = writeln!(s, "![improvement against friction]({figure})\n");
+    let hits = c["bounds_hit"].as_array().cloned().unwrap_or_default();
+    let open: Vec<&Value> = hits.iter().filter(|h| h["reason"].is_null()).collect();
     let _ = writeln!(
         s,
-        "Improvement of J_e in %: tuned LQ-RVI over tuned LQI, and (RVI alone) what the RVI terms on the tuned LQI's \
-         Q and R remove.\n"
+        "\n{} optima sit within 1 % of an axis's end ({} where the end is no choice of ours: a state unweighed){}\n",
+        hits.len(),
+        hits.len() - open.len(),
+        if open.is_empty() { "." } else { "; where it may bind, the cost one tenth of the axis beyond:" }
     );
+    if !open.is_empty() {
+        let _ = writeln!(s, "| contender | replicate | parameter | end | beyond: value | beyond: cost | lower than the optimum |\n|---|---|---|---|---|---|---|");
+        for h in open {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} |",
+                label(h["contender"].as_str().unwrap_or("")),
+                h["replicate"],
+                h["parameter"].as_str().unwrap_or(""),
+                h["end"].as_str().unwrap_or(""),
+                f(&h["beyond"]["value"]),
+                f(&h["beyond"]["cost"]),
+                h["beyond"]["lower_than_optimum"].as_bool().map_or("-", |b| if b { "yes" } else { "no" }),
+            );
+        }
+    }
+}
+
+fn reevaluated_section(s: &mut String, doc: &Value, plant: &str) {
+    let c = &doc["plants"][plant]["cases"]["step"]["reevaluated_vs_lqi_pct"];
+    let _ =
+        writeln!(s, "\n### {plant} plant: the step designs measured on other costs (not retuned), against the LQI %\n");
+    let cols = super::summary::REEVALUATED;
+    let _ = writeln!(s, "| contender | {} |", cols.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(cols.len()));
+    for x in &CONTENDERS[1..] {
+        let cells: Vec<String> = cols.iter().map(|m| iv(&c[*x][*m])).collect();
+        let _ = writeln!(s, "| {} | {} |", label(x), cells.join(" | "));
+    }
+}
+
+fn references_section(s: &mut String, doc: &Value, plant: &str) {
+    let refs = doc["plants"][plant]["references"].as_array().cloned().unwrap_or_default();
+    if refs.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "\n### {plant} plant: references that can answer (one run of each best design)\n");
     let _ = writeln!(
         s,
-        "| tau_s [N m] | tau_c [N m] | tuned LQI J_e | recursive % | output_modulation % | increment % | RVI alone: recursive % | output_modulation % | increment % |"
+        "| reference | design | J_e | switched off | J_e off | change % | brk acting % | m < 0.99 % | u saturated % |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
-    let levels = doc.pointer("/sweep/tau_s").and_then(Value::as_array).cloned().unwrap_or_default();
-    for (i, l) in levels.iter().enumerate() {
-        let at = |k: &str| doc.pointer(&format!("{k}/{i}")).cloned().unwrap_or(Value::Null);
+    for r in &refs {
+        let what = if r["kind"] == "smooth" {
+            format!("smooth, tau {} s, {} deg", f(&r["tau_s"]), f(&r["deg"]))
+        } else {
+            format!("step {} deg", f(&r["deg"]))
+        };
+        let Some(designs) = r["designs"].as_object() else { continue };
+        for (name, d) in designs {
+            let m = &d["measures"];
+            let abl: Vec<(String, Value)> = d["ablation"]
+                .as_object()
+                .map(|o| o.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+                .unwrap_or_default();
+            let rows = if abl.is_empty() { vec![(String::from("-"), Value::Null)] } else { abl };
+            for (a, off) in rows {
+                let change = m["J_e"].as_f64().zip(off["J_e"].as_f64()).map(|(on, o)| 100.0 * (o - on) / on);
+                let _ = writeln!(
+                    s,
+                    "| {what} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    label(name),
+                    f(&m["J_e"]),
+                    a.trim_end_matches("_off").replace('_', " "),
+                    f(&off["J_e"]),
+                    change.map_or("-".into(), g4),
+                    f(&m["brk_pct"]),
+                    f(&m["m_below_0_99_pct"]),
+                    f(&m["saturated_pct"]),
+                );
+            }
+        }
+    }
+}
+
+fn sweep_section(s: &mut String, doc: &Value, figure: &str) {
+    let levels = doc["sweep"]["levels"].as_array().cloned().unwrap_or_default();
+    let _ = writeln!(s, "\n## Against friction (rig-like plant, each contender tuned at each level, J_e)\n");
+    let _ = writeln!(s, "![margins against friction]({figure})\n");
+    let _ = writeln!(s, "Each cell: the margin over the LQI in % with its 95 % interval and verdict, over {} replicates; the tuned parameters of every replicate are in study.json (`sweep.levels[i].contenders`).\n", doc["budget"]["sweep_replicates"]);
+    let _ = writeln!(
+        s,
+        "| tau_s [N m] | LQI J_e mean (spread %) | {} |",
+        CONTENDERS[1..].iter().map(|c| label(c).to_string()).collect::<Vec<_>>().join(" | ")
+    );
+    let _ = writeln!(s, "|---|---|{}", "---|".repeat(CONTENDERS.len() - 1));
+    for l in &levels {
+        let cells: Vec<String> = CONTENDERS[1..].iter().map(|c| iv(&l["vs_lqi_pct"][*c])).collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            f(l),
-            f(&at("/sweep/tau_c")),
-            f(&at("/sweep/lqi_cost")),
-            pct(&at("/sweep/improvement_eq40_pct/recursive")),
-            pct(&at("/sweep/improvement_eq40_pct/output_modulation")),
-            pct(&at("/sweep/improvement_eq40_pct/increment")),
-            pct(&at("/sweep/rvi_only_removed_pct/recursive")),
-            pct(&at("/sweep/rvi_only_removed_pct/output_modulation")),
-            pct(&at("/sweep/rvi_only_removed_pct/increment")),
+            "| {} | {} ({}) | {} |",
+            f(&l["tau_s"]),
+            f(&l["contenders"]["lqi"]["cost"]["mean"]),
+            f(&l["contenders"]["lqi"]["cost"]["spread_pct"]),
+            cells.join(" | ")
         );
     }
+    let _ = writeln!(s, "\nThe modulator's effect at each level (switched off at each optimum, % [95 %]):\n");
+    let _ = writeln!(s, "| tau_s [N m] | {} |", super::conclusion::FORMS.join(" | "));
+    let _ = writeln!(s, "|---|---|---|---|");
+    for l in &levels {
+        let cells: Vec<String> = super::conclusion::FORMS
+            .iter()
+            .map(|c| iv(&l["contenders"][*c]["effects"]["modulator_off"]["mean_pct"]))
+            .collect();
+        let _ = writeln!(s, "| {} | {} |", f(&l["tau_s"]), cells.join(" | "));
+    }
+}
+
+/// The study's summary (what was compared, the claims, the per-case tables, the sweep and the
+/// robustness), with the figure at `figure`; the book's study chapter carries it.
+pub fn summary(doc: &Value, claims: &[Claim], figure: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Does the rate-varying integral help? LQI, LQI with anti-windup and LQ-RVI, each tuned by replicated searches\n");
+    let b = &doc["budget"];
+    let _ = writeln!(
+        s,
+        "Every contender (the LQI; the LQI with anti-windup by clamping, the rival an engineer would pick; the LQ-RVI \
+         under each reading of Eq. 37) is tuned by {} independent searches per case, each spending exactly {} trials ({} \
+         shifted Halton points, then Nelder-Mead restarted until the budget is spent){}; the LQI-AW and the LQ-RVI \
+         searches also start from their LQI replicate's optimum (the LQ-RVI's with every RVI term off: that LQI exactly). \
+         Axes: q 1e-7..1e5 (log; R held at 0.1, the gains depend on Q / R only), Ka |k_eps| 1e-3..1e3 V s/rad, \
+         alpha_max 1e-4..1e3 and delta_max 1e-3..1e3 (log). Both plants run with one sample of delay from the measurement \
+         to the voltage (the Jacobi master): the rig-like plant's transport, and on the linear plant the floor that keeps \
+         its optimum from infinite gain. A margin is 100 (mean J_lqi - mean J) / mean J_lqi over the replicates with its \
+         95 % interval (unpaired, Student's t, n - 1 degrees of freedom); a margin whose interval holds 0 is a tie.{}\n",
+        b["replicates"],
+        b["main"]["k_max"],
+        b["main"]["coarse"],
+        if doc["quick"].as_bool() == Some(true) { " (the quick variant: far too few to conclude anything)" } else { "" },
+        doc["seconds"].as_f64().map_or(String::new(), |t| format!(" The study took {t:.0} s."))
+    );
+    let _ = writeln!(s, "## Conclusion (claims over study.json)\n");
+    for c in claims {
+        let _ = writeln!(s, "- {} <sub>[{}]</sub>", c.text, c.id);
+    }
+    let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
+    for plant in &plants {
+        for (case, ..) in super::CASES {
+            case_section(&mut s, doc, plant, case);
+        }
+        reevaluated_section(&mut s, doc, plant);
+        references_section(&mut s, doc, plant);
+    }
+    sweep_section(&mut s, doc, figure);
     let dir = figure.rsplit_once('/').map_or(String::new(), |(d, _)| format!("{d}/"));
     super::report_robust::section(&mut s, doc, &dir);
     s
 }
 
-/// Tuned against tuned on each trial, with how often the RVI terms acted in the tuned LQ-RVI's
-/// runs (issue 25.1).
-fn trials_section(s: &mut String, doc: &Value, plants: &[String]) {
-    let _ = writeln!(s, "\n## Trials that excite every term (J_e, each controller tuned on the trial)\n");
-    for trial in ["step", "smooth", "suite"] {
-        let _ = writeln!(
-            s,
-            "- {trial}: {}",
-            doc.pointer(&format!("/trials/{trial}")).and_then(Value::as_str).unwrap_or("")
-        );
-    }
-    let _ = writeln!(
-        s,
-        "\nbrk and m columns: the share of the tuned LQ-RVI's samples on its own trial with the braking term acting \
-         (|Ka brk| >= 1e-4 rad, Ka brk being what Eq. 37 adds to e) and with the integral modulated (m < 0.99).\n"
-    );
-    let _ = writeln!(
-        s,
-        "| plant | trial | reading | tuned LQI J_e | tuned LQ-RVI J_e | improvement % | RVI terms alone remove % | Ka brk % | m < 0.99 % | modulator off |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
-    for plant in plants {
-        let p = &doc["plants"][plant];
-        for form in FORMS {
-            let r = &p["readings"][form];
-            let (imp, only) = (&r["improvement_eq40_pct"], &r["rvi_only_removed_pct"]);
-            trial_row(s, [plant, "step", form], &p["lqi_eq40"], &r["lqrvi_eq40"], imp, only);
-        }
-        for trial in ["smooth", "suite"] {
-            let t = &p["trials"][trial];
-            for form in FORMS {
-                let r = &t["readings"][form];
-                trial_row(
-                    s,
-                    [plant, trial, form],
-                    &t["lqi"],
-                    &r["lqrvi"],
-                    &r["improvement_pct"],
-                    &r["rvi_only_removed_pct"],
-                );
-            }
-        }
-    }
-}
-
-/// One row of the trials table: plant, trial, reading, then the tuned pair's costs, the
-/// improvement, what the RVI terms alone remove and how often the tuned LQ-RVI's terms acted.
-fn trial_row(s: &mut String, what: [&str; 3], lqi: &Value, rvi: &Value, imp: &Value, only: &Value) {
-    let _ = writeln!(
-        s,
-        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-        what[0],
-        what[1],
-        what[2],
-        f(&lqi["cost"]),
-        f(&rvi["cost"]),
-        pct(imp),
-        pct(only),
-        pct(&rvi["activity"]["brk_pct"]),
-        pct(&rvi["activity"]["m_below_0_99_pct"]),
-        if rvi["modulator_off"].as_bool() == Some(true) { "yes" } else { "no" }
-    );
-}
-
-/// Every optimum on a range's end (study.json's bounds_hit), those with no reason first.
-fn bounds_section(s: &mut String, doc: &Value) {
-    let hits = doc["bounds_hit"].as_array().cloned().unwrap_or_default();
-    let open: Vec<&Value> = hits.iter().filter(|h| h["reason"].is_null()).collect();
-    let _ = writeln!(s, "\n## Optima on a range's end\n");
-    let _ = writeln!(
-        s,
-        "{} of the searches' optima sit on a range's end (within 1 % of the box's edge); {} of them at an end that is \
-         no choice of ours (a term switched off, a state unweighed), {} where the optimum may lie beyond the range{}\n",
-        hits.len(),
-        hits.len() - open.len(),
-        open.len(),
-        if open.is_empty() { "." } else { ":" }
-    );
-    if !open.is_empty() {
-        let _ = writeln!(s, "| search | parameter | end |\n|---|---|---|");
-        for h in open {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} |",
-                h["search"].as_str().unwrap_or(""),
-                h["parameter"].as_str().unwrap_or(""),
-                h["end"].as_str().unwrap_or("")
-            );
-        }
-    }
-}
-
-/// The Table 2 rows of every plant and reading.
+/// The Table 2 rows of every plant's best step designs.
 pub fn details(doc: &Value) -> String {
     let mut s = String::new();
     let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
     for plant in &plants {
-        let p = &doc["plants"][plant];
-        for form in FORMS {
-            let rows = p["readings"][form]["table2"].as_array().cloned().unwrap_or_default();
-            let _ =
-                writeln!(s, "\nTable 2 rows, {plant} plant, {form} reading (60 s runs; tuned LQI and tuned LQ-RVI):\n");
-            let _ = writeln!(s, "| scenario | metric | tuned LQI | tuned LQ-RVI | improvement % | article's improvement % | same direction |");
-            let _ = writeln!(s, "|---|---|---|---|---|---|---|");
-            for r in rows {
-                let _ = writeln!(
-                    s,
-                    "| {} | {} [{}] | {} | {} | {} | {} | {} |",
-                    r["scenario"].as_str().unwrap_or(""),
-                    r["metric"].as_str().unwrap_or(""),
-                    r["unit"].as_str().unwrap_or(""),
-                    f(&r["lqi"]),
-                    f(&r["lqrvi"]),
-                    pct(&r["improvement_pct"]),
-                    pct(&r["paper_improvement_pct"]),
-                    match r["same_direction"].as_bool() {
-                        Some(true) => "yes",
-                        Some(false) => "no",
-                        None => "-",
-                    }
-                );
-            }
+        let rows = doc["plants"][plant]["table2"].as_array().cloned().unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "\nTable 2 rows, {plant} plant (60 s runs of the best step designs; improvement over the LQI in %):\n"
+        );
+        let head: Vec<String> = CONTENDERS[1..].iter().map(|c| label(c).to_string()).collect();
+        let _ = writeln!(s, "| scenario | metric | the LQI | {} | article's LQ-RVI improvement % |", head.join(" | "));
+        let _ = writeln!(s, "|---|---|---|{}---|", "---|".repeat(head.len()));
+        for r in rows {
+            let cells: Vec<String> = CONTENDERS[1..]
+                .iter()
+                .map(|c| format!("{} ({})", f(&r[*c]["value"]), f(&r[*c]["improvement_pct"])))
+                .collect();
+            let _ = writeln!(
+                s,
+                "| {} | {} [{}] | {} | {} | {} |",
+                r["scenario"].as_str().unwrap_or(""),
+                r["metric"].as_str().unwrap_or(""),
+                r["unit"].as_str().unwrap_or(""),
+                f(&r["lqi"]),
+                cells.join(" | "),
+                f(&r["paper_improvement_pct"]),
+            );
         }
     }
     s
 }
 
 /// study.md: the summary, then the Table 2 rows.
-pub fn markdown(doc: &Value, conclusion: &[Sentence]) -> String {
-    format!("{}{}", summary(doc, conclusion, "study.png"), details(doc))
+pub fn markdown(doc: &Value, claims: &[Claim]) -> String {
+    format!("{}{}", summary(doc, claims, "study.png"), details(doc))
 }

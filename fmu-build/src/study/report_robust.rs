@@ -7,12 +7,14 @@ use serde_json::Value;
 
 /// Every controller of the robustness runs: the source of its design and its law or reading
 /// (the report's rows and the figure's boxes, in this order).
-pub const CONTENDERS: [(&str, &str); 8] = [
+pub const CONTENDERS: [(&str, &str); 10] = [
     ("tuned", "lqi"),
+    ("tuned", "lqi_aw"),
     ("tuned", "recursive"),
     ("tuned", "output_modulation"),
     ("tuned", "increment"),
     ("article", "lqi"),
+    ("article", "lqi_aw"),
     ("article", "recursive"),
     ("article", "output_modulation"),
     ("article", "increment"),
@@ -37,8 +39,18 @@ pub fn label(source: &str, law: &str) -> String {
     let who = if source == "tuned" { "tuned" } else { "article's" };
     match law {
         "lqi" => format!("{who} LQI"),
+        "lqi_aw" => format!("{who} LQI-AW"),
         form => format!("{who} LQ-RVI ({})", form.replace('_', " ")),
     }
+}
+
+/// "x [lo, hi]" of an interval.
+fn iv(v: &Value) -> String {
+    if v.is_null() || v["value"].is_null() {
+        return "-".into();
+    }
+    let g = |x: &Value| x.as_f64().map_or("-".into(), crate::claims::g4);
+    format!("{} [{}, {}]", g(&v["value"]), g(&v["ci95"][0]), g(&v["ci95"][1]))
 }
 
 /// Appends the robustness and sensor sections; `dir` is where the figures are ("" or
@@ -51,10 +63,10 @@ pub fn section(s: &mut String, doc: &Value, dir: &str) {
     let _ = writeln!(s, "\n## Robustness: the same controllers on a wrong plant (Monte Carlo, experiment A, 40 s)\n");
     let _ = writeln!(
         s,
-        "Each plant's tuned pair (LQI and LQ-RVI tuned on its nominal model, J_e on the step, as above) and the article's \
-         pair (the calibrated preset's gains; LQ-RVI with the article's Ka 8.18, alpha_max 36.8, delta_max 25.6, its \
-         modulator on) run on {} samples of model error (seed {}), every controller on the same samples; the \
-         controllers keep their nominal design. Each sample draws:\n",
+        "Each plant's best tuned designs of the step (J_e) and the article's (the calibrated preset's gains: its LQI, the \
+         same LQI with anti-windup, its LQ-RVI with Ka 8.18, alpha_max 36.8, delta_max 25.6) run on {} samples of model \
+         error (seed {}), every controller on the same samples; the controllers keep their nominal design. Each sample \
+         draws:\n",
         r["samples"],
         r["seed"]
     );
@@ -66,12 +78,13 @@ pub fn section(s: &mut String, doc: &Value, dir: &str) {
     let d = &r["definitions"];
     let _ = writeln!(
         s,
-        "\nUnstable: {}. Saturated: {}. Statistics {}. Beats its LQI: {}. Worst vs worst: {}.\n",
+        "\nUnsettled: {}. Unstable: {}. Saturated: {}. Statistics: {}. Against its LQI: {}. Verdict: {}.\n",
+        d["unsettled"].as_str().unwrap_or(""),
         d["unstable"].as_str().unwrap_or(""),
         d["saturated"].as_str().unwrap_or(""),
         d["statistics"].as_str().unwrap_or(""),
-        d["beats_lqi_pct"].as_str().unwrap_or(""),
-        d["worst_J_e_improvement_pct"].as_str().unwrap_or("")
+        d["vs_lqi"].as_str().unwrap_or(""),
+        d["verdict"].as_str().unwrap_or("")
     );
     let _ = writeln!(s, "![J_e over the Monte Carlo]({dir}robustness.png)\n");
     let plants: Vec<String> = r["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
@@ -80,30 +93,33 @@ pub fn section(s: &mut String, doc: &Value, dir: &str) {
         let _ = writeln!(s, "{plant} plant, {} samples:\n", p["samples"]);
         let _ = writeln!(
             s,
-            "| controller | J_e median | J_e p95 | J_e worst | E_ss median [deg] | E_ss p95 | OS median [deg] | OS p95 | \
-             t_s median [s] | t_s p95 | unstable % | unsettled % | saturated % | beats its LQI % | worst J_e vs its LQI's % |"
+            "| controller | J_e median | J_e p95 | CVaR5 | E_ss median [deg] | OS median [deg] | t_s median [s] | unstable % | \
+             unsettled % | saturated % | J / J_lqi - 1 median % [95 %] | mean % [95 %] | better % | sign test p | only it unstable % | CVaR5 gain % [95 %] | verdict |"
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for (source, law) in CONTENDERS {
             let c = &p["controllers"][source][law];
+            let v = &c["vs_lqi"];
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 label(source, law),
                 f(&c["J_e"]["median"]),
                 f(&c["J_e"]["p95"]),
-                f(&c["J_e"]["worst"]),
+                f(&v["cvar5"]),
                 f(&c["E_ss"]["median"]),
-                f(&c["E_ss"]["p95"]),
                 f(&c["OS"]["median"]),
-                f(&c["OS"]["p95"]),
                 f(&c["t_s"]["median"]),
-                f(&c["t_s"]["p95"]),
                 pct(&c["unstable_pct"]),
                 pct(&c["unsettled_pct"]),
                 pct(&c["saturated_pct"]),
-                pct(&c["beats_lqi_pct"]),
-                pct(&c["worst_J_e_improvement_pct"]),
+                iv(&v["ratio_median_pct"]),
+                iv(&v["ratio_mean_pct"]),
+                pct(&v["better_pct"]),
+                v["sign_test_p"].as_f64().map_or("-".into(), crate::claims::g4),
+                pct(&v["only_this_unstable_pct"]),
+                iv(&v["cvar5_gain_pct"]),
+                v["verdict"].as_str().unwrap_or("-"),
             );
         }
         let _ = writeln!(s);
@@ -123,7 +139,7 @@ fn sensors(s: &mut String, doc: &Value, dir: &str) {
         s,
         "{}. Each cell: the LQ-RVI's J_e improvement over its own pair's LQI in % (> 0: the LQ-RVI better; - : one of \
          the two unstable). On the step the braking term never acts, so the article's pair differs only by the \
-         modulator (and the tuned pairs by their Q and R, the modulator being off).\n",
+         modulator (and the tuned designs by their Q as well). One run per point.\n",
         x["trial"].as_str().unwrap_or("")
     );
     let _ = writeln!(s, "![the sensor sweeps]({dir}sensors.png)\n");
@@ -148,63 +164,68 @@ fn sensors(s: &mut String, doc: &Value, dir: &str) {
     }
 }
 
-/// The study's headline tables for the README (issue 25.6): tuned against tuned on the step,
-/// the worst case under model error of both pairs, and the article's pair along the sensor
-/// sweeps; each number a study.json value.
+/// The study's headline tables for the book (issue 25.6): each plant and case, every
+/// contender's margin over the LQI and each LQ-RVI's over the LQI-AW with their intervals; the
+/// paired comparison under model error; the article's pair along the sensor sweeps. Each
+/// number a study.json value.
 pub fn readme_tables(doc: &Value) -> String {
     let mut s = String::new();
     let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
     let forms = ["recursive", "output_modulation", "increment"];
     let _ = writeln!(
         s,
-        "Tuned against tuned (same search, budget and cost; experiment A, 40 s): the tuned LQ-RVI's J_e improvement \
-         over the tuned LQI in % (> 0: better), and what the RVI terms alone, tuned on top of the tuned LQI, remove.\n"
+        "Tuned against tuned ({} replicated searches of {} trials per contender and case): the margin over the LQI in % of \
+         its mean tuned cost, with its 95 % interval (> 0: cheaper; an interval holding 0 is a tie), and each LQ-RVI's \
+         over the LQI with anti-windup.\n",
+        doc["budget"]["replicates"],
+        doc["budget"]["main"]["k_max"]
     );
-    let _ = writeln!(s, "| plant | reading | step: improvement % | step: RVI alone remove % | smooth: improvement % | A-F: improvement % |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| plant | case | LQI-AW vs LQI | recursive vs LQI | output modulation vs LQI | increment vs LQI | recursive vs LQI-AW | output modulation vs LQI-AW | increment vs LQI-AW |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     for plant in &plants {
-        let p = &doc["plants"][plant];
-        for f in forms {
-            let _ = writeln!(
-                s,
-                "| {plant} | {} | {} | {} | {} | {} |",
-                f.replace('_', " "),
-                pct(&p["readings"][f]["improvement_eq40_pct"]),
-                pct(&p["readings"][f]["rvi_only_removed_pct"]),
-                pct(&p["trials"]["smooth"]["readings"][f]["improvement_pct"]),
-                pct(&p["trials"]["suite"]["readings"][f]["improvement_pct"]),
-            );
+        for (case, ..) in super::CASES {
+            let c = &doc["plants"][plant]["cases"][case];
+            let mut cells = vec![iv(&c["vs_lqi_pct"]["lqi_aw"])];
+            cells.extend(forms.iter().map(|f| iv(&c["vs_lqi_pct"][*f])));
+            cells.extend(forms.iter().map(|f| iv(&c["vs_lqi_aw_pct"][*f])));
+            let _ = writeln!(s, "| {plant} | {case} | {} |", cells.join(" | "));
         }
     }
     let r = &doc["robustness"];
     let _ = writeln!(
         s,
-        "\nUnder model error ({} samples per plant, experiment A): worst J_e, the share of samples unstable, and for each \
-         LQ-RVI its worst J_e against its own pair's LQI's worst in % (> 0: better).\n",
+        "\nUnder model error ({} samples per plant, experiment A), paired with its own source's LQI on each sample: the \
+         median of J / J_lqi - 1 in % with its bootstrap interval (< 0: cheaper), the share of samples it is cheaper on, \
+         and the share unstable.\n",
         r["samples"]
     );
-    let _ = writeln!(s, "| plant | controller | J_e median | J_e worst | unstable % | worst vs its LQI's % |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| plant | controller | J / J_lqi - 1 median % [95 %] | better % | sign test p | unstable % | verdict |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     let rplants: Vec<String> = r["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
     for plant in &rplants {
-        for (source, law) in CONTENDERS {
+        for (source, law) in CONTENDERS.iter().filter(|c| c.1 != "lqi") {
             let c = &r["plants"][plant]["controllers"][source][law];
+            let v = &c["vs_lqi"];
             let _ = writeln!(
                 s,
-                "| {plant} | {} | {} | {} | {} | {} |",
+                "| {plant} | {} | {} | {} | {} | {} | {} |",
                 label(source, law),
-                f(&c["J_e"]["median"]),
-                f(&c["J_e"]["worst"]),
+                iv(&v["ratio_median_pct"]),
+                pct(&v["better_pct"]),
+                v["sign_test_p"].as_f64().map_or("-".into(), crate::claims::g4),
                 pct(&c["unstable_pct"]),
-                pct(&c["worst_J_e_improvement_pct"]),
+                v["verdict"].as_str().unwrap_or("-"),
             );
         }
     }
     if let Some(sweeps) = doc.pointer("/sensors/sweeps").and_then(Value::as_object) {
         let _ = writeln!(
             s,
-            "\nThe article's LQ-RVI against the article's LQI along the sensor sweeps ({} plant, experiment A; J_e \
-             improvement in %, > 0: better; - : one of the two unstable):\n",
+            "\nThe article's LQ-RVI against the article's LQI along the sensor sweeps ({} plant, experiment A, one run per \
+             point; J_e improvement in %, > 0: better; - : one of the two unstable):\n",
             doc.pointer("/sensors/plant").and_then(Value::as_str).unwrap_or("")
         );
         for (what, w) in sweeps {

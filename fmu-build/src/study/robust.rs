@@ -1,8 +1,11 @@
-//! Robustness (issue 25.3): each plant's tuned pair and the article's pair (the calibrated
-//! preset's LQI and LQ-RVI, which keep the modulator on) over a seeded Monte Carlo of model
-//! error, and the rig-like plant's pairs over sweeps of encoder resolution, sensor delay and
-//! dead zone. The controllers keep their nominal design (gains on the calibrated Kt and the
-//! Table 1 arm): only the plant, or the sensor path, is wrong.
+//! Robustness (issues 25.3, 36.4): each plant's tuned contenders (the best replicate of each)
+//! and the article's (the calibrated preset's gains: its LQI, the same with anti-windup, and
+//! its LQ-RVI, which keeps the modulator on) over a seeded Monte Carlo of model error, and the
+//! rig-like plant's over sweeps of encoder resolution, sensor delay and dead zone. The
+//! controllers keep their nominal design (gains on the calibrated Kt and the Table 1 arm):
+//! only the plant, or the sensor path, is wrong. A run is unsettled when |e| leaves the 5 deg
+//! band in its last 10 s, unstable when it fails or is unsettled with an error that does not
+//! shrink (its largest |e| in the last 10 s at least that of the 10 s before).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -12,7 +15,7 @@ use vtol_fmi::scenario::ScenarioId;
 
 use crate::run::presets::{Controller, RviForm};
 use crate::run::{run_one, Archives, RunOptions, STEP};
-use crate::tune::cost::{cost, lqrvi_values, TRIAL_SECONDS};
+use crate::tune::cost::{cost, TRIAL_SECONDS};
 
 /// The Monte Carlo's seed: sample i is stream i of ChaCha8 from it, so a sample is the same
 /// whichever job, batch or machine draws it.
@@ -95,32 +98,22 @@ impl Sample {
 /// delta_max).
 #[derive(Debug, Clone)]
 pub struct Contender {
-    /// "tuned/lqi", "tuned/recursive", ..., "article/lqi", "article/recursive", ...
+    /// "tuned/lqi", "tuned/lqi_aw", "tuned/recursive", ..., "article/lqi", ...
     pub key: String,
     law: Controller,
     form: RviForm,
     params: Option<[f64; 8]>,
 }
 
-/// The contenders of a plant: its tuned LQI and tuned LQ-RVI under each reading (`tuned`:
-/// the LQI's parameters, then one LQ-RVI's per reading of RviForm::ALL), then the article's.
+/// The contenders of a plant: its tuned ones (`tuned`: one parameter set per name of
+/// `search_job::CONTENDERS`, in that order), then the article's.
 pub fn contenders(tuned: &[[f64; 8]]) -> Vec<Contender> {
     let mut out = Vec::new();
     for (source, params) in [("tuned", true), ("article", false)] {
-        let p = |i: usize| if params { tuned.get(i).copied() } else { None };
-        out.push(Contender {
-            key: format!("{source}/lqi"),
-            law: Controller::Lqi,
-            form: RviForm::Recursive,
-            params: p(0),
-        });
-        for (i, &form) in RviForm::ALL.iter().enumerate() {
-            out.push(Contender {
-                key: format!("{source}/{}", form.name()),
-                law: Controller::LqRvi,
-                form,
-                params: p(i + 1),
-            });
+        for (i, name) in super::search_job::CONTENDERS.iter().enumerate() {
+            let Ok((law, form)) = super::search_job::law(name) else { continue };
+            let params = if params { tuned.get(i).copied() } else { None };
+            out.push(Contender { key: format!("{source}/{name}"), law, form, params });
         }
     }
     out
@@ -134,7 +127,7 @@ fn options(base: &RunOptions, c: &Contender) -> RunOptions {
     o.duration = TRIAL_SECONDS;
     if let Some(p) = &c.params {
         let extra = if c.law == Controller::LqRvi { &mut o.lqrvi_extra } else { &mut o.lqi_extra };
-        extra.extend(lqrvi_values(base.preset.kt(), p));
+        extra.extend(super::search_job::values(base.preset.kt(), c.law, p));
     }
     o
 }
@@ -150,27 +143,30 @@ fn with_delay(mut o: RunOptions, delay: i32) -> RunOptions {
 /// The longest stretch at the output limit a run may have before it counts as saturated, s.
 pub const SATURATED_FOR: f64 = 1.0;
 
-/// A run whose largest |e| over its last this many seconds is not below the step it answers
-/// (experiment A's 60 deg) counts as unstable: the error has not shrunk. A slow loop (the
-/// article's LQ-RVI under the recursive reading settles after 44 s) is unsettled, not
-/// unstable.
+/// The window at the end of a run that judges it, s.
 pub const LAST_SECONDS: f64 = 10.0;
-/// See LAST_SECONDS, deg.
-pub const STEP_DEG: f64 = 60.0;
+/// The band |e| must stay in over that window for the run to count as settled, deg.
+pub const BAND_DEG: f64 = 5.0;
 
 /// What one run of one contender gave: J_e, E_ss, OS, t_s (null: never settles), whether it
-/// was unstable (failed, non-finite, or |e| over its last 10 s not below 60 deg) and whether
-/// u sat at its limit for more than 1 s at a stretch.
+/// was unsettled (|e| outside the 5 deg band in its last 10 s) or unstable (failed, not
+/// finite, or unsettled with an error that does not shrink: the largest |e| of its last 10 s
+/// at least that of the 10 s before), and whether u sat at its limit for more than 1 s at a
+/// stretch.
 fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
     let r = match run_one(archives, o, ScenarioId::A, law, |_| {}) {
         Ok(r) if matches!(r.end, crate::run::End::Complete) => r,
-        Ok(r) => return json!({"unstable": true, "saturated": false, "failed": format!("{:?}", r.end)}),
-        Err(e) => return json!({"unstable": true, "saturated": false, "failed": e}),
+        Ok(r) => {
+            return json!({"unstable": true, "unsettled": true, "saturated": false, "failed": format!("{:?}", r.end)})
+        }
+        Err(e) => return json!({"unstable": true, "unsettled": true, "saturated": false, "failed": e}),
     };
     let (th, re, u) = (r.trace.column("theta"), r.trace.column("theta_ref"), r.trace.column("u"));
     let n = th.len().min(re.len()).min(u.len());
-    let last = ((LAST_SECONDS / STEP).round() as usize).min(n);
-    let tail = (n - last..n).map(|k| (re[k] - th[k]).to_degrees().abs()).fold(0.0, f64::max);
+    let last = ((LAST_SECONDS / STEP).round() as usize).min(n / 2);
+    let err = |k: usize| (re[k] - th[k]).to_degrees().abs();
+    let tail = (n - last..n).map(err).fold(0.0, f64::max);
+    let before = (n - 2 * last..n - last).map(err).fold(0.0, f64::max);
     let u_max = vtol_fmi::controller::params::ControllerParams::default().law.u_max * (1.0 - 1e-9);
     let (mut run, mut longest) = (0usize, 0usize);
     for v in &u[..n] {
@@ -178,12 +174,16 @@ fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
         longest = longest.max(run);
     }
     let j = cost(&r.trace);
+    // (NaN, a run that went non-finite, counts as outside the band.)
+    let unsettled = tail.is_nan() || tail >= BAND_DEG;
     json!({
         "J_e": j,
         "E_ss": r.metrics.e_ss,
         "OS": r.metrics.os,
         "t_s": r.metrics.t_s,
-        "unstable": !(j.is_finite() && tail < STEP_DEG),
+        "tail_max_e": tail,
+        "unsettled": unsettled || !j.is_finite(),
+        "unstable": !j.is_finite() || (unsettled && tail >= before),
         "saturated": longest as f64 * STEP > SATURATED_FOR,
     })
 }
@@ -242,16 +242,6 @@ pub fn sweep(base: &RunOptions, tuned: &[[f64; 8]], what: &str, points: &[f64]) 
     Ok(json!({"what": what, "points": points, "J_e": out}))
 }
 
-/// The quantile `q` of sorted `v` by the nearest rank (the smallest value with at least q of
-/// the samples at or below it).
-fn quantile(v: &[f64], q: f64) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let rank = (q * v.len() as f64).ceil() as usize;
-    v[rank.clamp(1, v.len()) - 1]
-}
-
 /// Median, quartiles, 5th and 95th percentiles, best and worst of `values` (NaN and nulls
 /// left out).
 fn spread(mut v: Vec<f64>) -> Value {
@@ -265,14 +255,15 @@ fn spread(mut v: Vec<f64>) -> Value {
 }
 
 /// The statistics of a plant's Monte Carlo from its jobs' results, per contender: each
-/// metric's spread over the samples that ran (t_s: a run that never settles counts as the
-/// trial's 40 s), the shares unstable and saturated, and per LQ-RVI the share of samples on
-/// which it beat its own pair's LQI and its worst J_e against that LQI's.
-pub fn statistics(chunks: &[&Value]) -> Value {
+/// metric's spread over the samples that did not go unstable (t_s: a run that never settles
+/// counts as the trial's 40 s), the shares unstable, unsettled and saturated, and for every
+/// contender but an LQI the paired comparison with its own source's LQI on the same samples
+/// (`paired::compare`, unstable samples counted); `stream` separates the plants' bootstraps.
+pub fn statistics(chunks: &[&Value], stream: u64) -> Value {
     let samples: Vec<&Value> = chunks.iter().flat_map(|c| c["samples"].as_array().into_iter().flatten()).collect();
     let n = samples.len();
     let mut out = serde_json::Map::new();
-    for c in contenders(&[]) {
+    for (ci, c) in contenders(&[]).iter().enumerate() {
         let runs: Vec<&Value> = samples.iter().map(|s| &s["runs"][&c.key]).collect();
         let ok: Vec<&&Value> = runs.iter().filter(|r| r["unstable"] != json!(true)).collect();
         let col = |m: &str| ok.iter().map(|r| r[m].as_f64().unwrap_or(f64::NAN)).collect::<Vec<_>>();
@@ -282,35 +273,23 @@ pub fn statistics(chunks: &[&Value]) -> Value {
             "J_e": spread(col("J_e")), "E_ss": spread(col("E_ss")), "OS": spread(col("OS")), "t_s": spread(t_s),
             "unstable_pct": share(&|r| r["unstable"] == json!(true)),
             "saturated_pct": share(&|r| r["saturated"] == json!(true)),
-            "unsettled_pct": share(&|r| r["unstable"] == json!(true) || r["t_s"].is_null()),
+            "unsettled_pct": share(&|r| r["unsettled"] == json!(true)),
         });
         let (source, law) = c.key.split_once('/').unwrap_or(("", ""));
         if law != "lqi" {
             let lqi = format!("{source}/lqi");
-            let pairs: Vec<(f64, f64)> = samples
-                .iter()
-                .filter_map(|x| Some((x["runs"][&c.key]["J_e"].as_f64()?, x["runs"][&lqi]["J_e"].as_f64()?)))
-                .collect();
-            let beat = pairs.iter().filter(|(r, l)| r < l).count();
-            s["beats_lqi_pct"] = json!(100.0 * beat as f64 / n.max(1) as f64);
+            let costs = |k: &str| samples.iter().map(|x| super::paired::cost(&x["runs"][k])).collect::<Vec<_>>();
+            s["vs_lqi"] = super::paired::compare(&costs(&c.key), &costs(&lqi), stream + 10 * ci as u64);
         }
         out.insert(c.key.clone(), s);
     }
-    // Worst against worst, per pair (> 0: the LQ-RVI's worst J_e is lower than its LQI's).
-    for source in ["tuned", "article"] {
-        let worst = |o: &serde_json::Map<String, Value>, k: &str| {
-            o.get(k).and_then(|s| s["J_e"]["worst"].as_f64()).unwrap_or(f64::NAN)
-        };
-        let lqi = worst(&out, &format!("{source}/lqi"));
-        for form in RviForm::ALL {
-            let key = format!("{source}/{}", form.name());
-            let imp = 100.0 * (lqi - worst(&out, &key)) / lqi;
-            if let Some(s) = out.get_mut(&key) {
-                s["worst_J_e_improvement_pct"] = json!(imp);
-            }
-        }
-    }
     json!({"samples": n, "controllers": nest(out)})
+}
+
+/// The quantile `q` of sorted `v` by the nearest rank (the smallest value with at least q of
+/// the samples at or below it).
+fn quantile(v: &[f64], q: f64) -> f64 {
+    super::stats::quantile(v, q)
 }
 
 /// {"tuned/lqi": x, ...} as {"tuned": {"lqi": x, ...}, ...} (JSON pointers need no escapes).

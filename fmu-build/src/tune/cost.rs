@@ -28,10 +28,11 @@ pub fn lqrvi_values(kt: f64, p: &[f64; 8]) -> Vec<(String, f64)> {
 pub enum CostKind {
     /// Eq. 40, J_e (deg^2 s + V^2 s): the article's.
     Eq40,
-    /// Settling and overshoot: J_so = t_s + OS / 6 deg (s; 6 deg of overshoot weighs as 1 s of
-    /// settling), with t_s the 2 % settling time of the trial's step, or the trial's length
-    /// plus the final error in degrees when it never settles.
-    SettleOvershoot,
+    /// J_e net of the holding voltage: the integral of e^2 + (u - u_hold)^2 (deg^2 s + V^2 s),
+    /// u_hold the voltage that holds the arm at the set point (`Tuning::hold`). About half of
+    /// the step's J_e, and most of the smooth reference's, is u_hold^2 t, which no controller
+    /// can change (issue 36.5).
+    Net,
 }
 
 impl CostKind {
@@ -39,24 +40,15 @@ impl CostKind {
     pub fn name(self) -> &'static str {
         match self {
             CostKind::Eq40 => "J_e (Eq. 40)",
-            CostKind::SettleOvershoot => "J_so (settling + overshoot)",
+            CostKind::Net => "J_net (Eq. 40 with u - u_hold)",
         }
     }
 
-    /// The cost of a trial's result.
-    pub fn of(self, r: &crate::run::RunResult) -> f64 {
+    /// The cost of a trial's result (`hold`: the holding voltage, V, for Net).
+    pub fn of(self, r: &crate::run::RunResult, hold: f64) -> f64 {
         match self {
             CostKind::Eq40 => cost(&r.trace),
-            CostKind::SettleOvershoot => {
-                let os = r.metrics.os.unwrap_or(0.0);
-                let ts = r.metrics.t_s.unwrap_or_else(|| {
-                    let (th, re) = (r.trace.column("theta"), r.trace.column("theta_ref"));
-                    let last = th.len().min(re.len()).saturating_sub(1);
-                    let e = th.get(last).zip(re.get(last)).map_or(0.0, |(t, r)| (r - t).to_degrees().abs());
-                    TRIAL_SECONDS + e
-                });
-                ts + os / 6.0
-            }
+            CostKind::Net => net_cost(&r.trace, hold),
         }
     }
 }
@@ -67,9 +59,6 @@ pub enum Trial {
     /// Experiment A for 40 s (Section 4's trial), with the base options' reference (a step,
     /// or the signals' prefilter when the base sets prefilter_tau).
     A,
-    /// A to F, each for the experiments' 60 s (D's last pulse is at 40 s), each on its own
-    /// run; the cost is the mean of the six, so each weighs 1/6 (issue 25.1).
-    Suite,
 }
 
 impl Trial {
@@ -77,9 +66,6 @@ impl Trial {
     pub fn label(self) -> String {
         match self {
             Trial::A => format!("experiment A, {TRIAL_SECONDS} s"),
-            Trial::Suite => {
-                format!("experiments A to F, {} s each, the cost the mean of the six", crate::run::DURATION)
-            }
         }
     }
 
@@ -87,7 +73,6 @@ impl Trial {
     pub fn runs(self) -> (&'static [ScenarioId], f64) {
         match self {
             Trial::A => (&[ScenarioId::A], TRIAL_SECONDS),
-            Trial::Suite => (ScenarioId::ALL, crate::run::DURATION),
         }
     }
 }
@@ -107,6 +92,8 @@ pub struct Tuning {
     pub given: Vec<[f64; 8]>,
     /// What each trial runs.
     pub trial: Trial,
+    /// The holding voltage at the trial's set point, V (for CostKind::Net).
+    pub hold: f64,
 }
 
 impl Tuning {
@@ -119,6 +106,7 @@ impl Tuning {
             start: super::space::START,
             given: vec![],
             trial: Trial::A,
+            hold: 0.0,
         }
     }
 }
@@ -142,8 +130,15 @@ pub fn cost(trace: &Trace) -> f64 {
     (0..n).map(|k| ((r[k] - th[k]).to_degrees().powi(2) + u[k].powi(2)) * STEP).sum()
 }
 
+/// J_e with u - `hold` for u (CostKind::Net).
+pub fn net_cost(trace: &Trace, hold: f64) -> f64 {
+    let (r, th, u) = (trace.column("theta_ref"), trace.column("theta"), trace.column("u"));
+    let n = r.len().min(th.len()).min(u.len()).saturating_sub(1);
+    (0..n).map(|k| ((r[k] - th[k]).to_degrees().powi(2) + (u[k] - hold).powi(2)) * STEP).sum()
+}
+
 /// The runs of a trial of `tuning`'s controller with parameters `p`.
-fn trial_runs(
+pub fn trial_runs(
     archives: &Archives,
     base: &RunOptions,
     tuning: &Tuning,
@@ -160,7 +155,7 @@ fn trial_runs(
 pub fn trial_for(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> f64 {
     match trial_runs(archives, base, tuning, p) {
         Ok(runs) => {
-            let j = runs.iter().map(|r| tuning.cost.of(r)).sum::<f64>() / runs.len().max(1) as f64;
+            let j = runs.iter().map(|r| tuning.cost.of(r, tuning.hold)).sum::<f64>() / runs.len().max(1) as f64;
             if j.is_finite() {
                 j
             } else {
@@ -176,20 +171,3 @@ pub fn trial_for(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f
 /// is); the prefilter's rate and acceleration decay without ever reaching 0, so brk stays
 /// nonzero, if ever smaller, long after a move has ended.
 pub const BRAKING: f64 = 1e-4;
-
-/// How often the RVI terms acted in a trial of `tuning` with `p`: the fractions of the
-/// samples of all its runs with the braking term acting (|Ka brk| >= `BRAKING`, Ka = p[5])
-/// and with the integral modulated (m < 0.99).
-pub fn activity(archives: &Archives, base: &RunOptions, tuning: &Tuning, p: &[f64; 8]) -> Result<(f64, f64), String> {
-    let runs = trial_runs(archives, base, tuning, p)?;
-    let ka = p[5];
-    let (mut n, mut braking, mut modulated) = (0usize, 0usize, 0usize);
-    for r in &runs {
-        let (brk, m) = (r.trace.column("brk"), r.trace.column("m"));
-        n += brk.len();
-        braking += brk.iter().filter(|b| (ka * **b).abs() >= BRAKING).count();
-        modulated += m.iter().filter(|m| **m < 0.99).count();
-    }
-    let frac = |k: usize| if n == 0 { 0.0 } else { k as f64 / n as f64 };
-    Ok((frac(braking), frac(modulated)))
-}

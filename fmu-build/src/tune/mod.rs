@@ -1,8 +1,10 @@
 //! `fmu-build tune` (Section 4's offline tuning, in simulation through the FMUs) and
 //! `fmu-build sensitivity` (Table 3).
 
+pub mod archives;
 pub mod cost;
 pub mod history;
+pub mod measures;
 pub mod search;
 pub mod sensitivity;
 pub mod space;

@@ -1,17 +1,22 @@
-//! The search: the article's start point, a coarse global sample of the box (Halton points,
-//! evaluated in parallel), then Nelder-Mead (argmin) from the best points, one search per
-//! core, all drawing on one budget of k_max trials and stopping together at the threshold.
+//! The search: the article's start point (and any given points, at their exact values), a
+//! coarse global sample of the box (Halton points, shifted per replicate, evaluated in
+//! parallel), then Nelder-Mead (argmin) from the best points, one search per core, all
+//! drawing on one budget of k_max trials and stopping together at the threshold. When every
+//! simplex has converged before the budget is spent, Nelder-Mead restarts (from the best point
+//! so far with a smaller simplex, and from the next coarse points in turn) until it is: every
+//! search that does not reach its threshold spends exactly k_max trials (issue 36.1).
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use super::archives::shared;
 use super::cost::{trial_for, Tuning, FAILED};
-use super::space::halton;
+use super::space::{coarse_point, shift};
 use crate::run::{Archives, RunOptions};
 
 /// One co-simulation of the search.
@@ -19,7 +24,7 @@ use crate::run::{Archives, RunOptions};
 pub struct Trial {
     /// Order of completion, from 0.
     pub index: usize,
-    /// start, coarse, or nm-<n>.
+    /// start, given, coarse, or nm-<n>.
     pub phase: String,
     /// The parameters (space::NAMES order).
     pub params: [f64; 8],
@@ -38,6 +43,8 @@ pub struct Limits {
     pub starts: usize,
     /// Stop when a trial's J_e reaches this; None: 0.01 J_e of the start (the article's rule).
     pub threshold: Option<f64>,
+    /// The replicate whose shift moves the Halton points (`space::shift`); None: unshifted.
+    pub replicate: Option<u64>,
 }
 
 /// What the search found.
@@ -50,13 +57,29 @@ pub struct Outcome {
     pub threshold: f64,
     /// Why it stopped.
     pub stopped: String,
+    /// Nelder-Mead runs after the first ones (to spend the budget).
+    pub restarts: usize,
 }
 
 impl Outcome {
-    /// The cheapest trial.
+    /// The cheapest trial (of equals, the first by parameters: the order of completion of
+    /// the parallel coarse sample is the scheduler's, so it decides nothing).
     pub fn best(&self) -> Option<&Trial> {
-        self.trials.iter().min_by(|a, b| a.cost.total_cmp(&b.cost))
+        self.trials.iter().min_by(|a, b| rank(a, b))
     }
+}
+
+/// Cost, then the parameters (lexicographically), so that a ranking never depends on the
+/// order the parallel coarse sample completed in.
+fn rank(a: &Trial, b: &Trial) -> std::cmp::Ordering {
+    a.cost.total_cmp(&b.cost).then_with(|| {
+        a.params
+            .iter()
+            .zip(&b.params)
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    })
 }
 
 /// The shared record and budget of every search thread.
@@ -73,15 +96,17 @@ struct Recorder<'a> {
 }
 
 impl Recorder<'_> {
-    /// Runs a trial unless the budget is spent or the threshold reached (then None).
+    /// Runs a trial at the point `x` of the unit box unless the budget is spent or the
+    /// threshold reached (then None).
     fn evaluate(&self, archives: &Archives, x: &[f64], phase: &str) -> Option<f64> {
-        {
-            let t = self.trials.lock().ok()?;
-            if self.done.load(Ordering::SeqCst) || t.len() >= self.k_max {
-                return None;
-            }
+        self.evaluate_params(archives, self.tuning.space.params(x), phase)
+    }
+
+    /// As `evaluate`, at exact parameters (a given point may lie off the box: a term off).
+    fn evaluate_params(&self, archives: &Archives, params: [f64; 8], phase: &str) -> Option<f64> {
+        if self.spent() {
+            return None;
         }
-        let params = self.tuning.space.params(x);
         let cost = trial_for(archives, self.base, self.tuning, &params);
         let mut t = self.trials.lock().ok()?;
         if t.len() >= self.k_max {
@@ -101,12 +126,17 @@ impl Recorder<'_> {
         }
         Some(cost)
     }
+
+    /// Whether the budget is spent or the threshold reached.
+    fn spent(&self) -> bool {
+        self.done.load(Ordering::SeqCst) || self.trials.lock().map_or(true, |t| t.len() >= self.k_max)
+    }
 }
 
 /// argmin's view of a trial: a Nelder-Mead search over the unit box.
 struct Problem<'a, 'r> {
     recorder: &'r Recorder<'a>,
-    archives: Archives,
+    archives: Arc<Archives>,
     phase: String,
 }
 
@@ -125,15 +155,30 @@ impl CostFunction for Problem<'_, '_> {
     }
 }
 
-/// The initial simplex: x0 and one vertex per axis, 0.15 of the box away, turned inwards.
-fn simplex(x0: &[f64]) -> Vec<Vec<f64>> {
+/// The initial simplex: x0 and one vertex per axis, `size` of the box away, turned inwards.
+fn simplex(x0: &[f64], size: f64) -> Vec<Vec<f64>> {
     let mut s = vec![x0.to_vec()];
     for i in 0..x0.len() {
         let mut v = x0.to_vec();
-        v[i] += if v[i] > 0.85 { -0.15 } else { 0.15 };
+        v[i] += if v[i] > 1.0 - size { -size } else { size };
         s.push(v);
     }
     s
+}
+
+/// One Nelder-Mead run from `x0` with a simplex of `size`, on the recorder's budget.
+fn nelder_mead(
+    rec: &Recorder<'_>,
+    archives: Arc<Archives>,
+    x0: Vec<f64>,
+    size: f64,
+    phase: String,
+) -> Result<(), String> {
+    let problem = Problem { recorder: rec, archives, phase };
+    let solver = NelderMead::new(simplex(&x0, size)).with_sd_tolerance(1e-9).map_err(|e| e.to_string())?;
+    // Every iteration costs at least one evaluation, so k_max iterations outlast the budget.
+    let _ = Executor::new(problem, solver).configure(|s| s.max_iters(rec.k_max as u64)).run();
+    Ok(())
 }
 
 /// Runs Section 4's search (LQ-RVI, all eight parameters, J_e) over `base`'s preset and RVI form.
@@ -149,7 +194,7 @@ pub fn search_with(
     tuning: &Tuning,
     bar: Option<&ProgressBar>,
 ) -> Result<Outcome, String> {
-    let shared = bar.is_some();
+    let shared_bar = bar.is_some();
     let bar = bar.cloned().unwrap_or_else(|| {
         let b = ProgressBar::new(limits.k_max as u64);
         b.set_style(
@@ -163,50 +208,63 @@ pub fn search_with(
     let rec = Recorder {
         base,
         tuning,
-        shared,
+        shared: shared_bar,
         trials: Mutex::new(Vec::new()),
         k_max: limits.k_max.max(1),
         threshold: Mutex::new(f64::NEG_INFINITY),
         done: AtomicBool::new(false),
         bar,
     };
-    let archives = Archives::open(base)?;
+    let archives = shared(base)?;
     let j0 = rec.evaluate(&archives, &space.unit(&tuning.start), "start").unwrap_or(FAILED);
     for p in &tuning.given {
-        rec.evaluate(&archives, &space.unit(p), "given");
+        rec.evaluate_params(&archives, *p, "given");
     }
     let threshold = limits.threshold.unwrap_or(0.01 * j0);
     if let Ok(mut t) = rec.threshold.lock() {
         *t = threshold;
     }
-    // Coarse global sample, in parallel (one set of unzipped FMUs per worker).
-    (0..limits.coarse).into_par_iter().try_for_each_init(
-        || Archives::open(base),
-        |a, k| match a {
-            Ok(a) => {
-                rec.evaluate(a, &halton(k)[..dims], "coarse");
-                Ok(())
-            }
-            Err(e) => Err(e.clone()),
-        },
-    )?;
+    // Coarse global sample, in parallel (the archives are shared; each trial instantiates).
+    let moved = limits.replicate.map(shift);
+    (0..limits.coarse).into_par_iter().for_each(|k| {
+        rec.evaluate(&archives, &coarse_point(k, moved.as_ref())[..dims], "coarse");
+    });
     // Nelder-Mead from the best distinct points, side by side.
-    let mut ranked: Vec<Trial> = rec.trials.lock().map(|t| t.clone()).unwrap_or_default();
-    ranked.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-    let starts: Vec<Vec<f64>> = ranked.iter().take(limits.starts.max(1)).map(|t| space.unit(&t.params)).collect();
+    // The local starts: the replicate's own points (the given ones and its coarse sample),
+    // not the start every replicate shares, so that replicates are independent searches (the
+    // start still counts as a trial and may be the best); with nothing else, the start.
+    let ranked = || {
+        let all: Vec<Trial> = rec.trials.lock().map(|t| t.clone()).unwrap_or_default();
+        let mut r: Vec<Trial> = all.iter().filter(|t| t.phase != "start").cloned().collect();
+        if r.is_empty() {
+            r = all;
+        }
+        r.sort_by(rank);
+        r
+    };
+    let first = ranked();
+    let starts: Vec<Vec<f64>> = first.iter().take(limits.starts.max(1)).map(|t| space.unit(&t.params)).collect();
     let results: Vec<Result<(), String>> = starts
         .into_par_iter()
         .enumerate()
-        .map(|(n, x0)| {
-            let problem = Problem { recorder: &rec, archives: Archives::open(base)?, phase: format!("nm-{}", n + 1) };
-            let solver = NelderMead::new(simplex(&x0)).with_sd_tolerance(1e-9).map_err(|e| e.to_string())?;
-            // Every iteration costs at least one evaluation, so k_max iterations outlast the budget.
-            let _ = Executor::new(problem, solver).configure(|s| s.max_iters(limits.k_max as u64)).run();
-            Ok(())
-        })
+        .map(|(n, x0)| nelder_mead(&rec, Arc::clone(&archives), x0, 0.15, format!("nm-{}", n + 1)))
         .collect();
     results.into_iter().collect::<Result<Vec<()>, String>>()?;
-    if !shared {
+    // Restarts until the budget is spent: odd ones from the replicate's best point so far with
+    // a simplex half the last one's, even ones from the next point of the first ranking.
+    let mut restarts: i32 = 0;
+    while !rec.spent() && dims > 0 {
+        restarts += 1;
+        let (x0, size) = if restarts % 2 == 1 {
+            (ranked().first().map(|t| space.unit(&t.params)), (0.15 * 0.5f64.powi((restarts + 1) / 2)).max(1e-3))
+        } else {
+            let k = (limits.starts.max(1) + restarts as usize / 2 - 1) % first.len().max(1);
+            (first.get(k).map(|t| space.unit(&t.params)), 0.15)
+        };
+        let Some(x0) = x0 else { break };
+        nelder_mead(&rec, Arc::clone(&archives), x0, size, format!("restart-{restarts}"))?;
+    }
+    if !shared_bar {
         rec.bar.finish_and_clear();
     }
     let trials = rec.trials.into_inner().unwrap_or_default();
@@ -215,7 +273,7 @@ pub fn search_with(
     } else if trials.len() >= limits.k_max {
         format!("k_max = {} trials", limits.k_max)
     } else {
-        "every Nelder-Mead simplex converged".to_string()
+        "no free parameter to search".to_string()
     };
-    Ok(Outcome { trials, j0, threshold, stopped })
+    Ok(Outcome { trials, j0, threshold, stopped, restarts: restarts as usize })
 }
