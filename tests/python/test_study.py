@@ -133,8 +133,8 @@ def test_lq_rvi_with_its_rvi_terms_off_is_exactly_its_lqi_replicate(study):
             lqi = case["contenders"]["lqi"]["replicates"]
             for f in FORMS:
                 for r, l in zip(case["contenders"][f]["replicates"], lqi):
-                    (given,) = r["given"]
-                    assert given["params"][5:] == [0.0, 0.0, 0.0]
+                    given, on = r["given"]
+                    assert given["params"][5:] == [0.0, 0.0, 0.0] and on["params"][:5] == given["params"][:5]
                     assert given["params"][:5] == l["vector"][:5]
                     assert given["cost"] == l["cost"]
                     assert r["cost"] <= l["cost"]

@@ -78,10 +78,16 @@ fn panel(
         chart
             .draw_series(bars.iter().map(|b| Circle::new((b.0, b.1), 5, c.filled())))
             .map_err(|e| err(&e))?
-            .label(name.replace('_', " "))
+            .label(if *name == "lqi_aw" { "LQI-AW".to_string() } else { format!("LQ-RVI {}", name.replace('_', " ")) })
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| err(&e))
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| err(&e))
 }
 
 /// Draws `path` from study.json.

@@ -80,11 +80,16 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// The full study or the quick one. The full one: 5 replicates of 300 trials (64 coarse)
-    /// per contender and case, 3 of 120 (32) per contender and friction level, 500 Monte Carlo
-    /// samples per plant: about 55 000 trials, within half an hour on two cores.
+    /// The full study or the quick one. The full one: 8 replicates of 300 trials (64 coarse)
+    /// per contender and case (the t interval's half-width 0.84 sd, against 1.24 sd with the
+    /// issue's minimum of 5), 4 of 120 (32) per contender and friction level, 500 Monte Carlo
+    /// samples per plant: about 85 000 trials, a quarter of an hour on two idle cores and
+    /// within half an hour on two shared ones.
     pub fn new(quick: bool) -> Budget {
-        let limits = |k_max, coarse| Limits { k_max, coarse, starts: 1, threshold: Some(0.0), replicate: None };
+        // Two local starts in the full study (its best two points, each on half the remaining
+        // budget); one in the quick one, whose budget does not fill two simplexes.
+        let starts = if quick { 1 } else { 2 };
+        let limits = |k_max, coarse| Limits { k_max, coarse, starts, threshold: Some(0.0), replicate: None };
         if quick {
             Budget {
                 replicates: 2,
@@ -99,9 +104,9 @@ impl Budget {
             }
         } else {
             Budget {
-                replicates: 5,
+                replicates: 8,
                 main: limits(300, 64),
-                sweep_replicates: 3,
+                sweep_replicates: 4,
                 sweep: limits(120, 32),
                 levels: vec![0.0, 0.025, 0.05, 0.075, 0.1],
                 scenarios: ScenarioId::ALL.to_vec(),

@@ -48,11 +48,12 @@ pub fn values(kt: f64, law: Controller, p: &[f64; 8]) -> Vec<(String, f64)> {
 /// The search of `contender`: the LQI tunes Q (its RVI terms held at 0, which it ignores); the
 /// LQI-AW tunes Q, starting also from the LQI replicate's optimum; the LQ-RVI tunes Q and its
 /// three RVI terms on the study's log axes, also evaluating the LQI replicate's optimum with
-/// every RVI term off (exactly that LQI, so the LQ-RVI's tuned cost is at most the LQI's).
+/// every RVI term off (exactly that LQI, so the LQ-RVI's tuned cost is at most the LQI's) and
+/// with each at the middle of its axis (Ka |k_eps| = 1 V s/rad, alpha_max = 10^-0.5,
+/// delta_max = 1: the same Q with the terms acting), so that a local search starts there too.
 pub fn tuning(contender: &str, cost: CostKind, lqi: Option<[f64; 8]>, hold: f64) -> Result<Tuning, String> {
     let (controller, _) = law(contender)?;
     let mut start = START;
-    let given: Vec<[f64; 8]> = lqi.into_iter().collect();
     let free: Vec<usize> = match controller {
         Controller::LqRvi => [Q.as_slice(), RVI.as_slice()].concat(),
         _ => {
@@ -60,22 +61,20 @@ pub fn tuning(contender: &str, cost: CostKind, lqi: Option<[f64; 8]>, hold: f64)
             Q.to_vec()
         }
     };
-    let given = given
-        .into_iter()
-        .map(|mut p| {
-            p[5..].copy_from_slice(&[0.0; 3]);
-            p
-        })
-        .collect();
-    Ok(Tuning {
-        controller,
-        space: Space::study(&free, start),
-        cost,
-        start,
-        given,
-        trial: crate::tune::cost::Trial::A,
-        hold,
-    })
+    let space = Space::study(&free, start);
+    let mut given = Vec::new();
+    if let Some(mut p) = lqi {
+        p[5..].copy_from_slice(&[0.0; 3]);
+        given.push(p);
+        if controller == Controller::LqRvi {
+            let mut on = p;
+            for i in RVI {
+                on[i] = space.axes[i].value(0.5, &p);
+            }
+            given.push(on);
+        }
+    }
+    Ok(Tuning { controller, space, cost, start, given, trial: crate::tune::cost::Trial::A, hold })
 }
 
 /// The holding voltage of `plant` at `theta` (rad): the voltage whose current's torque holds
@@ -255,7 +254,9 @@ mod tests {
     fn the_tunings_start_from_the_lqi_replicate() {
         let lqi = [5.0, 6.0, 7.0, 8.0, 0.1, 0.0, 0.0, 0.0];
         let t = tuning("increment", CostKind::Eq40, Some(lqi), 4.0).expect("a tuning");
-        assert_eq!(t.given, vec![lqi]);
+        assert_eq!(t.given[0], lqi);
+        // |k_eps| = sqrt(8 / 0.1): Ka |k_eps| = 1 V s/rad at the axis's middle.
+        assert!((t.given[1][5] * (8.0f64 / 0.1).sqrt() - 1.0).abs() < 1e-12 && t.given[1][..5] == lqi[..5]);
         assert_eq!(t.space.free, vec![0, 1, 2, 3, 5, 6, 7]);
         let aw = tuning("lqi_aw", CostKind::Net, Some(lqi), 4.0).expect("a tuning");
         assert_eq!((aw.controller, aw.space.free.len(), aw.hold), (Controller::LqiAw, 4, 4.0));

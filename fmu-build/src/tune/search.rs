@@ -1,10 +1,12 @@
 //! The search: the article's start point (and any given points, at their exact values), a
 //! coarse global sample of the box (Halton points, shifted per replicate, evaluated in
-//! parallel), then Nelder-Mead (argmin) from the best points, one search per core, all
-//! drawing on one budget of k_max trials and stopping together at the threshold. When every
-//! simplex has converged before the budget is spent, Nelder-Mead restarts (from the best point
-//! so far with a smaller simplex, and from the next coarse points in turn) until it is: every
-//! search that does not reach its threshold spends exactly k_max trials (issue 36.1).
+//! parallel), then Nelder-Mead (argmin) from the `starts` best points, one after the other,
+//! each on an equal share of what is left of one budget of k_max trials, all stopping at the
+//! threshold. When the simplexes have converged before the budget is spent, Nelder-Mead
+//! restarts (from the best point so far with a smaller simplex, and from the next points in
+//! turn) until it is: every search that does not reach its threshold spends exactly k_max
+//! trials (issue 36.1). One simplex at a time keeps a search reproducible: which trials a
+//! budget shared by simultaneous simplexes ends on would depend on the scheduler.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -90,6 +92,8 @@ struct Recorder<'a> {
     shared: bool,
     trials: Mutex<Vec<Trial>>,
     k_max: usize,
+    /// The current simplex's end: no trial past this count (at most k_max).
+    cap: std::sync::atomic::AtomicUsize,
     threshold: Mutex<f64>,
     done: AtomicBool,
     bar: ProgressBar,
@@ -109,7 +113,7 @@ impl Recorder<'_> {
         }
         let cost = trial_for(archives, self.base, self.tuning, &params);
         let mut t = self.trials.lock().ok()?;
-        if t.len() >= self.k_max {
+        if t.len() >= self.limit() {
             return None;
         }
         let index = t.len();
@@ -127,9 +131,19 @@ impl Recorder<'_> {
         Some(cost)
     }
 
-    /// Whether the budget is spent or the threshold reached.
+    /// The most trials the current phase may reach.
+    fn limit(&self) -> usize {
+        self.cap.load(Ordering::SeqCst).min(self.k_max)
+    }
+
+    /// Whether the current phase's budget is spent or the threshold reached.
     fn spent(&self) -> bool {
-        self.done.load(Ordering::SeqCst) || self.trials.lock().map_or(true, |t| t.len() >= self.k_max)
+        self.done.load(Ordering::SeqCst) || self.trials.lock().map_or(true, |t| t.len() >= self.limit())
+    }
+
+    /// Trials so far.
+    fn count(&self) -> usize {
+        self.trials.lock().map_or(self.k_max, |t| t.len())
     }
 }
 
@@ -211,6 +225,7 @@ pub fn search_with(
         shared: shared_bar,
         trials: Mutex::new(Vec::new()),
         k_max: limits.k_max.max(1),
+        cap: std::sync::atomic::AtomicUsize::new(usize::MAX),
         threshold: Mutex::new(f64::NEG_INFINITY),
         done: AtomicBool::new(false),
         bar,
@@ -244,12 +259,13 @@ pub fn search_with(
     };
     let first = ranked();
     let starts: Vec<Vec<f64>> = first.iter().take(limits.starts.max(1)).map(|t| space.unit(&t.params)).collect();
-    let results: Vec<Result<(), String>> = starts
-        .into_par_iter()
-        .enumerate()
-        .map(|(n, x0)| nelder_mead(&rec, Arc::clone(&archives), x0, 0.15, format!("nm-{}", n + 1)))
-        .collect();
-    results.into_iter().collect::<Result<Vec<()>, String>>()?;
+    for (n, x0) in starts.iter().enumerate() {
+        // This simplex's share: an equal part of what the ones still to run have left.
+        let left = rec.k_max.saturating_sub(rec.count());
+        rec.cap.store(rec.count() + left / (starts.len() - n), Ordering::SeqCst);
+        nelder_mead(&rec, Arc::clone(&archives), x0.clone(), 0.15, format!("nm-{}", n + 1))?;
+    }
+    rec.cap.store(usize::MAX, Ordering::SeqCst);
     // Restarts until the budget is spent: odd ones from the replicate's best point so far with
     // a simplex half the last one's, even ones from the next point of the first ranking.
     let mut restarts: i32 = 0;
