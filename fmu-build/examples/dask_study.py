@@ -6,8 +6,8 @@ dask.distributed cluster, then merged into the study.json a local run gives, byt
     fmu-build study --merge DIR --out OUT     # what this script does last
 
 Each job is one dask task whose dependencies are the jobs it needs (a search's result that
-another search starts from, the tuned pair a Table 2 run uses), so the scheduler runs every
-job as soon as its needs are done, on any worker. The workers call the same `fmu-build`
+another search starts from, the replicates a Table 2 run picks its designs from), so the
+scheduler runs every job as soon as its needs are done, on any worker. The workers call the same `fmu-build`
 binary on the same dist/ and write into the same work folder: on a cluster that means a
 shared filesystem (as for dask_tuning.py); on one machine, loopback:
 
@@ -57,7 +57,7 @@ def study(client, fmu_build, dist, work, out, quick, progress=sys.stderr):
     plan = json.loads((work / "plan.json").read_text())
     futures = {}
     started = time.monotonic()
-    # A job that others wait for goes first (the tuned LQIs the RVI-only searches start from).
+    # A job that others wait for goes first (the LQI replicates the LQI-AW and LQ-RVI searches start from).
     needed = {n for job in plan["jobs"] for n in job["needs"]}
     for job in plan["jobs"]:  # the plan lists every job after the jobs it needs
         needs = [futures[n] for n in job["needs"]]

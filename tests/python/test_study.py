@@ -165,9 +165,8 @@ def test_the_stability_margins_of_every_tuned_design_are_recorded(study):
                     assert m["stable"] == (m["spectral_radius"] < 1.0), (name, m)
                     if m["stable"]:
                         assert m["delay_ms"] > 0, (name, m)
-        # The rig-like plant's dirty derivatives and delay leave a finite gain margin.
-        if name == "rig-like":
-            assert plant["cases"]["step"]["contenders"]["lqi"]["best"]["margins"]["gain_up_db"] > 0
+                    assert m["gain_up_db"] is None or m["gain_up_db"] > 0, m
+                    assert m["gain_down_db"] is None or m["gain_down_db"] < 0, m
 
 
 @pytest.mark.parametrize("plant", ["linear", "rig-like"])

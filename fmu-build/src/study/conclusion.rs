@@ -46,9 +46,25 @@ pub(super) fn iv(doc: &Value, key: &str) -> Iv {
 }
 
 impl Iv {
-    /// "x [lo, hi]".
+    /// "x [lo, hi]" (an end study.json leaves null, with the estimate there, is unbounded).
     pub fn text(&self) -> String {
-        format!("{} [{}, {}]", g4(self.value), g4(self.lo), g4(self.hi))
+        format!("{} [{}, {}]", g4(self.value), g4(self.lo_or_inf()), g4(self.hi_or_inf()))
+    }
+
+    fn lo_or_inf(&self) -> f64 {
+        if self.lo.is_nan() && !self.value.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            self.lo
+        }
+    }
+
+    fn hi_or_inf(&self) -> f64 {
+        if self.hi.is_nan() && !self.value.is_nan() {
+            f64::INFINITY
+        } else {
+            self.hi
+        }
     }
 
     /// The interval's numbers into `c` under `name`.
@@ -70,16 +86,33 @@ pub(super) fn margin_words(m: &Iv, quick: bool) -> String {
     }
 }
 
-/// An effect (> 0: switching the term off costs) in words.
-fn effect_words(e: &Iv, quick: bool) -> String {
+/// An effect (> 0: switching the term off costs) in words, with the range over the replicates
+/// (`range`: min, max).
+fn effect_words(e: &Iv, range: (f64, f64), quick: bool) -> String {
+    let spread = format!("per replicate {} % to {} %", g4(range.0), g4(range.1));
     if quick {
-        return format!("{} %", e.text());
+        return format!("{} % ({spread})", e.text());
     }
     match e.verdict.as_str() {
-        "better" => format!("costs {} %", e.text()),
-        "worse" => format!("saves {} %", Iv { value: -e.value, lo: -e.hi, hi: -e.lo, verdict: String::new() }.text()),
-        _ => format!("changes nothing measurable ({} % holds 0)", e.text()),
+        "better" => format!("costs {} % ({spread})", e.text()),
+        "worse" => format!(
+            "saves {} % ({spread})",
+            Iv { value: -e.value, lo: -e.hi, hi: -e.lo, verdict: String::new() }.text()
+        ),
+        _ => format!("has no effect outside the replicates' doubt ({} % holds 0; {spread})", e.text()),
     }
+}
+
+/// The smallest and largest per-replicate effect at `key` (its effects_pct).
+fn effect_range(doc: &Value, key: &str) -> (f64, f64) {
+    doc.pointer(&format!("{key}/effects_pct"))
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(Value::as_f64)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), v| (x.min(v), y.max(v)))
+        })
+        .unwrap_or((f64::NAN, f64::NAN))
 }
 
 fn case_name(case: &str) -> &str {
@@ -146,39 +179,44 @@ fn effects(doc: &Value, plant: &str, case: &str, quick: bool) -> Claim {
     let mut parts = Vec::new();
     for f in FORMS {
         let e = format!("{base}/{f}/effects");
-        let (m, b) = (iv(doc, &format!("{e}/modulator_off/mean_pct")), iv(doc, &format!("{e}/braking_off/mean_pct")));
-        let (mp, ms) = (
-            num(doc, &format!("{e}/modulator_off/activity/m_below_0_99_pct")),
-            num(doc, &format!("{e}/modulator_off/activity/m_below_0_99_s")),
-        );
-        let bp = num(doc, &format!("{e}/braking_off/activity/brk_pct"));
+        let (mk, bk) = (format!("{e}/modulator_off"), format!("{e}/braking_off"));
+        let (m, b) = (iv(doc, &format!("{mk}/mean_pct")), iv(doc, &format!("{bk}/mean_pct")));
+        let (mr, br) = (effect_range(doc, &mk), effect_range(doc, &bk));
+        let (mp, ms) =
+            (num(doc, &format!("{mk}/activity/m_below_0_99_pct")), num(doc, &format!("{mk}/activity/m_below_0_99_s")));
+        let bp = num(doc, &format!("{bk}/activity/brk_pct"));
         let spread = num(doc, &format!("{base}/{f}/cost/spread_pct"));
         c = m.cite(c, &format!("{f}.modulator"));
         c = b.cite(c, &format!("{f}.braking"));
+        c = c.with(&format!("{f}.modulator.min"), mr.0).with(&format!("{f}.modulator.max"), mr.1);
+        c = c.with(&format!("{f}.braking.min"), br.0).with(&format!("{f}.braking.max"), br.1);
         c = c.with(&format!("{f}.m_pct"), mp).with(&format!("{f}.m_s"), ms).with(&format!("{f}.brk_pct"), bp);
         c = c.with(&format!("{f}.spread_pct"), spread);
         parts.push(format!(
             "under {f}, switching the modulator off {} (m < 0.99 on {} % of the samples, {} s) and the braking term off {} \
              (|Ka brk| >= 1e-4 rad on {} % of the samples), beside a replicate spread of {} %",
-            effect_words(&m, quick),
+            effect_words(&m, mr, quick),
             g4(mp),
             g4(ms),
-            effect_words(&b, quick),
+            effect_words(&b, br, quick),
             g4(bp),
             g4(spread)
         ));
     }
-    let a = iv(doc, &format!("{base}/lqi_aw/effects/anti_windup_off/mean_pct"));
+    let ak = format!("{base}/lqi_aw/effects/anti_windup_off");
+    let a = iv(doc, &format!("{ak}/mean_pct"));
+    let ar = effect_range(doc, &ak);
     c = a.cite(c, "lqi_aw.anti_windup");
-    let sat = num(doc, &format!("{base}/lqi_aw/effects/anti_windup_off/activity/saturated_pct"));
-    c = c.with("lqi_aw.saturated_pct", sat);
+    c = c.with("lqi_aw.anti_windup.min", ar.0).with("lqi_aw.anti_windup.max", ar.1);
+    let held = num(doc, &format!("{ak}/activity/integral_held_pct"));
+    c = c.with("lqi_aw.held_pct", held);
     c.text = format!(
         "Ablations at each optimum, at the same Q, on the {plant} plant {} (J off over J at the optimum - 1, mean over the \
-         replicates): {}; for the LQI-AW, switching the anti-windup off {} (u saturated on {} % of the samples).",
+         replicates): {}; for the LQI-AW, switching the anti-windup off {} (its integral held on {} % of the samples).",
         case_name(case),
         parts.join("; "),
-        effect_words(&a, quick),
-        g4(sat)
+        effect_words(&a, ar, quick),
+        g4(held)
     );
     c
 }
@@ -457,40 +495,60 @@ fn verdict(doc: &Value, quick: bool) -> Claim {
              the full study's intervals can say whether the rate-varying integral helps.",
         );
     }
-    let (mut better, mut worse, mut tie) = (0usize, 0usize, 0usize);
+    // Against the better of the two rivals: better only where the LQ-RVI is cheaper than both
+    // the LQI and the LQI-AW outside the intervals, worse where it is dearer than either.
+    let (mut better, mut worse, mut tie, mut own) = (0usize, 0usize, 0usize, 0usize);
     let plants: Vec<String> = doc["plants"].as_object().map(|m| m.keys().cloned().collect()).unwrap_or_default();
     for p in &plants {
         for (case, ..) in super::CASES {
             for f in FORMS {
-                match iv(doc, &format!("/plants/{p}/cases/{case}/vs_lqi_aw_pct/{f}")).verdict.as_str() {
-                    "better" => better += 1,
-                    "worse" => worse += 1,
-                    _ => tie += 1,
+                let base = format!("/plants/{p}/cases/{case}");
+                let (l, a) = (
+                    iv(doc, &format!("{base}/vs_lqi_pct/{f}")).verdict,
+                    iv(doc, &format!("{base}/vs_lqi_aw_pct/{f}")).verdict,
+                );
+                if l == "worse" || a == "worse" {
+                    worse += 1;
+                } else if l == "better" && a == "better" {
+                    better += 1;
+                    if iv(doc, &format!("{base}/contenders/{f}/effects/modulator_off/mean_pct")).verdict == "better" {
+                        own += 1;
+                    }
+                } else {
+                    tie += 1;
                 }
             }
         }
     }
     let total = better + worse + tie;
+    let own_text = format!(
+        "in {own} of those {better} the modulator's own effect (switched off at the same Q) is measurable, so the rest \
+         of the margin is the LQ-RVI's Q, not its rate-varying integral"
+    );
     let text = if better > 0 && worse == 0 {
         format!(
-            "Verdict: against the LQI with anti-windup, tuned the same way, the LQ-RVI is cheaper outside the searches' \
-             error in {better} of {total} comparisons (plant, case, reading) and a tie in the other {tie}: it helps where \
-             the intervals say so, and nowhere is it worse."
+            "Verdict: against the better of the LQI and the LQI with anti-windup, each tuned the same way, the LQ-RVI is \
+             cheaper outside the searches' error in {better} of {total} comparisons (plant, case, reading) and a tie in the \
+             other {tie}; {own_text}."
         )
     } else if better == 0 && worse == 0 {
         format!(
-            "Verdict: against the LQI with anti-windup, tuned the same way, the LQ-RVI is a tie in all {total} comparisons \
-             (plant, case, reading): within the searches' error the rate-varying integral does not beat the rival an \
-             engineer would pick."
+            "Verdict: against the better of the LQI and the LQI with anti-windup, each tuned the same way, the LQ-RVI is a \
+             tie in all {total} comparisons (plant, case, reading): within the searches' error the rate-varying integral \
+             does not beat the rivals an engineer would pick."
         )
     } else {
         format!(
-            "Verdict: against the LQI with anti-windup, tuned the same way, the LQ-RVI is cheaper in {better}, dearer in \
-             {worse} and a tie in {tie} of {total} comparisons (plant, case, reading, each outside the searches' error \
-             or a tie): whether the rate-varying integral helps depends on the plant, the reference and the reading."
+            "Verdict: against the better of the LQI and the LQI with anti-windup, each tuned the same way, the LQ-RVI is \
+             cheaper in {better}, dearer in {worse} and a tie in {tie} of {total} comparisons (plant, case, reading, each \
+             outside the searches' error or a tie); {own_text}."
         )
     };
-    Claim::new("verdict", text).with("better", better as f64).with("worse", worse as f64).with("tie", tie as f64)
+    Claim::new("verdict", text)
+        .with("better", better as f64)
+        .with("worse", worse as f64)
+        .with("tie", tie as f64)
+        .with("modulator_measurable", own as f64)
 }
 
 /// The claims, in reading order.
@@ -551,9 +609,10 @@ mod tests {
         assert!(rival.text.contains("output modulation) a tie (0.1 % [-1, 1.2] holds 0)"), "{}", rival.text);
         assert!(rival.text.contains("increment) 3 % higher [2, 4]"), "{}", rival.text);
         assert_eq!(rival.numbers["recursive.vs_lqi_aw.lo"], 0.5);
+        // Against the better of the two: against the LQI every reading is a tie here.
         let v = c.last().expect("verdict");
         assert!(
-            v.text.starts_with("Verdict") && v.text.contains("cheaper in 3, dearer in 3 and a tie in 3"),
+            v.text.starts_with("Verdict") && v.text.contains("cheaper in 0, dearer in 3 and a tie in 6"),
             "{}",
             v.text
         );
@@ -561,8 +620,17 @@ mod tests {
         assert!(margins.text.contains("the LQI-AW a tie (1 % [-0.5, 2.5] holds 0)"), "{}", margins.text);
         let all_ties = claims(&doc([(0.1, -1.0, 1.0); 3], false));
         assert!(all_ties.last().expect("verdict").text.contains("a tie in all 9 comparisons"));
-        let helps = claims(&doc([(2.0, 0.5, 3.5), (0.1, -1.0, 1.2), (0.1, -1.0, 1.2)], false));
-        assert!(helps.last().expect("verdict").text.contains("it helps where"));
+        let mut d = doc([(2.0, 0.5, 3.5), (0.1, -1.0, 1.2), (0.1, -1.0, 1.2)], false);
+        for case in ["step", "step_net", "smooth"] {
+            d["plants"]["linear"]["cases"][case]["vs_lqi_pct"]["recursive"] = margin(2.0, 0.5, 3.5);
+        }
+        let helps = claims(&d);
+        let v = helps.last().expect("verdict");
+        assert!(
+            v.text.contains("cheaper outside the searches' error in 3 of 9") && v.text.contains("in 0 of those 3"),
+            "{}",
+            v.text
+        );
         // A quick study: no verdict word anywhere, and the last claim says why.
         let q = claims(&doc([(2.0, 0.5, 3.5), (0.1, -1.0, 1.2), (-3.0, -4.0, -2.0)], true));
         assert!(q.last().expect("verdict").text.starts_with("No verdict"));

@@ -99,7 +99,8 @@ fn effects(reps: &[Value]) -> Value {
                 "spread_pct": if spread_pct.is_finite() { json!(spread_pct) } else { Value::Null },
                 "beyond_spread": i.value.abs() > spread_pct,
                 "activity": {"m_below_0_99_pct": mean_of("m_below_0_99_pct"), "m_below_0_99_s": mean_of("m_below_0_99_s"),
-                             "brk_pct": mean_of("brk_pct"), "saturated_pct": mean_of("saturated_pct")},
+                             "brk_pct": mean_of("brk_pct"), "saturated_pct": mean_of("saturated_pct"),
+                             "integral_held_pct": mean_of("integral_held_pct")},
             }),
         );
     }

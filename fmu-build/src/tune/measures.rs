@@ -41,6 +41,9 @@ pub struct Measures {
     pub brk_pct: f64,
     /// Largest |Ka brk|, rad/s.
     pub ka_brk_peak: f64,
+    /// Share of the samples on which the integral held still while the error was not 0 (the
+    /// clamping anti-windup acting), %.
+    pub held_pct: f64,
 }
 
 impl Measures {
@@ -50,9 +53,9 @@ impl Measures {
         let col = |n: &str| trace.column(n);
         let (t, r, th, u) = (col("t"), col("theta_ref"), col("theta"), col("u"));
         let n = r.len().min(th.len()).min(u.len()).min(t.len()).saturating_sub(1);
-        let (m, brk) = (col("m"), col("brk"));
+        let (m, brk, eps, e_col) = (col("m"), col("brk"), col("eps"), col("e"));
         let mut x = Measures { m_min: 1.0, ..Default::default() };
-        let (mut sat, mut modulated, mut braking) = (0usize, 0usize, 0usize);
+        let (mut sat, mut modulated, mut braking, mut held) = (0usize, 0usize, 0usize, 0usize);
         for k in 0..n {
             let e = (r[k] - th[k]).to_degrees();
             x.j_err += e * e * STEP;
@@ -66,6 +69,9 @@ impl Measures {
                 modulated += usize::from(mk < 0.99);
                 x.m_min = x.m_min.min(mk);
             }
+            if k > 0 && k < eps.len() && k < e_col.len() {
+                held += usize::from(eps[k] == eps[k - 1] && e_col[k] != 0.0);
+            }
             if let Some(&b) = brk.get(k) {
                 braking += usize::from((ka * b).abs() >= BRAKING);
                 x.ka_brk_peak = x.ka_brk_peak.max((ka * b).abs());
@@ -77,6 +83,7 @@ impl Measures {
         x.m_pct = pct(modulated);
         x.m_seconds = modulated as f64 * STEP;
         x.brk_pct = pct(braking);
+        x.held_pct = pct(held);
         x
     }
 
@@ -88,7 +95,7 @@ impl Measures {
             "E_ss": r.metrics.e_ss, "OS": r.metrics.os, "t_s": r.metrics.t_s, "U_ms": r.metrics.u_ms,
             "u_peak": self.u_peak, "saturated_pct": self.saturated_pct,
             "m_below_0_99_pct": self.m_pct, "m_below_0_99_s": self.m_seconds, "m_min": self.m_min,
-            "brk_pct": self.brk_pct, "ka_brk_peak": self.ka_brk_peak,
+            "brk_pct": self.brk_pct, "ka_brk_peak": self.ka_brk_peak, "integral_held_pct": self.held_pct,
         })
     }
 }
@@ -109,6 +116,7 @@ impl Default for Measures {
             m_min: 1.0,
             brk_pct: 0.0,
             ka_brk_peak: 0.0,
+            held_pct: 0.0,
         }
     }
 }

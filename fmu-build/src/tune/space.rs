@@ -51,17 +51,18 @@ pub const ARTICLE_AXES: [Axis; 8] = [
     Axis::Linear(RVI_HI),
 ];
 
-/// The study's axes (issue 36.3): q 1e-7..1e5 with R held at Section 4's 0.1 (the Riccati
-/// gains depend on Q / R only, so R is no axis of its own); the RVI terms on log axes that
+/// The study's axes (issue 36.3): q 1e-7..1e7 with R held at Section 4's 0.1 (the Riccati
+/// gains depend on Q / R only, so R is no axis of its own; 1e5, the earlier upper end, bound
+/// the smooth reference's optima even with one sample of delay); the RVI terms on log axes that
 /// reach far below where they act and past the article's published values: Ka |k_eps|
 /// 1e-3..1e3 V s/rad, alpha_max 1e-4..1e3, delta_max 1e-3..1e3. A term switched off (0) is
 /// no point of a log axis: the ablations and the tuned LQI, evaluated at exact values, are.
 pub const STUDY_AXES: [Axis; 8] = [
-    Axis::Log(-7.0, 5.0),
-    Axis::Log(-7.0, 5.0),
-    Axis::Log(-7.0, 5.0),
-    Axis::Log(-7.0, 5.0),
-    Axis::Log(-7.0, 5.0),
+    Axis::Log(-7.0, 7.0),
+    Axis::Log(-7.0, 7.0),
+    Axis::Log(-7.0, 7.0),
+    Axis::Log(-7.0, 7.0),
+    Axis::Log(-7.0, 7.0),
     Axis::KaScaled(-3.0, 3.0),
     Axis::Log(-4.0, 3.0),
     Axis::Log(-3.0, 3.0),
@@ -250,7 +251,7 @@ mod tests {
         // With q_eps free too, Ka follows the q_eps the same point gives.
         let both = Space::study(&[3, 5], fixed);
         let p = both.params(&[1.0, 0.5]);
-        assert!((p[5] * k_eps(&p) - 1.0).abs() < 1e-12 && (p[3] - 1e5).abs() < 1e-6);
+        assert!((p[5] * k_eps(&p) - 1.0).abs() < 1e-12 && (p[3] - 1e7).abs() < 1e-4);
         assert!((STUDY_AXES[6].beyond(true, &p) - 10f64.powf(3.7)).abs() < 1e-9);
     }
 
