@@ -98,8 +98,10 @@ def test_the_loop_fmu_equals_the_runner_sample_for_sample(runner, fmi, fmi_type,
         return
     # The metrics read from the last row are the run's (metrics.json has the four of Table 2's
     # row for the scenario), and NaN where it has null.
-    table = json.loads((runner / "metrics.json").read_text())[scenario][controller]
-    assert len(table) == 4 and set(table) <= set(METRICS)
+    entry = json.loads((runner / "metrics.json").read_text())[scenario][controller]
+    # Beside the metrics each entry holds the run's record (read_back, undefined, ...).
+    table = {k: v for k, v in entry.items() if k in METRICS}
+    assert len(table) == 4, entry.keys()
     for m in table:
         if table[m] is None:
             assert np.isnan(res[m][-1]), m
