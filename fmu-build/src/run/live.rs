@@ -295,9 +295,10 @@ fn draw_loop<B: Backend>(
     }
 }
 
-/// The smallest terminal the full view fits: every chart at least 3 rows of plot with the
-/// theta chart's legend, the header, the link and messages panels and the key line.
-pub const MIN_SIZE: (u16, u16) = (80, 32);
+/// The smallest terminal the full view fits: the header's line whole (a landing's "remaining
+/// at most" included), u's and eps's charts 3 rows of plot each and theta's 6 with its legend,
+/// the link and messages panels and the key line (tested: `a_full_view_has_rows_to_plot`).
+pub const MIN_SIZE: (u16, u16) = (100, 36);
 
 fn draw(f: &mut Frame, s: &Shared, rig: bool) {
     let area = f.area();
@@ -312,7 +313,7 @@ fn draw(f: &mut Frame, s: &Shared, rig: bool) {
     draw_status(f, rows[0], s, rig);
     let charts = Layout::default()
         .direction(Direction::Vertical)
-        .constraints([Constraint::Percentage(50), Constraint::Percentage(25), Constraint::Percentage(25)])
+        .constraints([Constraint::Percentage(40), Constraint::Percentage(30), Constraint::Percentage(30)])
         .split(rows[1]);
     chart(
         f,
@@ -522,8 +523,25 @@ mod tests {
     }
 
     #[test]
+    fn a_full_view_has_rows_to_plot() {
+        let (w, h) = MIN_SIZE;
+        let text = screen(w, h, Phase::Landing);
+        let lines: Vec<&str> = text.lines().collect();
+        // Rows of a chart's plot: from its title line to its x axis (the line whose first
+        // mark after the border is the axis's corner; the legend's box has one further right).
+        let axis = |l: &str| l.trim_start_matches('│').trim_start().starts_with('└');
+        let plot_rows = |title: &str| {
+            let top = lines.iter().position(|l| l.contains(title)).expect(title);
+            lines[top + 1..].iter().take_while(|l| !axis(l)).count()
+        };
+        assert!(plot_rows("theta [deg]") >= 6, "{text}");
+        assert!(plot_rows("u [V]") >= 3 && plot_rows("eps [deg s]") >= 3, "{text}");
+        assert!(text.contains("remaining at most 8.0 s"), "the header's line whole:\n{text}");
+    }
+
+    #[test]
     fn a_smaller_terminal_says_so_and_keeps_the_state_and_keys() {
-        for (w, h) in [(MIN_SIZE.0 - 1, MIN_SIZE.1), (MIN_SIZE.0, MIN_SIZE.1 - 1), (80, 24), (40, 10)] {
+        for (w, h) in [(MIN_SIZE.0 - 1, MIN_SIZE.1), (MIN_SIZE.0, MIN_SIZE.1 - 1), (80, 24), (80, 32), (40, 10)] {
             let text = screen(w, h, Phase::Running);
             let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
             let size = format!("This terminal is {w} x {h}: the charts need {} x {} or more", MIN_SIZE.0, MIN_SIZE.1);
