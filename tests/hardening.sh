@@ -60,7 +60,15 @@ if "${vg[@]}" "${run[@]}" --plant rig --port "$port" --scenario A --controller l
    --plant-set rig_watchdog_ms=500 --out "$tmp/vgrig" > "$tmp/vgrig.log" 2>&1; then
   row "valgrind: RigAdapter vs emulator, A 5 s" pass "0 errors, 0 bytes definitely lost"
 else
-  cat "$tmp/vgrig.log"; row "valgrind: RigAdapter" FAIL "see log"; fail=1
+  rc=$?
+  # Under valgrind the host runs ~30x slower, so steps come late and the runner judges
+  # the link degraded (exit 5, the run and its outputs complete). That verdict is about
+  # timing, not memory: valgrind's own errors exit 9.
+  if [ "$rc" = 5 ] && grep -q "LINK DEGRADED" "$tmp/vgrig.log" && [ -s "$tmp/vgrig/metrics.json" ]; then
+    row "valgrind: RigAdapter vs emulator, A 5 s" pass "0 errors, 0 bytes definitely lost (link judged degraded under valgrind's slowdown, exit 5)"
+  else
+    cat "$tmp/vgrig.log"; row "valgrind: RigAdapter" FAIL "exit $rc, see log"; fail=1
+  fi
 fi
 pkill -f "rig-emulator --duration" 2>/dev/null || true
 # The Model Exchange interface: instantiate, initialise, event iteration, Continuous-Time
