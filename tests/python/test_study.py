@@ -399,3 +399,8 @@ def test_the_book_carries_the_committed_full_study():
         assert sentence["text"] in summary
     for png in ["study.png", "robustness.png", "sensors.png"]:
         assert (committed / png).stat().st_size > 20_000 and f"](study/{png})" in book
+    # The tuned pairs study.json points at are committed beside it, and `run` takes them.
+    for plant in doc["plants"].values():
+        for path in plant["pairs"].values():
+            pair = json.loads((committed / path).read_text())
+            assert pair["tuned_on"]["trial"].startswith("experiment A")

@@ -88,31 +88,52 @@ pub(super) fn margin_words(m: &Iv, quick: bool) -> String {
 
 /// An effect (> 0: switching the term off costs) in words, with the range over the replicates
 /// (`range`: min, max).
-fn effect_words(e: &Iv, range: (f64, f64), quick: bool) -> String {
-    let spread = format!("per replicate {} % to {} %", g4(range.0), g4(range.1));
+fn effect_words(e: &Iv, range: Effects, spread_pct: f64, quick: bool) -> String {
+    // The signs beside the t interval: per-replicate effects are skewed (most near 0, a few
+    // large), so how many replicates agree says what the mean alone does not.
+    let spread = format!(
+        "per replicate {} % to {} %, > 0 in {} and < 0 in {} of {}",
+        g4(range.0),
+        g4(range.1),
+        range.2,
+        range.3,
+        range.4
+    );
     if quick {
         return format!("{} % ({spread})", e.text());
     }
+    // An effect outside its interval's doubt but smaller than the searches' own spread is real
+    // at that optimum and too small to choose a design by: say so.
+    let small = if e.value.abs() < spread_pct {
+        format!(", smaller than the replicate spread of {} %", g4(spread_pct))
+    } else {
+        String::new()
+    };
     match e.verdict.as_str() {
-        "better" => format!("costs {} % ({spread})", e.text()),
+        "better" => format!("costs {} % ({spread}){small}", e.text()),
         "worse" => format!(
-            "saves {} % ({spread})",
+            "saves {} % ({spread}){small}",
             Iv { value: -e.value, lo: -e.hi, hi: -e.lo, verdict: String::new() }.text()
         ),
         _ => format!("has no effect outside the replicates' doubt ({} % holds 0; {spread})", e.text()),
     }
 }
 
-/// The smallest and largest per-replicate effect at `key` (its effects_pct).
-fn effect_range(doc: &Value, key: &str) -> (f64, f64) {
-    doc.pointer(&format!("{key}/effects_pct"))
+/// Per-replicate effects at a key: smallest, largest, how many > 0, how many < 0, how many.
+type Effects = (f64, f64, usize, usize, usize);
+
+/// The per-replicate effects at `key` (its effects_pct), summarised.
+fn effect_range(doc: &Value, key: &str) -> Effects {
+    let v: Vec<f64> = doc
+        .pointer(&format!("{key}/effects_pct"))
         .and_then(Value::as_array)
-        .map(|a| {
-            a.iter()
-                .filter_map(Value::as_f64)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), v| (x.min(v), y.max(v)))
-        })
-        .unwrap_or((f64::NAN, f64::NAN))
+        .map(|a| a.iter().filter_map(Value::as_f64).collect())
+        .unwrap_or_default();
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN, 0, 0, 0);
+    }
+    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(x, y), &e| (x.min(e), y.max(e)));
+    (lo, hi, v.iter().filter(|e| **e > 0.0).count(), v.iter().filter(|e| **e < 0.0).count(), v.len())
 }
 
 fn case_name(case: &str) -> &str {
@@ -185,21 +206,31 @@ fn effects(doc: &Value, plant: &str, case: &str, quick: bool) -> Claim {
         let (mp, ms) =
             (num(doc, &format!("{mk}/activity/m_below_0_99_pct")), num(doc, &format!("{mk}/activity/m_below_0_99_s")));
         let bp = num(doc, &format!("{bk}/activity/brk_pct"));
+        let (m_least, brk_peak) =
+            (num(doc, &format!("{mk}/activity/m_min")), num(doc, &format!("{bk}/activity/ka_brk_peak")));
+        c = c.with(&format!("{f}.m_min"), m_least).with(&format!("{f}.ka_brk_peak"), brk_peak);
         let spread = num(doc, &format!("{base}/{f}/cost/spread_pct"));
         c = m.cite(c, &format!("{f}.modulator"));
         c = b.cite(c, &format!("{f}.braking"));
         c = c.with(&format!("{f}.modulator.min"), mr.0).with(&format!("{f}.modulator.max"), mr.1);
         c = c.with(&format!("{f}.braking.min"), br.0).with(&format!("{f}.braking.max"), br.1);
+        c = c
+            .with(&format!("{f}.modulator.positive"), mr.2 as f64)
+            .with(&format!("{f}.modulator.negative"), mr.3 as f64);
+        c = c.with(&format!("{f}.braking.positive"), br.2 as f64).with(&format!("{f}.braking.negative"), br.3 as f64);
         c = c.with(&format!("{f}.m_pct"), mp).with(&format!("{f}.m_s"), ms).with(&format!("{f}.brk_pct"), bp);
         c = c.with(&format!("{f}.spread_pct"), spread);
         parts.push(format!(
-            "under {f}, switching the modulator off {} (m < 0.99 on {} % of the samples, {} s) and the braking term off {} \
-             (|Ka brk| >= 1e-4 rad on {} % of the samples), beside a replicate spread of {} %",
-            effect_words(&m, mr, quick),
+            "under {f}, switching the modulator off {} (m < 0.99 on {} % of the samples, {} s; m's least value over the \
+             replicates {}) and the braking term off {} (|Ka brk| >= 1e-4 rad on {} % of the samples, its peak {} rad), beside \
+             a replicate spread of {} %",
+            effect_words(&m, mr, spread, quick),
             g4(mp),
             g4(ms),
-            effect_words(&b, br, quick),
+            g4(m_least),
+            effect_words(&b, br, spread, quick),
             g4(bp),
+            g4(brk_peak),
             g4(spread)
         ));
     }
@@ -209,14 +240,17 @@ fn effects(doc: &Value, plant: &str, case: &str, quick: bool) -> Claim {
     c = a.cite(c, "lqi_aw.anti_windup");
     c = c.with("lqi_aw.anti_windup.min", ar.0).with("lqi_aw.anti_windup.max", ar.1);
     let held = num(doc, &format!("{ak}/activity/integral_held_pct"));
-    c = c.with("lqi_aw.held_pct", held);
+    let aw_spread = num(doc, &format!("{base}/lqi_aw/cost/spread_pct"));
+    c = c.with("lqi_aw.held_pct", held).with("lqi_aw.spread_pct", aw_spread);
     c.text = format!(
         "Ablations at each optimum, at the same Q, on the {plant} plant {} (J off over J at the optimum - 1, mean over the \
-         replicates): {}; for the LQI-AW, switching the anti-windup off {} (its integral held on {} % of the samples).",
+         replicates): {}; for the LQI-AW, switching the anti-windup off {} (its integral held on {} % of the samples), \
+         beside a replicate spread of {} %.",
         case_name(case),
         parts.join("; "),
-        effect_words(&a, ar, quick),
-        g4(held)
+        effect_words(&a, ar, aw_spread, quick),
+        g4(held),
+        g4(aw_spread)
     );
     c
 }
@@ -244,7 +278,7 @@ fn bounds(doc: &Value, plant: &str, case: &str) -> Option<Claim> {
     Some(if open.is_empty() {
         let text = format!(
             "On the {plant} plant {} no optimum ({} of {}) sits on an end of an axis that may bind ({} on an end that is \
-             no choice of ours: a state unweighed, or an RVI term all but off, beyond which lies its ablation).",
+             no choice of ours: a state unweighted, or an RVI term all but off, beyond which lies its ablation).",
             case_name(case),
             open.len(),
             hits.len(),
@@ -293,9 +327,27 @@ fn stability_margins(doc: &Value, plant: &str) -> Claim {
             format!("{} {gain}, {} deg, {} ms", label(x), g4(p), g4(d))
         })
         .collect();
+    // A delay margin under one sample: one more sample of delay (a slower master, a sensor's
+    // latency) destabilises the design; the Monte Carlo's sensor delay of 1-2 samples tries it.
+    let sample_ms = 1e3 * crate::run::STEP;
+    let fragile: Vec<&str> = ["lqi", "lqi_aw", "recursive", "output_modulation", "increment"]
+        .into_iter()
+        .filter(|x| num(doc, &format!("/plants/{plant}/cases/step/contenders/{x}/best/margins/delay_ms")) < sample_ms)
+        .collect();
+    c = c.with("sample_ms", sample_ms).with("under_one_sample", fragile.len() as f64);
+    let warning = if fragile.is_empty() {
+        format!("; every delay margin exceeds one sample ({} ms)", g4(sample_ms))
+    } else {
+        format!(
+            "; {} of them ({}) have less delay margin than one sample ({} ms): one more sample of delay destabilises them",
+            fragile.len(),
+            fragile.iter().map(|x| label(x)).collect::<Vec<_>>().join(", "),
+            g4(sample_ms)
+        )
+    };
     c.text = format!(
         "Gain, phase and delay margins of the best step designs on the {plant} plant's linearisation at 60 deg (with its \
-         sensor path and one sample of delay; the RVI terms vanish there): {}.",
+         sensor path and one sample of delay; the RVI terms vanish there): {}{warning}.",
         parts.join("; ")
     );
     c
@@ -544,6 +596,13 @@ fn verdict(doc: &Value, quick: bool) -> Claim {
              outside the searches' error or a tie); {own_text}."
         )
     };
+    // The scope: which plants, costs and trials the verdict counts, and what it does not.
+    let text = format!(
+        "{text} Its scope: the nominal linear and rig-like plants, each with the tuning cost of its case (J_e on \
+         experiment A's step, J_net on the same step, J_e on the smooth reference), {} replicated searches per \
+         contender; under model error and along the sensor sweeps the claims above stand on their own.",
+        g4(num(doc, "/budget/replicates"))
+    );
     Claim::new("verdict", text)
         .with("better", better as f64)
         .with("worse", worse as f64)

@@ -62,7 +62,7 @@ pub fn compare(c: &[f64], l: &[f64], stream: u64) -> Value {
     });
     let all: Vec<usize> = (0..n).collect();
     let share = |k: usize| if n == 0 { f64::NAN } else { 100.0 * k as f64 / n as f64 };
-    let verdict = verdict(&med, p);
+    let verdict = verdict(&med, &mean, p);
     let finite_or_null = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
     json!({
         "samples": n,
@@ -83,12 +83,21 @@ pub fn compare(c: &[f64], l: &[f64], stream: u64) -> Value {
 }
 
 /// "lower" (the median ratio's interval below 0 and the sign test at p < 0.05: c cheaper),
-/// "higher", or "tie".
-pub fn verdict(median: &Interval, p: f64) -> &'static str {
+/// "higher", "mixed" (so by the median, while the mean's interval lies wholly on the other
+/// side of 0: cheaper on most samples and dearer on average, or the reverse), or "tie".
+pub fn verdict(median: &Interval, mean: &Interval, p: f64) -> &'static str {
     if p < 0.05 && median.hi < 0.0 {
-        "lower"
+        if mean.lo > 0.0 {
+            "mixed"
+        } else {
+            "lower"
+        }
     } else if p < 0.05 && median.lo > 0.0 {
-        "higher"
+        if mean.hi < 0.0 {
+            "mixed"
+        } else {
+            "higher"
+        }
     } else {
         "tie"
     }
@@ -122,5 +131,13 @@ mod tests {
         assert_eq!(compare(&l[..30], &c[..30], 7)["verdict"], "higher");
         // Equal: a tie.
         assert_eq!(compare(&l, &l, 7)["verdict"], "tie");
+        // Cheaper by 1 % on 40 samples, dearer by 50 % on 10: the median says lower, the mean
+        // higher, and the verdict says both.
+        let l2: Vec<f64> = (0..50).map(|i| 100.0 + f64::from(i)).collect();
+        let c2: Vec<f64> = l2.iter().enumerate().map(|(i, x)| if i % 5 == 0 { 1.5 * x } else { 0.99 * x }).collect();
+        let v2 = compare(&c2, &l2, 7);
+        assert!(v2["ratio_median_pct"]["ci95"][1].as_f64().unwrap() < 0.0, "{v2}");
+        assert!(v2["ratio_mean_pct"]["ci95"][0].as_f64().unwrap() > 0.0, "{v2}");
+        assert_eq!(v2["verdict"], "mixed");
     }
 }

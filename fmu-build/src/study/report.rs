@@ -56,7 +56,16 @@ fn case_section(s: &mut String, doc: &Value, plant: &str, case: &str) {
             if x == "lqi" { "-".into() } else { iv(&c["vs_lqi_pct"][x]) },
             if ["lqi", "lqi_aw"].contains(&x) { "-".into() } else { iv(&c["vs_lqi_aw_pct"][x]) },
             b["replicate"],
-            params(&b["params"], names),
+            {
+                // An LQ-RVI optimum with every RVI term at exactly 0 is an LQI: say so.
+                let off = ["Ka", "alpha_max", "delta_max"].iter().all(|n| b["params"][*n].as_f64() == Some(0.0));
+                let p = params(&b["params"], names);
+                if names.len() > 4 && off {
+                    format!("{p} (every RVI term off: an LQI)")
+                } else {
+                    p
+                }
+            },
             f(&m["gain_up_db"]),
             f(&m["phase_deg"]),
             f(&m["delay_ms"]),
@@ -66,22 +75,24 @@ fn case_section(s: &mut String, doc: &Value, plant: &str, case: &str) {
         s,
         "\nAblations at each replicate's optimum, at the same Q (effect: J off / J at the optimum - 1, > 0: the term helps):\n"
     );
-    let _ = writeln!(s, "| contender | switched off | effect % [95 %] | replicate spread % | m < 0.99 % | m < 0.99 s | Ka brk acting % | u saturated % |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| contender | switched off | effect % [95 %] | replicate spread % | m < 0.99 % | m < 0.99 s | least m | Ka brk acting % | peak Ka brk rad | u saturated % |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for x in &CONTENDERS[1..] {
         let Some(e) = c["contenders"][*x]["effects"].as_object() else { continue };
         for (name, v) in e {
             let a = &v["activity"];
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 label(x),
                 name.trim_end_matches("_off").replace('_', " "),
                 iv(&v["mean_pct"]),
                 f(&v["spread_pct"]),
                 f(&a["m_below_0_99_pct"]),
                 f(&a["m_below_0_99_s"]),
+                f(&a["m_min"]),
                 f(&a["brk_pct"]),
+                f(&a["ka_brk_peak"]),
                 f(&a["saturated_pct"]),
             );
         }
@@ -90,7 +101,7 @@ fn case_section(s: &mut String, doc: &Value, plant: &str, case: &str) {
     let open: Vec<&Value> = hits.iter().filter(|h| h["reason"].is_null()).collect();
     let _ = writeln!(
         s,
-        "\n{} optima sit within 1 % of an axis's end ({} where the end is no choice of ours: a state unweighed){}\n",
+        "\n{} optima sit within 1 % of an axis's end ({} where the end is no choice of ours: a state unweighted){}\n",
         hits.len(),
         hits.len() - open.len(),
         if open.is_empty() { "." } else { "; where it may bind, the cost one tenth of the axis beyond:" }
@@ -204,6 +215,20 @@ fn sweep_section(s: &mut String, doc: &Value, figure: &str) {
     }
 }
 
+/// The searched axes from study.json's "axes" (every one but R, which is held).
+fn axes_text(doc: &Value) -> String {
+    doc["axes"]
+        .as_object()
+        .map(|m| {
+            m.iter()
+                .filter(|(n, _)| n.as_str() != "R")
+                .map(|(n, a)| format!("{n} {}", a.as_str().unwrap_or("?")))
+                .collect::<Vec<_>>()
+                .join("; ")
+        })
+        .unwrap_or_else(|| "-".into())
+}
+
 /// The study's summary (what was compared, the claims, the per-case tables, the sweep and the
 /// robustness), with the figure at `figure`; the book's study chapter carries it.
 pub fn summary(doc: &Value, claims: &[Claim], figure: &str) -> String {
@@ -216,14 +241,14 @@ pub fn summary(doc: &Value, claims: &[Claim], figure: &str) -> String {
          under each reading of Eq. 37) is tuned by {} independent searches per case, each spending exactly {} trials ({} \
          shifted Halton points, then Nelder-Mead restarted until the budget is spent){}; the LQI-AW and the LQ-RVI \
          searches also start from their LQI replicate's optimum (the LQ-RVI's with every RVI term off: that LQI exactly). \
-         Axes: q 1e-7..1e5 (log; R held at 0.1, the gains depend on Q / R only), Ka |k_eps| 1e-3..1e3 V s/rad, \
-         alpha_max 1e-4..1e3 and delta_max 1e-3..1e3 (log). Both plants run with one sample of delay from the measurement \
+         Axes, as study.json records them: {} (R held at 0.1: the gains depend on Q / R only). Both plants run with one sample of delay from the measurement \
          to the voltage (the Jacobi master): the rig-like plant's transport, and on the linear plant the floor that keeps \
          its optimum from infinite gain. A margin is 100 (mean J_lqi - mean J) / mean J_lqi over the replicates with its \
          95 % interval (unpaired, Student's t, n - 1 degrees of freedom); a margin whose interval holds 0 is a tie.{}\n",
         b["replicates"],
         b["main"]["k_max"],
         b["main"]["coarse"],
+        axes_text(doc),
         if doc["quick"].as_bool() == Some(true) { " (the quick variant: far too few to conclude anything)" } else { "" },
         doc["seconds"].as_f64().map_or(String::new(), |t| format!(" The study took {t:.0} s."))
     );
@@ -242,7 +267,9 @@ pub fn summary(doc: &Value, claims: &[Claim], figure: &str) -> String {
     sweep_section(&mut s, doc, figure);
     let dir = figure.rsplit_once('/').map_or(String::new(), |(d, _)| format!("{d}/"));
     super::report_robust::section(&mut s, doc, &dir);
-    s
+    // The book's study chapter carries this under its own title: every heading one level down,
+    // so the chapter has one H1.
+    s.lines().map(|l| if l.starts_with('#') { format!("#{l}\n") } else { format!("{l}\n") }).collect()
 }
 
 /// The Table 2 rows of every plant's best step designs.

@@ -94,15 +94,15 @@ pub fn section(s: &mut String, doc: &Value, dir: &str) {
         let _ = writeln!(
             s,
             "| controller | J_e median | J_e p95 | CVaR5 | E_ss median [deg] | OS median [deg] | t_s median [s] | unstable % | \
-             unsettled % | saturated % | J / J_lqi - 1 median % [95 %] | mean % [95 %] | better % | sign test p | only it unstable % | CVaR5 gain % [95 %] | verdict |"
+             limit cycle % | unsettled % | saturated % | J / J_lqi - 1 median % [95 %] | mean % [95 %] | better % | sign test p | only it unstable % | CVaR5 gain % [95 %] | verdict |"
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for (source, law) in CONTENDERS {
             let c = &p["controllers"][source][law];
             let v = &c["vs_lqi"];
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 label(source, law),
                 f(&c["J_e"]["median"]),
                 f(&c["J_e"]["p95"]),
@@ -111,6 +111,7 @@ pub fn section(s: &mut String, doc: &Value, dir: &str) {
                 f(&c["OS"]["median"]),
                 f(&c["t_s"]["median"]),
                 pct(&c["unstable_pct"]),
+                pct(&c["limit_cycle_pct"]),
                 pct(&c["unsettled_pct"]),
                 pct(&c["saturated_pct"]),
                 iv(&v["ratio_median_pct"]),

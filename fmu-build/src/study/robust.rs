@@ -4,8 +4,9 @@
 //! rig-like plant's over sweeps of encoder resolution, sensor delay and dead zone. The
 //! controllers keep their nominal design (gains on the calibrated Kt and the Table 1 arm):
 //! only the plant, or the sensor path, is wrong. A run is unsettled when |e| leaves the 5 deg
-//! band in its last 10 s, unstable when it fails or is unsettled with an error that does not
-//! shrink (its largest |e| in the last 10 s at least that of the 10 s before).
+//! band in its last 10 s, unstable when it fails, is unsettled with an error that does not
+//! shrink (its largest |e| in the last 10 s at least that of the 10 s before), or holds a limit
+//! cycle through the voltage limit (u at its limit anywhere in the last 10 s).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -151,8 +152,8 @@ pub const BAND_DEG: f64 = 5.0;
 /// What one run of one contender gave: J_e, E_ss, OS, t_s (null: never settles), whether it
 /// was unsettled (|e| outside the 5 deg band in its last 10 s) or unstable (failed, not
 /// finite, or unsettled with an error that does not shrink: the largest |e| of its last 10 s
-/// at least that of the 10 s before), and whether u sat at its limit for more than 1 s at a
-/// stretch.
+/// at least that of the 10 s before, or u at its limit anywhere in the last 10 s: a limit
+/// cycle), and whether u sat at its limit for more than 1 s at a stretch.
 fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
     let r = match run_one(archives, o, ScenarioId::A, law, |_| {}) {
         Ok(r) if matches!(r.end, crate::run::End::Complete) => r,
@@ -173,6 +174,12 @@ fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
         run = if v.abs() >= u_max { run + 1 } else { 0 };
         longest = longest.max(run);
     }
+    // A limit cycle the voltage limit holds: u at its limit anywhere in the last 10 s, where a
+    // settled arm needs its holding voltage (about 4.5-5 V at 60 deg). The loop is unstable
+    // in the small (a design without delay margin under a sensor delay chatters between the
+    // limits at ~80 Hz) while the arm's inertia keeps |e| inside the band, so the band and the
+    // growth test alone call it stable.
+    let chatters = u[n - last..n].iter().any(|v| v.abs() >= u_max);
     let j = cost(&r.trace);
     // (NaN, a run that went non-finite, counts as outside the band.)
     let unsettled = tail.is_nan() || tail >= BAND_DEG;
@@ -182,8 +189,9 @@ fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
         "OS": r.metrics.os,
         "t_s": r.metrics.t_s,
         "tail_max_e": tail,
-        "unsettled": unsettled || !j.is_finite(),
-        "unstable": !j.is_finite() || (unsettled && tail >= before),
+        "unsettled": unsettled || !j.is_finite() || chatters,
+        "limit_cycle": chatters,
+        "unstable": !j.is_finite() || (unsettled && tail >= before) || chatters,
         "saturated": longest as f64 * STEP > SATURATED_FOR,
     })
 }
@@ -274,6 +282,7 @@ pub fn statistics(chunks: &[&Value], stream: u64) -> Value {
             "unstable_pct": share(&|r| r["unstable"] == json!(true)),
             "saturated_pct": share(&|r| r["saturated"] == json!(true)),
             "unsettled_pct": share(&|r| r["unsettled"] == json!(true)),
+            "limit_cycle_pct": share(&|r| r["limit_cycle"] == json!(true)),
         });
         let (source, law) = c.key.split_once('/').unwrap_or(("", ""));
         if law != "lqi" {

@@ -139,13 +139,13 @@ pub fn ablations(law: Controller, p: &[f64; 8]) -> Vec<(&'static str, Controller
 }
 
 /// Why an optimum may sit on a range's end where the end is no choice of ours: a state left
-/// unweighed (q at 1e-7, nothing to the gains), or an RVI term all but off (beyond the low end
+/// unweighted (q at 1e-7, nothing to the gains), or an RVI term all but off (beyond the low end
 /// of its log axis lies 0, which the ablation measures exactly); None: the optimum may lie
 /// beyond the range. Every end but a q's low one has the cost beyond it measured.
 fn bound_reason(name: &str, upper: bool) -> Option<&'static str> {
     match (name, upper) {
         (q, false) if q.starts_with("q_") => {
-            Some("that state unweighed (a weight is >= 0; 1e-7 is 1e-6 of R's, nothing to the gains)")
+            Some("that state unweighted (a weight is >= 0; 1e-7 is 1e-6 of R's, nothing to the gains)")
         }
         ("Ka" | "alpha_max" | "delta_max", false) => {
             Some("the term all but off (beyond the low end lies 0: the ablation switches it off exactly)")

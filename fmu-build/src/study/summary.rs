@@ -83,6 +83,12 @@ fn effects(reps: &[Value]) -> Value {
             })
             .collect();
         let i = t_interval(&e);
+        // The extremes over the replicates: a term that acts on one sample can still move the
+        // cost (m near 0 for one tick resets the recursive reading's integral), which a share
+        // of samples hides.
+        let over = |k: &str| reps.iter().filter_map(|r| r["optimum"]["measures"][k].as_f64()).collect::<Vec<f64>>();
+        let least_of = |k: &str| over(k).into_iter().reduce(f64::min).map_or(Value::Null, |x| json!(x));
+        let most_of = |k: &str| over(k).into_iter().reduce(f64::max).map_or(Value::Null, |x| json!(x));
         let mean_of = |k: &str| {
             let v: Vec<f64> = reps.iter().filter_map(|r| r["optimum"]["measures"][k].as_f64()).collect();
             if v.is_empty() {
@@ -100,7 +106,8 @@ fn effects(reps: &[Value]) -> Value {
                 "beyond_spread": i.value.abs() > spread_pct,
                 "activity": {"m_below_0_99_pct": mean_of("m_below_0_99_pct"), "m_below_0_99_s": mean_of("m_below_0_99_s"),
                              "brk_pct": mean_of("brk_pct"), "saturated_pct": mean_of("saturated_pct"),
-                             "integral_held_pct": mean_of("integral_held_pct")},
+                             "integral_held_pct": mean_of("integral_held_pct"), "m_min": least_of("m_min"),
+                             "ka_brk_peak": most_of("ka_brk_peak")},
             }),
         );
     }
