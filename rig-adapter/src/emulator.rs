@@ -6,7 +6,7 @@
 //! since the last telemetry, every HELLO sets the angle limit (only tighter than the maximum)
 //! and its zero, and a reset forgets everything.
 
-use std::io::{ErrorKind, Read, Write};
+use std::io::{ErrorKind, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -499,7 +499,7 @@ impl Firmware {
             }
             let silent = silent_until.is_some_and(|t| Instant::now() < t) || booting.is_some();
             let mut out = Vec::new();
-            match master.read(&mut buf) {
+            match crate::host_line::read_master(&master, &mut buf, Duration::from_millis(1)) {
                 Ok(n) if n > 0 => {
                     let mut frames = Vec::new();
                     deframer.push(&buf[..n], |r| frames.push(r));
@@ -521,7 +521,11 @@ impl Firmware {
                                 }
                                 self.handle(f, &mut out);
                             }
-                            Err(_) => {
+                            Err(e) => {
+                                // Traced like a good frame (what the host sent), counted only when up.
+                                if let Some(t) = self.trace.as_mut() {
+                                    t.line(format_args!("host bad frame: {e:?}"));
+                                }
                                 if !silent {
                                     self.bad_frame();
                                 }

@@ -77,6 +77,30 @@ impl HostLine {
     }
 }
 
+/// Reads what a host sent through the master, waiting up to `timeout` (TimedOut if nothing
+/// came). serialport's read answers POLLHUP with BrokenPipe before it reads, which loses the
+/// bytes a host wrote just before it closed (an emergency's ESTOP frames as the process exits);
+/// a pseudo-terminal keeps them readable after the close, and a real USB link delivers them,
+/// so they are read here whenever POLLIN is up, HUP or not.
+pub fn read_master(master: &impl AsRawFd, buf: &mut [u8], timeout: Duration) -> std::io::Result<usize> {
+    use std::io::{Error, ErrorKind};
+    let fd = borrow(master);
+    let mut fds = [PollFd::new(&fd, PollFlags::IN)];
+    let wait = Timespec {
+        tv_sec: i64::try_from(timeout.as_secs()).unwrap_or(i64::MAX),
+        tv_nsec: i64::from(timeout.subsec_nanos()),
+    };
+    let ready = poll(&mut fds, Some(&wait)).map_err(Error::from)?;
+    let events = fds[0].revents();
+    if events.contains(PollFlags::IN) {
+        return rustix::io::read(fd, buf).map_err(Error::from);
+    }
+    if ready == 0 {
+        return Err(ErrorKind::TimedOut.into());
+    }
+    Err(Error::new(ErrorKind::BrokenPipe, "no host holds the port"))
+}
+
 /// Clears HUPCL on a port the host opened, so that closing it keeps DTR up and the next open
 /// does not reset a real Uno (a pseudo-terminal ignores it).
 pub fn keep_dtr_on_close(port: &impl AsRawFd) -> Result<(), String> {

@@ -42,7 +42,13 @@ class Rig:
         assert self.port.startswith("/dev/"), self.port
 
     def lines(self):
-        time.sleep(0.2)  # both servers flush their trace every 50 ms
+        # Both servers flush their trace every 50 ms, and on a busy machine a server may not
+        # run for a while: wait until the trace has stopped growing (at least 0.2 s, at most 3 s).
+        time.sleep(0.2)
+        deadline, size = time.monotonic() + 3.0, -1
+        while time.monotonic() < deadline and self.trace.stat().st_size != size:
+            size = self.trace.stat().st_size
+            time.sleep(0.15)
         return self.trace.read_text().splitlines()
 
     def close(self):

@@ -128,6 +128,12 @@ def test_the_emergency_key_sends_estop_and_says_so(tmp_path):
         time.sleep(1.0)
         tmux("send-keys", "-t", "estop", "e")
         wait_for(lambda: (tmp_path / "exit.txt").exists(), 15, "exit")
+        # The runner has exited; the emulator traces what it read as it gets to run.
+        estops = lambda: [c for c in host_cmds(emu.trace.read_text().splitlines()) if c[1] & 2]
+        try:
+            wait_for(lambda: len(estops()) >= 3, 5, "three ESTOP frames in the emulator's trace")
+        except AssertionError:
+            pass  # the assertion below says what arrived
         lines = emu.lines()
     finally:
         tmux("kill-server", check=False)

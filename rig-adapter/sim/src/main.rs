@@ -13,7 +13,7 @@ mod line;
 mod rig;
 mod sim;
 
-use std::io::{ErrorKind, Read, Write};
+use std::io::{ErrorKind, Write};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -178,7 +178,7 @@ fn serve(a: &Args, sim: &mut Sim, started: Instant) -> Result<(), String> {
         }
         if let Some((master, _)) = line.as_mut() {
             loop {
-                match master.read(&mut buf) {
+                match rig_adapter::host_line::read_master(master, &mut buf, Duration::ZERO) {
                     Ok(0) => break,
                     // The bootloader: what the host sends is lost.
                     Ok(n) if booting.is_none() => sim.host_sends(&buf[..n]),
