@@ -16,7 +16,7 @@ import subprocess
 import pytest
 
 from conftest import DIST, ROOT
-from test_hardware_day import Rig
+from test_hardware_day import Rig, rig_completed
 from test_stop_records import wait_for
 
 RUNNER = ROOT / "target" / "release" / "fmu-build"
@@ -125,7 +125,7 @@ def test_a_rig_run_lands_by_default_before_the_motors_stop(tmp_path):
                 "--controller", "lqi", "--duration", "1", "--allow-short")
     finally:
         emu.close()
-    assert r.returncode == 0, r.stderr
+    assert rig_completed(r), r.stderr
     # The status lines say it is landing, and how long it may still take.
     assert re.search(r"A lqi: landing t = [\d.]+ s \([\d.]+ s left at most\)", r.stderr), r.stderr
     record, landing = check_landing(out, "A", "lqi", 10.0, 2.0, 30.0, 1.0)

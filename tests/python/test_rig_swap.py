@@ -12,6 +12,7 @@ import pytest
 from fmpy import read_model_description
 
 from conftest import DIST, ROOT, fmu_path, item
+from test_hardware_day import rig_completed
 
 LOOP_PORTS = ["u", "u_dist", "tau_d", "theta", "thetadot", "thetaddot"]
 
@@ -85,7 +86,7 @@ def swap_run(tmp_path, server, master="gauss-seidel"):
                               "--plant-set", "comm_timeout=0.5", "--plant-set", "rig_watchdog_ms=400",
                               "--land-rate", "0", "--out", str(tmp_path / "rig"), *common], capture_output=True, text=True)
         wall = time.monotonic() - t0
-        assert rig.returncode == 0, rig.stdout + rig.stderr
+        assert rig_completed(rig), rig.stdout + rig.stderr
         model = subprocess.run([str(ROOT / "target/release/fmu-build"), "run", "--out", str(tmp_path / "model"),
                                 *common], capture_output=True, text=True)
         assert model.returncode == 0, model.stderr

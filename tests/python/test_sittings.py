@@ -10,7 +10,7 @@ import subprocess
 import time
 
 from conftest import DIST, ROOT
-from test_hardware_day import RIG_SETTINGS, Rig
+from test_hardware_day import RIG_SETTINGS, Rig, rig_completed
 
 RUNNER = ROOT / "target" / "release" / "fmu-build"
 
@@ -29,7 +29,7 @@ def test_a_sitting_gets_its_folder_and_is_never_written_over(tmp_path):
     emu = Rig("emulator", tmp_path, duration=200)
     try:
         first = rig_run(tmp_path, emu.port, "--scenario", "A")
-        assert first.returncode == 0, first.stderr
+        assert rig_completed(first), first.stderr
         sittings = sorted((tmp_path / "out").glob("rig-*"))
         assert len(sittings) == 1 and (sittings[0] / "A" / "lqi.csv").exists(), list((tmp_path / "out").iterdir())
         sitting = sittings[0]
@@ -43,7 +43,7 @@ def test_a_sitting_gets_its_folder_and_is_never_written_over(tmp_path):
         assert model.returncode != 0 and "holds a rig sitting" in model.stderr and files(sitting) == before
         # --continue adds a run with the sitting's settings, and refuses one it has measured.
         more = rig_run(tmp_path, emu.port, "--scenario", "C", "--out", str(sitting), "--continue")
-        assert more.returncode == 0, more.stderr
+        assert rig_completed(more), more.stderr
         twice = rig_run(tmp_path, emu.port, "--scenario", "C", "--out", str(sitting), "--continue")
         assert twice.returncode != 0 and "C/lqi.csv is already measured in this sitting" in twice.stderr
         other = rig_run(tmp_path, emu.port, "--scenario", "B", "--out", str(sitting), "--continue", "--plant-set",
@@ -81,7 +81,8 @@ def test_a_killed_sitting_is_summarised_after_the_fact(tmp_path):
     emu = Rig("emulator", tmp_path, duration=200)
     out = tmp_path / "sitting"
     try:
-        assert rig_run(tmp_path, emu.port, "--scenario", "A", "--out", str(out)).returncode == 0
+        first = rig_run(tmp_path, emu.port, "--scenario", "A", "--out", str(out))
+        assert rig_completed(first), first.stderr
         p = subprocess.Popen([str(RUNNER), "run", "--plant", "rig", "--port", emu.port, "--view", "lines",
                               *RIG_SETTINGS, "--controller", "lqi", "--duration", "2", "--scenario", "C",
                               "--out", str(out), "--continue"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,

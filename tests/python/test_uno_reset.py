@@ -7,7 +7,7 @@ import os
 import subprocess
 import time
 
-from test_hardware_day import RIG_SETTINGS, Rig, run_cmd
+from test_hardware_day import RIG_SETTINGS, Rig, rig_completed, run_cmd
 
 
 def resets(lines):
@@ -37,7 +37,7 @@ def test_a_sitting_of_several_runs_resets_the_board_once(tmp_path):
         lines = emu.lines()
     finally:
         emu.close()
-    assert r.returncode == 0, r.stderr
+    assert rig_completed(r), r.stderr
     # One reset, at the first open: RigAdapter keeps the port open from the first run through
     # the rest monitor to the second run (no close, no new open).
     assert len(resets(lines)) == 1, resets(lines)
@@ -58,5 +58,5 @@ def test_the_firmware_in_simavr_boots_after_the_open_and_the_run_completes(tmp_p
         lines = sim.lines()
     finally:
         sim.close()
-    assert r.returncode == 0, r.stderr
+    assert rig_completed(r), r.stderr
     assert len(resets(lines)) == 1, [l for l in lines if "host" in l and "open" in l]

@@ -446,11 +446,13 @@ fn robustness_json(budget: &Budget, results: &BTreeMap<String, Value>) -> Result
         "samples": budget.samples,
         "ranges": robust::ranges(),
         "definitions": {
-            "unsettled": format!("|e| leaves the {} deg band in the run's last {} s, or |u| touches u_max there (or the run fails)", robust::BAND_DEG, robust::LAST_SECONDS),
+            "unsettled": format!("|e| leaves the {} deg band in the run's last {} s, or |u| sits at u_max on {} % of it or more (or the run fails)",
+                robust::BAND_DEG, robust::LAST_SECONDS, 100.0 * robust::LIMIT_CYCLE_SHARE),
             "unstable": format!(
                 "the run fails (non-finite values included), or it is unsettled and its error does not shrink: the \
                  largest |e| of its last {0} s is at least that of the {0} s before, or it holds a limit cycle: |u| at \
-                 u_max anywhere in its last {0} s (limit_cycle), where a settled arm needs its holding voltage", robust::LAST_SECONDS),
+                 u_max on {1} % of its last {0} s or more (limit_cycle), where a settled arm needs its holding voltage",
+                robust::LAST_SECONDS, 100.0 * robust::LIMIT_CYCLE_SHARE),
             "saturated": format!("|u| at u_max for more than {} s at a stretch", robust::SATURATED_FOR),
             "statistics": "J_e, E_ss, OS, t_s over the samples that did not go unstable; quantiles by the nearest rank; t_s of a run that never settles counts as 40 s",
             "vs_lqi": "paired with its own source's LQI on the same samples: J / J_lqi - 1 in %, an unstable run's J infinite (+inf when only this one is, -1 when only the LQI is; both unstable: left out, counted apart); bootstrap (2000 draws, seeded) 95 % intervals of the median and of the mean over the samples both ran stably; the exact two-sided sign test; CVaR5: the mean J_e of the worst 5 % of the samples (null when an unstable run is among them), and its paired gain with a bootstrap interval",

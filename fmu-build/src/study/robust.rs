@@ -6,7 +6,7 @@
 //! only the plant, or the sensor path, is wrong. A run is unsettled when |e| leaves the 5 deg
 //! band in its last 10 s, unstable when it fails, is unsettled with an error that does not
 //! shrink (its largest |e| in the last 10 s at least that of the 10 s before), or holds a limit
-//! cycle through the voltage limit (u at its limit anywhere in the last 10 s).
+//! cycle through the voltage limit (u at its limit on 5 % of the last 10 s or more).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -144,6 +144,9 @@ fn with_delay(mut o: RunOptions, delay: i32) -> RunOptions {
 /// The longest stretch at the output limit a run may have before it counts as saturated, s.
 pub const SATURATED_FOR: f64 = 1.0;
 
+/// The share of the last 10 s at the voltage limit that makes a limit cycle.
+pub const LIMIT_CYCLE_SHARE: f64 = 0.05;
+
 /// The window at the end of a run that judges it, s.
 pub const LAST_SECONDS: f64 = 10.0;
 /// The band |e| must stay in over that window for the run to count as settled, deg.
@@ -152,7 +155,7 @@ pub const BAND_DEG: f64 = 5.0;
 /// What one run of one contender gave: J_e, E_ss, OS, t_s (null: never settles), whether it
 /// was unsettled (|e| outside the 5 deg band in its last 10 s) or unstable (failed, not
 /// finite, or unsettled with an error that does not shrink: the largest |e| of its last 10 s
-/// at least that of the 10 s before, or u at its limit anywhere in the last 10 s: a limit
+/// at least that of the 10 s before, or u at its limit on 5 % of the last 10 s or more: a limit
 /// cycle), and whether u sat at its limit for more than 1 s at a stretch.
 fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
     let r = match run_one(archives, o, ScenarioId::A, law, |_| {}) {
@@ -174,12 +177,14 @@ fn outcome(archives: &Archives, o: &RunOptions, law: Controller) -> Value {
         run = if v.abs() >= u_max { run + 1 } else { 0 };
         longest = longest.max(run);
     }
-    // A limit cycle the voltage limit holds: u at its limit anywhere in the last 10 s, where a
-    // settled arm needs its holding voltage (about 4.5-5 V at 60 deg). The loop is unstable
-    // in the small (a design without delay margin under a sensor delay chatters between the
-    // limits at ~80 Hz) while the arm's inertia keeps |e| inside the band, so the band and the
-    // growth test alone call it stable.
-    let chatters = u[n - last..n].iter().any(|v| v.abs() >= u_max);
+    // A limit cycle the voltage limit holds: u at its limit on at least 5 % of the last 10 s,
+    // where a settled arm needs its holding voltage (about 4.5-5 V at 60 deg). The loop is
+    // unstable in the small (the best linear LQI, 0.28 ms of delay margin, under one or two
+    // samples of sensor delay: 38 % and 48 % of those samples at the limit) while the arm's
+    // inertia keeps |e| inside the band, so the band and the growth test alone call it stable.
+    // A few spikes of a noisy sensor reach the limit too: they are no limit cycle.
+    let at_limit = u[n - last..n].iter().filter(|v| v.abs() >= u_max).count();
+    let chatters = at_limit as f64 >= LIMIT_CYCLE_SHARE * last as f64;
     let j = cost(&r.trace);
     // (NaN, a run that went non-finite, counts as outside the band.)
     let unsettled = tail.is_nan() || tail >= BAND_DEG;
