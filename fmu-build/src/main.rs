@@ -151,6 +151,10 @@ enum Cmd {
         /// Assemble study.json (and the report) from DIR/plan.json and DIR/results into --out.
         #[arg(long, value_name = "DIR")]
         merge: Option<PathBuf>,
+        /// Only redraw the figures (study.png, robustness.png, sensors.png) of a study.json into
+        /// --out, running nothing.
+        #[arg(long, value_name = "FILE", conflicts_with_all = ["plan", "job", "merge", "quick"])]
+        redraw: Option<PathBuf>,
     },
     /// Print the generated modelDescription.xml files, or write them to modelDescription/.
     Xml {
@@ -352,10 +356,11 @@ fn run(cli: Cli) -> Result<run::summary::Exit, String> {
             let out = out.unwrap_or_else(linearize::default_out);
             linearize::linearize(&linearize::LinearizeOptions { fmu, at, free, out })
         }
-        Cmd::Study { quick, dist, out, plan, job, results, merge } => {
+        Cmd::Study { quick, dist, out, plan, job, results, merge, redraw } => {
             let abs = |p: PathBuf| p;
             let dist = dist.unwrap_or_else(|| root.join("dist"));
             let mode = match (plan, job, results, merge) {
+                _ if redraw.is_some() => study::Mode::Redraw(redraw.unwrap_or_default()),
                 (Some(dir), ..) => study::Mode::Plan(abs(dir)),
                 (None, Some(batch), Some(results), _) => study::Mode::Job { batch: abs(batch), results: abs(results) },
                 (None, None, None, Some(dir)) => study::Mode::Merge(abs(dir)),

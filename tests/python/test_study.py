@@ -404,3 +404,15 @@ def test_the_book_carries_the_committed_full_study():
         for path in plant["pairs"].values():
             pair = json.loads((committed / path).read_text())
             assert pair["tuned_on"]["trial"].startswith("experiment A")
+
+
+def test_redraw_gives_the_studys_own_figures_from_its_study_json(study, tmp_path):
+    """`study --redraw study.json` draws the figures of a study without running it: the same
+    bytes as the study drew (how the committed figures follow a change of the figures' code)."""
+    out, _ = study
+    r = subprocess.run([FB, "study", "--redraw", str(out / "study.json"), "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    for png in ["study.png", "robustness.png", "sensors.png"]:
+        assert (tmp_path / png).read_bytes() == (out / png).read_bytes(), png
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["robustness.png", "sensors.png", "study.png"]

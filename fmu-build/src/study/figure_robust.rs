@@ -6,6 +6,7 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde_json::Value;
 
 use super::report_robust::{label, CONTENDERS};
@@ -38,13 +39,15 @@ fn two_figures(x: f64) -> String {
 /// One plant's boxes: q1-q3 box, median bar, p5-p95 whiskers, best and worst as dots.
 fn boxes(area: &DrawingArea<BitMapBackend, Shift>, plant: &str, p: &Value) -> Result<(), String> {
     let stats: Vec<&Value> = CONTENDERS.iter().map(|(s, l)| &p["controllers"][s][l]["J_e"]).collect();
+    // The boxes are over the samples that ran stably; the label says how many did not.
+    let unstable: Vec<f64> = CONTENDERS.iter().map(|(s, l)| get(&p["controllers"][s][l], "unstable_pct")).collect();
     let hi = stats.iter().map(|s| get(s, "worst")).filter(|x| x.is_finite()).fold(1.0, f64::max) * 1.3;
     let lo = stats.iter().map(|s| get(s, "best")).filter(|x| x.is_finite() && *x > 0.0).fold(hi, f64::min) / 1.3;
     let mut chart = ChartBuilder::on(area)
         .caption(
             format!(
-                "{plant} plant: J_e over {} samples of model error (experiment A, 40 s; box: quartiles, bar: median, \
-                 whiskers: 5 to 95 %, dots: best and worst)",
+                "{plant} plant: J_e over {} samples of model error, the stable ones (experiment A, 40 s; box: quartiles, \
+                 bar: median, whiskers: 5 to 95 %, dots: best and worst)",
                 p["samples"]
             ),
             ("sans-serif", 16),
@@ -100,6 +103,14 @@ fn boxes(area: &DrawingArea<BitMapBackend, Shift>, plant: &str, p: &Value) -> Re
         for y in [l("best"), l("worst")] {
             chart.draw_series([Circle::new((x, y), 3, colour.filled())]).map_err(|e| err(&e))?;
         }
+    }
+    // Above each box's slot, the share of samples left out of it (unstable).
+    let style = TextStyle::from(("sans-serif", 13).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, u) in unstable.iter().enumerate().filter(|(_, u)| **u > 0.0) {
+        let text = if *u < 1.0 { format!("{u:.1} % unstable") } else { format!("{u:.0} % unstable") };
+        chart
+            .draw_series([Text::new(text, (i as f64, hi.log10() - 0.02 * (hi.log10() - lo.log10())), style.clone())])
+            .map_err(|e| err(&e))?;
     }
     Ok(())
 }

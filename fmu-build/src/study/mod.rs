@@ -320,6 +320,15 @@ pub enum Mode {
     },
     /// Assemble study.json from DIR/plan.json and the results in DIR/results.
     Merge(PathBuf),
+    /// Redraw the figures of a study.json (the figures' code changed, the study did not).
+    Redraw(PathBuf),
+}
+
+/// Draws study.png, robustness.png and sensors.png of `doc` into `out`.
+fn figures(doc: &Value, out: &Path) -> Result<(), String> {
+    figure::plot(&out.join("study.png"), doc)?;
+    figure_robust::plot_robustness(&out.join("robustness.png"), doc)?;
+    figure_robust::plot_sensors(&out.join("sensors.png"), doc)
 }
 
 fn bar(total: u64) -> ProgressBar {
@@ -407,6 +416,14 @@ pub fn study(opts: &StudyOptions, mode: &Mode, out: &Path) -> Result<(), String>
                 results.display(),
                 started.elapsed().as_secs_f64()
             );
+            Ok(())
+        }
+        Mode::Redraw(file) => {
+            let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+            let doc: Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+            std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+            figures(&doc, out)?;
+            println!("wrote {}/{{study.png, robustness.png, sensors.png}} from {}", out.display(), file.display());
             Ok(())
         }
         Mode::Merge(dir) => {
@@ -583,9 +600,7 @@ fn write_study(
     });
     let claims = conclusion::claims(&doc);
     doc["conclusion"] = crate::claims::json(&claims);
-    figure::plot(&out.join("study.png"), &doc)?;
-    figure_robust::plot_robustness(&out.join("robustness.png"), &doc)?;
-    figure_robust::plot_sensors(&out.join("sensors.png"), &doc)?;
+    figures(&doc, out)?;
     // The wall time is the report's, not study.json's: study.json is the same wherever the
     // jobs ran (a cluster's merge gives the local run's bytes).
     let mut shown = doc.clone();
