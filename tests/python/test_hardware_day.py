@@ -383,7 +383,9 @@ def test_the_rig_ssp_binds_lqi_and_tracks_the_model_jacobi_run_in_simulate_ssp(t
 
 
 def tmux(*args, check=True):
-    return subprocess.run(["tmux", "-L", "vtol-test", *args], capture_output=True, text=True, check=check)
+    # Its own tmux server (VTOL_TEST_TMUX names another, for a loop beside the suite).
+    socket = os.environ.get("VTOL_TEST_TMUX", "vtol-test")
+    return subprocess.run(["tmux", "-L", socket, *args], capture_output=True, text=True, check=check)
 
 
 def test_live_view_in_a_real_terminal_stops_on_its_key(tmp_path):
